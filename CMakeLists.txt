@@ -1,0 +1,35 @@
+# BrainForest: from a brain MRI to a navigable hexahedral finite-element model.
+# One C++ core (shared/) built natively (native/, tests/) and to WebAssembly (wasm/).
+cmake_minimum_required(VERSION 3.21)
+project(BrainForest VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(BF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(EMSCRIPTEN)
+  # Debian's Eigen has no config that the Emscripten sysroot can see; the headers are plain.
+  add_library(Eigen3::Eigen INTERFACE IMPORTED)
+  set_target_properties(Eigen3::Eigen PROPERTIES INTERFACE_INCLUDE_DIRECTORIES /usr/include/eigen3)
+else()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+endif()
+
+add_subdirectory(shared)
+if(EMSCRIPTEN)
+  add_subdirectory(wasm)
+else()
+  add_subdirectory(native)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

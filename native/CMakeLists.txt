@@ -1,0 +1,18 @@
+# Native side: adapters to libraries that stay native (niftiio now; CGAL, Draco,
+# tinygltf, giftiio later) and the `brainforest` command-line program.
+find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI_LIBRARY niftiio REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+find_package(ZLIB REQUIRED)
+
+file(GLOB BF_NATIVE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+add_library(bf_native STATIC ${BF_NATIVE_IO_SOURCES})
+target_include_directories(bf_native PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(bf_native PUBLIC bf_core PRIVATE ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
+target_compile_options(bf_native PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+file(GLOB BF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(brainforest ${BF_CLI_SOURCES})
+target_link_libraries(brainforest PRIVATE bf_native)
+target_compile_definitions(brainforest PRIVATE BF_VERSION="${PROJECT_VERSION}")
+target_compile_options(brainforest PRIVATE -Wall -Wextra -Wno-unused-parameter)

@@ -1,0 +1,21 @@
+// The subcommands of `brainforest`, named after the thesis's tools.
+// Each takes its own arguments (after the subcommand name) and returns the
+// process exit code; errors are printed as one line on stderr.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bf::cli {
+
+using Argv = std::vector<std::string>;
+
+int runSegment(const Argv& args);   // MRI -> white and pial solids (segment_command.cpp)
+int runContours(const Argv& args);  // solid -> serial-section contour stack (contours_command.cpp)
+int runInspect(const Argv& args);   // JSON summary of any BrainForest file (inspect_command.cpp)
+int runBuild(const Argv& args);     // the main job on the default data (build_command.cpp)
+
+// Print "brainforest: <message>" on stderr and return the failure exit code.
+int fail(const std::string& message);
+
+}  // namespace bf::cli

@@ -1,0 +1,59 @@
+// `brainforest`: the command-line program.  Dispatches to one subcommand per
+// pipeline stage (commands.h).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(const bf::cli::Argv&);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"segment", bf::cli::runSegment, "segment one hemisphere of a T1 MRI into white and pial solids"},
+    {"contours", bf::cli::runContours, "cut a solid into serial-section contours (B-spline Contourer)"},
+    {"inspect", bf::cli::runInspect, "print a JSON summary of a BrainForest file"},
+    {"build", bf::cli::runBuild, "run the whole pipeline (default: Colin27 right hemisphere)"},
+};
+
+void usage(FILE* to) {
+  std::fprintf(to, "usage: brainforest <command> [options]\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(to, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(to, "\n`brainforest <command> --help` describes a command's options.\n");
+}
+
+}  // namespace
+
+namespace bf::cli {
+int fail(const std::string& message) {
+  std::fprintf(stderr, "brainforest: %s\n", message.c_str());
+  return 1;
+}
+}  // namespace bf::cli
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(stdout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("brainforest %s\n", BF_VERSION);
+    return 0;
+  }
+  bf::cli::Argv rest(argv + 2, argv + argc);
+  for (const auto& c : kCommands)
+    if (name == c.name) return c.run(rest);
+  std::fprintf(stderr, "brainforest: unknown command '%s'\n", name.c_str());
+  usage(stderr);
+  return 2;
+}

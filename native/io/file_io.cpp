@@ -1,0 +1,78 @@
+// Whole-file reading and write-then-rename output (see file_io.h).
+#include "io/file_io.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace bf::io {
+
+Result<std::string> readTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Result<std::string>::fail(path + ": cannot open: " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return Result<std::string>::fail(path + ": read error");
+  return ss.str();
+}
+
+std::string tempPathFor(const std::string& path) {
+  std::filesystem::path p(path);
+  std::string name = "." + p.filename().string() + ".tmp" + std::to_string(::getpid());
+  // Keep the extension last: niftiio chooses compression from it.
+  std::string ext;
+  for (const char* e : {".nii.gz", ".json", ".nii"}) {
+    std::string s = p.filename().string();
+    if (s.size() > std::strlen(e) && s.compare(s.size() - std::strlen(e), std::string::npos, e) == 0) {
+      ext = e;
+      break;
+    }
+  }
+  if (!ext.empty()) name = "." + p.filename().string() + ".tmp" + std::to_string(::getpid()) + ext;
+  return (p.parent_path() / name).string();
+}
+
+Status commitTempFile(const std::string& temp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    return Status::fail(path + ": cannot write: " + ec.message());
+  }
+  return Status::ok();
+}
+
+void discardTempFile(const std::string& temp) {
+  std::error_code ec;
+  std::filesystem::remove(temp, ec);
+}
+
+Status writeFileAtomic(const std::string& path, const std::string& bytes) {
+  std::string temp = tempPathFor(path);
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) return Status::fail(path + ": cannot write: " + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      discardTempFile(temp);
+      return Status::fail(path + ": write error");
+    }
+  }
+  return commitTempFile(temp, path);
+}
+
+Status makeDirectories(const std::string& path) {
+  if (path.empty()) return Status::ok();
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) return Status::fail(path + ": cannot create directory: " + ec.message());
+  return Status::ok();
+}
+
+}  // namespace bf::io

@@ -1,0 +1,12 @@
+# Native test layer: GoogleTest through ctest.  Each tests/native/*.cpp mirrors a source file.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB BF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/native/*.cpp)
+add_executable(brainforest_tests ${BF_TEST_SOURCES})
+target_link_libraries(brainforest_tests PRIVATE bf_native GTest::gtest_main)
+target_compile_definitions(brainforest_tests PRIVATE
+  BF_CLI="$<TARGET_FILE:brainforest>"
+  BF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BF_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+add_dependencies(brainforest_tests brainforest)
+gtest_discover_tests(brainforest_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
