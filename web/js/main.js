@@ -1,0 +1,156 @@
+// BrainForest viewer: wires the WASM core, the loaders, the 3D scene, the section view and the
+// page together, and exposes the API that tests and the console use:
+//   window.brainforest = {ready, loadContours(urlOrText, {append, name}), setSection(index), stats()}
+// `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
+// comma-separated, else out/contours/{pial,white}.json when present) were tried.
+import { loadCore } from './core.js';
+import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack } from './loading.js';
+import { ContourScene } from './scene.js';
+import { SectionView } from './section_view.js';
+import { Ui } from './ui.js';
+
+const ui = new Ui();
+let core = null;
+let scene = null;
+let sectionView = null;
+let stacks = [];
+let section = null;
+let lastError = null;
+const timings = {};
+let queue = Promise.resolve();
+
+// The section shown: index into the first stack's sections; the other stacks show their section
+// at the same offset (within half a section spacing), if any.
+function computeSection(index) {
+  if (!stacks.length || !stacks[0].sectionCount) return null;
+  const primary = stacks[0];
+  const k = Math.min(Math.max(0, Math.round(index)), primary.sectionCount - 1);
+  const offset = primary.offsets[k];
+  const tolerance = primary.matchTolerance();
+  const perStack = stacks.map((s, i) => {
+    const j = i === 0 ? k : s.sectionNear(offset, tolerance);
+    const [first, last] = j >= 0 ? s.contoursOf(j) : [0, 0];
+    return { name: s.name, index: j, contours: last - first };
+  });
+  const contours = perStack.reduce((n, p) => n + p.contours, 0);
+  return { index: k, offset, count: primary.sectionCount, contours, perStack };
+}
+
+function setSection(index) {
+  section = computeSection(index);
+  ui.setSection(section);
+  scene?.setSection(section);
+  sectionView?.setSection(section);
+  return stats().section;
+}
+
+function showStacks(next) {
+  stacks = next;
+  ui.setStacks(stacks);
+  scene?.setStacks(stacks);
+  sectionView?.setStacks(stacks);
+  const n = stacks.length ? stacks[0].sectionCount : 0;
+  setSection(Math.floor(n / 2));
+  const total = stacks.reduce((a, s) => a + s.contourCount, 0);
+  ui.setStatus(stacks.length ? `${stacks.length} stack(s), ${total.toLocaleString('en-US')} contours` : 'No contours loaded.');
+}
+
+function stats() {
+  return {
+    stacks: stacks.map((s) => ({ name: s.name, sections: s.sectionCount, contours: s.contourCount, points: s.pointCount })),
+    section: section
+      ? { index: section.index, offset: section.offset, contours: section.contours, count: section.count, perStack: section.perStack }
+      : { index: -1, offset: null, contours: 0, count: 0, perStack: [] },
+    error: lastError,
+    timings: { ...timings },
+  };
+}
+
+// Resolve sources (URL strings, text strings, File objects) to parsed stacks.  All or nothing: one
+// bad source leaves what is shown unchanged and shows the error.
+async function parseSources(sources, { name } = {}) {
+  const parsed = [];
+  for (const source of sources) {
+    let text;
+    let label;
+    if (typeof File !== 'undefined' && source instanceof File) {
+      label = source.name.replace(/\.json$/i, '');
+      text = await source.text();
+    } else if (typeof source === 'string' && looksLikeText(source)) {
+      label = name;
+      text = source;
+    } else if (typeof source === 'string') {
+      label = name ?? nameFromUrl(source);
+      text = await fetchText(source);
+    } else {
+      throw new Error('loadContours: expected a URL, the text of a contour stack, or a File');
+    }
+    try {
+      parsed.push(parseStack(core, text, { name: label, colorIndex: stacks.length + parsed.length }));
+    } catch (e) {
+      const where = label ?? (typeof source === 'string' && !looksLikeText(source) ? source : 'contour stack');
+      throw Object.assign(e, { message: `${where}: ${e.message}` });
+    }
+  }
+  return parsed;
+}
+
+function loadContours(sources, { append = false, name } = {}) {
+  const list = Array.isArray(sources) ? sources : [sources];
+  const run = async () => {
+    if (!core) throw new Error('the WASM core is not loaded');
+    const t0 = performance.now();
+    try {
+      const parsed = await parseSources(list, { name });
+      ui.clearError();
+      lastError = null;
+      showStacks(append ? [...stacks, ...parsed] : parsed);
+      timings.lastLoadMs = performance.now() - t0;
+      return stats();
+    } catch (e) {
+      lastError = e.message;
+      ui.showError(e.message);
+      throw e;
+    }
+  };
+  const result = queue.then(run, run);
+  queue = result.catch(() => {});
+  return result;
+}
+
+async function initialSources() {
+  const params = new URLSearchParams(location.search);
+  const asked = params.getAll('contours').flatMap((s) => s.split(',')).filter(Boolean);
+  return asked.length ? asked : findDefaultSources();
+}
+
+async function boot() {
+  const t0 = performance.now();
+  try {
+    scene = new ContourScene(document.getElementById('canvas3d'));
+  } catch (e) {
+    ui.showError(`3D view unavailable (WebGL): ${e.message}. The section view still works.`);
+  }
+  sectionView = new SectionView(document.getElementById('canvas2d'));
+  ui.onSection((i) => setSection(i));
+  ui.onFiles((files) => loadContours(files).catch(() => {}));
+  try {
+    core = await loadCore();
+  } catch (e) {
+    lastError = e.message;
+    ui.showError(e.message);
+    ui.setStatus('The WASM core failed to load.');
+    throw e;
+  }
+  timings.coreMs = performance.now() - t0;
+  ui.setStatus(`WASM core ${core.version()} ready. Open or drop a contour stack.`);
+  const sources = await initialSources();
+  if (sources.length) await loadContours(sources).catch(() => {});
+  else ui.setStatus(`WASM core ${core.version()} ready. No out/contours/ yet: run brainforest build, or open a file.`);
+  timings.readyMs = performance.now() - t0;
+  return window.brainforest;
+}
+
+window.brainforest = { loadContours, setSection, stats, ready: null };
+window.brainforest.ready = boot();
+window.brainforest.ready.catch((e) => console.error(e));
