@@ -1,0 +1,298 @@
+// Contour stack format v1: reader with full validation, writer, summary.
+// The format and every error message are documented in docs/formats.md
+// ("Contour stack (brainforest-contours v1)").
+#include "contours/contour_stack_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "contours/contour_nesting.h"
+#include "contours/polygon_geometry.h"
+
+namespace bf {
+namespace {
+
+constexpr const char* kFormatName = "brainforest-contours";
+constexpr int kFormatVersion = 1;
+// Frames are written with ~17 significant digits; anything off by more than
+// this is a frame the writer did not intend to be orthonormal.
+constexpr double kFrameTolerance = 1e-6;
+
+std::string num(double d) { return formatNumber(d); }
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+const char* typeName(const Json& j) {
+  switch (j.type()) {
+    case Json::Type::Null: return "null";
+    case Json::Type::Bool: return "a boolean";
+    case Json::Type::Number: return "a number";
+    case Json::Type::String: return "a string";
+    case Json::Type::Array: return "an array";
+    case Json::Type::Object: return "an object";
+  }
+  return "a value";
+}
+
+Result<Eigen::Vector3d> readVector3(const Json& frame, const char* key) {
+  const Json* j = frame.find(key);
+  const std::string where = std::string("frame.") + key;
+  if (!j) return Result<Eigen::Vector3d>::fail("frame: missing key \"" + std::string(key) + "\"");
+  if (!j->isArray() || j->size() != 3 || !(*j)[0].isNumber() || !(*j)[1].isNumber() || !(*j)[2].isNumber())
+    return Result<Eigen::Vector3d>::fail(where + ": expected an array of 3 numbers");
+  Eigen::Vector3d v((*j)[0].asNumber(), (*j)[1].asNumber(), (*j)[2].asNumber());
+  if (!v.allFinite()) return Result<Eigen::Vector3d>::fail(where + ": non-finite number");
+  return v;
+}
+
+Result<SectionFrame> readFrame(const Json& root) {
+  const Json* j = root.find("frame");
+  if (!j) return Result<SectionFrame>::fail("missing key \"frame\"");
+  if (!j->isObject()) return Result<SectionFrame>::fail(std::string("\"frame\" is ") + typeName(*j) + ", not an object");
+  SectionFrame f;
+  auto origin = readVector3(*j, "origin");
+  if (!origin) return Result<SectionFrame>::failFrom(origin);
+  auto u = readVector3(*j, "u");
+  if (!u) return Result<SectionFrame>::failFrom(u);
+  auto v = readVector3(*j, "v");
+  if (!v) return Result<SectionFrame>::failFrom(v);
+  auto n = readVector3(*j, "normal");
+  if (!n) return Result<SectionFrame>::failFrom(n);
+  f.origin = *origin, f.uAxis = *u, f.vAxis = *v, f.normal = *n;
+  const std::pair<const char*, double> norms[] = {{"|u|", u->norm()}, {"|v|", v->norm()}, {"|normal|", n->norm()}};
+  for (const auto& [name, value] : norms)
+    if (std::abs(value - 1.0) > kFrameTolerance)
+      return Result<SectionFrame>::fail("frame: not orthonormal (" + std::string(name) + " = " + num(value) + ")");
+  const std::pair<const char*, double> dots[] = {
+      {"u.v", u->dot(*v)}, {"u.normal", u->dot(*n)}, {"v.normal", v->dot(*n)}};
+  for (const auto& [name, value] : dots)
+    if (std::abs(value) > kFrameTolerance)
+      return Result<SectionFrame>::fail("frame: not orthonormal (" + std::string(name) + " = " + num(value) + ")");
+  if (u->cross(*v).dot(*n) < 0)
+    return Result<SectionFrame>::fail("frame: left-handed (u x v = -normal; expected u x v = normal)");
+  return f;
+}
+
+// One contour as written, with repeated consecutive points (and a repeated
+// closing point) removed.  `original[i]` is the index in the file of point i,
+// so that messages name the points the author wrote.
+struct ReadContour {
+  Contour points;
+  std::vector<int> original;
+};
+
+Result<ReadContour> readContour(const Json& j, const std::string& where) {
+  if (!j.isArray()) return Result<ReadContour>::fail(where + ": " + typeName(j) + ", not an array of points");
+  ReadContour c;
+  c.points.reserve(j.size());
+  c.original.reserve(j.size());
+  for (size_t i = 0; i < j.size(); ++i) {
+    const Json& p = j[i];
+    if (!p.isArray() || p.size() != 2 || !p[0].isNumber() || !p[1].isNumber())
+      return Result<ReadContour>::fail(where + ", point " + std::to_string(i) + ": expected [u, v] numbers");
+    Eigen::Vector2d q(p[0].asNumber(), p[1].asNumber());
+    if (!q.allFinite())
+      return Result<ReadContour>::fail(where + ", point " + std::to_string(i) + ": non-finite coordinate");
+    if (!c.points.empty() && c.points.back() == q) continue;
+    c.points.push_back(q);
+    c.original.push_back(static_cast<int>(i));
+  }
+  while (c.points.size() > 1 && c.points.back() == c.points.front()) {
+    c.points.pop_back();
+    c.original.pop_back();
+  }
+  std::vector<std::pair<double, double>> distinct;
+  distinct.reserve(c.points.size());
+  for (const auto& p : c.points) distinct.emplace_back(p.x(), p.y());
+  std::sort(distinct.begin(), distinct.end());
+  const size_t count = std::unique(distinct.begin(), distinct.end()) - distinct.begin();
+  if (count < 3)
+    return Result<ReadContour>::fail(where + ": fewer than 3 distinct points (" + std::to_string(count) + ")");
+  return c;
+}
+
+Status checkSectionGeometry(const std::vector<ReadContour>& read, const std::vector<Contour>& contours, size_t k) {
+  ConflictSearchOptions search;
+  search.maxConflicts = 1;
+  auto conflicts = findEdgeConflicts(contours, search);
+  if (conflicts.empty()) return Status::ok();
+  const EdgeConflict& c = conflicts.front();
+  const std::string section = "section " + std::to_string(k);
+  const int ea = read[c.contourA].original[c.edgeA], eb = read[c.contourB].original[c.edgeB];
+  if (c.contourA == c.contourB)
+    return Status::fail(section + ", contour " + std::to_string(c.contourA) + ": self-intersecting contour (edges " +
+                        std::to_string(ea) + " and " + std::to_string(eb) + (c.crossing ? " cross)" : " touch)"));
+  const std::string verb = c.crossing ? "cross" : "touch";
+  return Status::fail(section + ", contour " + std::to_string(c.contourA) + ": " +
+                      (c.crossing ? "crosses" : "touches") + " contour " + std::to_string(c.contourB) + " (edge " +
+                      std::to_string(ea) + " and edge " + std::to_string(eb) + " of contour " +
+                      std::to_string(c.contourB) + " " + verb + ")");
+}
+
+Result<std::vector<ContourLink>> readLinks(const Json& root, const std::vector<Section>& sections) {
+  std::vector<ContourLink> links;
+  const Json* j = root.find("links");
+  if (!j) return links;
+  if (!j->isArray()) return Result<std::vector<ContourLink>>::fail(std::string("\"links\" is ") + typeName(*j) + ", not an array");
+  for (size_t i = 0; i < j->size(); ++i) {
+    const Json& l = (*j)[i];
+    const std::string where = "links[" + std::to_string(i) + "]";
+    bool ok = l.isArray() && l.size() == 3;
+    for (size_t e = 0; ok && e < 3; ++e)
+      ok = l[e].isNumber() && std::floor(l[e].asNumber()) == l[e].asNumber() && l[e].asNumber() >= 0 &&
+           l[e].asNumber() < 2147483647.0;
+    if (!ok) return Result<std::vector<ContourLink>>::fail(where + ": expected [section, from, to] with non-negative integers");
+    ContourLink link{static_cast<int>(l[0].asNumber()), static_cast<int>(l[1].asNumber()),
+                     static_cast<int>(l[2].asNumber())};
+    if (static_cast<size_t>(link.section) + 1 >= sections.size())
+      return Result<std::vector<ContourLink>>::fail(where + ": section " + std::to_string(link.section) +
+                                                    " has no next section to link to");
+    if (static_cast<size_t>(link.from) >= sections[link.section].contours.size())
+      return Result<std::vector<ContourLink>>::fail(where + ": section " + std::to_string(link.section) +
+                                                    " has no contour " + std::to_string(link.from));
+    if (static_cast<size_t>(link.to) >= sections[link.section + 1].contours.size())
+      return Result<std::vector<ContourLink>>::fail(where + ": section " + std::to_string(link.section + 1) +
+                                                    " has no contour " + std::to_string(link.to));
+    links.push_back(link);
+  }
+  return links;
+}
+
+}  // namespace
+
+Result<ContourStack> parseContourStack(std::string_view text) {
+  using R = Result<ContourStack>;
+  auto parsed = parseJson(text);
+  if (!parsed) return R::fail("not JSON: " + parsed.message());
+  const Json& root = *parsed;
+  if (!root.isObject()) return R::fail(std::string("not a contour stack: the top level is ") + typeName(root) + ", not an object");
+  const Json* format = root.find("format");
+  if (!format) return R::fail("missing key \"format\"");
+  if (!format->isString() || format->asString() != kFormatName)
+    return R::fail("format is " + (format->isString() ? quoted(format->asString()) : std::string(typeName(*format))) +
+                   ", expected \"" + kFormatName + "\"");
+  const Json* version = root.find("version");
+  if (!version) return R::fail("missing key \"version\"");
+  if (!version->isNumber() || version->asNumber() != kFormatVersion)
+    return R::fail("unsupported version " + (version->isNumber() ? num(version->asNumber()) : std::string(typeName(*version))) +
+                   " (this reader knows version 1)");
+  const Json* units = root.find("units");
+  if (!units) return R::fail("missing key \"units\"");
+  if (!units->isString() || units->asString() != "mm")
+    return R::fail("units " + (units->isString() ? quoted(units->asString()) : std::string(typeName(*units))) +
+                   " not supported (expected \"mm\")");
+
+  ContourStack stack;
+  if (const Json* name = root.find("name")) {
+    if (!name->isString()) return R::fail(std::string("\"name\" is ") + typeName(*name) + ", not a string");
+    stack.name = name->asString();
+  }
+  auto frame = readFrame(root);
+  if (!frame) return R::failFrom(frame);
+  stack.frame = *frame;
+
+  const Json* sections = root.find("sections");
+  if (!sections) return R::fail("missing key \"sections\"");
+  if (!sections->isArray()) return R::fail(std::string("\"sections\" is ") + typeName(*sections) + ", not an array");
+  stack.sections.reserve(sections->size());
+  for (size_t k = 0; k < sections->size(); ++k) {
+    const Json& js = (*sections)[k];
+    const std::string where = "section " + std::to_string(k);
+    if (!js.isObject()) return R::fail(where + ": " + typeName(js) + ", not an object");
+    const Json* offset = js.find("offset");
+    if (!offset) return R::fail(where + ": missing key \"offset\"");
+    if (!offset->isNumber()) return R::fail(where + ": \"offset\" is " + typeName(*offset) + ", not a number");
+    if (!std::isfinite(offset->asNumber())) return R::fail(where + ": non-finite offset");
+    Section section;
+    section.offset = offset->asNumber();
+    if (k > 0 && !(section.offset > stack.sections.back().offset))
+      return R::fail(where + ": offset " + num(section.offset) + " does not increase (section " + std::to_string(k - 1) +
+                     " has offset " + num(stack.sections.back().offset) + ")");
+    const Json* contours = js.find("contours");
+    if (!contours) return R::fail(where + ": missing key \"contours\"");
+    if (!contours->isArray()) return R::fail(where + ": \"contours\" is " + typeName(*contours) + ", not an array");
+    std::vector<ReadContour> read;
+    read.reserve(contours->size());
+    for (size_t i = 0; i < contours->size(); ++i) {
+      auto c = readContour((*contours)[i], where + ", contour " + std::to_string(i));
+      if (!c) return R::failFrom(c);
+      read.push_back(std::move(*c));
+    }
+    section.contours.reserve(read.size());
+    for (const auto& c : read) section.contours.push_back(c.points);
+    if (Status s = checkSectionGeometry(read, section.contours, k); !s) return R::failFrom(s);
+    normalizeSection(section);
+    stack.sections.push_back(std::move(section));
+  }
+  auto links = readLinks(root, stack.sections);
+  if (!links) return R::failFrom(links);
+  stack.links = std::move(*links);
+  return stack;
+}
+
+std::string writeContourStack(const ContourStack& stack) {
+  auto vec3 = [](const Eigen::Vector3d& v) { return Json::numbers(v.data(), v.data() + 3); };
+  Json frame = Json::object();
+  frame.set("origin", vec3(stack.frame.origin))
+      .set("u", vec3(stack.frame.uAxis))
+      .set("v", vec3(stack.frame.vAxis))
+      .set("normal", vec3(stack.frame.normal));
+  Json sections = Json::array();
+  for (const Section& s : stack.sections) {
+    Json contours = Json::array();
+    for (const Contour& c : s.contours) {
+      Json points = Json::array();
+      points.asArray().reserve(c.size());
+      for (const auto& p : c) points.push(Json::numbers(p.data(), p.data() + 2));
+      contours.push(std::move(points));
+    }
+    Json section = Json::object();
+    section.set("offset", s.offset).set("contours", std::move(contours));
+    sections.push(std::move(section));
+  }
+  Json root = Json::object();
+  root.set("format", kFormatName)
+      .set("version", kFormatVersion)
+      .set("units", "mm")
+      .set("name", stack.name)
+      .set("frame", std::move(frame))
+      .set("sections", std::move(sections));
+  if (!stack.links.empty()) {
+    Json links = Json::array();
+    for (const auto& l : stack.links) links.push(Json(Json::Array{Json(l.section), Json(l.from), Json(l.to)}));
+    root.set("links", std::move(links));
+  }
+  return root.dump(1) + "\n";
+}
+
+Json summarizeContourStack(const ContourStack& stack) {
+  size_t contours = 0, points = 0;
+  int maxDepth = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Section& s : stack.sections) {
+    contours += s.contours.size();
+    for (size_t i = 0; i < s.contours.size(); ++i) {
+      points += s.contours[i].size();
+      if (i < s.depth.size()) maxDepth = std::max(maxDepth, s.depth[i]);
+      for (const auto& p : s.contours[i]) {
+        Eigen::Vector3d w = stack.toWorld(s.offset, p);
+        lo = lo.cwiseMin(w);
+        hi = hi.cwiseMax(w);
+      }
+    }
+  }
+  Json summary = Json::object();
+  summary.set("kind", "contours")
+      .set("name", stack.name)
+      .set("sections", stack.sections.size())
+      .set("contours", contours)
+      .set("points", points);
+  if (points > 0)
+    summary.set("bbox", Json(Json::Array{Json::numbers(lo.data(), lo.data() + 3), Json::numbers(hi.data(), hi.data() + 3)}));
+  else
+    summary.set("bbox", Json());
+  summary.set("max_nesting_depth", maxDepth).set("links", stack.links.size());
+  return summary;
+}
+
+}  // namespace bf
