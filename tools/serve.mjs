@@ -40,12 +40,19 @@ const kMimeTypes = {
 };
 
 function parseArgs(argv) {
-  const opts = { port: process.env.PORT ?? '8080', out: process.env.BF_OUT_DIR, wasm: process.env.BF_WASM_DIR };
+  const opts = {
+    port: process.env.PORT ?? '8080',
+    out: process.env.BF_OUT_DIR,
+    wasm: process.env.BF_WASM_DIR,
+  };
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
     if (a === '--quiet') opts.quiet = true;
     else if (['--port', '--out', '--wasm'].includes(a) && i + 1 < argv.length) opts[a.slice(2)] = argv[++i];
-    else throw new Error(`unknown argument '${a}' (usage: serve.mjs [--port N] [--out DIR] [--wasm DIR] [--quiet])`);
+    else
+      throw new Error(
+        `unknown argument '${a}' (usage: serve.mjs [--port N] [--out DIR] [--wasm DIR] [--quiet])`,
+      );
   }
   const port = Number(opts.port);
   if (!Number.isInteger(port) || port < 0 || port > 65535) throw new Error(`bad port '${opts.port}'`);

@@ -22,13 +22,16 @@ function toText(input, what) {
   if (typeof input === 'string') return input;
   let bytes = null;
   if (input instanceof ArrayBuffer) bytes = new Uint8Array(input);
-  else if (ArrayBuffer.isView(input)) bytes = new Uint8Array(input.buffer, input.byteOffset, input.byteLength);
+  else if (ArrayBuffer.isView(input))
+    bytes = new Uint8Array(input.buffer, input.byteOffset, input.byteLength);
   if (!bytes) {
     const type = input === null ? 'null' : Array.isArray(input) ? 'array' : typeof input;
     throw new BrainForestError(`${what}: expected a string or bytes, got ${type}`);
   }
   if (bytes.byteLength > kMaxTextBytes)
-    throw new BrainForestError(`${what}: ${bytes.byteLength} bytes is more than the ${kMaxTextBytes} accepted`);
+    throw new BrainForestError(
+      `${what}: ${bytes.byteLength} bytes is more than the ${kMaxTextBytes} accepted`,
+    );
   try {
     return decoder.decode(bytes);
   } catch {
@@ -37,7 +40,8 @@ function toText(input, what) {
 }
 
 function unwrap(result) {
-  if (!result || typeof result !== 'object') throw new BrainForestError('internal: the WASM core returned no result');
+  if (!result || typeof result !== 'object')
+    throw new BrainForestError('internal: the WASM core returned no result');
   if (!result.ok) throw new BrainForestError(String(result.error || 'unknown error'));
   return result;
 }

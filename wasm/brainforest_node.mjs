@@ -12,7 +12,8 @@ import { BrainForestError, wrapCore } from './brainforest_api.mjs';
 export { BrainForestError };
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-export const defaultWasmDir = () => path.resolve(process.env.BF_WASM_DIR ?? path.join(repo, 'build/wasm/wasm'));
+export const defaultWasmDir = () =>
+  path.resolve(process.env.BF_WASM_DIR ?? path.join(repo, 'build/wasm/wasm'));
 
 export async function loadBrainForest({ dir = defaultWasmDir() } = {}) {
   const js = path.join(dir, 'brainforest_core_node.js');

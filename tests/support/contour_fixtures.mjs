@@ -40,7 +40,13 @@ export function circle(cu, cv, radius, n, clockwise = false) {
 
 // Sphere of `radius` about the frame's origin (u = v = 0, offset 0), cut every `spacing` mm:
 // sections at k * spacing for |k * spacing| < radius, one circle each.
-export function sphereFixture({ radius = 20, spacing = 0.7, pointsPerContour = 64, frame = kStandardFrame, name = 'sphere' } = {}) {
+export function sphereFixture({
+  radius = 20,
+  spacing = 0.7,
+  pointsPerContour = 64,
+  frame = kStandardFrame,
+  name = 'sphere',
+} = {}) {
   const kmax = Math.floor(radius / spacing - 1e-9);
   const sections = [];
   for (let k = -kmax; k <= kmax; ++k) {
@@ -75,7 +81,14 @@ export function sphereFixture({ radius = 20, spacing = 0.7, pointsPerContour = 6
 
 // A thick-walled tube along the normal: per section an outer circle R and a hole r (written
 // clockwise-first on purpose: the reader must normalize orientation), plus a separate island.
-export function tubeFixture({ outer = 10, inner = 6, sections = 5, spacing = 1, n = 32, name = 'tube' } = {}) {
+export function tubeFixture({
+  outer = 10,
+  inner = 6,
+  sections = 5,
+  spacing = 1,
+  n = 32,
+  name = 'tube',
+} = {}) {
   const list = [];
   for (let k = 0; k < sections; ++k) {
     list.push({
@@ -111,7 +124,9 @@ export function badFixtures() {
   const add = (name, text, words) => cases.push({ name, text, words });
   add('not JSON', 'this is not json {', []);
   add('truncated JSON', writeContourStack(good).slice(0, 100), []);
-  add('wrong format', JSON.stringify({ ...JSON.parse(writeContourStack(good)), format: 'something-else' }), ['format']);
+  add('wrong format', JSON.stringify({ ...JSON.parse(writeContourStack(good)), format: 'something-else' }), [
+    'format',
+  ]);
   add('wrong version', JSON.stringify({ ...JSON.parse(writeContourStack(good)), version: 99 }), ['version']);
   {
     const o = JSON.parse(writeContourStack(good));
@@ -153,6 +168,10 @@ export function badFixtures() {
     s.frame = { ...s.frame, normal: [0, 0, -1] };
     add('frame left-handed', writeContourStack(s), ['frame']);
   }
-  add('not finite (1e999)', writeContourStack(clone()).replace(/"offset": *-?[0-9.]+/, '"offset": 1e999'), []);
+  add(
+    'not finite (1e999)',
+    writeContourStack(clone()).replace(/"offset": *-?[0-9.]+/, '"offset": 1e999'),
+    [],
+  );
   return cases;
 }

@@ -28,7 +28,9 @@ export function decodePng(buffer) {
   if (!header) throw new Error('PNG without IHDR');
   const channels = { 0: 1, 2: 3, 4: 2, 6: 4 }[header.colorType];
   if (header.depth !== 8 || !channels || header.interlace !== 0)
-    throw new Error(`unsupported PNG (depth ${header.depth}, colour type ${header.colorType}, interlace ${header.interlace})`);
+    throw new Error(
+      `unsupported PNG (depth ${header.depth}, colour type ${header.colorType}, interlace ${header.interlace})`,
+    );
   const raw = zlib.inflateSync(Buffer.concat(idat));
   const { width, height } = header;
   const stride = width * channels;

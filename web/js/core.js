@@ -5,7 +5,9 @@ export async function loadCore() {
   try {
     loader = await import('/wasm/brainforest.mjs');
   } catch (e) {
-    throw new Error(`could not load /wasm/brainforest.mjs (is the WASM core built? tools/build.sh wasm): ${e.message}`);
+    throw new Error(
+      `could not load /wasm/brainforest.mjs (is the WASM core built? tools/build.sh wasm): ${e.message}`,
+    );
   }
   return loader.loadBrainForest();
 }

@@ -8,9 +8,10 @@ const kNamedColors = { pial: '#f0a35e', white: '#8fc7ff' };
 // Default stacks written by `brainforest build` into out/ (served at /out/).
 export const kDefaultSources = ['/out/contours/pial.json', '/out/contours/white.json'];
 
-// True when the argument is the text of a file rather than a URL.
+// True when the argument is the text of a file rather than a URL: URLs are short and hold no
+// whitespace or braces (so a bad text is reported as bad text, not as a missing URL).
 export function looksLikeText(s) {
-  return /^\s*[{[]/.test(s);
+  return s.length > 4096 || /[\s{}[\]]/.test(s.trim()) || /^\s*[{[]/.test(s) || s.trim() === '';
 }
 
 export function nameFromUrl(url) {
@@ -51,7 +52,12 @@ export class StackModel {
     this.summary = parsed.summary;
     this.offsets = parsed.sections;
     const f = parsed.frame;
-    this.frame = { origin: [f[0], f[1], f[2]], u: [f[3], f[4], f[5]], v: [f[6], f[7], f[8]], normal: [f[9], f[10], f[11]] };
+    this.frame = {
+      origin: [f[0], f[1], f[2]],
+      u: [f[3], f[4], f[5]],
+      v: [f[6], f[7], f[8]],
+      normal: [f[9], f[10], f[11]],
+    };
     this.geometry = parsed.geometry;
     this.color = kNamedColors[this.name.toLowerCase()] ?? kPalette[colorIndex % kPalette.length];
   }

@@ -52,14 +52,29 @@ function showStacks(next) {
   const n = stacks.length ? stacks[0].sectionCount : 0;
   setSection(Math.floor(n / 2));
   const total = stacks.reduce((a, s) => a + s.contourCount, 0);
-  ui.setStatus(stacks.length ? `${stacks.length} stack(s), ${total.toLocaleString('en-US')} contours` : 'No contours loaded.');
+  ui.setStatus(
+    stacks.length
+      ? `${stacks.length} stack(s), ${total.toLocaleString('en-US')} contours`
+      : 'No contours loaded.',
+  );
 }
 
 function stats() {
   return {
-    stacks: stacks.map((s) => ({ name: s.name, sections: s.sectionCount, contours: s.contourCount, points: s.pointCount })),
+    stacks: stacks.map((s) => ({
+      name: s.name,
+      sections: s.sectionCount,
+      contours: s.contourCount,
+      points: s.pointCount,
+    })),
     section: section
-      ? { index: section.index, offset: section.offset, contours: section.contours, count: section.count, perStack: section.perStack }
+      ? {
+          index: section.index,
+          offset: section.offset,
+          contours: section.contours,
+          count: section.count,
+          perStack: section.perStack,
+        }
       : { index: -1, offset: null, contours: 0, count: 0, perStack: [] },
     error: lastError,
     timings: { ...timings },
@@ -88,7 +103,8 @@ async function parseSources(sources, { name } = {}) {
     try {
       parsed.push(parseStack(core, text, { name: label, colorIndex: stacks.length + parsed.length }));
     } catch (e) {
-      const where = label ?? (typeof source === 'string' && !looksLikeText(source) ? source : 'contour stack');
+      const where =
+        label ?? (typeof source === 'string' && !looksLikeText(source) ? source : 'contour stack');
       throw Object.assign(e, { message: `${where}: ${e.message}` });
     }
   }
@@ -120,7 +136,10 @@ function loadContours(sources, { append = false, name } = {}) {
 
 async function initialSources() {
   const params = new URLSearchParams(location.search);
-  const asked = params.getAll('contours').flatMap((s) => s.split(',')).filter(Boolean);
+  const asked = params
+    .getAll('contours')
+    .flatMap((s) => s.split(','))
+    .filter(Boolean);
   return asked.length ? asked : findDefaultSources();
 }
 
@@ -146,7 +165,10 @@ async function boot() {
   ui.setStatus(`WASM core ${core.version()} ready. Open or drop a contour stack.`);
   const sources = await initialSources();
   if (sources.length) await loadContours(sources).catch(() => {});
-  else ui.setStatus(`WASM core ${core.version()} ready. No out/contours/ yet: run brainforest build, or open a file.`);
+  else
+    ui.setStatus(
+      `WASM core ${core.version()} ready. No out/contours/ yet: run brainforest build, or open a file.`,
+    );
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
 }

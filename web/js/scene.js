@@ -96,7 +96,8 @@ export class ContourScene {
   }
 
   addSectionPlane(primary, box) {
-    const size = box.getSize(new THREE.Vector3()).length();
+    const extent = box.getSize(new THREE.Vector3());
+    const size = 1.15 * Math.max(extent.x, extent.y, extent.z);
     const geometry = new THREE.PlaneGeometry(size, size);
     const material = new THREE.MeshBasicMaterial({
       color: 0x6688aa,
@@ -117,8 +118,14 @@ export class ContourScene {
     const c = box.getCenter(new THREE.Vector3());
     const o = new THREE.Vector3(...f.origin);
     this.planeCenterUV = [
-      c.clone().sub(o).dot(new THREE.Vector3(...f.u)),
-      c.clone().sub(o).dot(new THREE.Vector3(...f.v)),
+      c
+        .clone()
+        .sub(o)
+        .dot(new THREE.Vector3(...f.u)),
+      c
+        .clone()
+        .sub(o)
+        .dot(new THREE.Vector3(...f.v)),
     ];
     this.content.add(this.plane);
   }

@@ -66,7 +66,10 @@ export class SectionView {
     }
     const b = this.bounds;
     const margin = 24 * dpr;
-    const scale = Math.min((w - 2 * margin) / Math.max(b.umax - b.umin, 1e-6), (h - 2 * margin) / Math.max(b.vmax - b.vmin, 1e-6));
+    const scale = Math.min(
+      (w - 2 * margin) / Math.max(b.umax - b.umin, 1e-6),
+      (h - 2 * margin) / Math.max(b.vmax - b.vmin, 1e-6),
+    );
     const ox = (w - scale * (b.umax - b.umin)) / 2 - scale * b.umin;
     const oy = (h + scale * (b.vmax - b.vmin)) / 2 + scale * b.vmin;
     const X = (u) => ox + scale * u;

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# All of BrainForest's tests, from a fresh machine: install what is missing, build native + WASM
+# (incrementally), then run the three layers and print one summary line per layer:
+#   native   GoogleTest through `ctest --preset native`
+#   wasm     node --test tests/wasm/     (the WASM core under Node, compared with the native CLI)
+#   browser  node --test tests/browser/  (the viewer in headless Chromium, and serve.mjs)
+# Exits non-zero if anything failed, or if a layer could not run.
+set -uo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+logs=build/test-logs
+failed=0
+declare -A passed_of failed_of note_of
+layers=(native wasm browser)
+
+step() { echo; echo "=== $* ==="; }
+
+if ! tools/install_deps.sh; then
+  echo "test.sh: installing dependencies failed" >&2
+  exit 1
+fi
+mkdir -p "$logs"
+
+step "build native"
+native_built=1
+tools/build.sh native || native_built=0
+step "build wasm"
+wasm_built=1
+tools/build.sh wasm || wasm_built=0
+
+# run LAYER LOGFILE COMMAND...: run, tee the output, and count passes and failures from the
+# runner's own closing lines.
+run_layer() {
+  local layer=$1
+  shift
+  local log=$logs/$layer.log
+  step "test $layer: $*"
+  "$@" 2>&1 | tee "$log"
+  local rc=${PIPESTATUS[0]}
+  local p f
+  if [[ $layer == native ]]; then
+    # "100% tests passed, 0 tests failed out of 42"
+    local line
+    line=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -1)
+    if [[ -n $line ]]; then
+      f=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<< "$line")
+      local total
+      total=$(sed -E 's/.* failed out of ([0-9]+).*/\1/' <<< "$line")
+      p=$((total - f))
+    fi
+  else
+    p=$(grep -E '^# pass [0-9]+' "$log" | tail -1 | awk '{print $3}')
+    f=$(grep -E '^# fail [0-9]+' "$log" | tail -1 | awk '{print $3}')
+    local c
+    c=$(grep -E '^# cancelled [0-9]+' "$log" | tail -1 | awk '{print $3}')
+    f=$((${f:-0} + ${c:-0}))
+  fi
+  passed_of[$layer]=${p:-0}
+  failed_of[$layer]=${f:-0}
+  if [[ $rc -ne 0 ]]; then
+    failed=1
+    # A runner that failed without counting a failed test (crash, no tests found) still fails.
+    ((failed_of[$layer] > 0)) || failed_of[$layer]=1
+    note_of[$layer]="(exit $rc)"
+  elif ((passed_of[$layer] == 0)); then
+    failed=1
+    note_of[$layer]="(no test ran)"
+  fi
+}
+
+skip_layer() {
+  failed=1
+  passed_of[$1]=0
+  failed_of[$1]=1
+  note_of[$1]="(not run: $2)"
+}
+
+export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH}
+export BF_CLI=${BF_CLI:-$PWD/build/native/native/brainforest}
+
+if ((native_built)); then
+  run_layer native ctest --preset native -j"$(nproc)"
+else
+  skip_layer native "native build failed"
+fi
+if ((wasm_built && native_built)); then
+  run_layer wasm node --test tests/wasm/
+else
+  skip_layer wasm "$( ((wasm_built)) && echo "native build failed" || echo "wasm build failed")"
+fi
+if ((wasm_built)); then
+  run_layer browser node --test --test-concurrency=1 tests/browser/
+else
+  skip_layer browser "wasm build failed"
+fi
+
+echo
+echo "=== summary (logs in $logs/) ==="
+total_p=0
+total_f=0
+for layer in "${layers[@]}"; do
+  [[ -z ${note_of[$layer]:-} ]] || echo "note, $layer layer ${note_of[$layer]}"
+done
+for layer in "${layers[@]}"; do
+  printf '%s: %d passed, %d failed\n' "$layer" "${passed_of[$layer]}" "${failed_of[$layer]}"
+  total_p=$((total_p + passed_of[$layer]))
+  total_f=$((total_f + failed_of[$layer]))
+done
+echo "total: $total_p passed, $total_f failed"
+exit $failed
