@@ -141,7 +141,7 @@ export function badFixtures() {
   {
     const s = clone();
     s.sections[2].contours[0] = s.sections[2].contours[0].slice(0, 2);
-    add('contour of two points', writeContourStack(s), ['3']);
+    add('contour of two points', writeContourStack(s), ['section 2', 'fewer than 3']);
   }
   {
     const s = clone();
@@ -151,12 +151,12 @@ export function badFixtures() {
       [2, 0],
       [0, 2],
     ];
-    add('self-intersecting contour (bow tie)', writeContourStack(s), ['intersect']);
+    add('self-intersecting contour (bow tie)', writeContourStack(s), ['self-intersecting']);
   }
   {
     const s = clone();
     s.sections[1].contours.push(circle(3, 0, 2, 8));
-    add('two contours of one section cross', writeContourStack(s), ['intersect']);
+    add('two contours of one section cross', writeContourStack(s), ['contour 1', 'cross']);
   }
   {
     const s = clone();

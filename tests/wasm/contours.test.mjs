@@ -220,7 +220,7 @@ describe('the JS layer', () => {
     assert.equal(bf.parseContours(Buffer.from(f.text)).summary.contours, 15);
   });
 
-  test('a larger stack (sphere r = 60 mm at 0.25 mm, 172 K points) parses and stays consistent', (t) => {
+  test('a larger stack (sphere r = 60 mm at 0.25 mm, 345 K points) parses and stays consistent', (t) => {
     const f = sphereFixture({ radius: 60, spacing: 0.25, pointsPerContour: 720, name: 'large' });
     const t0 = performance.now();
     const r = bf.parseContours(f.text);
