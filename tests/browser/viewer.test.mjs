@@ -167,6 +167,28 @@ describe('viewer', () => {
     await page.close();
   });
 
+  test('a dropped file is parsed by the core, a dropped bad file shows its error', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    const drop = (name, text) =>
+      page.evaluate(
+        ([name, text]) => {
+          const data = new DataTransfer();
+          data.items.add(new File([text], name, { type: 'application/json' }));
+          document.body.dispatchEvent(
+            new DragEvent('drop', { dataTransfer: data, bubbles: true, cancelable: true }),
+          );
+        },
+        [name, text],
+      );
+    await drop('sphere.json', sphere.text);
+    await page.waitForFunction(() => window.brainforest.stats().stacks.length === 1);
+    assert.equal((await page.evaluate(() => window.brainforest.stats())).stacks[0].contours, 57);
+    await drop('broken.json', badFixtures().find((b) => b.name === 'offsets not increasing').text);
+    await page.waitForSelector('#error:not([hidden])');
+    assert.match(await page.textContent('#error'), /^broken: section 2: offset -3 does not increase/);
+    await page.close();
+  });
+
   test('the 3D canvas is not blank (screenshot, decoded in Node)', async (t) => {
     const { page } = await openViewer(browser.context, server.url);
     const empty = countNonBackground(decodePng(await page.locator('#canvas3d').screenshot()));
