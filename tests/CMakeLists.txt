@@ -10,3 +10,10 @@ target_compile_definitions(brainforest_tests PRIVATE
   BF_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 add_dependencies(brainforest_tests brainforest)
 gtest_discover_tests(brainforest_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Peer test of the spline fits: `brainforest fit-surface` / `fit-curve` against
+# Dierckx's FITPACK in Debian's scipy (needs /usr/bin/python3 with python3-scipy).
+add_test(NAME peer_spline_fits_vs_scipy
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/peers/fit_cli_vs_scipy.py
+                 $<TARGET_FILE:brainforest> ${CMAKE_CURRENT_BINARY_DIR}/tmp/peer_spline_fits)
+set_tests_properties(peer_spline_fits_vs_scipy PROPERTIES TIMEOUT 300)

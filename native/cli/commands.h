@@ -14,6 +14,8 @@ int runSegment(const Argv& args);   // MRI -> white and pial solids (segment_com
 int runContours(const Argv& args);  // solid -> serial-section contour stack (contours_command.cpp)
 int runInspect(const Argv& args);   // JSON summary of any BrainForest file (inspect_command.cpp)
 int runBuild(const Argv& args);     // the main job on the default data (build_command.cpp)
+int runFitSurface(const Argv& args);  // grid -> smoothing tensor spline (fit_command.cpp)
+int runFitCurve(const Argv& args);    // points -> smoothing spline curve (fit_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

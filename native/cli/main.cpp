@@ -19,6 +19,8 @@ const Command kCommands[] = {
     {"contours", bf::cli::runContours, "cut a solid into serial-section contours (B-spline Contourer)"},
     {"inspect", bf::cli::runInspect, "print a JSON summary of a BrainForest file"},
     {"build", bf::cli::runBuild, "run the whole pipeline (default: Colin27 right hemisphere)"},
+    {"fit-surface", bf::cli::runFitSurface, "smoothing B-spline surface of a data grid (Dierckx regrid)"},
+    {"fit-curve", bf::cli::runFitCurve, "smoothing B-spline curve of a point sequence (Dierckx curfit/percur)"},
 };
 
 void usage(FILE* to) {
