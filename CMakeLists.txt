@@ -11,6 +11,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Several build trees (native, sanitizers, WASM, developers' own) compile the
+# same sources: a compiler cache shares the work between them.
+find_program(BF_CCACHE ccache)
+if(BF_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${BF_CCACHE})
+endif()
+
 option(BF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(BF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
