@@ -51,7 +51,7 @@ if ((${#missing[@]})); then
   done
   if ((${#available[@]})); then
     echo "install_deps: apt-get install ${available[*]}"
-    "${sudo[@]}" apt-get "${apt_opts[@]}" install -y --no-install-recommends "${available[@]}"
+    "${sudo[@]}" apt-get "${apt_opts[@]}" install -y "${available[@]}"
   fi
 else
   echo "install_deps: all ${#packages[@]} Debian packages present"
