@@ -24,7 +24,7 @@ constexpr int kRawLevel = kHalvings + 2;
 }  // namespace
 
 double smoothingFor(const Contour& raw, const SmoothingOptions& options) {
-  const double sigma = options.relativeSmoothing * options.sampleSpacing;
+  const double sigma = options.relativeSmoothing * options.voxelSize;
   return static_cast<double>(raw.size()) * sigma * sigma;
 }
 

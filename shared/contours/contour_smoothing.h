@@ -36,8 +36,9 @@ constexpr double kMinContourAreaCells = 1.0;
 constexpr int kMinContourPoints = 8;
 
 struct SmoothingOptions {
-  double sampleSpacing = 1.0;       // h, mm: spacing of the grid the raw contours came from
-  double relativeSmoothing = kDefaultRelativeSmoothing;  // σ / h, >= 0
+  double sampleSpacing = 1.0;       // mm: spacing of the grid the raw contours came from (contact tolerance)
+  double voxelSize = 1.0;           // h, mm: the unit of the allowed deviation (smallest voxel edge)
+  double relativeSmoothing = kDefaultRelativeSmoothing;  // σ / voxelSize, >= 0
   double pointSpacing = 0.5;        // mm between output points (arc length)
   int minPoints = kMinContourPoints;
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "contours/contour_nesting.h"
 #include "contours/polygon_geometry.h"
@@ -113,10 +114,14 @@ Result<ReadContour> readContour(const Json& j, const std::string& where) {
 
 Status checkSectionGeometry(const std::vector<ReadContour>& read, const std::vector<Contour>& contours, size_t k) {
   ConflictSearchOptions search;
-  search.maxConflicts = 1;
+  // Report the first conflict in (contour, edge) order among the first few
+  // found, so messages do not depend on the grid's cell order.
+  search.maxConflicts = 1024;
   auto conflicts = findEdgeConflicts(contours, search);
   if (conflicts.empty()) return Status::ok();
-  const EdgeConflict& c = conflicts.front();
+  const EdgeConflict& c = *std::min_element(conflicts.begin(), conflicts.end(), [](const EdgeConflict& x, const EdgeConflict& y) {
+    return std::tie(x.contourA, x.edgeA, x.contourB, x.edgeB) < std::tie(y.contourA, y.edgeA, y.contourB, y.edgeB);
+  });
   const std::string section = "section " + std::to_string(k);
   const int ea = read[c.contourA].original[c.edgeA], eb = read[c.contourB].original[c.edgeB];
   if (c.contourA == c.contourB)

@@ -62,6 +62,7 @@ Result<ContourStack> extractContours(const MaskVolume& solid, const ContourOptio
     return R::fail("point spacing must be a positive number of mm");
   if (!(std::isfinite(options.relativeSmoothing) && options.relativeSmoothing >= 0))
     return R::fail("relative smoothing must be a number >= 0");
+  if (options.samplesPerVoxel < 1 || options.samplesPerVoxel > 16) return R::fail("samples per voxel must be 1 to 16");
   const auto& d = solid.dims;
   if (d[0] <= 0 || d[1] <= 0 || d[2] <= 0 || solid.data.size() != static_cast<size_t>(d[0]) * d[1] * d[2])
     return R::fail("mask has no voxels or inconsistent dimensions");
@@ -99,7 +100,7 @@ Result<ContourStack> extractContours(const MaskVolume& solid, const ContourOptio
                std::abs(dirs[a].dot(linear.col(2)));
 
   const Eigen::Vector3d voxelSize = solid.spacing();
-  const double h = voxelSize.minCoeff();
+  const double h = voxelSize.minCoeff() / options.samplesPerVoxel;
   const long kLo = static_cast<long>(std::ceil((lo[2] - reach[2]) / options.spacing));
   const long kHi = static_cast<long>(std::floor((hi[2] + reach[2]) / options.spacing));
   SampleGrid grid;
@@ -113,6 +114,7 @@ Result<ContourStack> extractContours(const MaskVolume& solid, const ContourOptio
 
   SmoothingOptions smoothing;
   smoothing.sampleSpacing = h;
+  smoothing.voxelSize = voxelSize.minCoeff();
   smoothing.relativeSmoothing = options.relativeSmoothing;
   smoothing.pointSpacing = options.pointSpacing;
   SmoothingStats smoothStats;

@@ -24,6 +24,7 @@ struct ContourOptions {
   double spacing = 0.7;          // mm between sections (> 0)
   double pointSpacing = 0.5;     // mm between contour points along the arc (> 0)
   double relativeSmoothing = kDefaultRelativeSmoothing;  // RMS fit deviation / sample spacing (>= 0); see contour_smoothing.h
+  int samplesPerVoxel = 1;       // in-plane sample grid step = smallest voxel edge / this (1..16)
   std::string name;              // stack name, e.g. "pial"
 };
 
