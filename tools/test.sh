@@ -3,7 +3,8 @@
 # (incrementally), then run the three layers and print one summary line per layer:
 #   native   GoogleTest through `ctest --preset native`
 #   wasm     node --test tests/wasm/     (the WASM core under Node, compared with the native CLI)
-#   browser  node --test tests/browser/  (the viewer in headless Chromium, and serve.mjs)
+#   browser  node --test tests/browser/  (the viewer in headless Chromium, also on the output of
+#            `brainforest build --out build/test-out`, and serve.mjs)
 # Exits non-zero if anything failed, or if a layer could not run.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -77,6 +78,15 @@ skip_layer() {
 
 export NODE_PATH=/usr/share/nodejs${NODE_PATH:+:$NODE_PATH}
 export BF_CLI=${BF_CLI:-$PWD/build/native/native/brainforest}
+
+# The browser layer also opens what `brainforest build` writes (skipped when out/ is current).
+export BF_BUILD_OUT=${BF_BUILD_OUT:-$PWD/build/test-out}
+if ((native_built)) && [[ ! -f $BF_BUILD_OUT/report.json || $BF_CLI -nt $BF_BUILD_OUT/report.json ]]; then
+  step "pipeline: brainforest build --out $BF_BUILD_OUT"
+  start=$SECONDS
+  "$BF_CLI" build --out "$BF_BUILD_OUT" || echo "test.sh: brainforest build failed; the browser layer will say so" >&2
+  echo "test.sh: pipeline done in $((SECONDS - start)) s"
+fi
 
 if ((native_built)); then
   run_layer native ctest --preset native -j"$(nproc)"

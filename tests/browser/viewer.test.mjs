@@ -1,12 +1,13 @@
 // The viewer in headless Chromium: loading through the WASM core, numbers on screen and in
 // stats(), the section slider, errors shown in the page, and a canvas that is not blank.
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
-import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
+import { launchBrowser, openViewer, repo, startServer } from '../support/browser.mjs';
 import { badFixtures, sphereFixture, tubeFixture } from '../support/contour_fixtures.mjs';
 import { countNonBackground, decodePng } from '../support/png.mjs';
 
@@ -261,3 +262,54 @@ describe('viewer with out/contours from `brainforest build`', () => {
     await page.close();
   });
 });
+
+// The real thing: the right hemisphere of Colin27 as `brainforest build` cut it (tools/test.sh
+// runs the pipeline into $BF_BUILD_OUT).  Counts must equal the native CLI's `inspect`.
+const buildOut = process.env.BF_BUILD_OUT;
+describe(
+  'viewer on the output of `brainforest build`',
+  { skip: !buildOut && 'BF_BUILD_OUT is not set' },
+  () => {
+    let server;
+    let browser;
+    before(async () => {
+      [server, browser] = await Promise.all([startServer({ outDir: buildOut }), launchBrowser()]);
+    });
+    after(async () => {
+      await Promise.all([server?.close(), browser?.close()]);
+    });
+
+    test('pial and white of Colin27 load, with the native counts, and draw', async (t) => {
+      const cli = process.env.BF_CLI ?? path.join(repo, 'build/native/native/brainforest');
+      const expected = ['pial', 'white'].map((name) => {
+        const file = path.join(buildOut, 'contours', `${name}.json`);
+        assert.ok(fs.existsSync(file), `${file} is missing: did brainforest build run?`);
+        const r = spawnSync(cli, ['inspect', file], { encoding: 'utf8', timeout: 120000 });
+        assert.equal(r.status, 0, r.stderr);
+        const s = JSON.parse(r.stdout);
+        return { name, sections: s.sections, contours: s.contours, points: s.points };
+      });
+      const { page, problems, loadMs } = await openViewer(browser.context, server.url);
+      const s = await page.evaluate(() => window.brainforest.stats());
+      t.diagnostic(
+        `Colin27 pial + white (${expected.map((e) => e.points).reduce((a, b) => a + b)} points) ` +
+          `ready in ${loadMs} ms (page); core ${s.timings.coreMs.toFixed(0)} ms, parse + draw ${s.timings.lastLoadMs.toFixed(0)} ms`,
+      );
+      assert.deepEqual(s.stacks, expected);
+      assert.equal(s.error, null);
+      assert.deepEqual(problems, []);
+      // ~256 coronal sections at 0.7 mm over the right hemisphere (data.md), several contours on the
+      // middle one for both surfaces.
+      assert.ok(s.section.count > 200 && s.section.count < 320, `${s.section.count} sections`);
+      assert.ok(
+        s.section.perStack.every((p) => p.index >= 0 && p.contours >= 1),
+        JSON.stringify(s.section.perStack),
+      );
+      assert.equal(await page.textContent('#section-contours'), String(s.section.contours));
+      const image = decodePng(await page.locator('#canvas3d').screenshot());
+      const fraction = countNonBackground(image) / (image.width * image.height);
+      assert.ok(fraction > 0.05, `3D canvas drawn: ${fraction.toFixed(3)}`);
+      await page.close();
+    });
+  },
+);

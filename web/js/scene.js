@@ -84,7 +84,12 @@ export class ContourScene {
       const current = new THREE.BufferGeometry();
       current.setAttribute('position', position);
       current.setIndex(new THREE.BufferAttribute(new Uint32Array(0), 1));
-      const highlight = new THREE.LineSegments(current, new THREE.LineBasicMaterial({ color: 0xffffff }));
+      // The current section draws over everything else, so it stays visible inside a dense stack.
+      const highlight = new THREE.LineSegments(
+        current,
+        new THREE.LineBasicMaterial({ color: 0xffffff, depthTest: false, transparent: true }),
+      );
+      highlight.renderOrder = 2;
       this.content.add(lines, highlight);
       this.entries.push({ stack, lines, highlight });
     }
