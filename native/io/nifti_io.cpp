@@ -44,13 +44,33 @@ Result<NiftiPtr> openImage(const std::string& path) {
   nifti_set_debug_level(0);
   if (is_nifti_file(path.c_str()) <= 0)
     return Result<NiftiPtr>::fail(path + ": not a NIfTI-1 file (bad header or magic)");
-  NiftiPtr nim(nifti_image_read(path.c_str(), 1));
-  if (!nim) return Result<NiftiPtr>::fail(path + ": cannot read the NIfTI image (truncated or corrupt)");
-  if (!nim->data) return Result<NiftiPtr>::fail(path + ": NIfTI image has no voxel data");
+  // Header first; the voxel data is read here rather than by niftiio, which
+  // silently zero-fills a truncated file.
+  NiftiPtr nim(nifti_image_read(path.c_str(), 0));
+  if (!nim) return Result<NiftiPtr>::fail(path + ": cannot read the NIfTI header (corrupt file)");
   if (nim->ndim < 3 && nim->nz < 1) return Result<NiftiPtr>::fail(path + ": not a 3D volume");
   if (nim->nt > 1 || nim->nu > 1) return Result<NiftiPtr>::fail(path + ": 4D volumes are not supported (nt=" +
                                                                 std::to_string(nim->nt) + ")");
   if (nim->nx < 1 || nim->ny < 1 || nim->nz < 1) return Result<NiftiPtr>::fail(path + ": empty volume");
+  const size_t need = static_cast<size_t>(nim->nvox) * static_cast<size_t>(nim->nbyper);
+  znzFile f = znzopen(nim->iname, "rb", nifti_is_gzfile(nim->iname));
+  if (znz_isnull(f)) return Result<NiftiPtr>::fail(path + ": cannot open the voxel data");
+  if (znzseek(f, nim->iname_offset, SEEK_SET) < 0) {
+    znzclose(f);
+    return Result<NiftiPtr>::fail(path + ": voxel data offset " + std::to_string(nim->iname_offset) + " is past the end");
+  }
+  nim->data = std::malloc(need > 0 ? need : 1);
+  if (!nim->data) {
+    znzclose(f);
+    return Result<NiftiPtr>::fail(path + ": out of memory for " + std::to_string(need) + " bytes of voxel data");
+  }
+  const size_t got = znzread(nim->data, 1, need, f);
+  znzclose(f);
+  if (got < need)
+    return Result<NiftiPtr>::fail(path + ": truncated: " + std::to_string(got) + " of " + std::to_string(need) +
+                                  " bytes of voxel data");
+  if (nim->byteorder != nifti_short_order() && nim->swapsize > 1)
+    nifti_swap_Nbytes(nim->nvox, nim->swapsize, nim->data);
   return nim;
 }
 
@@ -134,11 +154,19 @@ Status writeVolume(const std::string& path, const Volume<T>& vol, int datatype) 
   if (!nim->data) return Status::fail(path + ": out of memory");
   std::memcpy(nim->data, vol.data.data(), vol.size() * sizeof(T));
 
+  // niftiio would print its own error for a missing directory; say it once, here.
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code dirError;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, dirError))
+    return Status::fail(path + ": cannot write: directory " + parent.string() + " does not exist");
   const std::string temp = tempPathFor(path);
   if (nifti_set_filenames(nim.get(), temp.c_str(), 0, 1) != 0) return Status::fail(path + ": bad file name");
   nifti_image_write(nim.get());
   std::error_code ec;
-  if (!std::filesystem::exists(temp, ec) || std::filesystem::file_size(temp, ec) < 348) {
+  // A NIfTI-1 header alone is 348 bytes; gzip can make a small volume shorter.
+  const bool gz = temp.size() > 3 && temp.compare(temp.size() - 3, 3, ".gz") == 0;
+  const uintmax_t minimum = gz ? 20 : 348;
+  if (!std::filesystem::exists(temp, ec) || std::filesystem::file_size(temp, ec) < minimum) {
     discardTempFile(temp);
     return Status::fail(path + ": cannot write NIfTI file");
   }

@@ -47,8 +47,10 @@ std::string formatNumber(double d) {
     std::snprintf(buf, sizeof buf, "%.0f", d);
     return buf;
   }
+  // Most coordinates need 15-17 digits; try the short forms that usually
+  // round-trip first, so that writing a large stack costs two conversions a number.
   char buf[40];
-  for (int precision = 6; precision <= 17; ++precision) {
+  for (int precision : {6, 15, 16, 17}) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, d);
     if (std::strtod(buf, nullptr) == d) break;
   }

@@ -60,20 +60,6 @@ double percentile(std::vector<float>& v, double p) {
   return v[k];
 }
 
-// Largest 26-component of a mask, for measuring what a naive threshold gives.
-MaskVolume largestComponent(const MaskVolume& m) {
-  Volume<int32_t> labels;
-  int n = labelComponents26(m, labels);
-  std::vector<int64_t> size(n + 1, 0);
-  for (int32_t l : labels.data) ++size[l];
-  int best = 0;
-  for (int l = 1; l <= n; ++l)
-    if (size[l] > size[best] || best == 0) best = l;
-  MaskVolume out = m.like<uint8_t>(0);
-  for (size_t s = 0; s < m.size(); ++s) out.data[s] = (best && labels.data[s] == best) ? 1 : 0;
-  return out;
-}
-
 }  // namespace
 
 Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const LabelVolume& atlas,
@@ -270,8 +256,9 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   progress.report("report", 0.0);
   const double voxelVolume = t.voxelVolume();
   VolumeTopology whiteTopology = topologyOf(white), pialTopology = topologyOf(pial);
-  VolumeTopology naiveWhite = topologyOf(largestComponent(whiteCore));
-  VolumeTopology naivePial = topologyOf(largestComponent(pialCandidates));
+  // What a plain threshold would have given (the candidate sets themselves).
+  VolumeTopology naiveWhite = topologyOf(whiteCore);
+  VolumeTopology naivePial = topologyOf(pialCandidates);
   lap("topology_s");
 
   // Thickness, two voxel estimates: (a) at each pial boundary voxel (a ribbon
