@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cli_runner.h"
+#include "core/json.h"
 #include "io/nifti_io.h"
 #include "synthetic_volumes.h"
 
@@ -66,6 +67,25 @@ TEST(NiftiIo, BadFilesGiveOneClearMessage) {
   EXPECT_FALSE(io::readMaskVolume(dir.string()).isOk());  // a directory
   // Writing where no directory exists fails without leaving a temporary file.
   EXPECT_FALSE(io::writeMaskVolume((dir / "no/such/dir/x.nii.gz").string(), m).isOk());
+}
+
+TEST(InspectCli, SummarizesANiftiVolume) {
+  const fs::path dir = test::scratchDir("inspect_volume");
+  MaskVolume m = test::makeSphereMask(4, 0.5, Eigen::Vector3d(1, 2, 3));
+  int64_t inside = 0;
+  for (auto v : m.data) inside += v;
+  ASSERT_TRUE(io::writeMaskVolume((dir / "ball.nii.gz").string(), m).isOk());
+  test::CliRun r = test::runCli("inspect '" + (dir / "ball.nii.gz").string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = parseJson(r.out);
+  ASSERT_TRUE(j.isOk()) << r.out;
+  EXPECT_EQ(j->find("kind")->asString(), "volume");
+  EXPECT_EQ(j->find("nonzero_voxels")->asNumber(), inside);
+  EXPECT_NEAR(j->find("nonzero_volume_ml")->asNumber() * 1000, 4.0 / 3 * 3.14159265 * 64, 0.06 * 4.0 / 3 * 3.14159265 * 64);
+  EXPECT_EQ((*j->find("dims"))[0].asNumber(), m.dims[0]);
+  test::CliRun bad = test::runCli("inspect '" + (dir / "none.nii.gz").string() + "'", dir);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("none.nii.gz: no such file"), std::string::npos) << bad.err;
 }
 
 TEST(SegmentCli, BadArgumentsAndInputsExitNonZeroWithOneMessage) {
