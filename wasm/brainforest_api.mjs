@@ -11,9 +11,10 @@ export class BrainForestError extends Error {
   }
 }
 
-// Largest text accepted by parseContours: UTF-8 is copied into the WASM heap (4 GiB at most),
-// and a contour stack of the whole brain at 0.1 mm is well under this.
-export const kMaxTextBytes = 512 * 1024 * 1024;
+// Largest text accepted by parseContours.  The text is copied into the WASM heap (2 GiB at most)
+// and parsed into a JSON tree several times its size; 256 MiB stays clear of that, and a contour
+// stack of a whole hemisphere at 0.7 mm is ~10 MB.
+export const kMaxTextBytes = 256 * 1024 * 1024;
 
 const decoder = new TextDecoder('utf-8', { fatal: true });
 

@@ -10,6 +10,7 @@ import { after, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
 import { BrainForestError, loadBrainForest } from '../../wasm/brainforest_node.mjs';
+import { kMaxTextBytes } from '../../wasm/brainforest_api.mjs';
 import { badFixtures, sphereFixture, tubeFixture } from '../support/contour_fixtures.mjs';
 
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -209,6 +210,14 @@ describe('the JS layer', () => {
     assert.throws(() => bf.parseContours(new Uint8Array([0xff, 0xfe, 0x00])), {
       name: 'BrainForestError',
       message: 'parseContours: not valid UTF-8 text',
+    });
+  });
+
+  test('refuses input over the size limit before entering WASM', () => {
+    const tooBig = new Uint8Array(kMaxTextBytes + 1);
+    assert.throws(() => bf.parseContours(tooBig), {
+      name: 'BrainForestError',
+      message: `parseContours: ${kMaxTextBytes + 1} bytes is more than the ${kMaxTextBytes} accepted`,
     });
   });
 
