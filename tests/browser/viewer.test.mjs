@@ -249,6 +249,7 @@ describe('viewer with out/contours from `brainforest build`', () => {
     const pole = await page.evaluate(() => window.brainforest.setSection(1));
     assert.equal(pole.contours, 1);
     assert.equal(await page.textContent('#section-contours'), '1');
+    assert.equal(await page.textContent('#section-breakdown'), '(pial 1, white –)');
     await page.close();
   });
 

@@ -11,6 +11,7 @@ export class Ui {
     this.index = $('section-index');
     this.offset = $('section-offset');
     this.contours = $('section-contours');
+    this.breakdown = $('section-breakdown');
     this.statsBody = $('stats-body');
     this.fileInput = $('file-input');
   }
@@ -63,12 +64,18 @@ export class Ui {
       this.index.textContent = '–';
       this.offset.textContent = '–';
       this.contours.textContent = '0';
+      this.breakdown.textContent = '';
       return;
     }
     this.slider.value = String(section.index);
     this.index.textContent = `${section.index + 1} / ${section.count}`;
     this.offset.textContent = section.offset.toFixed(2);
     this.contours.textContent = String(section.contours);
+    // Per stack when there are several ("pial 7, white 8"; "white –" when it has no section here).
+    this.breakdown.textContent =
+      section.perStack.length > 1
+        ? `(${section.perStack.map((p) => `${p.name} ${p.index >= 0 ? p.contours : '–'}`).join(', ')})`
+        : '';
   }
 
   onSection(callback) {
