@@ -4,6 +4,10 @@ file(GLOB_RECURSE BF_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(bf_core STATIC ${BF_CORE_SOURCES})
 target_include_directories(bf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bf_core PUBLIC Eigen3::Eigen)
+if(NOT EMSCRIPTEN)
+  find_package(Threads REQUIRED)  # core/parallel.h
+  target_link_libraries(bf_core PUBLIC Threads::Threads)
+endif()
 target_compile_options(bf_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 if(EMSCRIPTEN)
   target_compile_options(bf_core PUBLIC -msimd128)

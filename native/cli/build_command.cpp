@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <vector>
 
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -15,6 +17,7 @@
 #include "cli/segment_step.h"
 #include "contours/contour_stack_io.h"
 #include "contours/section_contours.h"
+#include "core/parallel.h"
 #include "io/file_io.h"
 
 namespace bf::cli {
@@ -70,32 +73,47 @@ int runBuild(const Argv& argv) {
 
   // Stage 2: contours of both solids.
   if (auto s = io::makeDirectories(out + "/contours"); !s) return fail(s.message());
-  Json contoursJson = Json::object();
-  for (auto [name, solid] : {std::pair<const char*, const MaskVolume*>{"pial", &solids.pial}, {"white", &solids.white}}) {
-    ProgressPrinter printer(std::string("contours ") + name, quiet);
-    ContourOptions options = contourOptions;
-    options.name = name;
+  // The two stacks are independent: extract them side by side.
+  struct StackJob {
+    const char* name;
+    const MaskVolume* solid;
+    ProgressPrinter printer;
     ContourStats stats;
-    auto c0 = std::chrono::steady_clock::now();
-    auto stack = extractContours(*solid, options, printer.progress(), &stats);
-    if (!stack) return fail(std::string("contours of the ") + name + " solid: " + stack.message());
+    Result<ContourStack> stack = Result<ContourStack>::fail("not run");
+    double seconds = 0;
+  };
+  StackJob jobs[] = {{"pial", &solids.pial, ProgressPrinter("contours pial", quiet), {}},
+                     {"white", &solids.white, ProgressPrinter("contours white", quiet), {}}};
+  std::vector<std::function<void()>> tasks;
+  for (StackJob& job : jobs)
+    tasks.push_back([&job, &contourOptions] {
+      ContourOptions options = contourOptions;
+      options.name = job.name;
+      auto c0 = std::chrono::steady_clock::now();
+      job.stack = extractContours(*job.solid, options, job.printer.progress(), &job.stats);
+      job.seconds = secondsSince(c0);
+    });
+  parallelInvoke(tasks);
+  Json contoursJson = Json::object();
+  for (StackJob& job : jobs) {
+    if (!job.stack) return fail(std::string("contours of the ") + job.name + " solid: " + job.stack.message());
     // Re-validate what we are about to write, with the same reader users get.
-    std::string text = writeContourStack(*stack);
+    std::string text = writeContourStack(*job.stack);
     if (auto check = parseContourStack(text); !check)
-      return fail(std::string("contour guarantee failed for ") + name + ": " + check.message());
-    const std::string path = out + "/contours/" + name + ".json";
+      return fail(std::string("contour guarantee failed for ") + job.name + ": " + check.message());
+    const std::string path = out + "/contours/" + job.name + ".json";
     if (auto s = io::writeFileAtomic(path, text); !s) return fail(s.message());
-    Json c = summarizeContourStack(*stack);
+    Json c = summarizeContourStack(*job.stack);
     c.set("path", path)
-        .set("links", stack->links.size())
-        .set("corrections", stats.corrections())
-        .set("refits", stats.refits)
-        .set("raw_fallbacks", stats.rawFallbacks)
-        .set("dropped_small", stats.droppedSmall)
-        .set("spacing_mm", options.spacing)
-        .set("point_spacing_mm", options.pointSpacing)
-        .set("time_s", secondsSince(c0));
-    contoursJson.set(name, c);
+        .set("links", job.stack->links.size())
+        .set("corrections", job.stats.corrections())
+        .set("refits", job.stats.refits)
+        .set("raw_fallbacks", job.stats.rawFallbacks)
+        .set("dropped_small", job.stats.droppedSmall)
+        .set("spacing_mm", contourOptions.spacing)
+        .set("point_spacing_mm", contourOptions.pointSpacing)
+        .set("time_s", job.seconds);
+    contoursJson.set(job.name, c);
   }
   report.set("contours", contoursJson);
   report.set("total_s", secondsSince(start));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/parallel.h"
 #include "volume/digital_topology.h"
 #include "volume/distance_transform.h"
 #include "volume/geodesic_voronoi.h"
@@ -255,10 +256,11 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   // 8. Report: topology checked independently of the construction.
   progress.report("report", 0.0);
   const double voxelVolume = t.voxelVolume();
-  VolumeTopology whiteTopology = topologyOf(white), pialTopology = topologyOf(pial);
-  // What a plain threshold would have given (the candidate sets themselves).
-  VolumeTopology naiveWhite = topologyOf(whiteCore);
-  VolumeTopology naivePial = topologyOf(pialCandidates);
+  // The four counts are independent: the solids, and what a plain threshold
+  // would have given (the candidate sets themselves).
+  VolumeTopology whiteTopology, pialTopology, naiveWhite, naivePial;
+  parallelInvoke({[&] { whiteTopology = topologyOf(white); }, [&] { pialTopology = topologyOf(pial); }});
+  parallelInvoke({[&] { naiveWhite = topologyOf(whiteCore); }, [&] { naivePial = topologyOf(pialCandidates); }});
   lap("topology_s");
 
   // Thickness, two voxel estimates: (a) at each pial boundary voxel (a ribbon
@@ -270,8 +272,8 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   std::vector<float> thickness, slabThickness;
   int64_t ribbonVoxelCount = 0;
   {
-    Volume<float> toWhite = squaredDistanceTo(white, 1);
-    Volume<float> toOutside = squaredDistanceTo(pial, 0);
+    Volume<float> toWhite, toOutside;
+    parallelInvoke({[&] { toWhite = squaredDistanceTo(white, 1); }, [&] { toOutside = squaredDistanceTo(pial, 0); }});
     const double h = t.spacing().minCoeff();
     const long sy = dims[0], sz = static_cast<long>(dims[0]) * dims[1];
     for (int k = 1; k + 1 < dims[2]; ++k)
