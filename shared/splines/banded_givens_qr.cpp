@@ -7,6 +7,19 @@
 #include <climits>
 
 namespace bf {
+namespace {
+
+// Apply one rotation to two right-hand-side rows.  The hot loop of grid fits
+// (a row is a whole grid line): written on restrict pointers so that it vectorises.
+inline void rotateRows(double cosine, double sine, double* __restrict a, double* __restrict b, int count) {
+  for (int d = 0; d < count; ++d) {
+    const double a0 = a[d], b0 = b[d];
+    b[d] = cosine * b0 + sine * a0;
+    a[d] = cosine * a0 - sine * b0;
+  }
+}
+
+}  // namespace
 
 void BandedGivensQr::reset(int n, int bandwidth, int tail, int dim) {
   n_ = n;
@@ -73,8 +86,7 @@ double BandedGivensQr::addRow(const int* cols, const double* vals, int count, do
       if (piv != 0.0) {
         double* rj = &band_[static_cast<size_t>(j) * bw_];
         givensParameters(piv, rj[0], cosine, sine);
-        double* zj = &z_[static_cast<size_t>(j) * dim_];
-        for (int d = 0; d < dim_; ++d) givensRotate(cosine, sine, rhs[d], zj[d]);
+        rotateRows(cosine, sine, rhs, &z_[static_cast<size_t>(j) * dim_], dim_);
         const int width = std::min(bw_, nb_ - j);
         for (int i = 1; i < width; ++i) {
           givensRotate(cosine, sine, h_[i], rj[i]);
@@ -94,8 +106,7 @@ double BandedGivensQr::addRow(const int* cols, const double* vals, int count, do
     const int row = nb_ + c;
     double* tr = &tail_[static_cast<size_t>(row) * nt_];
     givensParameters(piv, tr[c], cosine, sine);
-    double* zr = &z_[static_cast<size_t>(row) * dim_];
-    for (int d = 0; d < dim_; ++d) givensRotate(cosine, sine, rhs[d], zr[d]);
+    rotateRows(cosine, sine, rhs, &z_[static_cast<size_t>(row) * dim_], dim_);
     for (int c2 = c + 1; c2 < nt_; ++c2) givensRotate(cosine, sine, h2_[c2], tr[c2]);
   }
   double sum = 0.0;
@@ -103,30 +114,69 @@ double BandedGivensQr::addRow(const int* cols, const double* vals, int count, do
   return sum;
 }
 
-void BandedGivensQr::solve(double* x) const {
+void BandedGivensQr::solve(double* x) const { solve(z_.data(), dim_, x); }
+
+void BandedGivensQr::solve(const double* b, int width, double* x) const {
   for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = x + static_cast<size_t>(i) * width;
+    const double* bi = b + static_cast<size_t>(i) * width;
+    for (int d = 0; d < width; ++d) xi[d] = bi[d];
     double diag;
-    for (int d = 0; d < dim_; ++d) x[static_cast<size_t>(i) * dim_ + d] = z_[static_cast<size_t>(i) * dim_ + d];
     if (i < nb_) {
       const double* ri = &band_[static_cast<size_t>(i) * bw_];
       diag = ri[0];
-      const int width = std::min(bw_, nb_ - i);
-      for (int l = 1; l < width; ++l)
-        for (int d = 0; d < dim_; ++d) x[static_cast<size_t>(i) * dim_ + d] -= ri[l] * x[static_cast<size_t>(i + l) * dim_ + d];
+      const int w = std::min(bw_, nb_ - i);
+      for (int l = 1; l < w; ++l) {
+        const double* xl = x + static_cast<size_t>(i + l) * width;
+        for (int d = 0; d < width; ++d) xi[d] -= ri[l] * xl[d];
+      }
       const double* ti = nt_ > 0 ? &tail_[static_cast<size_t>(i) * nt_] : nullptr;
-      for (int c = 0; c < nt_; ++c)
-        for (int d = 0; d < dim_; ++d) x[static_cast<size_t>(i) * dim_ + d] -= ti[c] * x[static_cast<size_t>(nb_ + c) * dim_ + d];
+      for (int c = 0; c < nt_; ++c) {
+        const double* xc = x + static_cast<size_t>(nb_ + c) * width;
+        for (int d = 0; d < width; ++d) xi[d] -= ti[c] * xc[d];
+      }
     } else {
       const double* ti = &tail_[static_cast<size_t>(i) * nt_];
       diag = ti[i - nb_];
-      for (int c = i - nb_ + 1; c < nt_; ++c)
-        for (int d = 0; d < dim_; ++d) x[static_cast<size_t>(i) * dim_ + d] -= ti[c] * x[static_cast<size_t>(nb_ + c) * dim_ + d];
+      for (int c = i - nb_ + 1; c < nt_; ++c) {
+        const double* xc = x + static_cast<size_t>(nb_ + c) * width;
+        for (int d = 0; d < width; ++d) xi[d] -= ti[c] * xc[d];
+      }
     }
-    for (int d = 0; d < dim_; ++d) {
-      double& xi = x[static_cast<size_t>(i) * dim_ + d];
-      xi = diag != 0.0 ? xi / diag : 0.0;
+    for (int d = 0; d < width; ++d) xi[d] = diag != 0.0 ? xi[d] / diag : 0.0;
+  }
+}
+
+void BandedGivensQr::multiply(const double* x, int width, double* y) const {
+  auto axpy = [width](double alpha, const double* a, double* out) {
+    for (int d = 0; d < width; ++d) out[d] += alpha * a[d];
+  };
+  for (int i = 0; i < n_; ++i) {
+    double* yi = y + static_cast<size_t>(i) * width;
+    std::fill(yi, yi + width, 0.0);
+    if (i < nb_) {
+      const int w = std::min(bw_, nb_ - i);
+      for (int l = 0; l < w; ++l) axpy(band_[static_cast<size_t>(i) * bw_ + l], x + static_cast<size_t>(i + l) * width, yi);
+    }
+    for (int c = std::max(0, i - nb_); c < nt_; ++c)
+      axpy(tail_[static_cast<size_t>(i) * nt_ + c], x + static_cast<size_t>(nb_ + c) * width, yi);
+  }
+}
+
+int BandedGivensQr::triangleRow(int i, int* cols, double* vals) const {
+  int count = 0;
+  if (i < nb_) {
+    const int w = std::min(bw_, nb_ - i);
+    for (int l = 0; l < w; ++l) {
+      cols[count] = i + l;
+      vals[count++] = band_[static_cast<size_t>(i) * bw_ + l];
     }
   }
+  for (int c = std::max(0, i - nb_); c < nt_; ++c) {
+    cols[count] = nb_ + c;
+    vals[count++] = tail_[static_cast<size_t>(i) * nt_ + c];
+  }
+  return count;
 }
 
 double BandedGivensQr::trace() const {

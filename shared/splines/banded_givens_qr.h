@@ -6,6 +6,7 @@
 // reusable solver.  Dierckx 1993, sec. 4.1.2 and 6.1.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace bf {
@@ -31,6 +32,19 @@ class BandedGivensQr {
   // Back substitution: x[i*dim + d], i < n.  A zero pivot (column without data)
   // gives a zero unknown instead of a division by zero.
   void solve(double* x) const;
+  // The same with other right-hand sides: R x = b, b and x n x width
+  // (row-major, may be the same array).
+  void solve(const double* b, int width, double* x) const;
+  // y = R x for x, y n x width (row-major, distinct arrays).
+  void multiply(const double* x, int width, double* y) const;
+
+  // Nonzero entries of row i of the triangle R (at most bandwidth + tail):
+  // written to cols/vals, count returned.  A triangle is itself a set of rows
+  // that can be rotated into another solver (grid_surface_fit's reduced
+  // smoothing systems).
+  int triangleRow(int i, int* cols, double* vals) const;
+  // Row i (dim numbers) of the transformed right-hand sides Q^T b.
+  const double* transformedRhs(int i) const { return &z_[static_cast<size_t>(i) * dim_]; }
 
   // Sum of the diagonal of R (FITPACK's starting value p = n / trace).
   double trace() const;

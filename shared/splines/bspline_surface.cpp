@@ -1,10 +1,12 @@
 // Evaluation of tensor-product B-spline surfaces and their partial
 // derivatives (Dierckx 1993 sec. 2.1, FITPACK bispev/parder; thesis Chapter
 // IV-B: the derivative of the tensor product is the product of the basis
-// derivatives).
+// derivatives), and knot insertion by rows of coefficients (Boehm 1980).
 #include "splines/bspline_surface.h"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "splines/bspline_basis.h"
 
@@ -27,13 +29,22 @@ void accumulate(const BSplineSurface& s, int lu, int lv, const double* bu, const
   }
 }
 
+// Periodic directions wrap the parameter into [a, b), open ones clamp it.
+double intoDomain(double x, double a, double b, bool periodic) {
+  if (periodic && b > a) {
+    x = a + std::fmod(x - a, b - a);
+    return x < a ? x + (b - a) : x;
+  }
+  return std::clamp(x, a, b);
+}
+
 }  // namespace
 
 Eigen::VectorXd evaluateSurface(const BSplineSurface& s, double u, double v, int du, int dv) {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(s.dim);
   if (du < 0 || dv < 0 || du > s.degreeU || dv > s.degreeV) return out;
-  u = std::clamp(u, s.uBegin(), s.uEnd());
-  v = std::clamp(v, s.vBegin(), s.vEnd());
+  u = intoDomain(u, s.uBegin(), s.uEnd(), s.periodicU);
+  v = intoDomain(v, s.vBegin(), s.vEnd(), s.periodicV);
   const int lu = findKnotSpan(s.knotsU, s.degreeU, u), lv = findKnotSpan(s.knotsV, s.degreeV, v);
   double bu[64], bv[64];
   evaluateBasisDerivatives(s.knotsU, s.degreeU, u, lu, du, bu);
@@ -43,8 +54,8 @@ Eigen::VectorXd evaluateSurface(const BSplineSurface& s, double u, double v, int
 }
 
 SurfaceDerivatives evaluateSurfaceDerivatives(const BSplineSurface& s, double u, double v) {
-  u = std::clamp(u, s.uBegin(), s.uEnd());
-  v = std::clamp(v, s.vBegin(), s.vEnd());
+  u = intoDomain(u, s.uBegin(), s.uEnd(), s.periodicU);
+  v = intoDomain(v, s.vBegin(), s.vEnd(), s.periodicV);
   const int lu = findKnotSpan(s.knotsU, s.degreeU, u), lv = findKnotSpan(s.knotsV, s.degreeV, v);
   const int ou = std::min(2, s.degreeU), ov = std::min(2, s.degreeV);
   double bu[64] = {0}, bv[64] = {0};
@@ -62,6 +73,32 @@ SurfaceDerivatives evaluateSurfaceDerivatives(const BSplineSurface& s, double u,
   accumulate(s, lu, lv, rowU(1), rowV(1), out.suv);
   accumulate(s, lu, lv, rowU(0), rowV(2), out.svv);
   return out;
+}
+
+void insertSurfaceKnot(BSplineSurface& s, int direction, double x) {
+  const int ncu = s.coefficientsU(), ncv = s.coefficientsV(), dim = s.dim;
+  if (direction == 0) {
+    // With u-major storage a row of coefficients (all j, all d) is one
+    // "coefficient" of a curve in u with ncv * dim coordinates.
+    insertKnot(s.knotsU, s.coefficients, s.degreeU, ncv * dim, x);
+    s.periodicU = false;
+    return;
+  }
+  // In v the coefficients are transposed into v-major order, the knot is
+  // inserted there, and the result transposed back.
+  std::vector<double> vMajor(s.coefficients.size());
+  for (int i = 0; i < ncu; ++i)
+    for (int j = 0; j < ncv; ++j)
+      for (int d = 0; d < dim; ++d)
+        vMajor[(static_cast<size_t>(j) * ncu + i) * dim + d] = s.coefficients[(static_cast<size_t>(i) * ncv + j) * dim + d];
+  insertKnot(s.knotsV, vMajor, s.degreeV, ncu * dim, x);
+  const int ncv1 = ncv + 1;
+  s.coefficients.assign(vMajor.size(), 0.0);
+  for (int j = 0; j < ncv1; ++j)
+    for (int i = 0; i < ncu; ++i)
+      for (int d = 0; d < dim; ++d)
+        s.coefficients[(static_cast<size_t>(i) * ncv1 + j) * dim + d] = vMajor[(static_cast<size_t>(j) * ncu + i) * dim + d];
+  s.periodicV = false;
 }
 
 }  // namespace bf

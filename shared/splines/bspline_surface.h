@@ -17,6 +17,10 @@ struct BSplineSurface {
   std::vector<double> coefficients;
   double residual = 0.0;    // F: sum of squared residuals on the data grid
   double smoothingP = 0.0;  // Dierckx's p; +inf for a least-squares spline
+  // Periodic in u / v (parsur's ipar): the knots are continued by the period
+  // and the last degree coefficients of that direction repeat the first ones;
+  // evaluation wraps the parameter into the domain instead of clamping it.
+  bool periodicU = false, periodicV = false;
 
   int coefficientsU() const { return static_cast<int>(knotsU.size()) - degreeU - 1; }
   int coefficientsV() const { return static_cast<int>(knotsV.size()) - degreeV - 1; }
@@ -29,6 +33,12 @@ struct BSplineSurface {
 // Value or partial derivative d^(du+dv) s / du^du dv^dv at (u, v), clamped to
 // the domain.  Orders above the degree give zero.
 Eigen::VectorXd evaluateSurface(const BSplineSurface& surface, double u, double v, int du = 0, int dv = 0);
+
+// Boehm knot insertion in one direction (0 = u, 1 = v): the knot x (inside
+// the domain) is added once, the surface is unchanged.  The result is stored
+// as an open spline in that direction (periodicU/V cleared), which
+// represents the same surface on the domain.
+void insertSurfaceKnot(BSplineSurface& surface, int direction, double x);
 
 // All partial derivatives up to second order at once (value, s_u, s_v,
 // s_uu, s_uv, s_vv), for the differential geometry.

@@ -1,14 +1,34 @@
 // Smoothing spline on a rectangular grid (Dierckx 1993 ch. 10; FITPACK
 // regrid -> fpregr (knot placement and the p iteration) -> fpgrre (the
-// least-squares / smoothing solve)).  Thesis Chapter IV-D.
+// least-squares / smoothing solve), and the parametric, optionally periodic
+// form parsur -> fppasu -> fpgrpa/fptrpe).  Thesis Chapter IV-D.
 //
 // Because the data form a grid, the observation matrix is the Kronecker
-// product of the u and v observation matrices; with each extended by its
-// 1/p-weighted derivative-jump rows (Ex = [Ax; Bx/p], Ey = [Ay; By/p]) the
-// smoothing spline solves Ex C Ey^T = [Z 0; 0 0] in the least-squares sense,
-// i.e. two banded Givens QRs (u, then v) with many right-hand sides, instead
-// of one system with nu*nv unknowns.  Knots are added alternately in u or v
-// (where the last additions reduced F more, fpregr's rule) until F(inf) <= S.
+// product of the u and v observation matrices Ax (mu x ncu) and Ay (mv x
+// ncv); with each extended by its 1/p-weighted derivative-jump rows
+// (Ex = [Ax; Bx/p], Ey = [Ay; By/p]) the smoothing spline solves
+// Ex C Ey^T = [Z 0; 0 0] in the least-squares sense: two banded Givens QRs
+// (u, then v) with many right-hand sides instead of one system with nu*nv
+// unknowns.  All d coordinates are right-hand sides of the same rotations.
+//
+// Unlike fpgrre, which rotates all mu + mv data lines again for every p,
+// the data part is factored once per knot set:  Ax = Qa [Ra; 0] with
+// Ga = Qa^T Z, then Ga^T's columns through Ay = Qb [Rb; 0] giving
+// Gab = Qb^T Ga^T (ncv x ncu).  Orthogonality turns the smoothing problem
+// into the same tensor problem on the triangles,
+//     [Ra; Bx/p] C [Rb; By/p]^T = [Gab^T 0; 0 0],
+// with ncu + ncv "data lines" instead of mu + mv, and the residual into
+//     F(p) = ||Z - Ax C Ay^T||^2 = rho_u + rho_v + ||Gab - Rb (Ra C)^T||^2,
+// rho = the parts of the data the rotations could not remove (sums of
+// squares, no cancellation).  A p step is then O((ncu + ncv) ncu ncv d k)
+// instead of O(mu mv d k).  The u factorisation is also kept while only v
+// knots are added (it depends on the u knots alone).
+//
+// Periodic directions (parsur's ipar) have n - 2k - 1 unknown coefficients,
+// the last k repeating the first; rows that wrap around go to the dense tail
+// columns of the solver and are rotated in first (fptrpe's cyclic band).
+// Knots are added alternately in u or v (where the last additions reduced F
+// more, fpregr's rule) until F(inf) <= S.
 #include "splines/grid_surface_fit.h"
 
 #include <algorithm>
@@ -29,109 +49,245 @@ namespace {
 constexpr double kTolerance = 1e-3;  // FITPACK regrid's tol
 constexpr int kMaxIterations = 20;   // FITPACK regrid's maxit
 
-// Observation matrix of one direction: spans and basis values per grid line.
-struct AxisBasis {
+// One direction of the grid: knots, observation matrix, jump rows, and the
+// orders in which rows enter the Givens QR so that it stays banded.
+struct Axis {
   int k = 3;
+  bool periodic = false;
+  int used = 0;                // grid lines with data (periodic: the closing line repeats the first)
   std::vector<double> t;       // full knot vector
-  std::vector<int> span;       // per grid coordinate: knot interval number (0 = first)
-  std::vector<double> basis;   // per grid coordinate: k+1 B-spline values
+  std::vector<int> span;       // per used line: first nonzero B-spline (0 = N_0)
+  std::vector<double> basis;   // per used line: k+1 B-spline values
   std::vector<double> jumps;   // derivative jump rows (n - 2k - 2) x (k + 2)
+  std::vector<int> dataOrder;  // used lines in order of their first banded column (least squares)
+  // Reduced smoothing system: triangle rows (>= 0) and jump rows (-1 - r) merged by first banded column.
+  std::vector<int> smoothOrder;
 
-  void build(const std::vector<double>& x, int degree, const std::vector<double>& interior) {
+  void build(const std::vector<double>& x, int degree, bool isPeriodic, const std::vector<double>& interior) {
     k = degree;
-    t = fullKnotVector(interior, k, x.front(), x.back(), false);
-    const int n = static_cast<int>(t.size()), m = static_cast<int>(x.size());
-    span.resize(m);
-    basis.resize(static_cast<size_t>(m) * (k + 1));
+    periodic = isPeriodic;
+    t = fullKnotVector(interior, k, x.front(), x.back(), periodic);
+    const int n = static_cast<int>(t.size());
+    used = static_cast<int>(x.size()) - (periodic ? 1 : 0);
+    span.resize(used);
+    basis.resize(static_cast<size_t>(used) * (k + 1));
     int l = k;
-    for (int i = 0; i < m; ++i) {
+    for (int i = 0; i < used; ++i) {
       while (l < n - k - 2 && x[i] >= t[l + 1]) ++l;
       span[i] = l - k;
       evaluateBasis(t, k, x[i], l, &basis[static_cast<size_t>(i) * (k + 1)]);
     }
     jumps = derivativeJumps(t, k);
+
+    std::vector<int> key(used);
+    dataOrder.resize(used);
+    for (int i = 0; i < used; ++i) {
+      key[i] = firstBanded(span[i], k + 1, unknowns() - lsTail());
+      dataOrder[i] = i;
+    }
+    std::stable_sort(dataOrder.begin(), dataOrder.end(), [&](int a, int b) { return key[a] < key[b]; });
+
+    // Triangle row i starts on its diagonal; it is banded unless it lies in the tail.
+    const int nc = unknowns(), banded = nc - smoothTail();
+    const int rows = jumpRows();
+    std::vector<std::pair<int, int>> merged;  // (key, entry)
+    merged.reserve(nc + rows);
+    for (int i = 0; i < nc; ++i) merged.push_back({i < banded ? i : INT_MAX, i});
+    for (int r = 0; r < rows; ++r) merged.push_back({firstBanded(r, k + 2, banded), -1 - r});
+    std::stable_sort(merged.begin(), merged.end(),
+                     [](const std::pair<int, int>& a, const std::pair<int, int>& b) { return a.first < b.first; });
+    smoothOrder.resize(merged.size());
+    for (size_t i = 0; i < merged.size(); ++i) smoothOrder[i] = merged[i].second;
   }
-  int coefficients() const { return static_cast<int>(t.size()) - k - 1; }
+
+  int fullCount() const { return static_cast<int>(t.size()) - k - 1; }
+  // Independent coefficients: all (open) or n - 2k - 1 (periodic).
+  int unknowns() const { return periodic ? static_cast<int>(t.size()) - 2 * k - 1 : fullCount(); }
+  int column(int j) const { return periodic ? j % unknowns() : j; }
+  int jumpRows() const { return static_cast<int>(jumps.size()) / (k + 2); }
+  // Dense tail columns holding the wrap-around of data rows (k + 1 wide)
+  // and of jump rows (k + 2 wide).
+  int lsTail() const { return periodic ? std::min(k, unknowns()) : 0; }
+  int smoothTail() const { return periodic ? std::min(k + 1, unknowns()) : 0; }
+
+  // First column below `banded` among B-splines first..first+count-1.
+  int firstBanded(int first, int count, int banded) const {
+    int key = INT_MAX;
+    for (int i = 0; i < count; ++i) {
+      const int c = column(first + i);
+      if (c < banded) key = std::min(key, c);
+    }
+    return key;
+  }
+
+  int dataRow(int i, int* cols, double* vals) const {
+    for (int l = 0; l <= k; ++l) {
+      cols[l] = column(span[i] + l);
+      vals[l] = basis[static_cast<size_t>(i) * (k + 1) + l];
+    }
+    return k + 1;
+  }
+  int jumpRow(int r, double pinv, int* cols, double* vals) const {
+    for (int j = 0; j < k + 2; ++j) {
+      cols[j] = column(r + j);
+      vals[j] = jumps[static_cast<size_t>(r) * (k + 2) + j] * pinv;
+    }
+    return k + 2;
+  }
 };
 
-// Least-squares solve of E X = R along one direction: rows are the data lines
-// (right-hand sides rhs(i) of `width` numbers) and, when p > 0, the jump rows
-// weighted 1/p, merged in column order so the band stays k+2 wide.
-void solveDirection(const AxisBasis& axis, double p, int width, const double* rhs, double* x, BandedGivensQr& qr) {
-  const int nc = axis.coefficients(), k1 = axis.k + 1, k2 = axis.k + 2;
-  const bool smooth = p > 0.0;
-  qr.reset(nc, smooth ? k2 : k1, 0, width);
-  const int m = static_cast<int>(axis.span.size());
-  const int jumpRows = smooth ? static_cast<int>(axis.jumps.size()) / k2 : 0;
-  std::vector<double> buffer(width);
-  int cols[9];
-  double vals[9];
-  int r = 0;
-  for (int i = 0; i < m; ++i) {
-    // FITPACK inserts the jump rows of the intervals passed before this line.
-    while (r < jumpRows && r < axis.span[i]) {
-      for (int j = 0; j < k2; ++j) {
-        cols[j] = r + j;
-        vals[j] = axis.jumps[static_cast<size_t>(r) * k2 + j] / p;
-      }
-      std::fill(buffer.begin(), buffer.end(), 0.0);
-      qr.addRow(cols, vals, k2, buffer.data());
-      ++r;
+// Row-major transpose of a (rows x cols) matrix of dim-vectors.
+void transposeBlocks(const double* in, int rows, int cols, int dim, double* out) {
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const double* a = in + (static_cast<size_t>(r) * cols + c) * dim;
+      double* b = out + (static_cast<size_t>(c) * rows + r) * dim;
+      for (int d = 0; d < dim; ++d) b[d] = a[d];
     }
-    for (int j = 0; j < k1; ++j) {
-      cols[j] = axis.span[i] + j;
-      vals[j] = axis.basis[static_cast<size_t>(i) * k1 + j];
-    }
-    std::copy(rhs + static_cast<size_t>(i) * width, rhs + static_cast<size_t>(i + 1) * width, buffer.begin());
-    qr.addRow(cols, vals, k1, buffer.data());
-  }
-  for (; r < jumpRows; ++r) {
-    for (int j = 0; j < k2; ++j) {
-      cols[j] = r + j;
-      vals[j] = axis.jumps[static_cast<size_t>(r) * k2 + j] / p;
-    }
-    std::fill(buffer.begin(), buffer.end(), 0.0);
-    qr.addRow(cols, vals, k2, buffer.data());
-  }
-  qr.solve(x);
 }
 
 class GridFitter {
  public:
   GridFitter(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& z, int dim,
-             int ku, int kv)
-      : u_(u), v_(v), z_(z), dim_(dim), ku_(ku), kv_(kv) {}
+             const GridSurfaceFitOptions& o)
+      : u_(u), v_(v), z_(z), dim_(dim), ku_(o.degreeU), kv_(o.degreeV), pu_(o.periodicU), pv_(o.periodicV) {}
 
   void setKnots(const std::vector<double>& iu, const std::vector<double>& iv) {
-    ax_.build(u_, ku_, iu);
-    ay_.build(v_, kv_, iv);
+    if (!factoredU_ || iu != knotsInU_) {
+      ax_.build(u_, ku_, pu_, iu);
+      knotsInU_ = iu;
+      factoredU_ = false;
+    }
+    ay_.build(v_, kv_, pv_, iv);
   }
 
-  // Spline for p (p <= 0: least squares); returns F and fills the per-interval
-  // residual sums (FITPACK fpx/fpy: a grid line on a knot counts half to each side).
-  double solve(double p, std::vector<double>* fpx, std::vector<double>* fpy) {
-    const int mv = static_cast<int>(v_.size());
-    const int ncu = ax_.coefficients(), ncv = ay_.coefficients();
-    // u direction: right-hand sides are the data rows Z(i, :, :).
-    xu_.resize(static_cast<size_t>(ncu) * mv * dim_);
-    solveDirection(ax_, p, mv * dim_, z_.data(), xu_.data(), qr_);
-    // v direction: right-hand side of grid column j is X(:, j, :).
-    rhsV_.resize(static_cast<size_t>(mv) * ncu * dim_);
-    for (int i = 0; i < ncu; ++i)
-      for (int j = 0; j < mv; ++j)
-        for (int d = 0; d < dim_; ++d)
-          rhsV_[(static_cast<size_t>(j) * ncu + i) * dim_ + d] = xu_[(static_cast<size_t>(i) * mv + j) * dim_ + d];
-    xv_.resize(static_cast<size_t>(ncv) * ncu * dim_);
-    solveDirection(ay_, p, ncu * dim_, rhsV_.data(), xv_.data(), qr_);
-    coef_.resize(static_cast<size_t>(ncu) * ncv * dim_);
-    for (int j = 0; j < ncv; ++j)
-      for (int i = 0; i < ncu; ++i)
-        for (int d = 0; d < dim_; ++d)
-          coef_[(static_cast<size_t>(i) * ncv + j) * dim_ + d] = xv_[(static_cast<size_t>(j) * ncu + i) * dim_ + d];
-    return residuals(fpx, fpy);
+  // Least-squares spline on the current knots; returns F.
+  double leastSquares() {
+    if (!factoredU_) factorU();
+    factorV();
+    const int ncu = ax_.unknowns(), ncv = ay_.unknowns();
+    // Rb Y = Gab, then Ra C = Y^T.
+    y_.resize(static_cast<size_t>(ncv) * ncu * dim_);
+    qrV_.solve(y_.data());
+    yt_.resize(y_.size());
+    transposeBlocks(y_.data(), ncv, ncu, dim_, yt_.data());
+    reduced_.resize(yt_.size());
+    qrU_.solve(yt_.data(), ncv * dim_, reduced_.data());
+    return residual();
   }
 
-  BSplineSurface surface(double fp, double p) const {
+  // Smoothing spline for p > 0 on the current knots (after leastSquares):
+  // the reduced tensor system of the triangles, see the file comment.
+  double smoothing(double p) {
+    const int ncu = ax_.unknowns(), ncv = ay_.unknowns();
+    const double pinv = 1.0 / p;
+    int cols[16];
+    double vals[16];
+    // u: rows of Ra with right-hand sides Gab^T, and Bx/p with zeros.
+    const int wu = ncv * dim_;
+    smU_.reset(ncu, ku_ + 2, ax_.smoothTail(), wu);
+    buffer_.resize(std::max(wu, ncu * dim_));
+    for (int e : ax_.smoothOrder) {
+      int count;
+      if (e >= 0) {
+        count = qrU_.triangleRow(e, cols, vals);
+        for (int b = 0; b < ncv; ++b) {
+          const double* g = qrV_.transformedRhs(b) + static_cast<size_t>(e) * dim_;
+          for (int d = 0; d < dim_; ++d) buffer_[static_cast<size_t>(b) * dim_ + d] = g[d];
+        }
+      } else {
+        count = ax_.jumpRow(-1 - e, pinv, cols, vals);
+        std::fill(buffer_.begin(), buffer_.begin() + wu, 0.0);
+      }
+      smU_.addRow(cols, vals, count, buffer_.data());
+    }
+    // v: rows of Rb with right-hand sides (the rotated u system)^T, and By/p with zeros.
+    const int wv = ncu * dim_;
+    smV_.reset(ncv, kv_ + 2, ay_.smoothTail(), wv);
+    for (int e : ay_.smoothOrder) {
+      int count;
+      if (e >= 0) {
+        count = qrV_.triangleRow(e, cols, vals);
+        for (int a = 0; a < ncu; ++a) {
+          const double* g = smU_.transformedRhs(a) + static_cast<size_t>(e) * dim_;
+          for (int d = 0; d < dim_; ++d) buffer_[static_cast<size_t>(a) * dim_ + d] = g[d];
+        }
+      } else {
+        count = ay_.jumpRow(-1 - e, pinv, cols, vals);
+        std::fill(buffer_.begin(), buffer_.begin() + wv, 0.0);
+      }
+      smV_.addRow(cols, vals, count, buffer_.data());
+    }
+    y_.resize(static_cast<size_t>(ncv) * ncu * dim_);
+    smV_.solve(y_.data());
+    yt_.resize(y_.size());
+    transposeBlocks(y_.data(), ncv, ncu, dim_, yt_.data());
+    reduced_.resize(yt_.size());
+    smU_.solve(yt_.data(), wu, reduced_.data());
+    return residual();
+  }
+
+  // Residual sums per knot interval of the current spline (FITPACK fpx/fpy,
+  // fpgrre/fpgrpa: a grid line on a knot counts half to each side), from the
+  // spline's values at the used grid lines.
+  void intervalResiduals(std::vector<double>& fpx, std::vector<double>& fpy) {
+    expandCoefficients();
+    const int mu = ax_.used, mv = ay_.used, k1u = ku_ + 1, k1v = kv_ + 1;
+    const int ncuFull = ax_.fullCount(), ncvFull = ay_.fullCount();
+    const size_t rowWidth = static_cast<size_t>(mv) * dim_;
+    fpx.assign(ax_.t.size() - 2 * ku_ - 1, 0.0);
+    fpy.assign(ay_.t.size() - 2 * kv_ - 1, 0.0);
+    // T(a, j) = sum_l C(a, span_j + l) M_l(v_j), then row i of the values is
+    // sum_l N_l(u_i) T(span_i + l, :): contiguous row updates.
+    tmp_.assign(static_cast<size_t>(ncuFull) * rowWidth, 0.0);
+    for (int a = 0; a < ncuFull; ++a)
+      for (int j = 0; j < mv; ++j) {
+        const double* bv = &ay_.basis[static_cast<size_t>(j) * k1v];
+        double* out = &tmp_[static_cast<size_t>(a) * rowWidth + static_cast<size_t>(j) * dim_];
+        for (int l = 0; l < k1v; ++l) {
+          const double* c = &coef_[(static_cast<size_t>(a) * ncvFull + ay_.span[j] + l) * dim_];
+          for (int d = 0; d < dim_; ++d) out[d] += bv[l] * c[d];
+        }
+      }
+    row_.resize(rowWidth);
+    int oldX = 0;
+    for (int i = 0; i < mu; ++i) {
+      const double* bu = &ax_.basis[static_cast<size_t>(i) * k1u];
+      const int numx = ax_.span[i];
+      std::fill(row_.begin(), row_.end(), 0.0);
+      for (int l = 0; l < k1u; ++l) {
+        const double w = bu[l];
+        const double* src = &tmp_[static_cast<size_t>(numx + l) * rowWidth];
+        for (size_t q = 0; q < rowWidth; ++q) row_[q] += w * src[q];
+      }
+      const double* zi = &z_[static_cast<size_t>(i) * v_.size() * dim_];
+      int oldY = 0;
+      for (int j = 0; j < mv; ++j) {
+        double term = 0.0;
+        for (int d = 0; d < dim_; ++d) {
+          const double r = zi[static_cast<size_t>(j) * dim_ + d] - row_[static_cast<size_t>(j) * dim_ + d];
+          term += r * r;
+        }
+        const int numy = ay_.span[j];
+        fpx[numx] += term;
+        fpy[numy] += term;
+        const double half = 0.5 * term;
+        if (numy != oldY) {
+          fpy[numy] -= half;
+          fpy[numy - 1] += half;
+        }
+        oldY = numy;
+        if (numx != oldX) {
+          fpx[numx] -= half;
+          fpx[numx - 1] += half;
+        }
+      }
+      oldX = numx;
+    }
+  }
+
+  BSplineSurface surface(double fp, double p) {
+    expandCoefficients();
     BSplineSurface s;
     s.degreeU = ku_;
     s.degreeV = kv_;
@@ -141,6 +297,8 @@ class GridFitter {
     s.coefficients = coef_;
     s.residual = fp;
     s.smoothingP = p;
+    s.periodicU = pu_;
+    s.periodicV = pv_;
     return s;
   }
 
@@ -148,64 +306,83 @@ class GridFitter {
   int knotsV() const { return static_cast<int>(ay_.t.size()); }
 
  private:
-  double residuals(std::vector<double>* fpx, std::vector<double>* fpy) {
-    const int mu = static_cast<int>(u_.size()), mv = static_cast<int>(v_.size());
-    const int ncv = ay_.coefficients(), k1u = ku_ + 1, k1v = kv_ + 1;
-    if (fpx) fpx->assign(ax_.t.size() - 2 * ku_ - 1, 0.0);
-    if (fpy) fpy->assign(ay_.t.size() - 2 * kv_ - 1, 0.0);
-    // Contract with the v basis first: T(ci, j) = sum_l c(ci, span_j + l) M_l(v_j).
-    const int ncu = ax_.coefficients();
-    tmp_.assign(static_cast<size_t>(ncu) * mv * dim_, 0.0);
-    for (int ci = 0; ci < ncu; ++ci)
-      for (int j = 0; j < mv; ++j) {
-        const double* bv = &ay_.basis[static_cast<size_t>(j) * k1v];
-        double* out = &tmp_[(static_cast<size_t>(ci) * mv + j) * dim_];
-        for (int l = 0; l < k1v; ++l) {
-          const double* c = &coef_[(static_cast<size_t>(ci) * ncv + ay_.span[j] + l) * dim_];
-          for (int d = 0; d < dim_; ++d) out[d] += bv[l] * c[d];
-        }
+  // Ax = Qa [Ra; 0] with the used data rows Z(i, :, :) (used v lines only)
+  // as right-hand sides: Ga = Qa^T Z, rho_u = what stays in the data rows.
+  void factorU() {
+    const int ncu = ax_.unknowns(), wu = ay_.used * dim_;
+    qrU_.reset(ncu, ku_ + 1, ax_.lsTail(), wu);
+    buffer_.resize(std::max<size_t>(buffer_.size(), wu));
+    int cols[16];
+    double vals[16];
+    rhoU_ = 0.0;
+    for (int i : ax_.dataOrder) {
+      const int count = ax_.dataRow(i, cols, vals);
+      const double* zi = &z_[static_cast<size_t>(i) * v_.size() * dim_];
+      std::copy(zi, zi + wu, buffer_.begin());
+      rhoU_ += qrU_.addRow(cols, vals, count, buffer_.data());
+    }
+    factoredU_ = true;
+  }
+
+  // Ay = Qb [Rb; 0] with the columns of Ga as right-hand sides:
+  // Gab = Qb^T Ga^T (ncv x ncu x d), rho_v.
+  void factorV() {
+    const int ncu = ax_.unknowns(), ncv = ay_.unknowns(), wv = ncu * dim_;
+    qrV_.reset(ncv, kv_ + 1, ay_.lsTail(), wv);
+    buffer_.resize(std::max<size_t>(buffer_.size(), wv));
+    int cols[16];
+    double vals[16];
+    rhoV_ = 0.0;
+    for (int j : ay_.dataOrder) {
+      const int count = ay_.dataRow(j, cols, vals);
+      for (int a = 0; a < ncu; ++a) {
+        const double* g = qrU_.transformedRhs(a) + static_cast<size_t>(j) * dim_;
+        for (int d = 0; d < dim_; ++d) buffer_[static_cast<size_t>(a) * dim_ + d] = g[d];
       }
-    double fp = 0.0;
-    int oldX = 0;
-    for (int i = 0; i < mu; ++i) {
-      const double* bu = &ax_.basis[static_cast<size_t>(i) * k1u];
-      const int numx = ax_.span[i];
-      int oldY = 0;
-      for (int j = 0; j < mv; ++j) {
-        double term = 0.0;
-        for (int d = 0; d < dim_; ++d) {
-          double value = 0.0;
-          for (int l = 0; l < k1u; ++l) value += bu[l] * tmp_[(static_cast<size_t>(numx + l) * mv + j) * dim_ + d];
-          const double r = z_[(static_cast<size_t>(i) * mv + j) * dim_ + d] - value;
-          term += r * r;
-        }
-        fp += term;
-        const int numy = ay_.span[j];
-        if (fpx) (*fpx)[numx] += term;
-        if (fpy) (*fpy)[numy] += term;
-        const double half = 0.5 * term;
-        if (numy != oldY && fpy) {
-          (*fpy)[numy] -= half;
-          (*fpy)[numy - 1] += half;
-        }
-        oldY = numy;
-        if (numx != oldX && fpx) {
-          (*fpx)[numx] -= half;
-          (*fpx)[numx - 1] += half;
-        }
-      }
-      oldX = numx;
+      rhoV_ += qrV_.addRow(cols, vals, count, buffer_.data());
+    }
+  }
+
+  // F = rho_u + rho_v + ||Gab - Rb (Ra C)^T||^2 for the reduced coefficients C.
+  double residual() {
+    const int ncu = ax_.unknowns(), ncv = ay_.unknowns();
+    y_.resize(static_cast<size_t>(ncu) * ncv * dim_);
+    qrU_.multiply(reduced_.data(), ncv * dim_, y_.data());
+    yt_.resize(y_.size());
+    transposeBlocks(y_.data(), ncu, ncv, dim_, yt_.data());
+    qrV_.multiply(yt_.data(), ncu * dim_, y_.data());
+    double fp = rhoU_ + rhoV_;
+    for (int b = 0; b < ncv; ++b) {
+      const double* g = qrV_.transformedRhs(b);
+      const double* q = &y_[static_cast<size_t>(b) * ncu * dim_];
+      for (int a = 0; a < ncu * dim_; ++a) fp += (g[a] - q[a]) * (g[a] - q[a]);
     }
     return fp;
+  }
+
+  // The full coefficient array (periodic repeats included) from the reduced one.
+  void expandCoefficients() {
+    const int ncu = ax_.unknowns(), ncv = ay_.unknowns();
+    const int nfu = ax_.fullCount(), nfv = ay_.fullCount();
+    coef_.resize(static_cast<size_t>(nfu) * nfv * dim_);
+    for (int a = 0; a < nfu; ++a)
+      for (int b = 0; b < nfv; ++b) {
+        const double* src = &reduced_[(static_cast<size_t>(a % ncu) * ncv + b % ncv) * dim_];
+        std::copy(src, src + dim_, &coef_[(static_cast<size_t>(a) * nfv + b) * dim_]);
+      }
   }
 
   const std::vector<double>& u_;
   const std::vector<double>& v_;
   const std::vector<double>& z_;
   int dim_, ku_, kv_;
-  AxisBasis ax_, ay_;
-  BandedGivensQr qr_;
-  std::vector<double> xu_, rhsV_, xv_, coef_, tmp_;
+  bool pu_, pv_;
+  Axis ax_, ay_;
+  std::vector<double> knotsInU_;
+  bool factoredU_ = false;
+  double rhoU_ = 0.0, rhoV_ = 0.0;
+  BandedGivensQr qrU_, qrV_, smU_, smV_;
+  std::vector<double> buffer_, y_, yt_, reduced_, coef_, tmp_, row_;
 };
 
 Status validate(const std::vector<double>& u, const std::vector<double>& v, const std::vector<double>& values,
@@ -232,12 +409,33 @@ Status validate(const std::vector<double>& u, const std::vector<double>& v, cons
                             "] <= " + name + "[" + std::to_string(i - 1) + "]");
     }
   }
-  for (size_t i = 0; i < values.size(); ++i)
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
       const size_t point = i / dim;
       return Status::fail("value at grid point (" + std::to_string(point / v.size()) + ", " +
                           std::to_string(point % v.size()) + ") is not finite");
     }
+    lo = std::min(lo, values[i]);
+    hi = std::max(hi, values[i]);
+  }
+  // A periodic direction's last line closes the period: it must repeat the
+  // first (FITPACK ignores it; a mismatch means the closing line is missing).
+  const size_t nu = u.size(), nv = v.size();
+  const double tolerance = 1e-9 * std::max(1.0, hi - lo);
+  auto at = [&](size_t i, size_t j, int d) { return values[(i * nv + j) * dim + d]; };
+  if (o.periodicU)
+    for (size_t j = 0; j < nv; ++j)
+      for (int d = 0; d < dim; ++d)
+        if (std::abs(at(nu - 1, j, d) - at(0, j, d)) > tolerance)
+          return Status::fail("periodic in u, but the last u line differs from the first at v[" + std::to_string(j) +
+                              "] (the grid must include the closing line u[last] = u[0] + period)");
+  if (o.periodicV)
+    for (size_t i = 0; i < nu; ++i)
+      for (int d = 0; d < dim; ++d)
+        if (std::abs(at(i, nv - 1, d) - at(i, 0, d)) > tolerance)
+          return Status::fail("periodic in v, but the last v line differs from the first at u[" + std::to_string(i) +
+                              "] (the grid must include the closing line v[last] = v[0] + period)");
   return Status::ok();
 }
 
@@ -270,13 +468,15 @@ Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::v
   const double s = options.relativeSmoothing ? options.smoothing * approximateGridArea(u, v, values, dim)
                                              : options.smoothing;
   const double inf = std::numeric_limits<double>::infinity();
-  GridFitter fit(u, v, values, dim, ku, kv);
+  GridFitter fit(u, v, values, dim, options);
   const int nminx = 2 * ku + 2, nminy = 2 * kv + 2;
-  const int nmaxx = mu + ku + 1, nmaxy = mv + kv + 1;
+  // Knots of the interpolating spline (fpregr / fppasu: mu + 4 + 2 ipar for k = 3).
+  const int nmaxx = options.periodicU ? mu + 2 * ku : mu + ku + 1;
+  const int nmaxy = options.periodicV ? mv + 2 * kv : mv + kv + 1;
 
   if (s == 0.0) {
-    fit.setKnots(interpolationKnots(u, ku, false), interpolationKnots(v, kv, false));
-    const double fp = fit.solve(-1.0, nullptr, nullptr);
+    fit.setKnots(interpolationKnots(u, ku, options.periodicU), interpolationKnots(v, kv, options.periodicV));
+    const double fp = fit.leastSquares();
     return fit.surface(fp, inf);
   }
   const double acc = kTolerance * s;
@@ -292,7 +492,7 @@ Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::v
     fit.setKnots(kx.interior, ky.interior);
     const int nx = fit.knotsU(), ny = fit.knotsV();
     polynomial = nx == nminx && ny == nminy;
-    fp = fit.solve(-1.0, &fpx, &fpy);
+    fp = fit.leastSquares();
     if (polynomial) fp0 = fp;
     fpms = fp - s;
     if (std::abs(fpms) < acc) return fit.surface(fp, inf);
@@ -314,6 +514,7 @@ Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::v
     bool inX = nplx < nply || (nplx == nply && lastdi >= 0);
     if (inX && nx >= nmaxx) inX = false;
     if (!inX && ny >= nmaxy) inX = true;
+    fit.intervalResiduals(fpx, fpy);
     kx.residual = fpx;
     ky.residual = fpy;
     int added = 0;
@@ -338,7 +539,7 @@ Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::v
   }
   if (polynomial || fpms >= 0.0) return fit.surface(fp, inf);
   SmoothingSearch search = findSmoothingParameter(fp0, fp, s, 1.0, kTolerance, kMaxIterations,
-                                                  [&](double p) { return fit.solve(p, nullptr, nullptr); });
+                                                  [&](double p) { return fit.smoothing(p); });
   return fit.surface(search.residual, search.p);
 }
 
