@@ -136,6 +136,7 @@ describe('viewer', () => {
     const text = await page.textContent('body');
     assert.match(text, /BrainForest/);
     assert.match(await page.textContent('#stats-body'), /tube/);
+    assert.equal(await page.textContent('#status'), '1 stack(s), 15 contours');
     // A later good load clears the error.
     await page.evaluate((text) => window.brainforest.loadContours(text), sphere.text);
     assert.equal(await page.isVisible('#error'), false);

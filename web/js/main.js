@@ -44,6 +44,13 @@ function setSection(index) {
   return stats().section;
 }
 
+function describeStacks() {
+  const total = stacks.reduce((a, s) => a + s.contourCount, 0);
+  return stacks.length
+    ? `${stacks.length} stack(s), ${total.toLocaleString('en-US')} contours`
+    : 'No contours loaded.';
+}
+
 function showStacks(next) {
   stacks = next;
   ui.setStacks(stacks);
@@ -51,12 +58,7 @@ function showStacks(next) {
   sectionView?.setStacks(stacks);
   const n = stacks.length ? stacks[0].sectionCount : 0;
   setSection(Math.floor(n / 2));
-  const total = stacks.reduce((a, s) => a + s.contourCount, 0);
-  ui.setStatus(
-    stacks.length
-      ? `${stacks.length} stack(s), ${total.toLocaleString('en-US')} contours`
-      : 'No contours loaded.',
-  );
+  ui.setStatus(describeStacks());
 }
 
 function stats() {
@@ -100,6 +102,9 @@ async function parseSources(sources, { name } = {}) {
     } else {
       throw new Error('loadContours: expected a URL, the text of a contour stack, or a File');
     }
+    // Parsing a whole hemisphere blocks for a few seconds: say so, and let the page paint first.
+    ui.setStatus(`Parsing ${label ?? 'contour stack'} (${(text.length / 1e6).toFixed(1)} MB)…`);
+    await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
     try {
       parsed.push(parseStack(core, text, { name: label, colorIndex: stacks.length + parsed.length }));
     } catch (e) {
@@ -126,6 +131,7 @@ function loadContours(sources, { append = false, name } = {}) {
     } catch (e) {
       lastError = e.message;
       ui.showError(e.message);
+      ui.setStatus(describeStacks());
       throw e;
     }
   };
