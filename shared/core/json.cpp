@@ -9,33 +9,56 @@
 
 namespace bf {
 
+const std::string& Json::asString() const {
+  static const std::string kEmpty;
+  return isString() ? std::get<std::string>(value_) : kEmpty;
+}
+
+const Json::Array& Json::asArray() const {
+  static const Array kEmpty;
+  return isArray() ? std::get<Array>(value_) : kEmpty;
+}
+
+const Json::Object& Json::asObject() const {
+  static const Object kEmpty;
+  return isObject() ? std::get<Object>(value_) : kEmpty;
+}
+
+Json::Array& Json::asArray() {
+  if (!isArray()) value_ = Array();
+  return std::get<Array>(value_);
+}
+
+Json::Object& Json::asObject() {
+  if (!isObject()) value_ = Object();
+  return std::get<Object>(value_);
+}
+
 const Json* Json::find(std::string_view key) const {
-  if (type_ != Type::Object) return nullptr;
-  for (const auto& m : object_)
+  if (!isObject()) return nullptr;
+  for (const auto& m : std::get<Object>(value_))
     if (m.first == key) return &m.second;
   return nullptr;
 }
 
 Json* Json::find(std::string_view key) {
-  if (type_ != Type::Object) return nullptr;
-  for (auto& m : object_)
+  if (!isObject()) return nullptr;
+  for (auto& m : std::get<Object>(value_))
     if (m.first == key) return &m.second;
   return nullptr;
 }
 
 Json& Json::set(std::string key, Json value) {
-  if (type_ != Type::Object) *this = object();
   if (Json* existing = find(key)) {
     *existing = std::move(value);
   } else {
-    object_.emplace_back(std::move(key), std::move(value));
+    asObject().emplace_back(std::move(key), std::move(value));
   }
   return *this;
 }
 
 Json& Json::push(Json value) {
-  if (type_ != Type::Array) *this = array();
-  array_.push_back(std::move(value));
+  asArray().push_back(std::move(value));
   return *this;
 }
 
@@ -101,33 +124,35 @@ void Json::dumpTo(std::string& out, int indent, int depth) const {
     out.push_back('\n');
     out.append(static_cast<size_t>(indent * d), ' ');
   };
-  switch (type_) {
+  switch (type()) {
     case Type::Null: out += "null"; break;
-    case Type::Bool: out += bool_ ? "true" : "false"; break;
-    case Type::Number: out += formatNumber(number_); break;
-    case Type::String: escapeString(out, string_); break;
+    case Type::Bool: out += asBool() ? "true" : "false"; break;
+    case Type::Number: out += formatNumber(asNumber()); break;
+    case Type::String: escapeString(out, asString()); break;
     case Type::Array: {
+      const Array& items = asArray();
       out.push_back('[');
-      const bool compact = indent < 0 || isCompactable(array_);
-      for (size_t i = 0; i < array_.size(); ++i) {
+      const bool compact = indent < 0 || isCompactable(items);
+      for (size_t i = 0; i < items.size(); ++i) {
         if (i) out.push_back(',');
         if (!compact) newline(depth + 1);
-        array_[i].dumpTo(out, compact ? -1 : indent, depth + 1);
+        items[i].dumpTo(out, compact ? -1 : indent, depth + 1);
       }
-      if (!compact && !array_.empty()) newline(depth);
+      if (!compact && !items.empty()) newline(depth);
       out.push_back(']');
       break;
     }
     case Type::Object: {
+      const Object& members = asObject();
       out.push_back('{');
-      for (size_t i = 0; i < object_.size(); ++i) {
+      for (size_t i = 0; i < members.size(); ++i) {
         if (i) out.push_back(',');
         newline(depth + 1);
-        escapeString(out, object_[i].first);
+        escapeString(out, members[i].first);
         out += indent < 0 ? ":" : ": ";
-        object_[i].second.dumpTo(out, indent, depth + 1);
+        members[i].second.dumpTo(out, indent, depth + 1);
       }
-      if (!object_.empty()) newline(depth);
+      if (!members.empty()) newline(depth);
       out.push_back('}');
       break;
     }
@@ -284,11 +309,11 @@ class Parser {
         case 'r': s.push_back('\r'); break;
         case 't': s.push_back('\t'); break;
         case 'u': {
-          uint32_t cp;
+          uint32_t cp = 0;
           if (!hex4(cp)) return false;
           if (cp >= 0xD800 && cp < 0xDC00 && text_.substr(pos_, 2) == "\\u") {
             pos_ += 2;
-            uint32_t lo;
+            uint32_t lo = 0;
             if (!hex4(lo)) return false;
             if (lo >= 0xDC00 && lo < 0xE000) cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
           }

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "core/result.h"
@@ -29,40 +30,43 @@ class Json {
 
   Json() = default;  // null
   Json(std::nullptr_t) {}
-  Json(bool b) : type_(Type::Bool), bool_(b) {}
+  Json(bool b) : value_(b) {}
   template <class T, std::enable_if_t<std::is_arithmetic_v<T> && !std::is_same_v<T, bool>, int> = 0>
-  Json(T number) : type_(Type::Number), number_(static_cast<double>(number)) {}
-  Json(const char* s) : type_(Type::String), string_(s) {}
-  Json(std::string s) : type_(Type::String), string_(std::move(s)) {}
-  Json(Array a) : type_(Type::Array), array_(std::move(a)) {}
+  Json(T number) : value_(static_cast<double>(number)) {}
+  Json(const char* s) : value_(std::string(s)) {}
+  Json(std::string s) : value_(std::move(s)) {}
+  Json(Array a) : value_(std::move(a)) {}
 
-  static Json object() { Json j; j.type_ = Type::Object; return j; }
-  static Json array() { Json j; j.type_ = Type::Array; return j; }
+  static Json object() { Json j; j.value_ = Object(); return j; }
+  static Json array() { Json j; j.value_ = Array(); return j; }
   static Json number(double d) { return Json(d); }
   template <class It>
   static Json numbers(It begin, It end) {
     Json j = array();
-    for (; begin != end; ++begin) j.array_.emplace_back(static_cast<double>(*begin));
+    Array& a = std::get<Array>(j.value_);
+    for (; begin != end; ++begin) a.emplace_back(static_cast<double>(*begin));
     return j;
   }
 
-  Type type() const { return type_; }
-  bool isNull() const { return type_ == Type::Null; }
-  bool isBool() const { return type_ == Type::Bool; }
-  bool isNumber() const { return type_ == Type::Number; }
-  bool isString() const { return type_ == Type::String; }
-  bool isArray() const { return type_ == Type::Array; }
-  bool isObject() const { return type_ == Type::Object; }
+  Type type() const { return static_cast<Type>(value_.index()); }
+  bool isNull() const { return type() == Type::Null; }
+  bool isBool() const { return type() == Type::Bool; }
+  bool isNumber() const { return type() == Type::Number; }
+  bool isString() const { return type() == Type::String; }
+  bool isArray() const { return type() == Type::Array; }
+  bool isObject() const { return type() == Type::Object; }
 
-  bool asBool() const { return bool_; }
-  double asNumber() const { return number_; }
-  const std::string& asString() const { return string_; }
-  const Array& asArray() const { return array_; }
-  Array& asArray() { return array_; }
-  const Object& asObject() const { return object_; }
-  Object& asObject() { return object_; }
-  size_t size() const { return type_ == Type::Array ? array_.size() : object_.size(); }
-  const Json& operator[](size_t i) const { return array_[i]; }
+  // Typed access; a value of another type reads as false / 0 / empty.
+  bool asBool() const { return isBool() && std::get<bool>(value_); }
+  double asNumber() const { return isNumber() ? std::get<double>(value_) : 0.0; }
+  const std::string& asString() const;
+  const Array& asArray() const;
+  const Object& asObject() const;
+  // Mutable access turns a value of another type into an empty array / object.
+  Array& asArray();
+  Object& asObject();
+  size_t size() const { return isArray() ? asArray().size() : isObject() ? asObject().size() : 0; }
+  const Json& operator[](size_t i) const { return asArray()[i]; }
 
   // Object access.  find() returns nullptr when the key is absent.
   const Json* find(std::string_view key) const;
@@ -78,12 +82,9 @@ class Json {
 
  private:
   void dumpTo(std::string& out, int indent, int depth) const;
-  Type type_ = Type::Null;
-  bool bool_ = false;
-  double number_ = 0.0;
-  std::string string_;
-  Array array_;
-  Object object_;
+  // One alternative at a time keeps a node at 40 bytes: a contour stack of
+  // 500K points parses into ~1.5M nodes.  Order matches Type.
+  std::variant<std::nullptr_t, bool, double, std::string, Array, Object> value_;
 };
 
 // Parse JSON text.  On failure the message reads "line L, column C: problem".

@@ -180,7 +180,7 @@ TEST(ContourStackIo, RejectsBadLinks) {
             "links[0]: expected [section, from, to] with non-negative integers");
 }
 
-TEST(ContourStackIo, ValidatesALargeStackWellUnderASecond) {
+TEST(ContourStackIo, ValidatesALargeStack) {
   // 256 sections x 5 contours x 1000 points: one big wiggly outer contour with
   // three holes and one separate island.
   // The text is built here (9 significant digits) rather than by the writer,
@@ -211,20 +211,12 @@ TEST(ContourStackIo, ValidatesALargeStackWellUnderASecond) {
     sections += "]}";
   }
   const std::string text = stackText(sections);
-  // The first JSON tree of a process pays for paging in ~0.5 GB of fresh heap
-  // (json.h's node size), and the machine is shared: report the best of three.
-  double seconds = 1e9;
-  Result<ContourStack> r = Result<ContourStack>::fail("not run");
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r = parseContourStack(text);
-    seconds = std::min(seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
+  // Speed is measured by tools/bench/contour_io.py, not asserted here.
+  Result<ContourStack> r = parseContourStack(text);
   ASSERT_TRUE(r.isOk()) << r.message();
   EXPECT_EQ(r->sections.size(), 256u);
   EXPECT_EQ(r->sections[100].depth, (std::vector<int>{0, 1, 1, 1, 0}));
-  std::printf("parse + validate of 256 x 5 x 1000 points (%.1f MB): %.3f s\n", text.size() / 1e6, seconds);
-  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(r->sections[100].parent, (std::vector<int>{-1, 0, 0, 0, -1}));
 }
 
 }  // namespace
