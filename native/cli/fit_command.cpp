@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -19,7 +20,8 @@ namespace {
 
 const char* kFitSurfaceUsage =
     "usage: brainforest fit-surface --grid GRID.json (--smoothing S | --relative-smoothing S') --out SPLINE.json\n"
-    "Bicubic smoothing spline of a grid (Dierckx's regrid): knots are added until the least-squares\n"
+    "Bicubic smoothing spline of a grid (Dierckx's regrid; parsur for d > 1, periodic in u and/or v\n"
+    "with \"periodic_u\"/\"periodic_v\": true in GRID.json): knots are added until the least-squares\n"
     "spline has F <= S, then p is found with F(p) = S.  S' = S / A_R (thesis IV-C).\n";
 const char* kFitCurveUsage =
     "usage: brainforest fit-curve --points PTS.json [--periodic] (--smoothing S | --relative-smoothing S')\n"
@@ -132,6 +134,13 @@ int runFitSurface(const Argv& argv) {
   GridSurfaceFitOptions o;
   o.smoothing = *s;
   o.relativeSmoothing = relative;
+  // parsur's periodic options (docs/formats.md GRID.json).
+  for (auto [key, target] : {std::pair<const char*, bool*>{"periodic_u", &o.periodicU}, {"periodic_v", &o.periodicV}}) {
+    const Json* flag = json->find(key);
+    if (!flag) continue;
+    if (!flag->isBool()) return fail("fit-surface: " + at(path, std::string("key \"") + key + "\"", "expected true or false"));
+    *target = flag->asBool();
+  }
   auto fit = fitGridSurface(*u, *v, values, dim, o);
   if (!fit) return fail("fit-surface: " + path + ": " + fit.message());
   Json out = Json::object();
@@ -140,6 +149,8 @@ int runFitSurface(const Argv& argv) {
   out.set("degree", degree)
       .set("knots_u", Json::numbers(fit->knotsU.begin(), fit->knotsU.end()))
       .set("knots_v", Json::numbers(fit->knotsV.begin(), fit->knotsV.end()))
+      .set("periodic_u", fit->periodicU)
+      .set("periodic_v", fit->periodicV)
       .set("dim", fit->dim)
       .set("coefficients", Json::numbers(fit->coefficients.begin(), fit->coefficients.end()))
       .set("residual", fit->residual)

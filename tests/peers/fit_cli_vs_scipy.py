@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Peer test: `brainforest fit-surface` / `fit-curve` against Dierckx's FITPACK in
-Debian's scipy (RectBivariateSpline, splrep, splrep per=1).
+Debian's scipy (RectBivariateSpline, splrep, splrep per=1; the periodic parsur form,
+which scipy does not expose, through scipy's bisplev evaluation of our output).
 
 Usage: fit_cli_vs_scipy.py BRAINFOREST_BINARY [SCRATCH_DIR]
 Prints one row per case (knot difference, residual relative difference, value
@@ -86,6 +87,50 @@ def main():
             ok = kd <= 1e-9 * np.ptp(x) and fr <= 1e-6 and vd <= 1e-8
             failures += not ok
             print("%-34s %10d %12.3g %12.3g %12.3g %s" % ("%s S=%.4g" % (name, s), len(t), kd, fr, vd, "ok" if ok else "FAIL"))
+
+    def periodic_surface(name, u, v, P, pu, pv):
+        """parsur form (scipy has no parsur): our SPLINE.json evaluated by scipy's bisplev (FITPACK fpbisp)
+        must give back our F at the used grid lines and be continuous across the seams."""
+        nonlocal failures
+        area = float(np.sum(np.linalg.norm(np.cross(P[1:, :-1] - P[:-1, :-1], P[:-1, 1:] - P[:-1, :-1]), axis=-1)))
+        for rel in (0.0, 1e-8, 1e-6):
+            gpath, opath = os.path.join(scratch, "pgrid.json"), os.path.join(scratch, "psurf.json")
+            with open(gpath, "w") as fh:
+                json.dump({"u": u.tolist(), "v": v.tolist(), "values": P.tolist(), "periodic_u": pu,
+                           "periodic_v": pv}, fh)
+            run(binary, ["fit-surface", "--grid", gpath, "--relative-smoothing", repr(rel), "--out", opath])
+            ours = json.load(open(opath))
+            tu, tv = np.array(ours["knots_u"]), np.array(ours["knots_v"])
+            c = np.array(ours["coefficients"]).reshape(len(tu) - 4, len(tv) - 4, 3)
+            uu, vv = (u[:-1] if pu else u), (v[:-1] if pv else v)
+            vals = np.stack([interpolate.bisplev(uu, vv, (tu, tv, c[:, :, d].ravel(), 3, 3)) for d in range(3)], -1)
+            f = float(np.sum((vals - P[:len(uu), :len(vv)]) ** 2))
+            fr = abs(f - ours["residual"]) / max(ours["residual"], 1e-300) if rel > 0 else f
+            seam = 0.0
+            ends = lambda t: (t[3], t[-4] * (1 - 1e-15))
+            for d in range(3):
+                tck = (tu, tv, c[:, :, d].ravel(), 3, 3)
+                if pu:
+                    a, b = ends(tu)
+                    seam = max(seam, float(np.max(np.abs(interpolate.bisplev([a], v, tck) - interpolate.bisplev([b], v, tck)))))
+                if pv:
+                    a, b = ends(tv)
+                    seam = max(seam, float(np.max(np.abs(interpolate.bisplev(u, [a], tck) - interpolate.bisplev(u, [b], tck)))))
+            ok = ours["periodic_u"] == pu and ours["periodic_v"] == pv and fr <= (1e-8 if rel > 0 else 1e-20) and seam <= 1e-9
+            failures += not ok
+            print("%-34s %10s %12s %12.3g %12.3g %s" % ("%s S'=%g" % (name, rel), "%d,%d" % (len(tu), len(tv)), "-",
+                                                        fr, seam, "ok" if ok else "FAIL"))
+
+    print("%-34s %10s %12s %12s %12s" % ("parsur (periodic)", "knots", "", "F vs bisplev", "seam jump"))
+    u = np.linspace(0, 2 * np.pi, 41); v = np.linspace(0, 2 * np.pi, 29)
+    U, V = np.meshgrid(u, v, indexing="ij")
+    P = np.stack([(3 + np.cos(V)) * np.cos(U), (3 + np.cos(V)) * np.sin(U), np.sin(V)], -1)
+    P[-1, :] = P[0, :]; P[:, -1] = P[:, 0]
+    periodic_surface("torus (u, v periodic)", u, v, P, True, True)
+    v = np.linspace(0, 5, 15)
+    U, V = np.meshgrid(u, v, indexing="ij")
+    P = np.stack([2 * np.cos(U), 2 * np.sin(U), V + 0.01 * rng.standard_normal(U.shape)], -1); P[-1] = P[0]
+    periodic_surface("cylinder (u periodic)", u, v, P, True, False)
 
     x = np.sort(rng.uniform(0, 10, 150)); x[0], x[-1] = 0, 10
     curve("curve open", x, np.sin(x) + 0.05 * rng.standard_normal(150), 0)

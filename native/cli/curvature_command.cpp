@@ -1,0 +1,198 @@
+// `brainforest curvature`: the feature stage of thesis Chapter III on a
+// triangle mesh (shared/features/surface_features.h): principal curvatures
+// and directions (Hamann's osculating paraboloid), shape metrics,
+// extremality, topological regions and extremal points, written as CSV, PLY
+// with vertex properties, or a GIFTI metric file (docs/formats.md
+// "Curvature outputs").  A JSON summary goes to stdout, progress to stderr.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/progress_printer.h"
+#include "core/json.h"
+#include "features/surface_features.h"
+#include "io/file_io.h"
+#include "io/gifti_io.h"
+#include "io/mesh_reader.h"
+#include "io/ply_io.h"
+
+namespace bf::cli {
+namespace {
+
+const char* kCurvatureUsage =
+    "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii)\n"
+    "                             [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
+    "                             [--extremal-points POINTS.csv] [--quiet]\n"
+    "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
+    "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
+    "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
+    "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n";
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+enum class OutFormat { kCsv, kPly, kGifti, kUnknown };
+
+OutFormat outFormat(const std::string& path) {
+  if (endsWith(path, ".csv")) return OutFormat::kCsv;
+  if (endsWith(path, ".ply")) return OutFormat::kPly;
+  if (endsWith(path, ".func.gii") || endsWith(path, ".shape.gii")) return OutFormat::kGifti;
+  return OutFormat::kUnknown;
+}
+
+// The per-vertex outputs in file order (PLY properties, GIFTI maps).
+std::vector<io::NamedVertexArray> vertexArrays(const SurfaceFeatures& f) {
+  const auto& pc = f.curvatures;
+  const size_t n = pc.k1.size();
+  std::vector<io::NamedVertexArray> a = {
+      {"k1", pc.k1},
+      {"k2", pc.k2},
+      {"mean", f.metrics.mean},
+      {"gauss", f.metrics.gauss},
+      {"curvedness", f.metrics.curvedness},
+      {"shape_index", f.metrics.shapeIndex},
+      {"e_max", f.extremality.eMax},
+      {"e_min", f.extremality.eMin},
+      {"angle_deficit", f.angleDeficit},
+      {"region", std::vector<double>(f.regions.vertexType.begin(), f.regions.vertexType.end()), true},
+      {"region_id", std::vector<double>(f.regions.vertexRegion.begin(), f.regions.vertexRegion.end()), true},
+  };
+  const char* names[6] = {"d1x", "d1y", "d1z", "d2x", "d2y", "d2z"};
+  for (int c = 0; c < 6; ++c) {
+    io::NamedVertexArray d{names[c], std::vector<double>(n), false};
+    const auto& src = c < 3 ? pc.direction1 : pc.direction2;
+    for (size_t v = 0; v < n; ++v) d.values[v] = src[3 * v + c % 3];
+    a.push_back(std::move(d));
+  }
+  return a;
+}
+
+std::string csvTable(const TriangleMesh& mesh, const SurfaceFeatures& f) {
+  const auto& pc = f.curvatures;
+  std::string out = "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z\n";
+  out.reserve(out.size() + mesh.vertices.size() * 200);
+  char buf[512];
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const auto& p = mesh.vertices[v];
+    std::snprintf(buf, sizeof buf,
+                  "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", p.x(),
+                  p.y(), p.z(), pc.k1[v], pc.k2[v], f.metrics.mean[v], f.metrics.gauss[v], f.metrics.curvedness[v],
+                  f.metrics.shapeIndex[v], f.extremality.eMax[v], f.extremality.eMin[v],
+                  static_cast<int>(f.regions.vertexType[v]), pc.direction1[3 * v], pc.direction1[3 * v + 1],
+                  pc.direction1[3 * v + 2], pc.direction2[3 * v], pc.direction2[3 * v + 1], pc.direction2[3 * v + 2]);
+    out += buf;
+  }
+  return out;
+}
+
+std::string extremalCsv(const SurfaceFeatures& f) {
+  const auto& e = f.extremalPoints;
+  std::string out = "x,y,z,kind,vertex,region,curvature\n";
+  char buf[256];
+  for (size_t i = 0; i < e.vertex.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%s,%d,%d,%.9g\n", e.position[3 * i], e.position[3 * i + 1],
+                  e.position[3 * i + 2], e.kind[i] == static_cast<std::uint8_t>(ExtremalKind::kCrest) ? "crest" : "valley",
+                  e.vertex[i], e.region[i], e.curvature[i]);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
+
+int runCurvature(const Argv& argv) {
+  auto args = Args::parse(argv, {"mesh", "out", "rings", "radius", "flatness", "normals", "refine", "extremal-points"},
+                          {"help", "quiet"});
+  if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
+  if (args->has("help")) {
+    std::fputs(kCurvatureUsage, stdout);
+    return 0;
+  }
+  if (!args->positional().empty())
+    return fail("curvature: unexpected argument '" + args->positional().front() + "'\n" + kCurvatureUsage);
+  if (!args->has("mesh")) return fail(std::string("curvature: --mesh IN is required\n") + kCurvatureUsage);
+  if (!args->has("out")) return fail(std::string("curvature: --out OUT is required\n") + kCurvatureUsage);
+  const std::string meshPath = args->get("mesh"), outPath = args->get("out");
+  const OutFormat format = outFormat(outPath);
+  if (format == OutFormat::kUnknown)
+    return fail("curvature: --out " + outPath + ": unknown output format (expected .csv, .ply or .func.gii)");
+
+  SurfaceFeatureOptions options;
+  if (args->has("rings") && args->has("radius")) return fail("curvature: give --rings or --radius, not both");
+  if (args->has("rings")) {
+    auto rings = args->number("rings", 2);
+    if (!rings) return fail("curvature: " + rings.message());
+    if (*rings != std::floor(*rings) || *rings < 1 || *rings > 4)
+      return fail("curvature: --rings must be 1, 2, 3 or 4 (got " + args->get("rings") + ")");
+    options.curvature.neighbourhood.rings = static_cast<int>(*rings);
+  }
+  if (args->has("radius")) {
+    auto radius = args->number("radius", 0);
+    if (!radius) return fail("curvature: " + radius.message());
+    if (!(*radius > 0)) return fail("curvature: --radius must be > 0 mm (got " + args->get("radius") + ")");
+    options.curvature.neighbourhood.radius = *radius;
+  }
+  if (args->has("flatness")) {
+    auto flatness = args->number("flatness", 0);
+    if (!flatness) return fail("curvature: " + flatness.message());
+    if (!(*flatness > 0)) return fail("curvature: --flatness must be > 0 1/mm (got " + args->get("flatness") + ")");
+    options.regions.flatness = *flatness;
+  }
+  const std::string normals = args->get("normals", "angle");
+  if (normals == "angle") options.curvature.normalWeighting = NormalWeighting::kAngle;
+  else if (normals == "area") options.curvature.normalWeighting = NormalWeighting::kArea;
+  else return fail("curvature: --normals must be angle or area (got '" + normals + "')");
+  const std::string refine = args->get("refine", "graph");
+  if (refine == "graph") options.curvature.normalRefinement = NormalRefinement::kGraph;
+  else if (refine == "refit") options.curvature.normalRefinement = NormalRefinement::kRefit;
+  else if (refine == "none") options.curvature.normalRefinement = NormalRefinement::kNone;
+  else return fail("curvature: --refine must be graph, refit or none (got '" + refine + "')");
+
+  const auto start = std::chrono::steady_clock::now();
+  auto mesh = io::readMesh(meshPath);
+  if (!mesh) return fail("curvature: " + mesh.message());
+  ProgressPrinter printer("curvature", args->has("quiet"));
+  auto features = surfaceFeatures(*mesh, options, printer.progress());
+  if (!features) return fail("curvature: " + meshPath + ": " + features.message());
+
+  Status written;
+  if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features));
+  else if (format == OutFormat::kPly) written = io::writePlyWithVertexData(outPath, *mesh, vertexArrays(*features));
+  else written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
+  if (!written) return fail("curvature: " + written.message());
+  if (args->has("extremal-points"))
+    if (Status s = io::writeFileAtomic(args->get("extremal-points"), extremalCsv(*features)); !s)
+      return fail("curvature: " + s.message());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto& r = features->regions;
+  int counts[4] = {0, 0, 0, 0};
+  for (std::uint8_t t : r.regionType) ++counts[t & 3];
+  int crests = 0;
+  for (std::uint8_t k : features->extremalPoints.kind) crests += k == static_cast<std::uint8_t>(ExtremalKind::kCrest);
+  int grown = 0;
+  for (std::uint8_t fl : features->curvatures.flags) grown += (fl & kCurvatureGrownNeighbourhood) != 0;
+  Json regions = Json::object();
+  regions.set("protrusion", counts[1]).set("depression", counts[2]).set("saddle", counts[3]).set("plain", counts[0]);
+  Json summary = Json::object();
+  summary.set("command", "curvature")
+      .set("mesh", meshPath)
+      .set("out", outPath)
+      .set("vertices", mesh->vertices.size())
+      .set("triangles", mesh->triangles.size())
+      .set("flatness", r.flatness)
+      .set("regions", regions)
+      .set("crest_points", crests)
+      .set("valley_points", static_cast<int>(features->extremalPoints.kind.size()) - crests)
+      .set("grown_neighbourhoods", grown)
+      .set("time_s", std::round(seconds * 1000) / 1000);
+  std::printf("%s\n", summary.dump().c_str());
+  return 0;
+}
+
+}  // namespace bf::cli

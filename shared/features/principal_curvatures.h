@@ -1,0 +1,80 @@
+// Per-vertex principal curvatures and directions of a triangle mesh by
+// Hamann's osculating paraboloid (B. Hamann 1993, "Curvature approximation for
+// triangulated surfaces", Computing Suppl. 8; thesis Chapter III-B).
+//
+// At each vertex p with unit normal n and an orthonormal tangent frame
+// (b1, b2), the neighbours y_j give u_j = (y_j - p).b1, v_j = (y_j - p).b2,
+// d_j = (y_j - p).n, and a least-squares fit of
+//     d = 1/2 (c20 u^2 + 2 c11 uv + c02 v^2)
+// whose coefficient matrix C = [[c20, c11], [c11, c02]] has the principal
+// curvatures and directions as eigen-pairs.
+//
+// Normal refinement (default kGraph): the vertex normal from the faces is off
+// by O(h) on irregular meshes, and a tilted frame leaks the slope into the
+// quadratic coefficients when the neighbours are not symmetric about p.  So the
+// fit first includes the linear terms, d = a u + b v + (quadratic), and the
+// curvatures are those of the fitted graph with its slope: shape operator
+// I^-1 II with I = [[1 + a^2, ab], [ab, 1 + b^2]], II = C / sqrt(1 + a^2 + b^2),
+// evaluated in an orthonormal basis of the graph's tangent plane; the graph's
+// normal replaces n.  kRefit instead rotates the frame to the graph's normal and
+// fits the pure quadratic again; kNone is Hamann's fit as printed.  Measured
+// errors of the three: tests/native/test_features_curvature.cpp.
+//
+// Sign convention: curvatures are measured against the outward normal
+// (counter-clockwise triangles) with k > 0 where the surface bends away from
+// the normal, i.e. k = eigenvalues of -C.  A protrusion (gyral crown, a sphere
+// seen from outside) has k1, k2 > 0; a depression (sulcal fundus) k1, k2 < 0.
+// The thesis's Table 1 measures the opposite way (t'.n, concave positive):
+// thesis kappa = -k.  FreeSurfer's ?h.curv (positive in sulci) has the sign of
+// -(k1 + k2) / 2; Connectome Workbench's HCP convention has our sign.
+//
+// Robustness: neighbourhoods smaller than 5 vertices grow (vertex_neighbourhood.h);
+// the normal equations carry a tiny ridge, so collinear or coincident
+// neighbours give 0 curvature in the unobserved direction instead of a
+// singular solve; a vertex with no usable neighbour gets k1 = k2 = 0 and the
+// face normal frame.  No output is ever NaN (flags say what happened).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/result.h"
+#include "features/vertex_neighbourhood.h"
+#include "features/vertex_normals.h"
+#include "surfaces/mesh_adjacency.h"
+#include "surfaces/triangle_mesh.h"
+
+namespace bf {
+
+enum class NormalRefinement { kNone, kGraph, kRefit };
+
+struct CurvatureOptions {
+  NeighbourhoodOptions neighbourhood;  // default 2 rings
+  NormalWeighting normalWeighting = NormalWeighting::kAngle;
+  NormalRefinement normalRefinement = NormalRefinement::kGraph;
+};
+
+// Per-vertex flags (bit set).
+constexpr std::uint8_t kCurvatureGrownNeighbourhood = 1;  // fewer than minNeighbours: rings added
+constexpr std::uint8_t kCurvatureRankDeficient = 2;       // neighbours did not span the fit; ridge decided
+constexpr std::uint8_t kCurvatureNoFit = 4;               // no usable neighbour: k1 = k2 = 0
+constexpr std::uint8_t kCurvatureNormalFallback = 8;      // no incident face with area: normal (0, 0, 1)
+
+struct PrincipalCurvatures {
+  std::vector<double> k1, k2;        // #V, 1/mm, k1 >= k2
+  std::vector<double> direction1;    // 3 #V, unit tangent direction of k1 (sign arbitrary)
+  std::vector<double> direction2;    // 3 #V, unit, = normal x direction1
+  std::vector<double> normal;        // 3 #V, unit normal of the fit's frame (refined unless kNone)
+  std::vector<int> neighbourCount;   // #V, neighbours used in the fit
+  std::vector<std::uint8_t> flags;   // #V, kCurvature* bits
+};
+
+// Fails only on invalid options (rings outside 1..4, negative or non-finite
+// radius, minNeighbours < 3).  The mesh must be valid (validateTriangleMesh).
+Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
+                                                const CurvatureOptions& options = {}, Progress progress = {});
+
+// The option check alone, shared with callers that validate before heavy work.
+Status validateNeighbourhoodOptions(const NeighbourhoodOptions& options);
+
+}  // namespace bf

@@ -1,0 +1,180 @@
+// `brainforest curvature` (native/cli/curvature_command.cpp): outputs in each
+// format checked against the analytic sphere, Connectome Workbench as a peer
+// reader of the GIFTI output (when wb_command is installed), and one test per
+// kind of bad input checking its message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "cli_runner.h"
+#include "feature_meshes.h"
+#include "io/obj_io.h"
+#include "io/ply_io.h"
+
+namespace {
+
+using namespace bf;
+using bf::test::runCli;
+using bf::test::scratchDir;
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// The sphere as an ASCII GIFTI surface, written independently of our code.
+void writeAsciiGiftiSurface(const std::filesystem::path& p, const TriangleMesh& m) {
+  std::ofstream o(p);
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<GIFTI Version=\"1.0\" NumberOfDataArrays=\"2\">\n"
+    << "<DataArray Intent=\"NIFTI_INTENT_POINTSET\" DataType=\"NIFTI_TYPE_FLOAT32\" ArrayIndexingOrder=\"RowMajorOrder\" "
+       "Dimensionality=\"2\" Dim0=\"" << m.vertices.size() << "\" Dim1=\"3\" Encoding=\"ASCII\" Endian=\"LittleEndian\" "
+       "ExternalFileName=\"\" ExternalFileOffset=\"\">\n<Data>";
+  o.precision(9);
+  for (const auto& v : m.vertices) o << v.x() << " " << v.y() << " " << v.z() << "\n";
+  o << "</Data>\n</DataArray>\n<DataArray Intent=\"NIFTI_INTENT_TRIANGLE\" DataType=\"NIFTI_TYPE_INT32\" "
+       "ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"2\" Dim0=\"" << m.triangles.size()
+    << "\" Dim1=\"3\" Encoding=\"ASCII\" Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\">\n<Data>";
+  for (const auto& t : m.triangles) o << t[0] << " " << t[1] << " " << t[2] << "\n";
+  o << "</Data>\n</DataArray>\n</GIFTI>\n";
+}
+
+std::vector<std::vector<double>> csvRows(const std::string& text, std::string& header) {
+  std::istringstream in(text);
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(FeatureCli, CsvHasTheHeaderAndTheSphereCurvatures) {
+  const auto dir = scratchDir("feature_cli_csv");
+  const test::TestSurface s = test::sphereSurface(10, 24);
+  ASSERT_TRUE(io::writeObjMesh((dir / "sphere.obj").string(), s.mesh));
+  auto r = runCli("curvature --mesh " + q(dir / "sphere.obj") + " --rings 2 --out " + q(dir / "c.csv") +
+                      " --extremal-points " + q(dir / "p.csv"),
+                  dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"command\":\"curvature\""), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("[curvature] principal curvatures"), std::string::npos) << r.err;  // progress on stderr
+  std::string header;
+  const auto rows = csvRows(test::slurp(dir / "c.csv"), header);
+  EXPECT_EQ(header, "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z");
+  ASSERT_EQ(rows.size(), s.mesh.vertices.size());
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 18u);
+    EXPECT_GE(row[3], row[4]);                          // k1 >= k2
+    EXPECT_NEAR(row[3], 0.1, 0.005);                    // 1/R, 1/mm
+    EXPECT_NEAR(row[5], 0.5 * (row[3] + row[4]), 1e-8);
+    EXPECT_NEAR(row[7], std::sqrt(0.5 * (row[3] * row[3] + row[4] * row[4])), 1e-8);
+    EXPECT_GT(row[8], 0.9);                             // cap
+    EXPECT_EQ(row[11], 1.0);                            // protrusion
+    const Eigen::Vector3d p(row[0], row[1], row[2]), d1(row[12], row[13], row[14]), d2(row[15], row[16], row[17]);
+    EXPECT_NEAR(d1.norm(), 1.0, 1e-6);
+    EXPECT_NEAR(d2.norm(), 1.0, 1e-6);
+    EXPECT_NEAR(d1.dot(d2), 0.0, 1e-6);
+    EXPECT_NEAR(d1.dot(p.normalized()), 0.0, 0.02);    // tangent
+  }
+  EXPECT_EQ(test::slurp(dir / "p.csv").rfind("x,y,z,kind,vertex,region,curvature\n", 0), 0u);
+}
+
+TEST(FeatureCli, PlyOutputCarriesVertexProperties) {
+  const auto dir = scratchDir("feature_cli_ply");
+  const test::TestSurface s = test::torusSurface(10, 3, 60, 20);
+  ASSERT_TRUE(io::writeObjMesh((dir / "torus.obj").string(), s.mesh));
+  auto r = runCli("curvature --quiet --mesh " + q(dir / "torus.obj") + " --radius 1.5 --out " + q(dir / "t.ply"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const std::string bytes = test::slurp(dir / "t.ply");
+  for (const char* p : {"property float k1\n", "property float shape_index\n", "property int region\n",
+                        "property int region_id\n", "property float d2z\n"})
+    EXPECT_NE(bytes.find(p), std::string::npos) << p;
+  auto back = io::readPly((dir / "t.ply").string());
+  ASSERT_TRUE(back) << back.message();
+  EXPECT_EQ(back->vertices.size(), s.mesh.vertices.size());
+  EXPECT_EQ(back->triangles, s.mesh.triangles);
+}
+
+// Workbench opens the metric file, names its maps and reads the values; its own
+// curvature of the same surface has our sign (its mean is biased low on
+// irregular meshes, data.md: ~9 % on a sphere).
+TEST(FeatureCli, WorkbenchReadsTheGiftiMetrics) {
+  if (std::system("command -v wb_command > /dev/null 2>&1") != 0) GTEST_SKIP() << "wb_command not installed";
+  const auto dir = scratchDir("feature_cli_gifti");
+  const test::TestSurface s = test::sphereSurface(10, 24);
+  writeAsciiGiftiSurface(dir / "s.surf.gii", s.mesh);
+  auto r = runCli("curvature --mesh " + q(dir / "s.surf.gii") + " --out " + q(dir / "s.func.gii"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto info = runCli("--version", dir);  // (keeps runCli's capture files fresh)
+  const std::string infoCmd = "wb_command -file-information " + q(dir / "s.func.gii") + " > " + q(dir / "info.txt") + " 2>&1";
+  ASSERT_EQ(std::system(infoCmd.c_str()), 0) << test::slurp(dir / "info.txt");
+  const std::string infoText = test::slurp(dir / "info.txt");
+  for (const char* name : {"k1", "k2", "mean", "gauss", "curvedness", "shape_index", "e_max", "region", "d1x"})
+    EXPECT_NE(infoText.find(std::string(" ") + name), std::string::npos) << name << "\n" << infoText;
+  const std::string statsCmd = "wb_command -metric-stats " + q(dir / "s.func.gii") + " -reduce MEAN -column k1 > " +
+                               q(dir / "k1.txt") + " 2>&1";
+  ASSERT_EQ(std::system(statsCmd.c_str()), 0) << test::slurp(dir / "k1.txt");
+  EXPECT_NEAR(std::stod(test::slurp(dir / "k1.txt")), 0.1, 0.002);
+  const std::string wbCmd = "wb_command -surface-curvature " + q(dir / "s.surf.gii") + " -mean " + q(dir / "wb.func.gii") +
+                            " > /dev/null 2>&1 && wb_command -metric-stats " + q(dir / "wb.func.gii") +
+                            " -reduce MEAN > " + q(dir / "wb.txt") + " 2>&1";
+  ASSERT_EQ(std::system(wbCmd.c_str()), 0) << test::slurp(dir / "wb.txt");
+  const double wbMean = std::stod(test::slurp(dir / "wb.txt"));
+  EXPECT_GT(wbMean, 0.08);
+  EXPECT_LT(wbMean, 0.11);
+  (void)info;
+}
+
+struct BadCase {
+  std::string args, message;
+};
+
+TEST(FeatureCli, BadInputsGiveOneClearLineAndExitOne) {
+  const auto dir = scratchDir("feature_cli_bad");
+  const test::TestSurface s = test::sphereSurface(5, 6);
+  ASSERT_TRUE(io::writeObjMesh((dir / "ok.obj").string(), s.mesh));
+  std::ofstream(dir / "broken.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                       "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n";
+  std::ofstream(dir / "empty.obj") << "v 0 0 0\n";
+  const std::string ok = q(dir / "ok.obj"), out = q(dir / "out.csv");
+  const std::vector<BadCase> cases = {
+      {"curvature --out " + out, "curvature: --mesh IN is required"},
+      {"curvature --mesh " + ok, "curvature: --out OUT is required"},
+      {"curvature --mesh " + q(dir / "none.ply") + " --out " + out, "none.ply: cannot open"},
+      {"curvature --mesh " + q(dir / "broken.ply") + " --out " + out,
+       "broken.ply: line 13: face 0: vertex index 5 out of range (3 vertices)"},
+      {"curvature --mesh " + q(dir / "empty.obj") + " --out " + out, "empty.obj: no faces"},
+      {"curvature --mesh " + ok + " --out " + q(dir / "out.txt"), "unknown output format (expected .csv, .ply or .func.gii)"},
+      {"curvature --mesh " + ok + " --out " + out + " --rings 7", "--rings must be 1, 2, 3 or 4 (got 7)"},
+      {"curvature --mesh " + ok + " --out " + out + " --rings 1.5", "--rings must be 1, 2, 3 or 4 (got 1.5)"},
+      {"curvature --mesh " + ok + " --out " + out + " --rings two", "option --rings: 'two' is not a number"},
+      {"curvature --mesh " + ok + " --out " + out + " --rings 2 --radius 1", "give --rings or --radius, not both"},
+      {"curvature --mesh " + ok + " --out " + out + " --radius -1", "--radius must be > 0 mm (got -1)"},
+      {"curvature --mesh " + ok + " --out " + out + " --flatness 0", "--flatness must be > 0"},
+      {"curvature --mesh " + ok + " --out " + out + " --normals mean", "--normals must be angle or area (got 'mean')"},
+      {"curvature --mesh " + ok + " --out " + out + " --refine yes", "--refine must be graph, refit or none (got 'yes')"},
+      {"curvature --mesh " + ok + " --out " + out + " --ring 2", "unknown option --ring"},
+      {"curvature --mesh " + ok + " --out " + q(dir / "no/such/dir/out.csv"), "out.csv: cannot write"},
+  };
+  for (const auto& c : cases) {
+    auto r = runCli(c.args, dir);
+    EXPECT_EQ(r.code, 1) << c.args;
+    // Progress lines may precede it and the usage follow it: one error line.
+    std::istringstream lines(r.err);
+    int errorLines = 0;
+    std::string error;
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("brainforest: ", 0) == 0) ++errorLines, error = line;
+    EXPECT_EQ(errorLines, 1) << r.err;
+    EXPECT_EQ(error.rfind("brainforest: curvature: ", 0), 0u) << r.err;
+    EXPECT_NE(error.find(c.message), std::string::npos) << "expected: " << c.message << "\ngot: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << c.args;
+  }
+}
+
+}  // namespace
