@@ -1,17 +1,21 @@
 #!/usr/bin/python3
-"""Benchmark: smoothing tensor spline of a 200 x 200 grid with d = 3 at S' = 1.
+"""Benchmark: smoothing tensor spline of a 200 x 200 grid with d = 3 at S' = 1 (S = A_R).
 
-Ours: `brainforest fit-surface --relative-smoothing 1` (whole command, JSON reading
-and writing included).  Peer: scipy.interpolate.RectBivariateSpline (FITPACK regrid)
-once per coordinate with S/3 each, in-process.  Median of several runs; peak memory
-from /usr/bin/time -v.  Usage: splines.py BRAINFOREST_BINARY [RUNS]
+Rows of the table, all timed in this one invocation on the same data:
+  * core fit: tools/bench/spline_fit_bench (bf::fitGridSurface, the 3 coordinates jointly on common
+    knots, FITPACK parsur's parametric form) repeated RUNS times in one process: no process start, no JSON;
+  * scipy: scipy.interpolate.RectBivariateSpline (FITPACK regrid) once per coordinate with S/3 each,
+    in this interpreter;
+  * whole command: `brainforest fit-surface --relative-smoothing 1` (process start, JSON in and out).
+Times are medians of RUNS; memory is the peak resident memory the fits add to the loaded data (the
+kernel's high-water mark reset through /proc/self/clear_refs, for both ours and scipy), and for the
+whole command the process's peak (GNU time).  The machine is shared: compare ratios, not absolute times.
 
-To add another implementation (e.g. the WASM build under Node), call
-measure_command([...command line...], runs) and add_row(...) like the native row.
+usage: tools/bench/splines.py [--runs N] [--bench PATH] [--brainforest PATH] [--grid N]
 """
+import argparse
 import json
 import os
-import re
 import statistics
 import subprocess
 import sys
@@ -21,19 +25,35 @@ import time
 import numpy as np
 from scipy import interpolate
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-def measure_command(cmd, runs):
-    """Median wall time (s) and peak resident memory (MiB) of a command line."""
-    times, peaks = [], []
-    for _ in range(runs):
+
+def status_kib(key):
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(key):
+                return int(line.split()[1])
+    return 0
+
+
+def reset_peak():
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def timed_command(cmd):
+    """Wall seconds and peak RSS (MiB, GNU time) of one command line."""
+    with tempfile.NamedTemporaryFile("r", suffix=".time") as t:
         t0 = time.perf_counter()
-        r = subprocess.run(["/usr/bin/time", "-v"] + cmd, capture_output=True, text=True)
-        times.append(time.perf_counter() - t0)
+        r = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", t.name] + cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
         if r.returncode != 0:
-            raise RuntimeError(" ".join(cmd) + ": " + r.stderr[-500:])
-        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", r.stderr)
-        peaks.append(int(m.group(1)) / 1024.0 if m else float("nan"))
-    return statistics.median(times), max(peaks)
+            sys.exit("failed: " + " ".join(cmd) + "\n" + r.stderr[-500:])
+        return wall, int(t.read().split()[-1]) / 1024.0
 
 
 def grid_data(n=200):
@@ -53,41 +73,65 @@ def area(P):
     return float(np.sum(np.linalg.norm(np.cross(a, b), axis=-1)))
 
 
+def scipy_fits(u, v, P, s, runs):
+    """Median time of the three per-coordinate regrid fits, their peak extra memory (MiB), the fits."""
+    coords = [np.ascontiguousarray(P[:, :, d]) for d in range(3)]
+    base = status_kib("VmRSS:")
+    ok = reset_peak()
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        fits = [interpolate.RectBivariateSpline(u, v, c, s=s / 3) for c in coords]
+        times.append(time.perf_counter() - t0)
+    extra = (status_kib("VmHWM:") - base) / 1024.0 if ok else float("nan")
+    return statistics.median(times), extra, fits
+
+
 def main():
-    if len(sys.argv) < 2:
-        sys.stderr.write(__doc__)
-        return 2
-    binary = sys.argv[1]
-    runs = int(sys.argv[2]) if len(sys.argv) > 2 else 5
-    u, v, P = grid_data()
-    s = 1.0 * area(P)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--runs", type=int, default=11)
+    ap.add_argument("--grid", type=int, default=200, help="grid lines per direction")
+    ap.add_argument("--bench", default=os.path.join(ROOT, "build/native/tools/bench/spline_fit_bench"))
+    ap.add_argument("--brainforest", default=os.path.join(ROOT, "build/native/native/brainforest"),
+                    help="also time the whole command (skipped when not built)")
+    a = ap.parse_args()
+    if not os.access(a.bench, os.X_OK):
+        sys.exit(f"{a.bench}: not built (cmake --build BUILD --target spline_fit_bench)")
+    u, v, P = grid_data(a.grid)
+    s = area(P)  # S' = 1
     scratch = tempfile.mkdtemp(prefix="bf-bench-splines-")
     gpath, opath = os.path.join(scratch, "grid.json"), os.path.join(scratch, "spline.json")
     with open(gpath, "w") as f:
         json.dump({"u": u.tolist(), "v": v.tolist(), "values": P.tolist()}, f)
-    ours_t, ours_mem = measure_command([binary, "fit-surface", "--grid", gpath, "--relative-smoothing", "1",
-                                        "--out", opath], runs)
-    ours = json.load(open(opath))
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        fits = [interpolate.RectBivariateSpline(u, v, P[:, :, d], s=s / 3) for d in range(3)]
-        times.append(time.perf_counter() - t0)
-    scipy_t = statistics.median(times)
-    # Peak memory of the same scipy work in a fresh interpreter.
-    code = ("import numpy as np,json;from scipy import interpolate as I;d=json.load(open(%r));"
-            "P=np.array(d['values']);u=np.array(d['u']);v=np.array(d['v']);"
-            "[I.RectBivariateSpline(u,v,P[:,:,k],s=%r) for k in range(3)]") % (gpath, s / 3)
-    _t, scipy_mem = measure_command(["/usr/bin/python3", "-c", code], 1)
-    print("200 x 200 grid, d = 3, S' = 1 (S = %.6g); median of %d runs" % (s, runs))
-    print("%-44s %10s %12s %s" % ("implementation", "time (s)", "peak (MiB)", "knots"))
-    print("%-44s %10.3f %12.1f %d x %d" % ("brainforest fit-surface (with JSON I/O)", ours_t, ours_mem,
-                                           len(ours["knots_u"]), len(ours["knots_v"])))
-    tu, tv = fits[2].get_knots()
-    print("%-44s %10.3f %12.1f %d x %d (z)" % ("scipy RectBivariateSpline x 3 coordinates", scipy_t, scipy_mem,
-                                              len(tu), len(tv)))
-    print("ratio ours / scipy: %.2f (note: ours fits the 3 coordinates jointly on common knots and"
-          " includes process start and JSON I/O; scipy's memory includes the interpreter)" % (ours_t / scipy_t))
+
+    r = subprocess.run([a.bench, gpath, "--relative-smoothing", "1", "--runs", str(a.runs)], capture_output=True,
+                       text=True)
+    if r.returncode != 0:
+        sys.exit("failed: " + a.bench + "\n" + r.stderr)
+    core = json.loads(r.stdout)
+    scipy_t, scipy_mem, fits = scipy_fits(u, v, P, s, a.runs)
+    cli = None
+    if os.access(a.brainforest, os.X_OK):
+        runs = [timed_command([a.brainforest, "fit-surface", "--grid", gpath, "--relative-smoothing", "1",
+                               "--out", opath]) for _ in range(max(1, a.runs // 2))]
+        cli = (statistics.median(t for t, _ in runs), max(m for _, m in runs), json.load(open(opath)))
+
+    mem = core["fit_peak_extra_mib"]
+    print(f"{a.grid} x {a.grid} grid, d = 3, S' = 1 (S = {s:.6g}); median of {a.runs} runs, {os.cpu_count()} cores")
+    print(f"{'implementation':<46} {'time ms':>9} {'peak MiB':>9} {'/ scipy':>8}  knots (u x v), F")
+    print(f"{'brainforest core fit (joint, in-process)':<46} {1e3 * core['median_s']:9.2f} "
+          f"{(f'{mem:.2f}' if mem is not None else '-'):>9} {core['median_s'] / scipy_t:8.2f}  "
+          f"{int(core['knots_u'])} x {int(core['knots_v'])}, {core['residual']:.6g}")
+    knots = " ".join(f"{len(f.get_knots()[0])}x{len(f.get_knots()[1])}" for f in fits)
+    fsum = sum(f.get_residual() for f in fits)
+    print(f"{'scipy RectBivariateSpline x 3 coordinates':<46} {1e3 * scipy_t:9.2f} {scipy_mem:9.2f} {1.0:8.2f}  "
+          f"{knots}, {fsum:.6g}")
+    if cli:
+        t, m, out = cli
+        print(f"{'brainforest fit-surface (process + JSON I/O)':<46} {1e3 * t:9.2f} {m:9.1f} {t / scipy_t:8.2f}  "
+              f"{len(out['knots_u'])} x {len(out['knots_v'])}, {out['residual']:.6g}")
+    print("peak MiB: memory the fits add to the loaded data (whole command: the process's peak RSS).")
+    print("ours fits the 3 coordinates jointly (one F summed over them); scipy fits each with S/3.")
     return 0
 
 

@@ -1,0 +1,5 @@
+# Benchmarks of the core algorithms without process start or file formats
+# (driven by the scripts beside them, e.g. splines.py).  Native only.
+add_executable(spline_fit_bench ${CMAKE_CURRENT_SOURCE_DIR}/spline_fit_bench.cpp)
+target_link_libraries(spline_fit_bench PRIVATE bf_native)
+target_compile_options(spline_fit_bench PRIVATE -Wall -Wextra -Wno-unused-parameter)
