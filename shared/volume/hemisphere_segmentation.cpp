@@ -15,6 +15,7 @@
 #include "volume/slice_hole_fill.h"
 #include "volume/tissue_mixture.h"
 #include "volume/topology_preserving_growth.h"
+#include "volume/ventricle_fill.h"
 
 namespace bf {
 namespace {
@@ -122,8 +123,19 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
       }
   lap("atlas_s");
 
+  // Fluid the brain encloses slice by slice (ventricles, some cisterns) joins
+  // the partition so that each pocket is given the side of the tissue around it.
+  progress.report("enclosed fluid", 0.0);
+  // One orientation suffices: which pockets are ventricles is decided by
+  // their lining below, and a ventricle may open to the cisterns in two.
+  MaskVolume enclosedFluid = sliceHoles(brain, 1);
+  MaskVolume partitionDomain = brain;
+  for (size_t s = 0; s < brain.size(); ++s) partitionDomain.data[s] |= enclosedFluid.data[s];
+  lap("enclosed_fluid_s");
+
   progress.report("voronoi", 0.0);
-  VoronoiPartition voronoi = geodesicVoronoi(seeds, brain);
+  VoronoiPartition voronoi = geodesicVoronoi(seeds, partitionDomain);
+  partitionDomain = MaskVolume();
   seeds = LabelVolume();
   auto regionAt = [&](size_t s) {
     int32_t l = voronoi.label.data[s];
@@ -156,6 +168,8 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   LabelVolume nearest = crop(voronoi.label, lo, dims);
   LabelVolume direct = crop(atlasOnGrid, lo, dims);
   Volume<uint16_t> steps = crop(voronoi.steps, lo, dims);
+  MaskVolume fluid = crop(enclosedFluid, lo, dims);
+  enclosedFluid = MaskVolume();
   voronoi = VoronoiPartition();
   atlasOnGrid = LabelVolume();
   MaskVolume hemisphere = t.like<uint8_t>(0);
@@ -198,13 +212,21 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
     bool deepGrey = direct.data[s] && groupOf(direct.data[s]) == 7;
     whiteCore.data[s] = (t.data[s] >= greyWhite || deepGrey) ? 1 : 0;
   }
+  // Ventricles: this hemisphere's enclosed fluid nearest to white matter, and
+  // anything the white matter itself encloses slice-wise.
   progress.report("ventricle fill", 0.0);
+  MaskVolume tissue = t.like<uint8_t>(0);
+  for (size_t s = 0; s < t.size(); ++s) {
+    tissue.data[s] = t.data[s] > 0 ? 1 : 0;
+    fluid.data[s] = (fluid.data[s] && regionOfIndex.count(nearest.data[s]) && regionOfIndex[nearest.data[s]] == hemi) ? 1 : 0;
+  }
+  MaskVolume ventricles = ventriclesNearestToWhite(fluid, whiteCore, tissue);
   MaskVolume holes = sliceHoles(whiteCore, 2);
   MaskVolume whiteCandidates = whiteCore;
   int64_t filledVoxels = 0;
   for (size_t s = 0; s < t.size(); ++s)
-    if (holes.data[s]) { whiteCandidates.data[s] = 1; ++filledVoxels; }
-  holes = MaskVolume();
+    if ((holes.data[s] || ventricles.data[s]) && !whiteCore.data[s]) { whiteCandidates.data[s] = 1; ++filledVoxels; }
+  holes = ventricles = fluid = tissue = MaskVolume();
   lap("candidates_s");
 
   // Priority: brightest first, so topological cuts fall on the darkest,
@@ -350,6 +372,8 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   white_j.set("candidates", whiteGrowth->candidates + whiteGrowth->seedVoxels);
   white_j.set("rejected_for_topology", whiteGrowth->rejected);
   white_j.set("ventricle_fill_voxels", filledVoxels);
+  white_j.set("ventricle_fill_ml", filledVoxels * voxelVolume / 1000.0);
+
   white_j.set("naive_threshold", topologyJson(naiveWhite, voxelVolume));
   report.set("white", white_j);
   Json pial_j = topologyJson(pialTopology, voxelVolume);

@@ -13,6 +13,7 @@
 #include "volume/resample_labels.h"
 #include "volume/slice_hole_fill.h"
 #include "volume/tissue_mixture.h"
+#include "volume/ventricle_fill.h"
 
 namespace bf {
 namespace {
@@ -122,6 +123,39 @@ TEST(GeodesicVoronoi, LabelsFollowPathsInsideTheDomain) {
   EXPECT_EQ(v.label.at(16, 0, 0), 9);
   EXPECT_EQ(v.steps.at(10, 0, 0), 20);
   EXPECT_EQ(v.label.at(5, 5, 0), 0);  // outside the domain
+}
+
+TEST(VentricleFill, FluidLinedByWhiteIsKeptFluidLinedByCortexIsNot) {
+  // A block: left half white, right half grey (cortex, 4 mm thick above the
+  // white floor).  A "ventricle" cavity in the white with a 0.5 mm partial-
+  // volume rim that reads as grey, and a "sulcus" slit cut into the grey.
+  Eigen::Matrix4d a = Eigen::Matrix4d::Identity();
+  a.diagonal().head<3>().setConstant(0.5);
+  MaskVolume white({60, 30, 30}, a, 0), tissue({60, 30, 30}, a, 1), pockets({60, 30, 30}, a, 0);
+  for (int k = 0; k < 30; ++k)
+    for (int j = 0; j < 30; ++j)
+      for (int i = 0; i < 60; ++i) {
+        Eigen::Vector3d p = white.worldOf(i, j, k);
+        bool isWhite = p.x() < 15;
+        double dv = (p - Eigen::Vector3d(7, 7, 7)).norm();
+        bool ventricle = dv < 3, rim = dv >= 3 && dv < 3.5;
+        bool sulcus = p.x() > 22 && p.x() < 23 && p.z() > 3;
+        if (ventricle || sulcus) {
+          tissue.at(i, j, k) = 0;
+          pockets.at(i, j, k) = 1;
+        }
+        white.at(i, j, k) = isWhite && !ventricle && !rim ? 1 : 0;
+      }
+  MaskVolume v = ventriclesNearestToWhite(pockets, white, tissue);
+  Eigen::Vector3d vc = v.voxelOf(Eigen::Vector3d(7, 7, 7)), sc = v.voxelOf(Eigen::Vector3d(22.5, 7, 10));
+  EXPECT_EQ(v.at(std::lround(vc.x()), std::lround(vc.y()), std::lround(vc.z())), 1);
+  EXPECT_EQ(v.at(std::lround(sc.x()), std::lround(sc.y()), std::lround(sc.z())), 0);
+  int64_t kept = 0, ventricleVoxels = 0;
+  for (size_t s = 0; s < v.size(); ++s) kept += v.data[s];
+  for (int k = 0; k < 30; ++k)
+    for (int j = 0; j < 30; ++j)
+      for (int i = 0; i < 60; ++i) ventricleVoxels += (v.worldOf(i, j, k) - Eigen::Vector3d(7, 7, 7)).norm() < 3;
+  EXPECT_EQ(kept, ventricleVoxels);  // the whole cavity, nothing of the sulcus
 }
 
 TEST(LabelTable, ParsesAalLinesAndNamesBadLines) {

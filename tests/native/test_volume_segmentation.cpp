@@ -1,5 +1,5 @@
 // Hemisphere segmentation on a synthetic brain with known anatomy: two
-// ellipsoidal hemispheres (white core, 3 mm grey shell), a ventricle, a deep
+// ellipsoidal hemispheres (white core, 4 mm grey shell), a ventricle, a deep
 // grey nucleus, a sulcus bridged by a grey handle, and a cerebellum, with an
 // atlas on a coarser grid.  The answers (which voxels belong to which solid,
 // the shell thickness, the topology) are known by construction.
@@ -14,7 +14,7 @@
 namespace bf {
 namespace {
 
-constexpr double kGreyThickness = 3.0;
+constexpr double kGreyThickness = 4.0;
 
 struct SyntheticBrain {
   ScalarVolume t1;
@@ -54,9 +54,13 @@ SyntheticBrain makeBrain() {
         // Ventricle and deep grey nucleus inside the right white matter.
         if ((p - b.ventricle).norm() <= 3) v = 0;
         if ((p - b.caudate).norm() <= 2.5) v = 85;
-        // A sulcus on the right hemisphere's top, down to the white surface, with a grey bridge across it.
-        if (p.x() > 8 && std::abs(p.y()) < 0.8 && p.z() > 0 && v == 85) v = 0;
-        if (p.x() > 8 && std::abs(p.y()) < 1.0 && std::hypot(p.x() - 20, p.z() - 18.5) < 0.9 && v == 0 &&
+        // A sulcus on the right hemisphere's top, with a 1.5 mm grey floor above
+        // the white matter (as real sulcal fundi have) and a grey bridge across it.
+        const Eigen::Vector3d floor = outer - Eigen::Vector3d::Constant(kGreyThickness - 1.5);
+        if (p.x() > 8 && std::abs(p.y()) < 0.8 && p.z() > 0 && v == 85 &&
+            ellipsoidLevel(p, Eigen::Vector3d(20, 0, 0), floor) > 1)
+          v = 0;
+        if (p.x() > 8 && std::abs(p.y()) < 1.0 && std::hypot(p.x() - 20, p.z() - 18.75) < 0.6 && v == 0 &&
             ellipsoidLevel(p, Eigen::Vector3d(20, 0, 0), outer) < 0.99)
           v = 85;
         b.t1.at(i, j, k) = v > 0 ? std::max(1.0f, v + noise(rng)) : 0.0f;
@@ -114,7 +118,7 @@ TEST(HemisphereSegmentation, SyntheticBrainGivesBallsWithTheKnownAnatomy) {
   // in the ribbon; other hemisphere and cerebellum excluded.
   EXPECT_TRUE(insideAt(seg->white, b.ventricle));
   EXPECT_TRUE(insideAt(seg->white, b.caudate));
-  EXPECT_TRUE(insideAt(seg->ribbon, Eigen::Vector3d(20, 0, -0.5 - (20 - 1.5))));  // bottom of the grey shell
+  EXPECT_TRUE(insideAt(seg->ribbon, Eigen::Vector3d(20, 0, -18.5)));  // bottom of the grey shell
   EXPECT_TRUE(insideAt(seg->white, Eigen::Vector3d(20, 10, 0)));
   int64_t leftVoxels = 0, cerebellumVoxels = 0;
   for (int k = 0; k < seg->pial.dims[2]; ++k)
