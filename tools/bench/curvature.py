@@ -1,0 +1,258 @@
+#!/usr/bin/python3
+"""Benchmark: per-vertex curvature of triangle meshes, ours against peers, in one run on the same meshes.
+
+Rows (error against analytic truth on irregular meshes, and time):
+  * ours: bf::principalCurvatures (Hamann's osculating paraboloid, normal refinement), tools/bench/curvature_bench;
+  * CGAL: Monge_via_jet_fitting, degree 2 and 4 (Monge degree 2), same k-ring neighbourhood grown to the
+    fit's minimum (6 / 15 points), tools/bench/cgal_jet_curvature.cpp built here against Debian's libcgal-dev;
+  * VTK: vtkCurvatures (mean and Gaussian only, 1-ring by construction), timed in this interpreter;
+  * Workbench: `wb_command -surface-curvature` (mean and Gaussian only), timed as a process (includes GIFTI I/O).
+Ours and CGAL are timed in-process without file I/O and with the adjacency built once outside the timing.
+Meshes: jittered, Delaunay-flipped sphere (R 10 mm) and torus (10/3 mm) from tests/native/feature_meshes.h, and,
+if mricron-data is installed, a brain surface (flying edges on Colin27 ch2better at 2x downsampling): no truth
+there, so its rows show time and the correlation of H with ours.  Times are medians of RUNS; the machine is
+shared: compare ratios.  Errors: |dk| / max(|k1*|, |k2*|) in percent (H, K likewise, K over the scale squared),
+p50 / p95; direction error of t1 in degrees where the truth is not umbilic.  Signs: all peers are brought to
+ours (outward normal, convex positive) by their documented or measured convention (VTK and Workbench give +1/R on
+an outward sphere already; CGAL's jet normal is oriented and its sign flipped in the peer program).
+
+usage: tools/bench/curvature.py [--runs N] [--build-dir DIR] [--no-brain]
+"""
+import argparse
+import base64
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import zlib
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def build(tool_dir, build_dir):
+    """Compiles the two driver programs (skipped when up to date)."""
+    os.makedirs(tool_dir, exist_ok=True)
+    ours, cgal = os.path.join(tool_dir, "curvature_bench"), os.path.join(tool_dir, "cgal_jet_curvature")
+    core = os.path.join(build_dir, "shared", "libbf_core.a")
+    native = os.path.join(build_dir, "native", "libbf_native.a")
+    if not os.path.exists(core) or not os.path.exists(native):
+        sys.exit(f"build the core first: cmake --build {build_dir} --target bf_native")
+    src = os.path.join(ROOT, "tools", "bench")
+    flags = ["-O3", "-DNDEBUG", "-std=c++17", "-I/usr/include/eigen3"]
+
+    def stale(out, deps):
+        return not os.path.exists(out) or any(os.path.getmtime(d) > os.path.getmtime(out) for d in deps)
+
+    if stale(ours, [os.path.join(src, "curvature_bench.cpp"), core, native]):
+        subprocess.run(["g++"] + flags + ["-I" + os.path.join(ROOT, p) for p in ("shared", "native", "tests/native")] +
+                       [os.path.join(src, "curvature_bench.cpp"), native, core, "-lgiftiio", "-lniftiio", "-lznz",
+                        "-lz", "-pthread", "-o", ours], check=True)
+    if stale(cgal, [os.path.join(src, "cgal_jet_curvature.cpp")]):
+        subprocess.run(["g++"] + flags + [os.path.join(src, "cgal_jet_curvature.cpp"), "-o", cgal], check=True)
+    return ours, cgal
+
+
+def read_obj(path):
+    v, f = [], []
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("v "):
+                v.append([float(x) for x in line.split()[1:4]])
+            elif line.startswith("f "):
+                f.append([int(x) - 1 for x in line.split()[1:4]])
+    return np.array(v), np.array(f, dtype=np.int64)
+
+
+def errors(est, truth):
+    """est: (n, 5) k1 k2 d1 (or None for d1), truth: (n, 5).  Percent / degrees, p50 and p95."""
+    scale = np.maximum(np.abs(truth[:, 0]), np.abs(truth[:, 1]))
+    out = {}
+    for name, e, t, p in (("k1", est[:, 0], truth[:, 0], 1), ("k2", est[:, 1], truth[:, 1], 1),
+                          ("H", 0.5 * (est[:, 0] + est[:, 1]), 0.5 * (truth[:, 0] + truth[:, 1]), 1),
+                          ("K", est[:, 0] * est[:, 1], truth[:, 0] * truth[:, 1], 2)):
+        if np.all(np.isnan(e)):
+            out[name] = None
+            continue
+        rel = 100 * np.abs(e - t) / scale ** p
+        out[name] = (np.percentile(rel, 50), np.percentile(rel, 95))
+    aniso = np.abs(truth[:, 0] - truth[:, 1]) > 0.1 * scale
+    if est.shape[1] == 5 and not np.all(np.isnan(est[:, 2])) and aniso.any():
+        d = est[aniso, 2:5]
+        d = d / np.linalg.norm(d, axis=1, keepdims=True)
+        ang = np.degrees(np.arccos(np.clip(np.abs(np.sum(d * truth[aniso, 2:5], axis=1)), 0, 1)))
+        out["dir"] = (np.percentile(ang, 50), np.percentile(ang, 95))
+    else:
+        out["dir"] = None
+    return out
+
+
+def vtk_curvatures(obj, runs):
+    import vtk
+    r = vtk.vtkOBJReader()
+    r.SetFileName(obj)
+    r.Update()
+    poly = r.GetOutput()
+    res, times = {}, []
+    for kind in ("mean", "gauss"):
+        for _ in range(runs):
+            c = vtk.vtkCurvatures()
+            c.SetInputData(poly)
+            (c.SetCurvatureTypeToMean if kind == "mean" else c.SetCurvatureTypeToGaussian)()
+            t0 = time.perf_counter()
+            c.Update()
+            dt = time.perf_counter() - t0
+            if kind == "mean":
+                times.append(dt)
+        arr = c.GetOutput().GetPointData().GetScalars()
+        res[kind] = np.array([arr.GetValue(i) for i in range(arr.GetNumberOfTuples())])
+    return res, statistics.median(times)
+
+
+def write_gifti_surface(path, v, f):
+    with open(path, "w") as o:
+        o.write('<?xml version="1.0" encoding="UTF-8"?>\n<GIFTI Version="1.0" NumberOfDataArrays="2">\n')
+        for intent, dtype, data in (("NIFTI_INTENT_POINTSET", "NIFTI_TYPE_FLOAT32", v), ("NIFTI_INTENT_TRIANGLE", "NIFTI_TYPE_INT32", f)):
+            o.write(f'<DataArray Intent="{intent}" DataType="{dtype}" ArrayIndexingOrder="RowMajorOrder" Dimensionality="2" '
+                    f'Dim0="{len(data)}" Dim1="3" Encoding="ASCII" Endian="LittleEndian" ExternalFileName="" ExternalFileOffset="">\n<Data>')
+            np.savetxt(o, data, fmt="%.9g" if dtype.endswith("FLOAT32") else "%d")
+            o.write("</Data>\n</DataArray>\n")
+        o.write("</GIFTI>\n")
+
+
+def read_gifti_metric(path):
+    text = open(path).read()
+    m = re.search(r'Encoding="(\w+)".*?<Data>(.*?)</Data>', text, re.S)
+    enc, data = m.group(1), m.group(2).strip()
+    if enc == "ASCII":
+        return np.array(data.split(), dtype=float)
+    raw = base64.b64decode(data)
+    if enc == "GZipBase64Binary":
+        raw = zlib.decompress(raw)
+    return np.frombuffer(raw, dtype=np.float32).astype(float)
+
+
+def wb_curvatures(obj, runs, tmp):
+    if not shutil.which("wb_command"):
+        return None, None
+    v, f = read_obj(obj)
+    surf = os.path.join(tmp, "wb.surf.gii")
+    write_gifti_surface(surf, v, f)
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        subprocess.run(["wb_command", "-surface-curvature", surf, "-mean", os.path.join(tmp, "m.func.gii"), "-gauss",
+                        os.path.join(tmp, "g.func.gii")], check=True, capture_output=True)
+        times.append(time.perf_counter() - t0)
+    return {"mean": read_gifti_metric(os.path.join(tmp, "m.func.gii")),
+            "gauss": read_gifti_metric(os.path.join(tmp, "g.func.gii"))}, statistics.median(times)
+
+
+def hk_to_est(mean, gauss):
+    """k1, k2 from H and K (NaN directions) so that the same error function applies."""
+    disc = np.sqrt(np.maximum(mean ** 2 - gauss, 0))
+    est = np.full((len(mean), 5), np.nan)
+    est[:, 0], est[:, 1] = mean + disc, mean - disc
+    return est
+
+
+def brain_mesh(path):
+    src = "/usr/share/mricron/templates/ch2better.nii.gz"
+    if not os.path.exists(src):
+        return False
+    import vtk
+    r = vtk.vtkNIFTIImageReader()
+    r.SetFileName(src)
+    shrink = vtk.vtkImageShrink3D()
+    shrink.SetInputConnection(r.GetOutputPort())
+    shrink.SetShrinkFactors(2, 2, 2)
+    shrink.AveragingOn()
+    fe = vtk.vtkFlyingEdges3D()
+    fe.SetInputConnection(shrink.GetOutputPort())
+    fe.SetValue(0, 60.0)  # between CSF (0) and grey matter (~86): the pial side
+    conn = vtk.vtkPolyDataConnectivityFilter()
+    conn.SetInputConnection(fe.GetOutputPort())
+    conn.SetExtractionModeToLargestRegion()
+    clean = vtk.vtkCleanPolyData()
+    clean.SetInputConnection(conn.GetOutputPort())
+    clean.Update()
+    poly = clean.GetOutput()
+    pts = poly.GetPoints()
+    with open(path, "w") as o:
+        for i in range(poly.GetNumberOfPoints()):
+            o.write("v %.9g %.9g %.9g\n" % pts.GetPoint(i))
+        cells = poly.GetPolys()
+        cells.InitTraversal()
+        ids = vtk.vtkIdList()
+        while cells.GetNextCell(ids):
+            o.write("f %d %d %d\n" % (ids.GetId(0) + 1, ids.GetId(1) + 1, ids.GetId(2) + 1))
+    return True
+
+
+def fmt(pair):
+    return "      -      " if pair is None else f"{pair[0]:5.2f} / {pair[1]:5.2f}"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--build-dir", default=os.path.join(ROOT, "build", "h-features"))
+    ap.add_argument("--no-brain", action="store_true")
+    args = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="bf_curvature_bench_")
+    ours, cgal = build(os.path.join(args.build_dir, "bench"), args.build_dir)
+    meshes = []
+    for kind, n in (("sphere", 41), ("torus", 72), ("sphere", 130)):
+        obj, truth = os.path.join(tmp, f"{kind}{n}.obj"), os.path.join(tmp, f"{kind}{n}.truth")
+        subprocess.run([ours, "generate", kind, str(n), obj, truth], check=True, capture_output=True)
+        meshes.append((f"{kind} {len(np.fromfile(truth)) // 5}", obj, np.fromfile(truth).reshape(-1, 5)))
+    if not args.no_brain:
+        obj = os.path.join(tmp, "brain.obj")
+        if brain_mesh(obj):
+            meshes.append((f"brain {len(read_obj(obj)[0])}", obj, None))
+
+    print("| mesh | method | rings | k1 p50/p95 % | k2 p50/p95 % | H p50/p95 % | K p50/p95 % | dir p50/p95 deg | time s | vertices/s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for name, obj, truth in meshes:
+        n = len(read_obj(obj)[0]) if truth is None else len(truth)
+        ours_h = {}
+        rows = []
+        for rings in (1, 2):
+            out = os.path.join(tmp, "ours.bin")
+            r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(args.runs), out], check=True,
+                                          capture_output=True, text=True).stdout)
+            est = np.fromfile(out).reshape(-1, 5)
+            ours_h[rings] = 0.5 * (est[:, 0] + est[:, 1])
+            rows.append(("ours (Hamann + refinement)", rings, est, r["median_s"]))
+            for degree in (2, 4):
+                out = os.path.join(tmp, "cgal.bin")
+                r = json.loads(subprocess.run([cgal, obj, str(rings), str(degree), str(max(1, args.runs // 2)), out],
+                                              check=True, capture_output=True, text=True).stdout)
+                rows.append((f"CGAL jet degree {degree}", rings, np.fromfile(out).reshape(-1, 5), r["median_s"]))
+        vt, vtime = vtk_curvatures(obj, max(1, args.runs // 2))
+        rows.append(("VTK vtkCurvatures", 1, hk_to_est(vt["mean"], vt["gauss"]), vtime))
+        wb, wtime = wb_curvatures(obj, max(1, args.runs // 2), tmp)
+        if wb is not None:
+            rows.append(("wb_command (process, GIFTI I/O)", 1, hk_to_est(wb["mean"], wb["gauss"]), wtime))
+        for method, rings, est, seconds in rows:
+            if truth is not None:
+                e = errors(est, truth)
+                cols = [fmt(e["k1"]), fmt(e["k2"]), fmt(e["H"]), fmt(e["K"]), fmt(e["dir"])]
+            else:
+                h = 0.5 * (est[:, 0] + est[:, 1])
+                ok = np.isfinite(h)
+                corr = np.corrcoef(h[ok], ours_h[rings][ok])[0, 1]
+                cols = ["-", "-", f"r(H, ours) = {corr:.3f}", "-", "-"]
+            print(f"| {name} | {method} | {rings} | " + " | ".join(cols) + f" | {seconds:.4f} | {n / seconds:,.0f} |")
+        sys.stdout.flush()
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
