@@ -1,4 +1,7 @@
 // The idiomatic JS face of the BrainForest WASM core, shared by the web and Node loaders.
+import { splineApi } from './splines_api.mjs';
+
+export { splineFromJson, splineToJson } from './splines_api.mjs';
 //
 // As in elalish/manifold: arguments are checked here, before entering WASM (types and sizes), and
 // the core's error values ({ok: false, error}) become BrainForestError exceptions carrying the
@@ -52,6 +55,7 @@ export function wrapCore(raw) {
   return Object.freeze({
     raw,
     version: () => raw.version(),
+    ...splineApi(raw, unwrap),
     // Parse and validate a contour stack (format v1, shared/contours/contour_stack_io.h).
     // Returns {name, summary (object, as `brainforest inspect` prints it), sections
     // (Float64Array offsets), frame (Float64Array 12), geometry: {points, uv, contourStart,
