@@ -7,10 +7,14 @@ find_package(ZLIB REQUIRED)
 find_path(GIFTI_INCLUDE_DIR gifti_io.h PATH_SUFFIXES gifti REQUIRED)
 find_library(GIFTI_LIBRARY giftiio REQUIRED)
 
+# CGAL 5.5 is header-only; exact predicates bring GMP/MPFR with CGAL::CGAL.
+find_package(CGAL REQUIRED)
+
 file(GLOB BF_NATIVE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
-add_library(bf_native STATIC ${BF_NATIVE_IO_SOURCES})
+file(GLOB BF_NATIVE_RECONSTRUCT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reconstruct/*.cpp)
+add_library(bf_native STATIC ${BF_NATIVE_IO_SOURCES} ${BF_NATIVE_RECONSTRUCT_SOURCES})
 target_include_directories(bf_native PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${NIFTI_INCLUDE_DIR} ${GIFTI_INCLUDE_DIR})
-target_link_libraries(bf_native PUBLIC bf_core PRIVATE ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
+target_link_libraries(bf_native PUBLIC bf_core PRIVATE CGAL::CGAL ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
 target_compile_options(bf_native PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 file(GLOB BF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -16,6 +16,7 @@ int runInspect(const Argv& args);   // JSON summary of any BrainForest file (ins
 int runBuild(const Argv& args);     // the main job on the default data (build_command.cpp)
 int runFitSurface(const Argv& args);  // grid -> smoothing tensor spline (fit_command.cpp)
 int runFitCurve(const Argv& args);    // points -> smoothing spline curve (fit_command.cpp)
+int runReconstruct(const Argv& args);  // contour stack -> closed surface (reconstruct_command.cpp)
 int runCurvature(const Argv& args);   // mesh -> curvatures, regions, extremal points (curvature_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.

@@ -21,6 +21,7 @@ const Command kCommands[] = {
     {"build", bf::cli::runBuild, "run the whole pipeline (default: Colin27 right hemisphere)"},
     {"fit-surface", bf::cli::runFitSurface, "smoothing B-spline surface of a data grid (Dierckx regrid)"},
     {"fit-curve", bf::cli::runFitCurve, "smoothing B-spline curve of a point sequence (Dierckx curfit/percur)"},
+    {"reconstruct", bf::cli::runReconstruct, "closed surface from a contour stack (Delaunay, NUAGES)"},
     {"curvature", bf::cli::runCurvature, "principal curvatures, shape metrics, regions, crest/valley points of a mesh"},
 };
 

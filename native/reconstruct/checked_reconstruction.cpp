@@ -1,0 +1,55 @@
+// Reconstruct, then check (see checked_reconstruction.h).
+#include "reconstruct/checked_reconstruction.h"
+
+#include <chrono>
+
+#include "reconstruct/self_intersection.h"
+
+namespace bf {
+
+Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, const Progress& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto r = reconstructFromContours(stack, {}, progress);
+  if (!r) return Result<CheckedReconstruction>::failFrom(r);
+  CheckedReconstruction out;
+  out.reconstruction = std::move(*r);
+  const auto t1 = Clock::now();
+  const ContourReconstruction& rec = out.reconstruction;
+  ContourEmbedding emb{rec.vertexSection, rec.contourVertices, rec.contourInputPoint};
+  out.guarantees = checkSurfaceGuarantees(rec.surface, rec.solid, stack, emb);
+  // CGAL's Surface_mesh holds only 2-manifolds: the self-intersection test
+  // runs when the combinatorial checks passed.
+  if (out.guarantees.manifold && out.guarantees.oriented) {
+    auto si = meshSelfIntersects(rec.surface);
+    out.guarantees.selfIntersectionChecked = si.isOk();
+    out.guarantees.selfIntersectionFree = si.isOk() && !*si;
+  }
+  out.reconstructSeconds = std::chrono::duration<double>(t1 - t0).count();
+  out.checkSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  return out;
+}
+
+Json CheckedReconstruction::toJson() const {
+  const ContourReconstruction& r = reconstruction;
+  Json j = Json::object();
+  j.set("vertices", static_cast<double>(r.surface.vertices.size()));
+  j.set("triangles", static_cast<double>(r.surface.triangles.size()));
+  j.set("tetrahedra", static_cast<double>(r.solid.tetrahedra.size()));
+  j.set("solid_vertices", static_cast<double>(r.solid.vertices.size()));
+  j.set("steiner_points", r.steinerPoints);
+  j.set("internal_points", r.internalPoints);
+  j.set("skeleton_points", r.skeletonPoints);
+  j.set("unresolved_conflicts", r.unresolvedConflicts);
+  j.set("repaired_cells", r.repairedCells);
+  j.set("components", guarantees.components);
+  j.set("genus", guarantees.genus);
+  j.set("area_mm2", guarantees.area);
+  j.set("volume_mm3", guarantees.enclosedVolume);
+  j.set("reconstruct_s", reconstructSeconds);
+  j.set("check_s", checkSeconds);
+  j.set("guarantees", guarantees.toJson());
+  return j;
+}
+
+}  // namespace bf

@@ -1,0 +1,703 @@
+// Delaunay reconstruction from serial contours (see reconstruct_from_contours.h
+// for the method; Boissonnat 1988, Boissonnat & Geiger 1993, NUAGES).  The only
+// translation unit with CGAL triangulations: they compile slowly.
+//
+// Coordinates inside: (u, v, offset) of the section frame, mm; the frame is
+// orthonormal and right-handed, so orientation and volume carry over to world.
+#include "reconstruct/reconstruct_from_contours.h"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+namespace bf {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point2 = K::Point_2;
+using Point3 = K::Point_3;
+
+using Vb2 = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fb2 = CGAL::Triangulation_face_base_with_info_2<int, K>;
+using Tds2 = CGAL::Triangulation_data_structure_2<Vb2, Fb2>;
+using Dt2 = CGAL::Delaunay_triangulation_2<K, Tds2>;
+
+using Vb3 = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
+using Cb3 = CGAL::Triangulation_cell_base_with_info_3<int, K, CGAL::Delaunay_triangulation_cell_base_3<K>>;
+using Tds3 = CGAL::Triangulation_data_structure_3<Vb3, Cb3>;
+using Dt3 = CGAL::Delaunay_triangulation_3<K, Tds3>;
+
+inline std::uint64_t edgeKey(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// One section: its conforming Delaunay triangulation and the regions it bounds.
+struct SectionMesh {
+  double offset = 0.0;
+  std::vector<Eigen::Vector2d> points;         // refined contour points, local ids
+  std::vector<int> prevPoint, nextPoint;       // neighbours along the contour
+  std::vector<std::vector<int>> contours;      // refined, local ids
+  std::vector<std::vector<int>> inputPoint;    // per refined vertex: input index or -1
+  std::unordered_set<std::uint64_t> contourEdges;
+  std::unique_ptr<Dt2> dt;
+  // Face info = region component; component 0 is the unbounded exterior.
+  std::vector<char> componentInside;
+  int steiner = 0;
+
+  bool empty() const { return points.empty(); }
+  Dt2::Face_handle locate(double u, double v) const { return dt->locate(Point2(u, v)); }
+  int componentAt(double u, double v) const {
+    if (empty()) return 0;
+    auto f = locate(u, v);
+    return dt->is_infinite(f) ? 0 : f->info();
+  }
+  bool inside(double u, double v) const { return componentInside[componentAt(u, v)] != 0; }
+  // Distance to the contours, negative inside.  The nearest contour vertex's
+  // two edges carry the nearest point unless the contours are far sparser
+  // than their separation, which section spacing excludes; a heuristic only
+  // decides tetrahedra that touch both planes in at most a vertex.
+  double signedDistance(double u, double v) const {
+    if (empty()) return 1e30;
+    const Eigen::Vector2d p(u, v);
+    const int i = dt->nearest_vertex(Point2(u, v))->info();
+    auto segment = [&](int a, int b) {
+      const Eigen::Vector2d d = points[b] - points[a];
+      const double len2 = d.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((p - points[a]).dot(d) / len2, 0.0, 1.0) : 0.0;
+      return (points[a] + t * d - p).norm();
+    };
+    const double dist = std::min(segment(prevPoint[i], i), segment(i, nextPoint[i]));
+    return inside(u, v) ? -dist : dist;
+  }
+};
+
+Status buildSection(const Section& section, int index, SectionMesh& out) {
+  out.offset = section.offset;
+  out.dt = std::make_unique<Dt2>();
+  std::vector<std::pair<Point2, int>> pts;
+  for (const Contour& c : section.contours) {
+    std::vector<int> ids, input;
+    for (size_t i = 0; i < c.size(); ++i) {
+      ids.push_back(static_cast<int>(out.points.size()));
+      input.push_back(static_cast<int>(i));
+      pts.emplace_back(Point2(c[i].x(), c[i].y()), static_cast<int>(out.points.size()));
+      out.points.push_back(c[i]);
+    }
+    out.contours.push_back(std::move(ids));
+    out.inputPoint.push_back(std::move(input));
+  }
+  const std::string where = "section " + std::to_string(index);
+  if (out.points.empty()) {
+    out.componentInside = {0};
+    return Status::ok();
+  }
+  out.dt->insert(pts.begin(), pts.end());
+  if (out.dt->number_of_vertices() != out.points.size())
+    return Status::fail(where + ": two contour points coincide");
+  std::vector<Dt2::Vertex_handle> handle(out.points.size());
+  for (auto v = out.dt->finite_vertices_begin(); v != out.dt->finite_vertices_end(); ++v) handle[v->info()] = v;
+
+  // Conforming: split a contour edge at its midpoint until it is a Delaunay
+  // edge.  Inserting a midpoint can break an edge checked earlier, hence the
+  // passes until none splits.  The 3D Delaunay triangulation of two sections
+  // restricts to each section's 2D Delaunay triangulation, so this is what
+  // makes every contour edge an edge of the tetrahedra.
+  for (int pass = 0;; ++pass) {
+    bool split = false;
+    for (size_t c = 0; c < out.contours.size(); ++c) {
+      std::vector<int> ids, input;
+      const auto& cur = out.contours[c];
+      const auto& curIn = out.inputPoint[c];
+      for (size_t i = 0; i < cur.size(); ++i) {
+        const int a = cur[i], b = cur[(i + 1) % cur.size()];
+        ids.push_back(a);
+        input.push_back(curIn[i]);
+        if (out.dt->is_edge(handle[a], handle[b])) continue;
+        const Eigen::Vector2d m = 0.5 * (out.points[a] + out.points[b]);
+        if ((out.points[a] - out.points[b]).norm() < 1e-9)
+          return Status::fail(where + ": contour " + std::to_string(c) +
+                              ": cannot make the contour edges Delaunay (edge shorter than 1e-9 mm)");
+        const int id = static_cast<int>(out.points.size());
+        const size_t before = out.dt->number_of_vertices();
+        auto vh = out.dt->insert(Point2(m.x(), m.y()), handle[a]->face());
+        if (out.dt->number_of_vertices() == before)
+          return Status::fail(where + ": contour " + std::to_string(c) + ": a contour edge midpoint hits a point");
+        vh->info() = id;
+        out.points.push_back(m);
+        handle.push_back(vh);
+        ids.push_back(id);
+        input.push_back(-1);
+        ++out.steiner;
+        split = true;
+      }
+      out.contours[c] = std::move(ids);
+      out.inputPoint[c] = std::move(input);
+    }
+    if (!split) break;
+    if (pass > 200) return Status::fail(where + ": contour edges do not become Delaunay after 200 splitting passes");
+  }
+  out.prevPoint.assign(out.points.size(), 0);
+  out.nextPoint.assign(out.points.size(), 0);
+  for (const auto& c : out.contours)
+    for (size_t i = 0; i < c.size(); ++i) {
+      const int a = c[i], b = c[(i + 1) % c.size()];
+      out.contourEdges.insert(edgeKey(a, b));
+      out.nextPoint[a] = b;
+      out.prevPoint[b] = a;
+    }
+
+  // Even-odd regions by flooding: crossing a contour edge flips inside/outside.
+  // Exact (no point-in-polygon arithmetic): contour edges are triangulation edges.
+  for (auto f = out.dt->all_faces_begin(); f != out.dt->all_faces_end(); ++f) f->info() = -1;
+  std::vector<std::pair<Dt2::Face_handle, char>> seeds;
+  std::vector<Dt2::Face_handle> queue;
+  auto flood = [&](Dt2::Face_handle start, char insideFlag, bool unbounded) {
+    const int comp = static_cast<int>(out.componentInside.size());
+    out.componentInside.push_back(insideFlag);
+    queue.clear();
+    if (unbounded) {
+      auto circ = out.dt->incident_faces(out.dt->infinite_vertex()), done = circ;
+      do {
+        circ->info() = comp;
+        queue.push_back(circ);
+      } while (++circ != done);
+    } else {
+      start->info() = comp;
+      queue.push_back(start);
+    }
+    while (!queue.empty()) {
+      auto f = queue.back();
+      queue.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        auto g = f->neighbor(i);
+        auto va = f->vertex(Dt2::cw(i)), vb = f->vertex(Dt2::ccw(i));
+        const bool contour = !out.dt->is_infinite(va) && !out.dt->is_infinite(vb) &&
+                             out.contourEdges.count(edgeKey(va->info(), vb->info()));
+        if (contour) {
+          if (g->info() < 0) seeds.emplace_back(g, insideFlag ? 0 : 1);
+          continue;
+        }
+        if (g->info() < 0) {
+          g->info() = comp;
+          queue.push_back(g);
+        }
+      }
+    }
+  };
+  flood(Dt2::Face_handle(), 0, true);
+  while (!seeds.empty()) {
+    auto [f, flag] = seeds.back();
+    seeds.pop_back();
+    if (f->info() < 0) flood(f, flag, false);
+  }
+  return Status::ok();
+}
+
+enum class Part { None, Contour, Internal, External };
+
+struct SlabOutput {
+  std::vector<std::array<int, 3>> faces;
+  std::vector<std::array<int, 4>> tets;
+  int internal = 0, skeleton = 0, conflicts = 0, repaired = 0;
+};
+
+// Cell info bits: kept in the solid; decided by a heuristic rule (may be
+// toggled by the repair), as opposed to forced by a section's inside/outside.
+constexpr int kKept = 1, kSoft = 2;
+
+class Reconstructor {
+ public:
+  Reconstructor(const ContourStack& stack, const ReconstructionOptions& options) : stack_(stack), options_(options) {}
+
+  Result<ContourReconstruction> run(const Progress& progress) {
+    const int n = static_cast<int>(stack_.sections.size());
+    if (n < 2) return Result<ContourReconstruction>::fail("the stack has fewer than 2 sections: nothing to reconstruct");
+    sections_.resize(n);
+    base_.resize(n);
+    for (int k = 0; k < n; ++k) {
+      if (auto s = buildSection(stack_.sections[k], k, sections_[k]); !s) return Result<ContourReconstruction>::failFrom(s);
+      base_[k] = static_cast<int>(position_.size());
+      for (const auto& p : sections_[k].points) {
+        position_.emplace_back(p.x(), p.y(), sections_[k].offset);
+        section_.push_back(k);
+      }
+      progress.report("section triangulations", (k + 1.0) / n);
+    }
+    ContourReconstruction result;
+    std::vector<std::array<int, 3>> faces;
+    std::vector<std::array<int, 4>> tets;
+    for (int k = 0; k + 1 < n; ++k) {
+      SlabOutput slab = reconstructSlab(k);
+      faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
+      tets.insert(tets.end(), slab.tets.begin(), slab.tets.end());
+      result.internalPoints += slab.internal;
+      result.skeletonPoints += slab.skeleton;
+      result.unresolvedConflicts += slab.conflicts;
+      result.repairedCells += slab.repaired;
+      progress.report("slab tetrahedra", (k + 1.0) / (n - 1));
+    }
+    for (const auto& s : sections_) result.steinerPoints += s.steiner;
+
+    // Inner section planes are shared by the slabs on both sides: a kept
+    // internal triangle appears once from below and once from above, and cancels.
+    std::unordered_map<std::array<int, 3>, int, TripleHash> seen;
+    std::vector<char> drop(faces.size(), 0);
+    for (size_t f = 0; f < faces.size(); ++f) {
+      auto key = faces[f];
+      if (section_[key[0]] < 0 || section_[key[0]] != section_[key[1]] || section_[key[0]] != section_[key[2]]) continue;
+      std::sort(key.begin(), key.end());
+      auto [it, fresh] = seen.emplace(key, static_cast<int>(f));
+      if (!fresh && !drop[it->second]) {
+        drop[it->second] = 1;
+        drop[f] = 1;
+      }
+    }
+
+    // Compact: surface vertices, then solid vertices.
+    std::vector<int> surfaceIndex(position_.size(), -1), solidIndex(position_.size(), -1);
+    auto world = [&](int g) {
+      const Eigen::Vector3d& p = position_[g];
+      return stack_.toWorld(p.z(), Eigen::Vector2d(p.x(), p.y()));
+    };
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (drop[f]) continue;
+      std::array<int, 3> tri;
+      for (int c = 0; c < 3; ++c) {
+        const int g = faces[f][c];
+        if (surfaceIndex[g] < 0) {
+          surfaceIndex[g] = static_cast<int>(result.surface.vertices.size());
+          result.surface.vertices.push_back(world(g));
+          result.vertexSection.push_back(section_[g]);
+        }
+        tri[c] = surfaceIndex[g];
+      }
+      result.surface.triangles.push_back(tri);
+    }
+    for (const auto& t : tets) {
+      std::array<int, 4> q;
+      for (int c = 0; c < 4; ++c) {
+        const int g = t[c];
+        if (solidIndex[g] < 0) {
+          solidIndex[g] = static_cast<int>(result.solid.vertices.size());
+          result.solid.vertices.push_back(world(g));
+        }
+        q[c] = solidIndex[g];
+      }
+      result.solid.tetrahedra.push_back(q);
+    }
+    result.contourVertices.resize(n);
+    result.contourInputPoint.resize(n);
+    for (int k = 0; k < n; ++k) {
+      for (size_t c = 0; c < sections_[k].contours.size(); ++c) {
+        std::vector<int> ids;
+        for (int local : sections_[k].contours[c]) ids.push_back(surfaceIndex[base_[k] + local]);
+        result.contourVertices[k].push_back(std::move(ids));
+        result.contourInputPoint[k].push_back(sections_[k].inputPoint[c]);
+      }
+    }
+    return result;
+  }
+
+ private:
+  struct TripleHash {
+    size_t operator()(const std::array<int, 3>& t) const {
+      return (static_cast<size_t>(t[0]) * 73856093u) ^ (static_cast<size_t>(t[1]) * 19349663u) ^
+             (static_cast<size_t>(t[2]) * 83492791u);
+    }
+  };
+
+  int addMidPoint(double u, double v, double w) {
+    position_.emplace_back(u, v, w);
+    section_.push_back(-1);
+    return static_cast<int>(position_.size()) - 1;
+  }
+
+  // Status of the face, edge or vertex a tetrahedron has in one section plane.
+  Part partStatus(const SectionMesh& s, int k, const int* ids, int count) const {
+    if (count < 2) return Part::None;
+    if (count == 2) {
+      if (s.contourEdges.count(edgeKey(ids[0] - base_[k], ids[1] - base_[k]))) return Part::Contour;
+      const Eigen::Vector3d m = 0.5 * (position_[ids[0]] + position_[ids[1]]);
+      return s.inside(m.x(), m.y()) ? Part::Internal : Part::External;
+    }
+    const Eigen::Vector3d c = (position_[ids[0]] + position_[ids[1]] + position_[ids[2]]) / 3.0;
+    return s.inside(c.x(), c.y()) ? Part::Internal : Part::External;
+  }
+
+  // Regions of `self` meeting no region of the same kind in `other` (a
+  // contour or hole that appears or vanishes): their internal Voronoi
+  // skeleton goes to mid-height, so the region is capped between the planes
+  // instead of coned down to a far contour vertex.
+  void skeletonPoints(const SectionMesh& self, const SectionMesh& other, std::vector<char>& overlap,
+                      std::vector<Eigen::Vector2d>& out) const {
+    for (auto f = self.dt->finite_faces_begin(); f != self.dt->finite_faces_end(); ++f) {
+      if (f->info() == 0 || overlap[f->info()]) continue;
+      const Point2 cc = CGAL::circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+      if (self.componentAt(cc.x(), cc.y()) == f->info()) {
+        out.emplace_back(cc.x(), cc.y());
+      } else {
+        const Point2 g = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        out.emplace_back(g.x(), g.y());
+      }
+    }
+  }
+
+  void markOverlap(const SectionMesh& from, const SectionMesh& to, std::vector<char>& overFrom,
+                   std::vector<char>& overTo) const {
+    for (auto f = from.dt->finite_faces_begin(); f != from.dt->finite_faces_end(); ++f) {
+      const Point2 g = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+      const int c = to.componentAt(g.x(), g.y());
+      if (from.componentInside[f->info()] == to.componentInside[c]) {
+        overFrom[f->info()] = 1;
+        overTo[c] = 1;
+      }
+    }
+  }
+
+
+  // Local validity of the slab's surface at vertex v: the boundary faces of
+  // kept cells around v, leaving out faces in a section plane (they cancel
+  // with the next slab or form the end caps).  Returns the number of defects:
+  // an edge off the planes in other than 0 or 2 faces, a contour edge not in
+  // exactly 1, another plane edge in any, and a link around v that is not one
+  // path (v on a section: from one contour neighbour to the other) or one
+  // cycle (v between the planes).  Zero everywhere makes the union of slabs
+  // a closed 2-manifold: each section vertex's two half-links join at its
+  // contour neighbours.
+  int vertexDefects(const Dt3& dt, Dt3::Vertex_handle v, int k, std::vector<Dt3::Cell_handle>& cells) const {
+    cells.clear();
+    dt.finite_incident_cells(v, std::back_inserter(cells));
+    const int gv = v->info();
+    const int sv = section_[gv];
+    std::unordered_map<int, int> edgeFaces;  // other vertex -> faces
+    std::unordered_map<int, int> next;       // link: a -> b for face (v, a, b)
+    int defects = 0;
+    for (auto c : cells) {
+      if (!(c->info() & kKept)) continue;
+      const int iv = c->index(v);
+      for (int i = 0; i < 4; ++i) {
+        if (i == iv) continue;
+        auto nb = c->neighbor(i);
+        if (!dt.is_infinite(nb) && (nb->info() & kKept)) continue;
+        int f[3], m = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != i) f[m++] = j;
+        if (CGAL::orientation(c->vertex(f[0])->point(), c->vertex(f[1])->point(), c->vertex(f[2])->point(),
+                              c->vertex(i)->point()) == CGAL::POSITIVE)
+          std::swap(f[1], f[2]);
+        int g[3];
+        for (int j = 0; j < 3; ++j) g[j] = c->vertex(f[j])->info();
+        if (section_[g[0]] >= 0 && section_[g[0]] == section_[g[1]] && section_[g[1]] == section_[g[2]]) continue;
+        // Rotate so that v comes first: the link edge is (g[1], g[2]).
+        while (g[0] != gv) std::rotate(g, g + 1, g + 3);
+        ++edgeFaces[g[1]];
+        ++edgeFaces[g[2]];
+        if (!next.emplace(g[1], g[2]).second) ++defects;
+      }
+    }
+    const SectionMesh* plane = sv == k ? &sections_[k] : sv == k + 1 ? &sections_[k + 1] : nullptr;
+    // Contour edges at v must each carry one face even when no face touches v.
+    if (plane) {
+      const int local = gv - base_[sv];
+      for (int w : {plane->prevPoint[local], plane->nextPoint[local]}) edgeFaces.emplace(base_[sv] + w, 0);
+    }
+    for (const auto& [w, count] : edgeFaces) {
+      const bool inPlane = plane && section_[w] == sv;
+      if (!inPlane) {
+        if (count != 0 && count != 2) ++defects;
+      } else {
+        const bool contour = plane->contourEdges.count(edgeKey(gv - base_[sv], w - base_[sv])) > 0;
+        if (count != (contour ? 1 : 0)) ++defects;
+      }
+    }
+    if (next.empty()) return defects;
+    // One path or one cycle.
+    std::unordered_set<int> targets;
+    for (const auto& [a, b] : next) targets.insert(b);
+    int start = -1, starts = 0;
+    for (const auto& [a, b] : next)
+      if (!targets.count(a)) start = a, ++starts;
+    if (plane ? starts != 1 : starts != 0) return defects + 1;
+    if (start < 0) start = next.begin()->first;
+    size_t steps = 0;
+    for (int cur = start; steps <= next.size();) {
+      auto it = next.find(cur);
+      if (it == next.end()) break;
+      cur = it->second;
+      ++steps;
+      if (cur == start) break;
+    }
+    return defects + (steps == next.size() ? 0 : 1);
+  }
+
+  // Non-solid connections (Boissonnat's "non-solid" tetrahedra joined to the
+  // rest by an edge or a vertex) and other local defects: toggle the cells
+  // decided by a heuristic rule around each defective vertex, keeping a
+  // toggle when it lowers the defects of the vertices it touches.  Cells
+  // forced by a section's inside/outside are never changed, so containment
+  // is untouched.
+  int repairSlab(Dt3& dt, int k) {
+    int toggled = 0;
+    std::vector<Dt3::Cell_handle> cells, scratch, ring;
+    std::vector<Dt3::Edge> edges;
+    for (int pass = 0; pass < 8; ++pass) {
+      std::vector<Dt3::Vertex_handle> bad;
+      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+        if (vertexDefects(dt, v, k, scratch) > 0) bad.push_back(v);
+      if (bad.empty()) break;
+      bool changed = false;
+      for (auto v : bad) {
+        if (vertexDefects(dt, v, k, scratch) == 0) continue;
+        cells.clear();
+        dt.finite_incident_cells(v, std::back_inserter(cells));
+        auto around = [&](Dt3::Cell_handle c) {
+          int sum = 0;
+          for (int i = 0; i < 4; ++i) sum += vertexDefects(dt, c->vertex(i), k, scratch);
+          return sum;
+        };
+        for (auto c : cells) {
+          if (!(c->info() & kSoft)) continue;
+          const int before = around(c);
+          if (before == 0) continue;
+          c->info() ^= kKept;
+          if (around(c) < before) {
+            ++toggled;
+            changed = true;
+          } else {
+            c->info() ^= kKept;
+          }
+        }
+        if (vertexDefects(dt, v, k, scratch) == 0) continue;
+        // Two sheets meeting along an edge: around the edge the cells run
+        // kept / removed / kept / removed; flipping one whole run (a wedge of
+        // several cells) joins them, which no single flip does.
+        edges.clear();
+        dt.finite_incident_edges(v, std::back_inserter(edges));
+        for (const auto& e : edges) {
+          auto circ = dt.incident_cells(e), done = circ;
+          ring.clear();
+          do ring.push_back(circ); while (++circ != done);
+          const size_t n = ring.size();
+          auto kept = [&](size_t i) { return !dt.is_infinite(ring[i % n]) && (ring[i % n]->info() & kKept); };
+          size_t first = 0;
+          while (first < n && kept(first) == kept(first + n - 1)) ++first;
+          if (first == n) continue;  // all one state: nothing to join
+          for (size_t i = first; i < first + n;) {
+            size_t j = i;
+            while (j < first + n && kept(j) == kept(i)) ++j;
+            bool soft = true;
+            for (size_t m = i; m < j; ++m)
+              if (dt.is_infinite(ring[m % n]) || !(ring[m % n]->info() & kSoft)) soft = false;
+            if (soft) {
+              std::unordered_set<Dt3::Vertex_handle> touched;
+              for (size_t m = i; m < j; ++m)
+                for (int q = 0; q < 4; ++q) touched.insert(ring[m % n]->vertex(q));
+              auto sum = [&]() {
+                int total = 0;
+                for (auto w : touched) total += vertexDefects(dt, w, k, scratch);
+                return total;
+              };
+              const int before = sum();
+              for (size_t m = i; m < j; ++m) ring[m % n]->info() ^= kKept;
+              if (sum() < before) {
+                toggled += static_cast<int>(j - i);
+                changed = true;
+                break;  // the ring changed: the next edge
+              }
+              for (size_t m = i; m < j; ++m) ring[m % n]->info() ^= kKept;
+            }
+            i = j;
+          }
+        }
+      }
+      if (!changed) break;
+    }
+    return toggled;
+  }
+
+  SlabOutput reconstructSlab(int k) {
+    SlabOutput out;
+    const SectionMesh& A = sections_[k];
+    const SectionMesh& B = sections_[k + 1];
+    const double zA = A.offset, zB = B.offset, zm = 0.5 * (zA + zB);
+    if (A.empty() && B.empty()) return out;
+
+    std::vector<Eigen::Vector2d> skeleton;
+    {
+      std::vector<char> overA(A.componentInside.size(), 0), overB(B.componentInside.size(), 0);
+      if (!A.empty() && !B.empty()) {
+        markOverlap(A, B, overA, overB);
+        markOverlap(B, A, overB, overA);
+      }
+      if (!A.empty()) skeletonPoints(A, B, overA, skeleton);
+      if (!B.empty()) skeletonPoints(B, A, overB, skeleton);
+    }
+
+    std::vector<std::pair<Point3, int>> pts;
+    for (size_t i = 0; i < A.points.size(); ++i)
+      pts.emplace_back(Point3(A.points[i].x(), A.points[i].y(), zA), base_[k] + static_cast<int>(i));
+    for (size_t i = 0; i < B.points.size(); ++i)
+      pts.emplace_back(Point3(B.points[i].x(), B.points[i].y(), zB), base_[k + 1] + static_cast<int>(i));
+    for (const auto& s : skeleton) pts.emplace_back(Point3(s.x(), s.y(), zm), addMidPoint(s.x(), s.y(), zm));
+    out.skeleton = static_cast<int>(skeleton.size());
+    out.internal = out.skeleton;
+
+    Dt3 dt;
+    dt.insert(pts.begin(), pts.end());
+    if (dt.dimension() < 3) return out;
+    // A midpoint that landed on an existing point is not a vertex: its id stays unused.
+
+    auto role = [&](int g) { return section_[g] == k ? 0 : section_[g] == k + 1 ? 1 : 2; };
+    std::vector<Eigen::Vector2d> conflicts;
+    auto classify = [&]() {
+      conflicts.clear();
+      int unresolved = 0;
+      for (auto c = dt.all_cells_begin(); c != dt.all_cells_end(); ++c) {
+        c->info() = 0;
+        if (dt.is_infinite(c)) continue;
+        int onA[4], onB[4], na = 0, nb = 0;
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 4; ++i) {
+          const int g = c->vertex(i)->info();
+          centroid += 0.25 * position_[g];
+          const int r = role(g);
+          if (r == 0) onA[na++] = g;
+          if (r == 1) onB[nb++] = g;
+        }
+        const Part sA = partStatus(A, k, onA, na), sB = partStatus(B, k + 1, onB, nb);
+        bool keep, soft = false;
+        if (sA == Part::External || sB == Part::External) {
+          keep = false;
+          if (sA == Part::Internal || sB == Part::Internal) {
+            conflicts.emplace_back(centroid.x(), centroid.y());
+            ++unresolved;
+          }
+        } else if (sA == Part::Internal || sB == Part::Internal) {
+          keep = true;
+        } else if (sA == Part::Contour && sB == Part::Contour) {
+          soft = true;
+          // T12 between two contour edges: part of the lateral wall
+          // (Boissonnat keeps every tetrahedron without an external edge);
+          // where it bridges two objects the repair below takes it out.
+          keep = true;
+        } else if ((soft = true), centroid.z() != zm) {
+          // Touching the planes in vertices or one contour edge, i.e. hanging
+          // from mid-height points: a cap or a saddle.  Such a tetrahedron
+          // belongs to the solid when it lies over the region of the plane it
+          // is nearer to, so the mid-height points end up on the surface with
+          // the solid on the side of the section that covers them.
+          keep = centroid.z() < zm ? A.inside(centroid.x(), centroid.y()) : B.inside(centroid.x(), centroid.y());
+        } else if (A.empty() || B.empty()) {
+          keep = (A.empty() ? B : A).inside(centroid.x(), centroid.y());
+        } else {
+          // Exactly at mid-height (one vertex on each plane, two in between):
+          // the section-interpolated signed distance decides.
+          const double phi = 0.5 * A.signedDistance(centroid.x(), centroid.y()) +
+                             0.5 * B.signedDistance(centroid.x(), centroid.y());
+          keep = phi < 0;
+        }
+        c->info() = (keep ? kKept : 0) | (soft ? kSoft : 0);
+      }
+      return unresolved;
+    };
+
+    // Branching: a tetrahedron joining an internal edge/triangle of one plane
+    // to an external one of the other marks where the surface must pass
+    // between the branches; a point at mid-height there lets the saddle form
+    // between the planes instead of on one of them.
+    // Rounds: classify, repair; then insert mid-height points where
+    // tetrahedra conflict (internal over external) and, where the repair
+    // left a defect, at the centroids of the forced-out tetrahedra around it
+    // (a contour edge seeing across an ear of the other contour): the new
+    // points give the repair freedom it did not have.
+    int unresolved = 0;
+    std::vector<Dt3::Cell_handle> scratch;
+    for (int round = 0;; ++round) {
+      unresolved = classify();
+      out.repaired += repairSlab(dt, k);
+      std::vector<Eigen::Vector3d> fresh;
+      for (const auto& p : conflicts) fresh.emplace_back(p.x(), p.y(), zm);
+      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
+        if (vertexDefects(dt, v, k, scratch) == 0) continue;
+        const bool between = section_[v->info()] < 0;
+        for (auto c : scratch) {
+          // Around a section vertex the forced-out cells are the obstacle;
+          // around a mid-height point (crossing sheets of a saddle, all
+          // forced) every cell is split.  The new points go to mid-height.
+          if (!between && (c->info() & (kKept | kSoft))) continue;
+          Eigen::Vector3d g = Eigen::Vector3d::Zero();
+          for (int i = 0; i < 4; ++i)
+            g += 0.25 * Eigen::Vector3d(c->vertex(i)->point().x(), c->vertex(i)->point().y(), c->vertex(i)->point().z());
+          g.z() = zm;
+          fresh.push_back(g);
+        }
+      }
+      if (fresh.empty() || round >= options_.branchingRounds) break;
+      const size_t before = dt.number_of_vertices();
+      Dt3::Cell_handle hint;
+      for (const auto& p : fresh) {
+        const size_t count = dt.number_of_vertices();
+        auto vh = dt.insert(Point3(p.x(), p.y(), p.z()), hint);
+        hint = vh->cell();
+        if (dt.number_of_vertices() > count) {
+          vh->info() = addMidPoint(p.x(), p.y(), p.z());
+          ++out.internal;
+        }
+      }
+      if (dt.number_of_vertices() == before) break;
+    }
+    out.conflicts = unresolved;
+
+    for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
+      if (!(c->info() & kKept)) continue;
+      std::array<int, 4> t;
+      for (int i = 0; i < 4; ++i) t[i] = c->vertex(i)->info();
+      out.tets.push_back(t);
+      for (int i = 0; i < 4; ++i) {
+        auto nb = c->neighbor(i);
+        if (!dt.is_infinite(nb) && (nb->info() & kKept)) continue;
+        int f[3], m = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != i) f[m++] = j;
+        // Outward: the opposite vertex must lie on the negative side.
+        if (CGAL::orientation(c->vertex(f[0])->point(), c->vertex(f[1])->point(), c->vertex(f[2])->point(),
+                              c->vertex(i)->point()) == CGAL::POSITIVE)
+          std::swap(f[1], f[2]);
+        out.faces.push_back({c->vertex(f[0])->info(), c->vertex(f[1])->info(), c->vertex(f[2])->info()});
+      }
+    }
+    return out;
+  }
+
+  const ContourStack& stack_;
+  ReconstructionOptions options_;
+  std::vector<SectionMesh> sections_;
+  std::vector<int> base_;
+  std::vector<Eigen::Vector3d> position_;  // (u, v, offset) per global vertex id
+  std::vector<int> section_;               // section per global id, -1 for mid-height points
+};
+
+}  // namespace
+
+Result<ContourReconstruction> reconstructFromContours(const ContourStack& stack, const ReconstructionOptions& options,
+                                                      const Progress& progress) {
+  Reconstructor r(stack, options);
+  return r.run(progress);
+}
+
+}  // namespace bf

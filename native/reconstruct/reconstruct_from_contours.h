@@ -1,0 +1,79 @@
+// Closed surfaces from serial-section contours by Delaunay tetrahedra between
+// adjacent sections (thesis Chapter II-C; Boissonnat 1988 "Shape reconstruction
+// from planar cross sections", CVGIP 44; Boissonnat & Geiger 1993 "Three
+// dimensional reconstruction of complex shapes based on the Delaunay
+// triangulation", SPIE 1905; Geiger's NUAGES).  CGAL stays inside
+// reconstruct_from_contours.cpp: this header speaks plain structs only.
+//
+// What is implemented (docs/formats.md "Surfaces" repeats it):
+//  1. Each section: 2D Delaunay triangulation of its contour points, made
+//     conforming (a contour edge that is not Delaunay is split at its midpoint
+//     until every contour edge is a Delaunay edge; the added points lie on the
+//     contour edges and are reported as `steinerPoints`).  Triangles are
+//     internal/external by even-odd flooding across contour edges.
+//  2. Each pair of adjacent sections: 3D Delaunay triangulation of both
+//     sections' points (tetrahedra T1, T2, T12).  A tetrahedron is kept when
+//     none of its faces/edges lying in a section plane is external (Boissonnat's
+//     rule); T12 between two contour edges is kept only when its centroid
+//     projects inside one of the two sections (removes non-solid bridges).
+//  3. Internal points at mid-height between the two planes: the internal
+//     Voronoi skeleton (circumcentres of internal triangles) of every region
+//     of one section that meets no region of the same kind in the other
+//     section (contours appearing or vanishing, holes opening or closing), and,
+//     in rounds, the centroid of every tetrahedron joining an internal part of
+//     one plane to an external part of the other (branching 1->n, n->m, the
+//     saddle between branches).  A tetrahedron touching the planes only in
+//     vertices or one contour edge is kept when its centroid projects inside
+//     the section on its side of mid-height (exactly at mid-height: when the
+//     interpolated signed distance (d_A + d_B) / 2 is negative).
+//  4. Non-solid connections and other local defects: around every vertex
+//     whose slab surface is not one fan (one path between its two contour
+//     neighbours, one cycle for a mid-height point) the heuristic decisions
+//     (never the forced ones) are flipped greedily while that lowers the
+//     defects (repairSlab).
+//  5. The faces of kept tetrahedra not shared by another kept tetrahedron are
+//     the surface (the inner planes cancel; the first and last sections are
+//     capped by their internal triangles).
+// The result is checked by surfaces/surface_guarantees.h, not trusted.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contours/contour_stack.h"
+#include "core/result.h"
+#include "surfaces/tetrahedral_solid.h"
+#include "surfaces/triangle_mesh.h"
+
+namespace bf {
+
+struct ContourReconstruction {
+  TriangleMesh surface;  // world mm, outward counter-clockwise triangles
+  TetrahedralSolid solid;
+  // Per surface vertex: the section it lies on, or -1 for an internal point.
+  std::vector<int> vertexSection;
+  // Per section, per contour: the surface vertices of the contour in order,
+  // and for each, the index of the input point it is, or -1 for a Steiner
+  // point inserted on the edge that ends at the next input point.
+  std::vector<std::vector<std::vector<int>>> contourVertices;
+  std::vector<std::vector<std::vector<int>>> contourInputPoint;
+  int steinerPoints = 0;   // points added on contour edges (conforming)
+  int internalPoints = 0;  // mid-height points (skeleton and branching)
+  int skeletonPoints = 0;  // of which from skeletons of appearing/vanishing regions
+  int unresolvedConflicts = 0;  // internal-over-external tetrahedra left after the rounds
+  int repairedCells = 0;        // heuristic decisions flipped by the local manifold repair
+};
+
+struct ReconstructionOptions {
+  int branchingRounds = 8;  // rounds of mid-height point insertion
+};
+
+// Errors: a section whose contours cannot be made conforming (edges shorter
+// than 1e-9 mm), or an empty stack.  Guarantees are not checked here.
+Result<ContourReconstruction> reconstructFromContours(const ContourStack& stack,
+                                                      const ReconstructionOptions& options = {},
+                                                      const Progress& progress = {});
+
+}  // namespace bf

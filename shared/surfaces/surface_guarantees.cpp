@@ -1,0 +1,303 @@
+// Checks of a contour reconstruction (see surface_guarantees.h): edge and
+// vertex-link counting for closedness, manifoldness and orientation; Euler
+// characteristics of the surface components and of the tetrahedral complex;
+// divergence-theorem volume; contour containment by vertex identity and
+// exact coordinates.
+#include "surfaces/surface_guarantees.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace bf {
+namespace {
+
+inline std::uint64_t key2(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+// Segment distance in section coordinates, for Steiner points on input edges.
+double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d d = b - a;
+  const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+  return (a + t * d - p).norm();
+}
+
+void checkContainment(const TriangleMesh& mesh, const ContourStack& stack, const ContourEmbedding& emb,
+                      SurfaceGuarantees& g) {
+  auto problem = [&](std::string m) {
+    if (g.containmentProblem.empty()) g.containmentProblem = std::move(m);
+  };
+  const int n = static_cast<int>(stack.sections.size());
+  const int nv = static_cast<int>(mesh.vertices.size());
+  if (static_cast<int>(emb.vertexSection.size()) != nv || static_cast<int>(emb.contourVertices.size()) != n) {
+    problem("embedding does not match the surface or the stack");
+    return;
+  }
+  std::vector<std::unordered_set<std::uint64_t>> contourEdges(n);
+  for (int k = 0; k < n; ++k) {
+    const Section& s = stack.sections[k];
+    if (emb.contourVertices[k].size() != s.contours.size()) {
+      problem("section " + std::to_string(k) + ": contour count differs");
+      continue;
+    }
+    for (size_t c = 0; c < s.contours.size(); ++c) {
+      const auto& ids = emb.contourVertices[k][c];
+      const auto& in = emb.contourInputPoint[k][c];
+      const std::string where = "section " + std::to_string(k) + ", contour " + std::to_string(c);
+      std::vector<char> seen(s.contours[c].size(), 0);
+      int lastInput = -1;
+      for (size_t i = 0; i < ids.size(); ++i) {
+        const int v = ids[i];
+        if (v < 0 || v >= nv) {
+          problem(where + ": point " + std::to_string(i) + " is not a surface vertex");
+          continue;
+        }
+        if (emb.vertexSection[v] != k) problem(where + ": a contour vertex is not on its section");
+        if (in[i] >= 0) {
+          const int p = in[i];
+          if (p >= static_cast<int>(seen.size()) || seen[p] || p < lastInput)
+            problem(where + ": input points out of order");
+          else
+            seen[p] = 1;
+          lastInput = p;
+          const Eigen::Vector3d expected = stack.toWorld(s.offset, s.contours[c][p]);
+          if (mesh.vertices[v] != expected) problem(where + ", point " + std::to_string(p) + ": vertex moved");
+        } else {
+          ++g.steinerPoints;
+          // It must lie on the input edge from the previous input point to the next.
+          const int a = lastInput < 0 ? 0 : lastInput;
+          const int b = (a + 1) % static_cast<int>(s.contours[c].size());
+          const double d = distanceToSegment(mesh.vertices[v], stack.toWorld(s.offset, s.contours[c][a]),
+                                             stack.toWorld(s.offset, s.contours[c][b]));
+          if (d > 1e-9) problem(where + ": an inserted point is off its input edge by " + std::to_string(d) + " mm");
+        }
+        contourEdges[k].insert(key2(v, ids[(i + 1) % ids.size()]));
+      }
+      if (std::count(seen.begin(), seen.end(), 1) != static_cast<long>(seen.size()))
+        problem(where + ": an input point is missing from the surface");
+    }
+  }
+  // Surface edges and triangles in section planes.
+  std::vector<std::unordered_set<std::uint64_t>> surfaceEdges(n);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const int s0 = emb.vertexSection[tri[0]], s1 = emb.vertexSection[tri[1]], s2 = emb.vertexSection[tri[2]];
+    if (s0 >= 0 && s0 == s1 && s1 == s2 && s0 != 0 && s0 != n - 1)
+      problem("triangle " + std::to_string(t) + " lies in the inner section " + std::to_string(s0));
+    // The caps' own inner edges are not where the surface meets the plane
+    // transversally: collect plane edges of the other triangles.
+    if (s0 >= 0 && s0 == s1 && s1 == s2) continue;
+    for (int e = 0; e < 3; ++e) {
+      const int a = tri[e], b = tri[(e + 1) % 3];
+      const int sa = emb.vertexSection[a];
+      if (sa >= 0 && sa == emb.vertexSection[b]) surfaceEdges[sa].insert(key2(a, b));
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    for (auto e : surfaceEdges[k])
+      if (!contourEdges[k].count(e)) {
+        problem("section " + std::to_string(k) + ": the surface has an edge in the section plane that is not a contour edge");
+        break;
+      }
+    for (auto e : contourEdges[k])
+      if (!surfaceEdges[k].count(e)) {
+        problem("section " + std::to_string(k) + ": a contour edge is not a surface edge");
+        break;
+      }
+  }
+  g.containment = g.containmentProblem.empty();
+  g.exactInputVertices = g.containment && g.steinerPoints == 0;
+}
+
+}  // namespace
+
+SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const TetrahedralSolid& solid,
+                                         const ContourStack& stack, const ContourEmbedding& emb) {
+  SurfaceGuarantees g;
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const int nt = static_cast<int>(mesh.triangles.size());
+
+  // Edges: undirected use count and directed balance.
+  std::unordered_map<std::uint64_t, std::pair<int, int>> edges;  // key -> (uses, a<b direction minus b>a)
+  edges.reserve(3 * static_cast<size_t>(nt));
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const int a = t[e], b = t[(e + 1) % 3];
+      auto& x = edges[key2(a, b)];
+      ++x.first;
+      x.second += a < b ? 1 : -1;
+    }
+  for (const auto& [k, x] : edges) {
+    if (x.first == 1) ++g.boundaryEdges;
+    if (x.first != 2) ++g.nonManifoldEdges;
+    if (x.first == 2 && x.second != 0) ++g.misorientedEdges;
+  }
+  // Vertex links: the triangles around v, as link edges b -> c, must form one cycle.
+  std::vector<int> offset(nv + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (int c = 0; c < 3; ++c) ++offset[t[c] + 1];
+  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+  std::vector<std::pair<int, int>> link(offset[nv]);
+  {
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int c = 0; c < 3; ++c) link[fill[t[c]]++] = {t[(c + 1) % 3], t[(c + 2) % 3]};
+  }
+  std::unordered_map<int, int> next;
+  for (int v = 0; v < nv; ++v) {
+    const int begin = offset[v], end = offset[v + 1];
+    if (begin == end) continue;  // unused vertex: not part of the surface
+    next.clear();
+    bool ok = true;
+    for (int i = begin; i < end; ++i)
+      if (!next.emplace(link[i].first, link[i].second).second) ok = false;
+    if (ok) {
+      int steps = 0, cur = link[begin].first;
+      do {
+        auto it = next.find(cur);
+        if (it == next.end()) {
+          ok = false;
+          break;
+        }
+        cur = it->second;
+        ++steps;
+      } while (cur != link[begin].first && steps <= end - begin);
+      ok = ok && steps == end - begin && cur == link[begin].first;
+    }
+    if (!ok) ++g.nonManifoldVertices;
+  }
+  g.closed = g.boundaryEdges == 0 && nt > 0;
+  g.manifold = g.nonManifoldEdges == 0 && g.nonManifoldVertices == 0 && nt > 0;
+  g.oriented = g.manifold && g.misorientedEdges == 0;
+
+  // Components by shared vertices; Euler characteristic and signed volume each.
+  UnionFind uf(nv);
+  for (const auto& t : mesh.triangles) {
+    uf.unite(t[0], t[1]);
+    uf.unite(t[1], t[2]);
+  }
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  for (const auto& p : mesh.vertices) center += p;
+  if (nv) center /= nv;
+  std::unordered_map<int, int> compOf;
+  std::vector<long> cv, ce, cf;
+  auto comp = [&](int v) {
+    auto [it, fresh] = compOf.emplace(uf.find(v), static_cast<int>(cv.size()));
+    if (fresh) {
+      cv.push_back(0), ce.push_back(0), cf.push_back(0);
+      g.componentVolume.push_back(0);
+    }
+    return it->second;
+  };
+  for (int v = 0; v < nv; ++v)
+    if (offset[v + 1] > offset[v]) ++cv[comp(v)];
+  for (const auto& [k, x] : edges) ++ce[comp(static_cast<int>(k >> 32))];
+  for (const auto& t : mesh.triangles) {
+    const int c = comp(t[0]);
+    ++cf[c];
+    const Eigen::Vector3d a = mesh.vertices[t[0]] - center, b = mesh.vertices[t[1]] - center,
+                          d = mesh.vertices[t[2]] - center;
+    g.componentVolume[c] += a.dot(b.cross(d)) / 6.0;
+    g.area += 0.5 * (b - a).cross(d - a).norm();
+  }
+  g.components = static_cast<int>(cv.size());
+  bool evenChi = true;
+  for (int c = 0; c < g.components; ++c) {
+    const long chi = cv[c] - ce[c] + cf[c];
+    g.eulerCharacteristic += static_cast<int>(chi);
+    if ((2 - chi) % 2 != 0) evenChi = false;
+    g.componentGenus.push_back(static_cast<int>((2 - chi) / 2));
+    g.genus += g.componentGenus.back();
+    g.enclosedVolume += g.componentVolume[c];
+  }
+  g.outward = g.oriented && g.enclosedVolume > 0;
+
+  // The tetrahedral complex: V - E + F - T.
+  bool positive = true;
+  {
+    std::unordered_set<std::uint64_t> e;
+    std::unordered_set<std::uint64_t> used;
+    struct FaceHash {
+      size_t operator()(const std::array<int, 3>& t) const {
+        return static_cast<size_t>(t[0]) * 73856093u ^ static_cast<size_t>(t[1]) * 19349663u ^
+               static_cast<size_t>(t[2]) * 83492791u;
+      }
+    };
+    std::unordered_set<std::array<int, 3>, FaceHash> f;
+    for (const auto& t : solid.tetrahedra) {
+      const Eigen::Vector3d a = solid.vertices[t[0]], b = solid.vertices[t[1]], c = solid.vertices[t[2]],
+                            d = solid.vertices[t[3]];
+      const double vol = (b - a).cross(c - a).dot(d - a) / 6.0;
+      // Slivers of a Delaunay triangulation can be positive only in exact
+      // arithmetic: allow rounding-level negatives, relative to the edge size.
+      const double edge = std::max({(b - a).norm(), (c - a).norm(), (d - a).norm(), (c - b).norm(),
+                                    (d - b).norm(), (d - c).norm()});
+      if (!(vol > -1e-12 * edge * edge * edge) || !std::isfinite(vol)) positive = false;
+      g.solidVolume += vol;
+      for (int i = 0; i < 4; ++i) {
+        used.insert(static_cast<std::uint64_t>(t[i]));
+        for (int j = i + 1; j < 4; ++j) e.insert(key2(t[i], t[j]));
+        std::array<int, 3> tri;
+        for (int j = 0, m = 0; j < 4; ++j)
+          if (j != i) tri[m++] = t[j];
+        std::sort(tri.begin(), tri.end());
+        f.insert(tri);
+      }
+    }
+    g.solidEulerCharacteristic = static_cast<int>(used.size()) - static_cast<int>(e.size()) +
+                                 static_cast<int>(f.size()) - static_cast<int>(solid.tetrahedra.size());
+  }
+  const double scale = std::max(std::abs(g.solidVolume), 1e-300);
+  g.volumeMatches = positive && std::abs(g.enclosedVolume - g.solidVolume) <= 1e-7 * scale;
+  g.topologyConsistent = g.manifold && evenChi && g.eulerCharacteristic == 2 * g.solidEulerCharacteristic;
+
+  checkContainment(mesh, stack, emb, g);
+  return g;
+}
+
+std::string SurfaceGuarantees::firstFailure() const {
+  if (!closed) return "closed";
+  if (!manifold) return "manifold";
+  if (!oriented) return "oriented";
+  if (!outward) return "outward";
+  if (!containment) return "containment";
+  if (!volumeMatches) return "volume";
+  if (!topologyConsistent) return "topology";
+  if (!selfIntersectionChecked || !selfIntersectionFree) return "self-intersection";
+  return "";
+}
+
+Json SurfaceGuarantees::toJson() const {
+  Json j = Json::object();
+  j.set("all_met", firstFailure().empty());
+  j.set("first_failure", firstFailure());
+  j.set("closed", closed).set("boundary_edges", boundaryEdges);
+  j.set("manifold", manifold).set("non_manifold_edges", nonManifoldEdges).set("non_manifold_vertices", nonManifoldVertices);
+  j.set("oriented", oriented).set("misoriented_edges", misorientedEdges).set("outward", outward);
+  j.set("containment", containment).set("exact_input_vertices", exactInputVertices).set("steiner_points", steinerPoints);
+  if (!containmentProblem.empty()) j.set("containment_problem", containmentProblem);
+  j.set("self_intersection_free", selfIntersectionChecked ? Json(selfIntersectionFree) : Json());
+  j.set("volume_matches", volumeMatches).set("enclosed_volume_mm3", enclosedVolume).set("solid_volume_mm3", solidVolume);
+  j.set("area_mm2", area);
+  j.set("topology_consistent", topologyConsistent).set("components", components).set("genus", genus);
+  j.set("euler_characteristic", eulerCharacteristic).set("solid_euler_characteristic", solidEulerCharacteristic);
+  j.set("component_genus", Json::numbers(componentGenus.begin(), componentGenus.end()));
+  return j;
+}
+
+}  // namespace bf

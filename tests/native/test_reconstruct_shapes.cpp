@@ -1,0 +1,130 @@
+// reconstructFromContours on stacks cut from analytic solids: every guarantee
+// (closed, manifold, oriented outward, contour containment, volume, topology,
+// no self-intersection), the analytic genus and component count, and the
+// Hausdorff distance to the analytic surface below the bound of the method.
+//
+// The bound: the contours are exact sections (marching squares error
+// ~ kappa * step^2, negligible), the first and last caps lie at most one
+// spacing h inside the extreme of the solid (sections at (k + 1/2) h), and
+// between two sections every surface triangle joins points of the two
+// contours, or mid-height points over them, so it stays within the slab and
+// within reach of both contours' sections of the true surface.  Its
+// distance to the true surface is then at most the larger of h (vertical:
+// caps, saddles of branching at mid-height) and the in-plane shift of the
+// contour between adjacent sections, which for a surface of slope angle
+// theta to the planes is h / tan(theta); where the tangent plane is nearly
+// horizontal the surface is instead within h vertically.  Hence the stated
+// bound  H <= h + step  (step: the in-plane sampling, covering the nearest-
+// sample over-estimate of the distance measurement).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "analytic_stacks.h"
+#include "reconstruct/checked_reconstruction.h"
+
+namespace bf {
+namespace {
+
+using test::AnalyticSolid;
+using V = Eigen::Vector3d;
+
+constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
+constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
+
+void expectReconstruction(const AnalyticSolid& solid, const char* name) {
+  const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
+  auto r = reconstructAndCheck(stack);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  const auto& rec = r->reconstruction;
+  std::printf("[%s] sections %zu, V %zu, T %zu, tets %zu, steiner %d, internal %d (skeleton %d), conflicts %d, "
+              "components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
+              name, stack.sections.size(), rec.surface.vertices.size(), rec.surface.triangles.size(),
+              rec.solid.tetrahedra.size(), rec.steinerPoints, rec.internalPoints, rec.skeletonPoints,
+              rec.unresolvedConflicts, g.components, g.genus, g.enclosedVolume, g.solidVolume,
+              g.firstFailure().c_str(), g.containmentProblem.c_str());
+  EXPECT_TRUE(g.closed) << g.boundaryEdges << " boundary edges";
+  EXPECT_TRUE(g.manifold) << g.nonManifoldEdges << " non-manifold edges, " << g.nonManifoldVertices
+                          << " non-manifold vertices";
+  EXPECT_TRUE(g.oriented) << g.misorientedEdges << " misoriented edges";
+  EXPECT_TRUE(g.outward);
+  EXPECT_TRUE(g.containment) << g.containmentProblem;
+  EXPECT_TRUE(g.volumeMatches) << g.enclosedVolume << " vs " << g.solidVolume;
+  EXPECT_TRUE(g.topologyConsistent) << g.eulerCharacteristic << " vs 2 x " << g.solidEulerCharacteristic;
+  EXPECT_TRUE(g.selfIntersectionChecked && g.selfIntersectionFree);
+  EXPECT_EQ(g.components, solid.components);
+  EXPECT_EQ(g.genus, solid.genus);
+  const double h = test::hausdorff(rec.surface, test::sampleSurface(solid, 0.1), 1.0);
+  const double bound = kSpacing + kStep;
+  std::printf("[%s] Hausdorff %.3f mm (bound %.3f)\n", name, h, bound);
+  EXPECT_LT(h, bound);
+}
+
+TEST(ReconstructShapes, Sphere) {
+  AnalyticSolid s{[](const V& p) { return test::sphereSdf(p, V(0.1, -0.2, 0.05), 6.0); }, V(-6.5, -6.5, -6.5),
+                  V(6.5, 6.5, 6.5), 1, 0};
+  expectReconstruction(s, "sphere");
+}
+
+TEST(ReconstructShapes, TorusLyingAcrossSections) {
+  // Axis in the section planes: sections go 1 -> 2 -> 1 contours (branching).
+  AnalyticSolid s{[](const V& p) { return test::torusSdf(p, V(0, 0, 0), V(1, 0, 0), 5.0, 2.0); },
+                  V(-2.5, -7.5, -7.5), V(2.5, 7.5, 7.5), 1, 1};
+  expectReconstruction(s, "torus-across");
+}
+
+TEST(ReconstructShapes, TorusAlongSections) {
+  // Axis along the section normal: annular sections (a hole in every section).
+  AnalyticSolid s{[](const V& p) { return test::torusSdf(p, V(0, 0, 0), V(0, 0, 1), 5.0, 2.2); },
+                  V(-7.5, -7.5, -2.5), V(7.5, 7.5, 2.5), 1, 1};
+  expectReconstruction(s, "torus-along");
+}
+
+TEST(ReconstructShapes, DoubleTorus) {
+  AnalyticSolid s{[](const V& p) {
+                    return std::min(test::torusSdf(p, V(-4.2, 0, 0), V(0, 1, 0), 4.0, 1.6),
+                                    test::torusSdf(p, V(4.2, 0, 0), V(0, 1, 0), 4.0, 1.6));
+                  },
+                  V(-10, -2, -6), V(10, 2, 6), 1, 2};
+  expectReconstruction(s, "double-torus");
+}
+
+TEST(ReconstructShapes, HollowShell) {
+  // Two nested surfaces: the inner one bounds a cavity (holes appear mid-stack).
+  AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
+                  V(7.5, 7.5, 7.5), 2, 0};
+  expectReconstruction(s, "hollow-shell");
+}
+
+TEST(ReconstructShapes, YBranchingTube) {
+  AnalyticSolid s{[](const V& p) {
+                    return std::min({test::capsuleSdf(p, V(0, 0, -8), V(0, 0, 0), 2.0),
+                                     test::capsuleSdf(p, V(0, 0, 0), V(-5, 0, 7), 2.0),
+                                     test::capsuleSdf(p, V(0, 0, 0), V(5, 0, 7), 2.0)});
+                  },
+                  V(-7.5, -2.5, -10.5), V(7.5, 2.5, 9.5), 1, 0};
+  expectReconstruction(s, "y-branch");
+}
+
+TEST(ReconstructShapes, ULegsMerge) {
+  // Two legs rising from a bridge: 1 contour below, 2 above (n -> m with n < m).
+  AnalyticSolid s{[](const V& p) {
+                    return std::min({test::capsuleSdf(p, V(-5, 0, -4), V(5, 0, -4), 2.0),
+                                     test::capsuleSdf(p, V(-5, 0, -4), V(-5, 0, 7), 2.0),
+                                     test::capsuleSdf(p, V(5, 0, -4), V(5, 0, 7), 2.0)});
+                  },
+                  V(-7.5, -2.5, -6.5), V(7.5, 2.5, 9.5), 1, 0};
+  expectReconstruction(s, "u-legs");
+}
+
+TEST(ReconstructShapes, TwoSeparateBlobs) {
+  AnalyticSolid s{[](const V& p) {
+                    return std::min(test::sphereSdf(p, V(-5, 0, 0), 3.5), test::sphereSdf(p, V(5, 1, 1.5), 3.0));
+                  },
+                  V(-9, -4, -4), V(9, 5, 5), 2, 0};
+  expectReconstruction(s, "two-blobs");
+}
+
+}  // namespace
+}  // namespace bf
