@@ -1,11 +1,12 @@
 // The idiomatic JS face of the BrainForest WASM core, shared by the web and Node loaders.
-import { splineApi } from './splines_api.mjs';
-
-export { splineFromJson, splineToJson } from './splines_api.mjs';
 //
 // As in elalish/manifold: arguments are checked here, before entering WASM (types and sizes), and
 // the core's error values ({ok: false, error}) become BrainForestError exceptions carrying the
 // core's message unchanged, so that JS callers see the same words as the native CLI prints.
+
+import { splineApi } from './splines_api.mjs';
+
+export { splineFromJson, splineToJson } from './splines_api.mjs';
 
 export class BrainForestError extends Error {
   constructor(message, options) {
