@@ -4,6 +4,10 @@
 Rows of the table, all timed in this one invocation on the same data:
   * core fit: tools/bench/spline_fit_bench (bf::fitGridSurface, the 3 coordinates jointly on common
     knots, FITPACK parsur's parametric form) repeated RUNS times in one process: no process start, no JSON;
+  * WASM core fit: tools/bench/spline_fit_wasm.mjs, the same fitGridSurface compiled to WebAssembly
+    (build/wasm/wasm, the Node build) and called through the JS layer RUNS times inside one Node process
+    (module loaded once, grid read once, after 20 untimed warm-up fits while V8 swaps its baseline WASM
+    code for optimised code; the first, cold fit is printed below the table); reported with its ratio to the native core fit (goal <= 1.5);
   * scipy: scipy.interpolate.RectBivariateSpline (FITPACK regrid) once per coordinate with S/3 each,
     in this interpreter;
   * whole command: `brainforest fit-surface --relative-smoothing 1` (process start, JSON in and out).
@@ -11,7 +15,8 @@ Times are medians of RUNS; memory is the peak resident memory the fits add to th
 kernel's high-water mark reset through /proc/self/clear_refs, for both ours and scipy), and for the
 whole command the process's peak (GNU time).  The machine is shared: compare ratios, not absolute times.
 
-usage: tools/bench/splines.py [--runs N] [--bench PATH] [--brainforest PATH] [--grid N]
+usage: tools/bench/splines.py [--runs N] [--bench PATH] [--brainforest PATH] [--grid N] [--node PATH]
+                             [--wasm-dir DIR]
 """
 import argparse
 import json
@@ -94,6 +99,9 @@ def main():
     ap.add_argument("--bench", default=os.path.join(ROOT, "build/native/tools/bench/spline_fit_bench"))
     ap.add_argument("--brainforest", default=os.path.join(ROOT, "build/native/native/brainforest"),
                     help="also time the whole command (skipped when not built)")
+    ap.add_argument("--node", default="node", help="Node.js for the WASM row")
+    ap.add_argument("--wasm-dir", default=os.path.join(ROOT, "build/wasm/wasm"),
+                    help="the WASM core (brainforest_core_node.js/.wasm); the row is skipped when not built")
     a = ap.parse_args()
     if not os.access(a.bench, os.X_OK):
         sys.exit(f"{a.bench}: not built (cmake --build BUILD --target spline_fit_bench)")
@@ -109,6 +117,14 @@ def main():
     if r.returncode != 0:
         sys.exit("failed: " + a.bench + "\n" + r.stderr)
     core = json.loads(r.stdout)
+    wasm = None
+    if os.path.exists(os.path.join(a.wasm_dir, "brainforest_core_node.wasm")):
+        r = subprocess.run([a.node, os.path.join(ROOT, "tools/bench/spline_fit_wasm.mjs"), gpath,
+                            "--relative-smoothing", "1", "--runs", str(a.runs), "--wasm-dir", a.wasm_dir],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit("failed: spline_fit_wasm.mjs\n" + r.stderr[-2000:])
+        wasm = json.loads(r.stdout)
     scipy_t, scipy_mem, fits = scipy_fits(u, v, P, s, a.runs)
     cli = None
     if os.access(a.brainforest, os.X_OK):
@@ -122,6 +138,10 @@ def main():
     print(f"{'brainforest core fit (joint, in-process)':<46} {1e3 * core['median_s']:9.2f} "
           f"{(f'{mem:.2f}' if mem is not None else '-'):>9} {core['median_s'] / scipy_t:8.2f}  "
           f"{int(core['knots_u'])} x {int(core['knots_v'])}, {core['residual']:.6g}")
+    if wasm:
+        print(f"{'brainforest WASM core fit (Node, in-process)':<46} {1e3 * wasm['median_s']:9.2f} {'-':>9} "
+              f"{wasm['median_s'] / scipy_t:8.2f}  {int(wasm['knots_u'])} x {int(wasm['knots_v'])}, "
+              f"{wasm['residual']:.6g}")
     knots = " ".join(f"{len(f.get_knots()[0])}x{len(f.get_knots()[1])}" for f in fits)
     fsum = sum(f.get_residual() for f in fits)
     print(f"{'scipy RectBivariateSpline x 3 coordinates':<46} {1e3 * scipy_t:9.2f} {scipy_mem:9.2f} {1.0:8.2f}  "
@@ -130,6 +150,9 @@ def main():
         t, m, out = cli
         print(f"{'brainforest fit-surface (process + JSON I/O)':<46} {1e3 * t:9.2f} {m:9.1f} {t / scipy_t:8.2f}  "
               f"{len(out['knots_u'])} x {len(out['knots_v'])}, {out['residual']:.6g}")
+    if wasm:
+        print(f"WASM / native core fit: {wasm['median_s'] / core['median_s']:.2f} (goal <= 1.5); "
+              f"first (cold) WASM fit {1e3 * wasm['first_s']:.1f} ms; WASM heap {wasm['heap_mib']:.0f} MiB after the fits")
     print("peak MiB: memory the fits add to the loaded data (whole command: the process's peak RSS).")
     print("ours fits the 3 coordinates jointly (one F summed over them); scipy fits each with S/3.")
     return 0
