@@ -3,6 +3,7 @@
 // hemisphere) and writes everything under out/:
 //   out/segment/{white,pial,ribbon}.nii.gz, out/segment/segment.json
 //   out/contours/{pial,white}.json     (brainforest-contours v1)
+//   out/surfaces/{pial,white}.ply, .surf.gii (Delaunay reconstruction, when every guarantee holds)
 //   out/report.json                    (the whole run, stage by stage)
 // Later stages (surfaces, features, patches, elements, web model) extend it.
 #include <chrono>
@@ -19,6 +20,8 @@
 #include "contours/section_contours.h"
 #include "core/parallel.h"
 #include "io/file_io.h"
+#include "io/mesh_writers.h"
+#include "reconstruct/checked_reconstruction.h"
 
 namespace bf::cli {
 namespace {
@@ -27,7 +30,7 @@ const char* kBuildUsage =
     "usage: brainforest build [--t1 T1.nii.gz] [--atlas LABELS.nii.gz] [--atlas-table TABLE.txt]\n"
     "                         [--hemisphere left|right] [--atlas-shift DX,DY,DZ]\n"
     "                         [--spacing MM] [--point-spacing MM] [--out DIR] [--quiet]\n"
-    "Runs segment -> contours (pial and white) and writes DIR (default out/) with report.json.\n"
+    "Runs segment -> contours -> surfaces (pial and white) and writes DIR (default out/) with report.json.\n"
     "Defaults: Colin27 ch2better + AAL (Debian mricron-data), right hemisphere, 0.7 mm coronal sections.\n";
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -116,6 +119,59 @@ int runBuild(const Argv& argv) {
     contoursJson.set(job.name, c);
   }
   report.set("contours", contoursJson);
+
+  // ---- Stage 3: surfaces (reconstruct/checked_reconstruction.h) ----------
+  // Delaunay reconstruction of both stacks, side by side; a surface is
+  // written only when every guarantee holds, otherwise the report names the
+  // first one that failed and the stage warns (the later stages then have
+  // no surface to read).
+  {
+    if (auto s = io::makeDirectories(out + "/surfaces"); !s) return fail(s.message());
+    struct SurfaceJob {
+      StackJob* stack;
+      ProgressPrinter printer;
+      Result<CheckedReconstruction> result = Result<CheckedReconstruction>::fail("not run");
+    };
+    SurfaceJob surfaceJobs[] = {{&jobs[0], ProgressPrinter("surface pial", quiet)},
+                                {&jobs[1], ProgressPrinter("surface white", quiet)}};
+    std::vector<std::function<void()>> surfaceTasks;
+    for (SurfaceJob& job : surfaceJobs)
+      surfaceTasks.push_back([&job] { job.result = reconstructAndCheck(*job.stack->stack, job.printer.progress()); });
+    parallelInvoke(surfaceTasks);
+    Json surfacesJson = Json::object();
+    double enclosed[2] = {0, 0};
+    bool allMet = true;
+    for (int i = 0; i < 2; ++i) {
+      SurfaceJob& job = surfaceJobs[i];
+      const std::string name = job.stack->name;
+      if (!job.result) return fail("surface of the " + name + " contours: " + job.result.message());
+      Json j = job.result->toJson();
+      const std::string failed = job.result->guarantees.firstFailure();
+      if (failed.empty()) {
+        const TriangleMesh& mesh = job.result->reconstruction.surface;
+        const std::string ply = out + "/surfaces/" + name + ".ply", gii = out + "/surfaces/" + name + ".surf.gii";
+        if (auto s = io::writeSurfaceByExtension(ply, mesh); !s) return fail(s.message());
+        if (auto s = io::writeGiftiSurface(gii, mesh, "CortexRight"); !s) return fail(s.message());
+        j.set("ply", ply).set("gifti", gii);
+      } else {
+        allMet = false;
+        std::fprintf(stderr, "brainforest: build: %s surface not written: guarantee not met: %s\n", name.c_str(),
+                     failed.c_str());
+      }
+      j.set("written", failed.empty());
+      enclosed[i] = job.result->guarantees.enclosedVolume;
+      surfacesJson.set(name, j);
+    }
+    // The cortical shell between the two surfaces, next to the segmented
+    // ribbon it reconstructs (1 ml = 1000 mm3).
+    surfacesJson.set("shell_volume_ml", (enclosed[0] - enclosed[1]) / 1000.0);
+    if (const Json* seg = report.find("segment"))
+      if (const Json* ribbon = seg->find("ribbon"))
+        if (const Json* ml = ribbon->find("volume_ml")) surfacesJson.set("ribbon_volume_ml", *ml);
+    surfacesJson.set("all_guarantees_met", allMet);
+    report.set("surfaces", surfacesJson);
+  }
+
   report.set("total_s", secondsSince(start));
   if (auto s = io::writeFileAtomic(out + "/report.json", report.dump(2) + "\n"); !s) return fail(s.message());
 
