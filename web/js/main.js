@@ -1,6 +1,11 @@
 // BrainForest viewer: wires the WASM core, the loaders, the 3D scene, the section view and the
 // page together, and exposes the API that tests and the console use:
-//   window.brainforest = {ready, loadContours(urlOrText, {append, name}), setSection(index), stats()}
+//   window.brainforest = {ready, loadContours(urlOrText, {append, name}), setSection(index), stats(),
+//                         loadSpline(urlOrText, {name, isoLines}), showPatch(data, {name, isoLines}),
+//                         patchVertex(i)}
+// loadSpline draws a SPLINE.json surface, showPatch fits grid data {u, v, values, dim, smoothing |
+// relativeSmoothing, periodicU, periodicV} in WASM and draws it (patch_view.js); stats().patch
+// describes the patch shown.
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) were tried.
 import { loadCore } from './core.js';
@@ -8,6 +13,7 @@ import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack }
 import { ContourScene } from './scene.js';
 import { SectionView } from './section_view.js';
 import { Ui } from './ui.js';
+import { PatchLayer, PatchModel, fitPatch } from './patch_view.js';
 
 const ui = new Ui();
 let core = null;
@@ -16,6 +22,8 @@ let sectionView = null;
 let stacks = [];
 let section = null;
 let lastError = null;
+let patch = null;
+let patchLayer = null;
 const timings = {};
 let queue = Promise.resolve();
 
@@ -78,9 +86,76 @@ function stats() {
           perStack: section.perStack,
         }
       : { index: -1, offset: null, contours: 0, count: 0, perStack: [] },
+    patch: patch ? { ...patch.summary(), drawn: patchLayer?.drawn() ?? null } : null,
     error: lastError,
     timings: { ...timings },
   };
+}
+
+// Run after whatever load is in progress; a failure shows its message and leaves the view as it was.
+function runQueued(run) {
+  const guarded = async () => {
+    if (!core) throw new Error('the WASM core is not loaded');
+    try {
+      const result = await run();
+      ui.clearError();
+      lastError = null;
+      return result;
+    } catch (e) {
+      lastError = e.message;
+      ui.showError(e.message);
+      throw e;
+    }
+  };
+  const result = queue.then(guarded, guarded);
+  queue = result.catch(() => {});
+  return result;
+}
+
+function showPatchModel(spline, { name, isoLines } = {}) {
+  const t0 = performance.now();
+  const model = new PatchModel(core, spline, { name, isoLines });
+  patch = model;
+  patchLayer?.set(model);
+  timings.lastPatchMs = performance.now() - t0;
+  const s = model.summary();
+  ui.setStatus(
+    `${describeStacks()} Patch ${s.name}: ${s.knotsU} x ${s.knotsV} knots, F = ${s.residual?.toPrecision(4) ?? '-'}.`,
+  );
+  return stats();
+}
+
+// A SPLINE.json surface (its text or a URL) drawn with its iso-lines.
+function loadSpline(source, { name, isoLines } = {}) {
+  return runQueued(async () => {
+    if (typeof source !== 'string') throw new Error('loadSpline: expected a URL or the text of SPLINE.json');
+    const text = looksLikeText(source) ? source : await fetchText(source);
+    const label = name ?? (looksLikeText(source) ? 'spline' : nameFromUrl(source));
+    try {
+      return showPatchModel(core.splineFromJson(text), { name: label, isoLines });
+    } catch (e) {
+      throw Object.assign(e, { message: `${label}: ${e.message}` });
+    }
+  });
+}
+
+// Grid data fitted in WASM (fitGridSurface) and drawn.
+function showPatch(data, { name = 'patch', isoLines } = {}) {
+  return runQueued(async () => {
+    try {
+      const t0 = performance.now();
+      const spline = fitPatch(core, data);
+      timings.lastFitMs = performance.now() - t0;
+      return showPatchModel(spline, { name, isoLines });
+    } catch (e) {
+      throw Object.assign(e, { message: `${name}: ${e.message}` });
+    }
+  });
+}
+
+// Vertex i of the drawn patch mesh {position, uv}, read from its three.js geometry; null if none.
+function patchVertex(i) {
+  return patchLayer?.vertex(i) ?? null;
 }
 
 // Resolve sources (URL strings, text strings, File objects) to parsed stacks.  All or nothing: one
@@ -153,6 +228,7 @@ async function boot() {
   const t0 = performance.now();
   try {
     scene = new ContourScene(document.getElementById('canvas3d'));
+    patchLayer = new PatchLayer(scene);
   } catch (e) {
     ui.showError(`3D view unavailable (WebGL): ${e.message}. The section view still works.`);
   }
@@ -179,6 +255,6 @@ async function boot() {
   return window.brainforest;
 }
 
-window.brainforest = { loadContours, setSection, stats, ready: null };
+window.brainforest = { loadContours, setSection, stats, loadSpline, showPatch, patchVertex, ready: null };
 window.brainforest.ready = boot();
 window.brainforest.ready.catch((e) => console.error(e));
