@@ -451,15 +451,25 @@ class Reconstructor {
   // toggle when it lowers the defects of the vertices it touches.  Cells
   // forced by a section's inside/outside are never changed, so containment
   // is untouched.
-  int repairSlab(Dt3& dt, int k) {
+  // `remaining` receives the vertices still defective.  Only the first pass
+  // looks at every vertex; later ones at the defective and the touched.
+  int repairSlab(Dt3& dt, int k, std::vector<Dt3::Vertex_handle>& remaining) {
     int toggled = 0;
     std::vector<Dt3::Cell_handle> cells, scratch, ring;
     std::vector<Dt3::Edge> edges;
-    for (int pass = 0; pass < 8; ++pass) {
-      std::vector<Dt3::Vertex_handle> bad;
-      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+    std::vector<Dt3::Vertex_handle> candidates, bad;
+    std::unordered_set<Dt3::Vertex_handle> touched;
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) candidates.push_back(v);
+    auto touch = [&](Dt3::Cell_handle c) {
+      for (int q = 0; q < 4; ++q)
+        if (!dt.is_infinite(c->vertex(q))) touched.insert(c->vertex(q));
+    };
+    for (int pass = 0;; ++pass) {
+      bad.clear();
+      for (auto v : candidates)
         if (vertexDefects(dt, v, k, scratch) > 0) bad.push_back(v);
-      if (bad.empty()) break;
+      if (bad.empty() || pass == 8) break;
+      touched.clear();
       bool changed = false;
       for (auto v : bad) {
         if (vertexDefects(dt, v, k, scratch) == 0) continue;
@@ -478,6 +488,7 @@ class Reconstructor {
           if (around(c) < before) {
             ++toggled;
             changed = true;
+            touch(c);
           } else {
             c->info() ^= kKept;
           }
@@ -517,6 +528,7 @@ class Reconstructor {
               if (sum() < before) {
                 toggled += static_cast<int>(j - i);
                 changed = true;
+                for (size_t m = i; m < j; ++m) touch(ring[m % n]);
                 break;  // the ring changed: the next edge
               }
               for (size_t m = i; m < j; ++m) ring[m % n]->info() ^= kKept;
@@ -526,7 +538,12 @@ class Reconstructor {
         }
       }
       if (!changed) break;
+      candidates = bad;
+      for (auto v : touched) candidates.push_back(v);
+      std::sort(candidates.begin(), candidates.end());
+      candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     }
+    remaining = bad;
     return toggled;
   }
 
@@ -627,13 +644,14 @@ class Reconstructor {
     // points give the repair freedom it did not have.
     int unresolved = 0;
     std::vector<Dt3::Cell_handle> scratch;
+    std::vector<Dt3::Vertex_handle> defective;
     for (int round = 0;; ++round) {
       unresolved = classify();
-      out.repaired += repairSlab(dt, k);
+      out.repaired += repairSlab(dt, k, defective);
       std::vector<Eigen::Vector3d> fresh;
       for (const auto& p : conflicts) fresh.emplace_back(p.x(), p.y(), zm);
-      for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v) {
-        if (vertexDefects(dt, v, k, scratch) == 0) continue;
+      for (auto v : defective) {
+        vertexDefects(dt, v, k, scratch);
         const bool between = section_[v->info()] < 0;
         for (auto c : scratch) {
           // Around a section vertex the forced-out cells are the obstacle;
@@ -660,6 +678,17 @@ class Reconstructor {
         }
       }
       if (dt.number_of_vertices() == before) break;
+    }
+    // A mid-height point still at a defect (two sheets pinched at it) is
+    // taken out again: the cells around it are rebuilt and re-decided.
+    for (int again = 0; again < 3; ++again) {
+      std::vector<Dt3::Vertex_handle> pinched;
+      for (auto v : defective)
+        if (section_[v->info()] < 0) pinched.push_back(v);
+      if (pinched.empty()) break;
+      for (auto v : pinched) dt.remove(v);
+      unresolved = classify();
+      out.repaired += repairSlab(dt, k, defective);
     }
     out.conflicts = unresolved;
 
