@@ -55,7 +55,9 @@ function smoothingOf(o, what) {
   const hasS = o.smoothing !== undefined;
   const hasR = o.relativeSmoothing !== undefined;
   if (hasS === hasR)
-    throw new BrainForestError(`${what}: give exactly one of the options smoothing (S) and relativeSmoothing (S')`);
+    throw new BrainForestError(
+      `${what}: give exactly one of the options smoothing (S) and relativeSmoothing (S')`,
+    );
   const s = hasS ? o.smoothing : o.relativeSmoothing;
   const name = hasS ? 'smoothing' : 'relativeSmoothing';
   if (typeof s !== 'number' || !Number.isFinite(s) || s < 0)
@@ -136,7 +138,10 @@ export function splineFromJson(input) {
   if (j === null || typeof j !== 'object' || Array.isArray(j))
     throw new BrainForestError('SPLINE.json: the top level must be a JSON object');
   for (const key of ['degree', 'knots_u', 'knots_v', 'dim', 'coefficients'])
-    if (!(key in j)) throw new BrainForestError(`SPLINE.json: missing key "${key}" (a surface spline needs degree, knots_u, knots_v, dim, coefficients)`);
+    if (!(key in j))
+      throw new BrainForestError(
+        `SPLINE.json: missing key "${key}" (a surface spline needs degree, knots_u, knots_v, dim, coefficients)`,
+      );
   if (!Array.isArray(j.degree) || j.degree.length !== 2)
     throw new BrainForestError('SPLINE.json: key "degree" must be [ku, kv] for a surface');
   const spline = {
@@ -235,7 +240,8 @@ export function splineApi(raw, unwrap) {
       const what = 'evaluateSurface';
       const s = checkSurface(spline, what);
       float64(uv, `${what}: uv`);
-      if (uv.length % 2) throw new BrainForestError(`${what}: uv must hold (u, v) pairs, got ${uv.length} numbers`);
+      if (uv.length % 2)
+        throw new BrainForestError(`${what}: uv must hold (u, v) pairs, got ${uv.length} numbers`);
       return unwrap(raw.evaluateSurfacePoints(s, uv)).points;
     },
 
@@ -251,7 +257,10 @@ export function splineApi(raw, unwrap) {
       const o = options(opts, what, ['smoothing', 'relativeSmoothing', 'periodic', 'weights']);
       const { s, relative } = smoothingOf(o, what);
       const periodic = boolOption(o.periodic, `${what}: option periodic`);
-      const w = o.weights === undefined ? new Float64Array(0) : float64(o.weights, `${what}: option weights`, t.length);
+      const w =
+        o.weights === undefined
+          ? new Float64Array(0)
+          : float64(o.weights, `${what}: option weights`, t.length);
       const r = unwrap(raw.fitCurve(t, values, dim, w, s, relative, periodic));
       return {
         degree: r.degree,
@@ -275,7 +284,8 @@ export function splineApi(raw, unwrap) {
       float64(curve.coefficients, `${what}: curve.coefficients`);
       float64(t, `${what}: t`);
       const periodic = boolOption(curve.periodic, `${what}: curve.periodic`);
-      return unwrap(raw.evaluateCurve(curve.knots, curve.coefficients, curve.degree, curve.dim, periodic, t)).points;
+      return unwrap(raw.evaluateCurve(curve.knots, curve.coefficients, curve.degree, curve.dim, periodic, t))
+        .points;
     },
   };
 }

@@ -91,13 +91,15 @@ std::string checkKnots(const std::vector<double>& knots, int degree, const char*
 // A BSplineSurface from the object above, validated (the evaluator assumes a consistent layout).
 bf::Result<bf::BSplineSurface> surfaceFromVal(const val& spline) {
   using R = bf::Result<bf::BSplineSurface>;
-  if (spline.typeOf().as<std::string>() != "object" || spline.isNull()) return R::fail("spline: expected an object");
+  if (spline.typeOf().as<std::string>() != "object" || spline.isNull())
+    return R::fail("spline: expected an object");
   bf::BSplineSurface s;
   const double ku = numberProperty(spline, "degreeU"), kv = numberProperty(spline, "degreeV");
   const double dim = numberProperty(spline, "dim");
   for (double k : {ku, kv})
     if (!(k >= 1 && k <= 5 && k == std::floor(k))) return R::fail("spline: degrees must be integers in 1..5");
-  if (!(dim == 1 || dim == 3)) return R::fail("spline: dim must be 1 (height field) or 3 (parametric surface)");
+  if (!(dim == 1 || dim == 3))
+    return R::fail("spline: dim must be 1 (height field) or 3 (parametric surface)");
   s.degreeU = static_cast<int>(ku);
   s.degreeV = static_cast<int>(kv);
   s.dim = static_cast<int>(dim);
@@ -110,8 +112,9 @@ bf::Result<bf::BSplineSurface> surfaceFromVal(const val& spline) {
   if (std::string e = checkKnots(s.knotsV, s.degreeV, "spline.knotsV"); !e.empty()) return R::fail(e);
   const size_t expected = size_t(s.coefficientsU()) * size_t(s.coefficientsV()) * size_t(s.dim);
   if (s.coefficients.size() != expected)
-    return R::fail("spline.coefficients: " + std::to_string(s.coefficients.size()) + " numbers, the knots and dim call for " +
-                   std::to_string(expected) + " ((nu-ku-1) (nv-kv-1) dim)");
+    return R::fail("spline.coefficients: " + std::to_string(s.coefficients.size()) +
+                   " numbers, the knots and dim call for " + std::to_string(expected) +
+                   " ((nu-ku-1) (nv-kv-1) dim)");
   if (!isFiniteVector(s.coefficients)) return R::fail("spline.coefficients: must be finite numbers");
   s.residual = numberProperty(spline, "residual");
   s.smoothingP = numberProperty(spline, "smoothingP");
@@ -140,9 +143,10 @@ val fitGridSurface(const val& ju, const val& jv, const val& jvalues, int dim, do
   const std::vector<double> u = numbers(ju), v = numbers(jv), values = numbers(jvalues);
   if (dim < 1) return failure("fitGridSurface: dim must be >= 1");
   if (values.size() != u.size() * v.size() * size_t(dim))
-    return failure("fitGridSurface: values has " + std::to_string(values.size()) + " numbers, expected n*m*dim = " +
-                   std::to_string(u.size() * v.size() * size_t(dim)));
-  if (!(smoothing >= 0) || !std::isfinite(smoothing)) return failure("fitGridSurface: the smoothing factor must be finite and >= 0");
+    return failure("fitGridSurface: values has " + std::to_string(values.size()) +
+                   " numbers, expected n*m*dim = " + std::to_string(u.size() * v.size() * size_t(dim)));
+  if (!(smoothing >= 0) || !std::isfinite(smoothing))
+    return failure("fitGridSurface: the smoothing factor must be finite and >= 0");
   bf::GridSurfaceFitOptions o;
   o.smoothing = smoothing;
   o.relativeSmoothing = relative;
@@ -166,7 +170,8 @@ val evaluateSurfaceGrid(const val& spline, int nu, int nv) {
   bf::Result<bf::BSplineSurface> parsed = surfaceFromVal(spline);
   if (!parsed) return failure("evaluateSurfaceGrid: " + parsed.message());
   if (nu < 2 || nv < 2 || double(nu) * double(nv) > kMaxSamples)
-    return failure("evaluateSurfaceGrid: nu and nv must be >= 2 with nu*nv <= " + std::to_string(size_t(kMaxSamples)));
+    return failure("evaluateSurfaceGrid: nu and nv must be >= 2 with nu*nv <= " +
+                   std::to_string(size_t(kMaxSamples)));
   const bf::BSplineSurface& s = *parsed;
   std::vector<float> positions, normals, uv;
   positions.reserve(size_t(nu) * nv * 3);
@@ -209,8 +214,10 @@ val isoLines(const val& spline, int countU, int countV, int samples) {
   if (!parsed) return failure("isoLines: " + parsed.message());
   if (countU < 0 || countV < 0 || countU + countV < 1 || samples < 2 ||
       (double(countU) + countV) * samples > kMaxSamples)
-    return failure("isoLines: countU, countV must be >= 0 (not both 0) and samples >= 2, with (countU+countV)*samples <= " +
-                   std::to_string(size_t(kMaxSamples)));
+    return failure(
+        "isoLines: countU, countV must be >= 0 (not both 0) and samples >= 2, with (countU+countV)*samples "
+        "<= " +
+        std::to_string(size_t(kMaxSamples)));
   const bf::BSplineSurface& s = *parsed;
   std::vector<float> points;
   std::vector<uint32_t> offsets;
@@ -265,11 +272,13 @@ val fitCurve(const val& jt, const val& jvalues, int dim, const val& jweights, do
   const std::vector<double> t = numbers(jt), values = numbers(jvalues), w = numbers(jweights);
   if (dim < 1) return failure("fitCurve: dim must be >= 1");
   if (values.size() != t.size() * size_t(dim))
-    return failure("fitCurve: values has " + std::to_string(values.size()) + " numbers, expected m*dim = " +
-                   std::to_string(t.size() * size_t(dim)));
+    return failure("fitCurve: values has " + std::to_string(values.size()) +
+                   " numbers, expected m*dim = " + std::to_string(t.size() * size_t(dim)));
   if (!w.empty() && w.size() != t.size())
-    return failure("fitCurve: weights has " + std::to_string(w.size()) + " numbers for " + std::to_string(t.size()) + " points");
-  if (!(smoothing >= 0) || !std::isfinite(smoothing)) return failure("fitCurve: the smoothing factor must be finite and >= 0");
+    return failure("fitCurve: weights has " + std::to_string(w.size()) + " numbers for " +
+                   std::to_string(t.size()) + " points");
+  if (!(smoothing >= 0) || !std::isfinite(smoothing))
+    return failure("fitCurve: the smoothing factor must be finite and >= 0");
   double s = smoothing;
   if (relative) {
     double length = 0.0;
@@ -301,7 +310,8 @@ val fitCurve(const val& jt, const val& jvalues, int dim, const val& jweights, do
 
 // evaluateCurve(knots, coefficients, degree, dim, periodic, t: Float64Array) -> {points:
 // Float64Array (dim per parameter)}.
-val evaluateCurve(const val& jknots, const val& jcoefficients, int degree, int dim, bool periodic, const val& jt) {
+val evaluateCurve(const val& jknots, const val& jcoefficients, int degree, int dim, bool periodic,
+                  const val& jt) {
   bf::BSplineCurve c;
   c.degree = degree;
   c.dim = dim;
@@ -310,7 +320,8 @@ val evaluateCurve(const val& jknots, const val& jcoefficients, int degree, int d
   c.coefficients = numbers(jcoefficients);
   if (degree < 1 || degree > 5) return failure("evaluateCurve: degree must be in 1..5");
   if (dim < 1) return failure("evaluateCurve: dim must be >= 1");
-  if (std::string e = checkKnots(c.knots, degree, "curve.knots"); !e.empty()) return failure("evaluateCurve: " + e);
+  if (std::string e = checkKnots(c.knots, degree, "curve.knots"); !e.empty())
+    return failure("evaluateCurve: " + e);
   if (c.coefficients.size() != (c.knots.size() - degree - 1) * size_t(dim) || !isFiniteVector(c.coefficients))
     return failure("evaluateCurve: curve.coefficients must hold (n-k-1)*dim = " +
                    std::to_string((c.knots.size() - degree - 1) * size_t(dim)) + " finite numbers");
@@ -331,7 +342,8 @@ val evaluateCurve(const val& jknots, const val& jcoefficients, int degree, int d
 // (NaN on inconsistent sizes).
 double approximateGridArea(const val& ju, const val& jv, const val& jvalues, int dim) {
   const std::vector<double> u = numbers(ju), v = numbers(jv), values = numbers(jvalues);
-  if (dim < 1 || values.size() != u.size() * v.size() * size_t(dim)) return std::numeric_limits<double>::quiet_NaN();
+  if (dim < 1 || values.size() != u.size() * v.size() * size_t(dim))
+    return std::numeric_limits<double>::quiet_NaN();
   return bf::approximateGridArea(u, v, values, dim);
 }
 

@@ -53,9 +53,14 @@ describe('viewer: spline patches', () => {
   test('showPatch fits a sphere patch in WASM: iso-lines, knots, vertices on the sphere', async (t) => {
     const { page, problems } = await openViewer(browser.context, server.url);
     const empty = countNonBackground(decodePng(await page.locator('#canvas3d').screenshot()));
-    const stats = await page.evaluate((data) => window.brainforest.showPatch(data, { name: 'sphere' }), spherePatch());
+    const stats = await page.evaluate(
+      (data) => window.brainforest.showPatch(data, { name: 'sphere' }),
+      spherePatch(),
+    );
     const p = stats.patch;
-    t.diagnostic(`fit ${stats.timings.lastFitMs.toFixed(1)} ms, draw ${stats.timings.lastPatchMs.toFixed(1)} ms`);
+    t.diagnostic(
+      `fit ${stats.timings.lastFitMs.toFixed(1)} ms, draw ${stats.timings.lastPatchMs.toFixed(1)} ms`,
+    );
     assert.equal(stats.error, null);
     assert.equal(p.name, 'sphere');
     assert.deepEqual(p.degree, [3, 3]);
@@ -111,7 +116,9 @@ describe('viewer: spline patches', () => {
     assert.equal(stats.patch.knotsU, splineJson.knots_u.length);
     assert.equal(stats.patch.knotsV, splineJson.knots_v.length);
     assert.equal(stats.patch.dim, 1);
-    assert.ok(Math.abs(stats.patch.residual - splineJson.residual) <= 1e-12 * Math.max(1, splineJson.residual));
+    assert.ok(
+      Math.abs(stats.patch.residual - splineJson.residual) <= 1e-12 * Math.max(1, splineJson.residual),
+    );
     // A height field is drawn as (u, v, z(u, v)): z of the bump within sqrt(F) + float32 rounding.
     const bound = Math.sqrt(splineJson.residual) + 1e-5;
     for (const i of [0, 100, 2000, stats.patch.vertices - 1]) {
@@ -128,14 +135,24 @@ describe('viewer: spline patches', () => {
     const { page } = await openViewer(browser.context, server.url);
     await page.evaluate(() => window.brainforest.loadSpline('/out/bump.json'));
     const bad = [
-      [{ ...splineJson, coefficients: splineJson.coefficients.slice(2) }, /^spline: SPLINE.json: spline.coefficients has \d+ numbers, expected \d+/],
-      [{ ...splineJson, knots_u: [...splineJson.knots_u].reverse() }, /^spline: evaluateSurfaceGrid: spline.knotsU: knots must be non-decreasing/],
+      [
+        { ...splineJson, coefficients: splineJson.coefficients.slice(2) },
+        /^spline: SPLINE.json: spline.coefficients has \d+ numbers, expected \d+/,
+      ],
+      [
+        { ...splineJson, knots_u: [...splineJson.knots_u].reverse() },
+        /^spline: evaluateSurfaceGrid: spline.knotsU: knots must be non-decreasing/,
+      ],
       [{ ...splineJson, knots_v: undefined }, /^spline: SPLINE.json: missing key "knots_v"/],
       [{ ...splineJson, dim: 2 }, /dim must be 1 or 3, got 2/],
     ];
     for (const [json, pattern] of bad) {
       const message = await page.evaluate(
-        (text) => window.brainforest.loadSpline(text).then(() => null, (e) => e.message),
+        (text) =>
+          window.brainforest.loadSpline(text).then(
+            () => null,
+            (e) => e.message,
+          ),
         JSON.stringify(json),
       );
       assert.match(message ?? 'no error', pattern);
@@ -145,12 +162,27 @@ describe('viewer: spline patches', () => {
       assert.equal(stats.error, message);
       assert.equal(stats.patch.name, 'bump', 'the earlier patch is still shown');
     }
-    const notJson = await page.evaluate(() => window.brainforest.loadSpline('{"degree": [3, 3],').then(() => null, (e) => e.message));
+    const notJson = await page.evaluate(() =>
+      window.brainforest.loadSpline('{"degree": [3, 3],').then(
+        () => null,
+        (e) => e.message,
+      ),
+    );
     assert.match(notJson, /SPLINE.json: not valid JSON/);
-    const missing = await page.evaluate(() => window.brainforest.loadSpline('/out/none.json').then(() => null, (e) => e.message));
+    const missing = await page.evaluate(() =>
+      window.brainforest.loadSpline('/out/none.json').then(
+        () => null,
+        (e) => e.message,
+      ),
+    );
     assert.match(missing, /HTTP 404/);
     const badGrid = await page.evaluate(() =>
-      window.brainforest.showPatch({ u: [0, 1, 2, 3], v: [0, 1, 2, 3], values: [1, 2, 3], dim: 1, smoothing: 0 }).then(() => null, (e) => e.message),
+      window.brainforest
+        .showPatch({ u: [0, 1, 2, 3], v: [0, 1, 2, 3], values: [1, 2, 3], dim: 1, smoothing: 0 })
+        .then(
+          () => null,
+          (e) => e.message,
+        ),
     );
     assert.match(badGrid, /^patch: fitGridSurface: values has 3 numbers, expected 16/);
     // A good load clears the error.

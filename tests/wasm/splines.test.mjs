@@ -48,12 +48,19 @@ const sphere = (theta, phi) => [
 
 let fileCount = 0;
 function runNative(args, input) {
-  assert.ok(fs.existsSync(cli), `native CLI missing at ${cli}: build it (tools/build.sh native) or set BF_CLI`);
+  assert.ok(
+    fs.existsSync(cli),
+    `native CLI missing at ${cli}: build it (tools/build.sh native) or set BF_CLI`,
+  );
   const file = path.join(tmp, `input${fileCount}.json`);
   const out = path.join(tmp, `spline${fileCount++}.json`);
   fs.writeFileSync(file, JSON.stringify(input));
   const r = spawnSync(cli, [...args(file), '--out', out], { encoding: 'utf8', timeout: 120000 });
-  return { status: r.status, stderr: r.stderr, spline: r.status === 0 ? JSON.parse(fs.readFileSync(out, 'utf8')) : null };
+  return {
+    status: r.status,
+    stderr: r.stderr,
+    spline: r.status === 0 ? JSON.parse(fs.readFileSync(out, 'utf8')) : null,
+  };
 }
 
 // GRID.json (docs/formats.md) of grid data.
@@ -79,7 +86,10 @@ function assertSameNumbers(actual, expected, what, relative) {
     } else {
       // Relative to the number itself, floored at 1e-6 of the largest (a zero coefficient).
       const tol = relative * Math.max(Math.abs(expected[i]), 1e-6 * scale);
-      assert.ok(Math.abs(actual[i] - expected[i]) <= tol, `${what}[${i}]: ${actual[i]} vs native ${expected[i]}`);
+      assert.ok(
+        Math.abs(actual[i] - expected[i]) <= tol,
+        `${what}[${i}]: ${actual[i]} vs native ${expected[i]}`,
+      );
     }
   }
 }
@@ -162,9 +172,14 @@ describe('fitCurve: WASM equals the native build', () => {
   test('parametric d = 2 curve, 60 points, S = 0.05', () => {
     const t = linspace(0, 3, 60);
     const values = new Float64Array(120);
-    t.forEach((x, i) => values.set([Math.cos(2 * x) + 0.02 * wobble(i, 1, 0), Math.sin(3 * x) + 0.02 * wobble(i, 2, 1)], 2 * i));
+    t.forEach((x, i) =>
+      values.set([Math.cos(2 * x) + 0.02 * wobble(i, 1, 0), Math.sin(3 * x) + 0.02 * wobble(i, 2, 1)], 2 * i),
+    );
     const points = Array.from(t, (_, i) => [values[2 * i], values[2 * i + 1]]);
-    const native = runNative((f) => ['fit-curve', '--points', f, '--smoothing', '0.05'], { points, t: Array.from(t) });
+    const native = runNative((f) => ['fit-curve', '--points', f, '--smoothing', '0.05'], {
+      points,
+      t: Array.from(t),
+    });
     assert.equal(native.status, 0, native.stderr);
     const wasm = bf.fitCurve(t, values, 2, { smoothing: 0.05 });
     assert.equal(wasm.degree, native.spline.degree);
@@ -175,7 +190,10 @@ describe('fitCurve: WASM equals the native build', () => {
     // The fit stays near the data: every point within sqrt(F) of its datum.
     const at = bf.evaluateCurve(wasm, t);
     for (let i = 0; i < t.length; ++i)
-      assert.ok(Math.hypot(at[2 * i] - values[2 * i], at[2 * i + 1] - values[2 * i + 1]) <= Math.sqrt(wasm.residual) + 1e-12);
+      assert.ok(
+        Math.hypot(at[2 * i] - values[2 * i], at[2 * i + 1] - values[2 * i + 1]) <=
+          Math.sqrt(wasm.residual) + 1e-12,
+      );
   });
 });
 
@@ -200,7 +218,10 @@ describe("sphere patch at S' = 0.01, evaluated in WASM", () => {
     // |(|s| - R)| <= |s - P| for P on the sphere, so the radial errors squared sum to at most F.
     let radial2 = 0;
     for (let i = 0; i < p.length; i += 3) radial2 += (Math.hypot(p[i], p[i + 1], p[i + 2]) - kRadius) ** 2;
-    assert.ok(radial2 <= spline.residual * (1 + 1e-9), `sum of radial errors^2 ${radial2} > F ${spline.residual}`);
+    assert.ok(
+      radial2 <= spline.residual * (1 + 1e-9),
+      `sum of radial errors^2 ${radial2} > F ${spline.residual}`,
+    );
   });
 
   test('evaluateSurfaceGrid: vertices on the sphere within sqrt(F), normals radial', () => {
@@ -233,7 +254,10 @@ describe("sphere patch at S' = 0.01, evaluated in WASM", () => {
     const samples = 21;
     const lines = bf.isoLines(spline, countU, countV, samples);
     assert.equal(lines.offsets.length, countU + countV + 1);
-    assert.deepEqual(Array.from(lines.offsets), Array.from({ length: countU + countV + 1 }, (_, i) => i * samples));
+    assert.deepEqual(
+      Array.from(lines.offsets),
+      Array.from({ length: countU + countV + 1 }, (_, i) => i * samples),
+    );
     assert.equal(lines.points.length, (countU + countV) * samples * 3);
     // u-line a at u index a*(nu-1)/(countU-1) of a grid with nu = 11, nv = samples.
     const g = bf.evaluateSurfaceGrid(spline, 11, samples);
@@ -241,7 +265,8 @@ describe("sphere patch at S' = 0.01, evaluated in WASM", () => {
       for (let k = 0; k < samples; ++k)
         for (let d = 0; d < 3; ++d)
           assert.ok(
-            Math.abs(lines.points[3 * (a * samples + k) + d] - g.positions[3 * (a * 2 * samples + k) + d]) < 1e-5,
+            Math.abs(lines.points[3 * (a * samples + k) + d] - g.positions[3 * (a * 2 * samples + k) + d]) <
+              1e-5,
           );
     for (let i = 0; i < lines.points.length; i += 3) {
       const r = Math.hypot(lines.points[i], lines.points[i + 1], lines.points[i + 2]);
@@ -257,18 +282,54 @@ describe('argument checks raise BrainForestError before entering WASM', () => {
     assert.throws(fn, (e) => e instanceof BrainForestError && pattern.test(e.message), `expected ${pattern}`);
 
   test('fitGridSurface', () => {
-    throwsBf(() => bf.fitGridSurface(Array.from(data.u), data.v, data.values, 3, { smoothing: 0 }), /u must be a Float64Array, got an Array/);
-    throwsBf(() => bf.fitGridSurface(new Float32Array(data.u), data.v, data.values, 3, { smoothing: 0 }), /got a Float32Array/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values.subarray(3), 3, { smoothing: 0 }), /values has 165 numbers, expected 168/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 2, { smoothing: 0 }), /values has 168 numbers, expected 112/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 0, { smoothing: 0 }), /dim must be an integer/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: NaN }), /smoothing must be a finite number >= 0/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: -1 }), /smoothing must be a finite number >= 0/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { relativeSmoothing: Infinity }), /relativeSmoothing must be a finite/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, {}), /exactly one of the options smoothing/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, relativeSmoothing: 1 }), /exactly one/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, periodic: true }), /unknown option "periodic"/);
-    throwsBf(() => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, periodicU: 1 }), /periodicU must be true or false/);
+    throwsBf(
+      () => bf.fitGridSurface(Array.from(data.u), data.v, data.values, 3, { smoothing: 0 }),
+      /u must be a Float64Array, got an Array/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(new Float32Array(data.u), data.v, data.values, 3, { smoothing: 0 }),
+      /got a Float32Array/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values.subarray(3), 3, { smoothing: 0 }),
+      /values has 165 numbers, expected 168/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 2, { smoothing: 0 }),
+      /values has 168 numbers, expected 112/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 0, { smoothing: 0 }),
+      /dim must be an integer/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: NaN }),
+      /smoothing must be a finite number >= 0/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: -1 }),
+      /smoothing must be a finite number >= 0/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { relativeSmoothing: Infinity }),
+      /relativeSmoothing must be a finite/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, {}),
+      /exactly one of the options smoothing/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, relativeSmoothing: 1 }),
+      /exactly one/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, periodic: true }),
+      /unknown option "periodic"/,
+    );
+    throwsBf(
+      () => bf.fitGridSurface(data.u, data.v, data.values, 3, { smoothing: 1, periodicU: 1 }),
+      /periodicU must be true or false/,
+    );
     const bad = new Float64Array(data.values);
     bad[5] = NaN;
     throwsBf(() => bf.fitGridSurface(data.u, data.v, bad, 3, { smoothing: 0 }), /^fitGridSurface: .*finite/);
@@ -277,12 +338,24 @@ describe('argument checks raise BrainForestError before entering WASM', () => {
   test('evaluateSurfaceGrid, isoLines, evaluateSurface on bad splines and counts', () => {
     const s = fit();
     throwsBf(() => bf.evaluateSurfaceGrid(null, 4, 4), /spline must be an object, got null/);
-    throwsBf(() => bf.evaluateSurfaceGrid({ ...s, coefficients: s.coefficients.subarray(1) }, 4, 4), /spline.coefficients has \d+ numbers, expected \d+/);
-    throwsBf(() => bf.evaluateSurfaceGrid({ ...s, knotsU: Array.from(s.knotsU) }, 4, 4), /knotsU must be a Float64Array/);
+    throwsBf(
+      () => bf.evaluateSurfaceGrid({ ...s, coefficients: s.coefficients.subarray(1) }, 4, 4),
+      /spline.coefficients has \d+ numbers, expected \d+/,
+    );
+    throwsBf(
+      () => bf.evaluateSurfaceGrid({ ...s, knotsU: Array.from(s.knotsU) }, 4, 4),
+      /knotsU must be a Float64Array/,
+    );
     throwsBf(() => bf.evaluateSurfaceGrid({ ...s, dim: 2 }, 4, 4), /dim must be 1 or 3/);
-    throwsBf(() => bf.evaluateSurfaceGrid({ ...s, degree: [7, 3] }, 4, 4), /degree u must be an integer in 1..5/);
+    throwsBf(
+      () => bf.evaluateSurfaceGrid({ ...s, degree: [7, 3] }, 4, 4),
+      /degree u must be an integer in 1..5/,
+    );
     const reversed = Float64Array.from(s.knotsU).reverse();
-    throwsBf(() => bf.evaluateSurfaceGrid({ ...s, knotsU: reversed }, 4, 4), /knotsU: knots must be non-decreasing/);
+    throwsBf(
+      () => bf.evaluateSurfaceGrid({ ...s, knotsU: reversed }, 4, 4),
+      /knotsU: knots must be non-decreasing/,
+    );
     const nan = new Float64Array(s.coefficients);
     nan[0] = NaN;
     throwsBf(() => bf.evaluateSurfaceGrid({ ...s, coefficients: nan }, 4, 4), /coefficients: must be finite/);
@@ -297,9 +370,25 @@ describe('argument checks raise BrainForestError before entering WASM', () => {
     throwsBf(() => splineFromJson('{not json'), /SPLINE.json: not valid JSON/);
     throwsBf(() => splineFromJson('{"degree": [3, 3]}'), /missing key "knots_u"/);
     const j = splineToJson(fit());
-    throwsBf(() => splineFromJson({ ...j, knots_v: [0, 'a'] }), /key "knots_v"\[1\]: expected a finite number/);
-    throwsBf(() => splineFromJson({ ...j, coefficients: j.coefficients.slice(1) }), /coefficients has \d+ numbers, expected/);
-    throwsBf(() => bf.fitCurve(new Float64Array(5), new Float64Array(9), 2, { smoothing: 0 }), /values has 9 numbers, expected 10/);
-    throwsBf(() => bf.fitCurve(linspace(0, 1, 5), new Float64Array(5), 1, { smoothing: 0, weights: new Float64Array(4) }), /weights has 4 numbers, expected 5/);
+    throwsBf(
+      () => splineFromJson({ ...j, knots_v: [0, 'a'] }),
+      /key "knots_v"\[1\]: expected a finite number/,
+    );
+    throwsBf(
+      () => splineFromJson({ ...j, coefficients: j.coefficients.slice(1) }),
+      /coefficients has \d+ numbers, expected/,
+    );
+    throwsBf(
+      () => bf.fitCurve(new Float64Array(5), new Float64Array(9), 2, { smoothing: 0 }),
+      /values has 9 numbers, expected 10/,
+    );
+    throwsBf(
+      () =>
+        bf.fitCurve(linspace(0, 1, 5), new Float64Array(5), 1, {
+          smoothing: 0,
+          weights: new Float64Array(4),
+        }),
+      /weights has 4 numbers, expected 5/,
+    );
   });
 });

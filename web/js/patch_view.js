@@ -11,7 +11,11 @@ export const kIsoSamples = 129; // points per iso-line
 
 // A spline evaluated for drawing.  `core` is the wrapped WASM core (wasm/brainforest_api.mjs).
 export class PatchModel {
-  constructor(core, spline, { name = 'patch', isoLines = [kIsoLines, kIsoLines], samples = kPatchSamples } = {}) {
+  constructor(
+    core,
+    spline,
+    { name = 'patch', isoLines = [kIsoLines, kIsoLines], samples = kPatchSamples } = {},
+  ) {
     const [countU, countV] = Array.isArray(isoLines) ? isoLines : [isoLines, isoLines];
     this.name = name;
     this.spline = spline;
@@ -37,7 +41,12 @@ export class PatchModel {
       smoothingP: Number.isFinite(s.smoothingP) ? s.smoothingP : null,
       vertices: this.grid.positions.length / 3,
       triangles: this.grid.indices.length / 3,
-      isoLines: { u: this.countU, v: this.countV, total: this.lines.offsets.length - 1, samples: kIsoSamples },
+      isoLines: {
+        u: this.countU,
+        v: this.countV,
+        total: this.lines.offsets.length - 1,
+        samples: kIsoSamples,
+      },
     };
   }
 }
@@ -138,7 +147,8 @@ export class PatchLayer {
 // grid data {u, v, values, dim, smoothing | relativeSmoothing, periodicU, periodicV} (arrays or
 // Float64Arrays; values n*m*dim u-major, or nested [n][m][dim] as in GRID.json) -> fitted spline.
 export function fitPatch(core, data) {
-  if (!data || typeof data !== 'object') throw new Error('showPatch: expected {u, v, values, dim, smoothing}');
+  if (!data || typeof data !== 'object')
+    throw new Error('showPatch: expected {u, v, values, dim, smoothing}');
   const f64 = (x, what) => {
     if (x instanceof Float64Array) return x;
     if (Array.isArray(x)) return Float64Array.from(x.flat(2));
