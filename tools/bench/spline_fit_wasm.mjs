@@ -5,6 +5,9 @@
 // in the background, so the first ~15 fits of this grid are 2-10x slower than the rest: those are
 // `--warmup W` untimed fits (default 20) before the timed ones, and the very first (cold) fit is
 // reported on its own as first_s.
+// Build settings measured with this script on the 200 x 200 d = 3 S' = 1 grid (2 cores, shared):
+// -O3 with -msimd128 on bf_core (shared/CMakeLists.txt, as built) 1.55 ms median, without
+// -msimd128 2.14 ms, native 1.31 ms: SIMD stays on (WASM / native 1.19 instead of 1.64).
 // Driven by tools/bench/splines.py for its WASM row.
 //
 // usage: node tools/bench/spline_fit_wasm.mjs GRID.json (--smoothing S | --relative-smoothing S')
