@@ -85,12 +85,12 @@ def vtk_contours_surface(stack_path, voxel=0.5):
             ids = []
             for p in c:
                 ids.append(points.InsertNextPoint(p[0], p[1], float(k)))
-            lines.InsertNextCell(len(ids) + 1)
-            for i in ids + ids[:1]:
+            lines.InsertNextCell(len(ids))
+            for i in ids:
                 lines.InsertCellPoint(i)
     poly = vtk.vtkPolyData()
     poly.SetPoints(points)
-    poly.SetLines(lines)
+    poly.SetPolys(lines)  # closed polygons: given as lines, the filter returns nothing
     t0 = time.perf_counter()
     f = vtk.vtkVoxelContoursToSurfaceFilter()
     f.SetInputData(poly)
