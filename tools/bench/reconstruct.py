@@ -6,7 +6,8 @@ In one invocation, on the same contour stacks (out/contours/{pial,white}.json of
     wall time and peak resident memory (GNU time), vertex/triangle counts, genus, guarantees;
   * VTK: vtkVoxelContoursToSurfaceFilter (python3-vtk9) on the same contours, in section coordinates
     scaled to the 0.5 mm voxel grid and jittered by 1e-3 voxel (its scan-line quirk, docs data.md),
-    then vtkCleanPolyData (it leaves duplicated points at chunk seams): wall time in this process;
+    then vtkCleanPolyData (it leaves duplicated points at chunk seams): wall time in this process; its
+    output sits on the filter's own grid origin and is aligned by bounding-box centre (approximate);
   * reference: marching cubes (vtkMarchingCubes at 0.5) of the solid the contours were cut from
     (out/segment/{pial,white}.nii.gz), mapped to world mm by the NIfTI sform, i.e. the same 0.5 iso-
     surface of the trilinear mask whose sections the contours are;
@@ -100,8 +101,16 @@ def vtk_contours_surface(stack_path, voxel=0.5):
     clean.Update()
     seconds = time.perf_counter() - t0
     out = clean.GetOutput()
-    # Output is in (u, v, k * spacing) scaled coordinates: to world mm.
+    # The output is scaled by the spacing but shifted to the filter's own grid
+    # origin: align the centre of its bounding box with the centre of the
+    # input contours' box in (u, v, k * spacing) (the shift is the same on
+    # both sides of the box, the end caps included), then map to world mm.
     pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData()).astype(float)
+    uv = np.concatenate([np.asarray(c, dtype=float) for s in sections for c in s["contours"]])
+    ks = [k for k, s in enumerate(sections) if s["contours"]]
+    lo = np.array([uv[:, 0].min(), uv[:, 1].min(), ks[0] * spacing])
+    hi = np.array([uv[:, 0].max(), uv[:, 1].max(), ks[-1] * spacing])
+    pts += 0.5 * (lo + hi) - 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     world = origin + np.outer(pts[:, 2] + offsets[0], n) + np.outer(pts[:, 0], u) + np.outer(pts[:, 1], v)
     out.GetPoints().SetData(numpy_support.numpy_to_vtk(world, deep=True))
     return out, seconds
