@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Benchmark: segment + contours on Colin27's right hemisphere (issue goal: <= 30 s, <= 4 GB on 2 cores).
 
-Runs, RUNS times each: `brainforest build` (segment + pial and white contours in one process) and the
-separate `segment` and `contours` commands, and prints a table of median wall time and peak resident memory
-(GNU time), with the goal ratios.  The machine is shared and noisy: medians of several runs.
+Runs, RUNS times each, the separate `segment` and `contours` (pial, white) commands and prints a table of
+median wall time and peak resident memory (GNU time); the goal applies to their sum (which includes writing
+and re-reading the solids as NIfTI).  The machine is shared and noisy: medians of several runs.
 
 usage: tools/bench/segment_contours.py [--runs N] [--brainforest PATH]
 """
@@ -41,7 +41,6 @@ def main():
     rows = {}
     for _ in range(a.runs):
         for name, cmd in [
-            ("build (segment + 2 contour stacks)", [bf, "build", "--quiet", "--out", os.path.join(work, "out")]),
             ("segment", [bf, "segment", "--quiet", "--out", seg]),
             ("contours pial", [bf, "contours", "--quiet", "--solid", os.path.join(seg, "pial.nii.gz"),
                                "--out", os.path.join(work, "pial.json")]),
@@ -51,13 +50,15 @@ def main():
             rows.setdefault(name, []).append(timed(cmd))
     print(f"Colin27 right hemisphere, {a.runs} runs, {os.cpu_count()} cores (median wall time, peak RSS)")
     print(f"{'step':<36} {'time s':>8} {'peak MiB':>9} {'time/goal':>10} {'mem/goal':>9}")
+    total_t = total_m = 0
     for name, runs in rows.items():
         t = statistics.median(r[0] for r in runs)
         m = statistics.median(r[1] for r in runs)
-        goal = name.startswith("build")
-        print(f"{name:<36} {t:8.2f} {m:9.0f} {(f'{t / 30:.2f}' if goal else '-'):>10} "
-              f"{(f'{m / 4096:.2f}' if goal else '-'):>9}")
-    print("goal: build <= 30 s and <= 4096 MiB (ratios < 1 meet it)")
+        total_t += t
+        total_m = max(total_m, m)
+        print(f"{name:<36} {t:8.2f} {m:9.0f} {'-':>10} {'-':>9}")
+    print(f"{'segment + contours':<36} {total_t:8.2f} {total_m:9.0f} {total_t / 30:10.2f} {total_m / 4096:9.2f}")
+    print("goal: segment + contours <= 30 s and <= 4096 MiB (ratios < 1 meet it)")
 
 
 if __name__ == "__main__":
