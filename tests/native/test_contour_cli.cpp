@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
 #include "io/file_io.h"
@@ -20,35 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliRun runCli(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + BF_CLI + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::path(BF_TEST_TMP) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test::CliRun;
+using test::runCli;
+using test::slurp;
+fs::path scratch(const std::string& name) { return test::scratchDir(name); }
 
 TEST(ContourCli, ContoursOfASphereNiftiThenInspect) {
   const fs::path dir = scratch("contour_cli_sphere");
