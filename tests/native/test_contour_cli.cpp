@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 
 using test::CliRun;
 using test::runCli;
-using test::slurp;
 fs::path scratch(const std::string& name) { return test::scratchDir(name); }
 
 TEST(ContourCli, ContoursOfASphereNiftiThenInspect) {
