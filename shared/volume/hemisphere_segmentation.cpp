@@ -221,7 +221,12 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
     fluid.data[s] = (fluid.data[s] && regionOfIndex.count(nearest.data[s]) && regionOfIndex[nearest.data[s]] == hemi) ? 1 : 0;
   }
   MaskVolume ventricles = ventriclesNearestToWhite(fluid, whiteCore, tissue);
-  MaskVolume holes = sliceHoles(whiteCore, 2);
+  // Holes of white matter + ventricles: also takes in tissue floating in the
+  // ventricles (choroid plexus), which reads as grey.
+  MaskVolume whiteAndVentricles = whiteCore;
+  for (size_t s = 0; s < t.size(); ++s) whiteAndVentricles.data[s] |= ventricles.data[s];
+  MaskVolume holes = sliceHoles(whiteAndVentricles, 2);
+  whiteAndVentricles = MaskVolume();
   MaskVolume whiteCandidates = whiteCore;
   int64_t filledVoxels = 0;
   for (size_t s = 0; s < t.size(); ++s)
