@@ -1,0 +1,237 @@
+// The feature stage in WASM under Node: computeCurvature against the native `brainforest curvature`
+// on the same irregular analytic meshes (the PLY the CLI reads holds the same float32-rounded
+// coordinates the WASM build gets, so both cores see identical input), sphere curvature against
+// 1/r, sliceMesh against the analytic equator, and the JS layer's argument checks.
+//
+// The CLI's CSV prints 9 significant digits (%.9g), so the comparison is: the WASM value printed
+// the same way gives the same text (an independent build of the same core gives the same double),
+// and in any case the two differ by no more than that rounding, 5e-9 relative, with an absolute
+// floor of 1e-9 of the mesh's largest |k| for values near zero.
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { after, before, describe, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+
+import { BrainForestError, loadBrainForest } from '../../wasm/brainforest_node.mjs';
+
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const cli = process.env.BF_CLI ?? path.join(repo, 'build/native/native/brainforest');
+
+let bf;
+let tmp;
+before(async () => {
+  bf = await loadBrainForest();
+  tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'bf-wasm-features-'));
+});
+after(() => fs.rmSync(tmp, { recursive: true, force: true }));
+
+// Deterministic pseudo-noise in [-1, 1] (no Math.random: the fixtures must be the same each run).
+const wobble = (i, j, d) => Math.sin(12.9898 * i + 78.233 * j + 37.719 * d) * 0.5 + Math.sin(3.1 * i * j + d) * 0.5;
+
+// A jittered (u, v) grid of nu x nv cells on a doubly periodic parametric surface P(u, v), both
+// parameters in [0, 1); diagonals alternate so that valences vary.  Triangles are ordered so that
+// (b - a) x (c - a) points along Pu x Pv.
+function periodicGrid(P, nu, nv, jitter) {
+  const positions = new Float32Array(nu * nv * 3);
+  for (let i = 0; i < nu; ++i)
+    for (let j = 0; j < nv; ++j) {
+      const u = (i + jitter * wobble(i, j, 0)) / nu;
+      const v = (j + jitter * wobble(i, j, 1)) / nv;
+      positions.set(P(u, v), (i * nv + j) * 3);
+    }
+  const id = (i, j) => (i % nu) * nv + (j % nv);
+  const indices = new Uint32Array(nu * nv * 6);
+  let k = 0;
+  for (let i = 0; i < nu; ++i)
+    for (let j = 0; j < nv; ++j) {
+      const a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      const tris = (i * 7 + j * 3) % 5 < 2 ? [a, b, d, b, c, d] : [a, b, c, a, c, d];
+      indices.set(tris, k);
+      k += 6;
+    }
+  return { positions, indices };
+}
+
+// Torus, tube radius r around a circle of radius R, with a bump that makes it irregular.
+const bumpyTorus = (R, r, nu, nv, jitter = 0.3) =>
+  periodicGrid(
+    (u, v) => {
+      const phi = 2 * Math.PI * u, th = 2 * Math.PI * v;
+      const rr = r * (1 + 0.15 * Math.sin(3 * phi) * Math.cos(2 * th));
+      return [(R + rr * Math.cos(th)) * Math.cos(phi), (R + rr * Math.cos(th)) * Math.sin(phi), rr * Math.sin(th)];
+    },
+    nu,
+    nv,
+    jitter,
+  );
+
+// Icosahedron subdivided `levels` times, projected on the sphere of radius R (outward triangles).
+function icosphere(R, levels) {
+  const t = (1 + Math.sqrt(5)) / 2;
+  let v = [[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t], [0, -1, -t], [0, 1, -t],
+    [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]];
+  const unit = (p) => { const n = Math.hypot(...p); return p.map((x) => x / n); };
+  v = v.map(unit);
+  let f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
+    [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11],
+    [6, 2, 10], [8, 6, 7], [9, 8, 1]];
+  for (let l = 0; l < levels; ++l) {
+    const mid = new Map();
+    const m = (a, b) => {
+      const key = a < b ? `${a},${b}` : `${b},${a}`;
+      if (!mid.has(key)) { v.push(unit(v[a].map((x, c) => x + v[b][c]))); mid.set(key, v.length - 1); }
+      return mid.get(key);
+    };
+    f = f.flatMap(([a, b, c]) => { const ab = m(a, b), bc = m(b, c), ca = m(c, a); return [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]; });
+  }
+  return { positions: Float32Array.from(v.flat().map((x) => R * x)), indices: Uint32Array.from(f.flat()) };
+}
+
+// ASCII PLY of the mesh: float32 coordinates printed exactly (JS prints the shortest text that
+// reads back as the same double, and a float32 value is a double exactly).
+function writePly(file, { positions, indices }) {
+  const nv = positions.length / 3, nt = indices.length / 3;
+  const lines = ['ply', 'format ascii 1.0', `element vertex ${nv}`, 'property double x', 'property double y',
+    'property double z', `element face ${nt}`, 'property list uchar int vertex_indices', 'end_header'];
+  for (let i = 0; i < nv; ++i) lines.push(`${positions[3 * i]} ${positions[3 * i + 1]} ${positions[3 * i + 2]}`);
+  for (let t = 0; t < nt; ++t) lines.push(`3 ${indices[3 * t]} ${indices[3 * t + 1]} ${indices[3 * t + 2]}`);
+  fs.writeFileSync(file, lines.join('\n') + '\n');
+}
+
+function nativeCurvature(mesh, rings, name) {
+  const ply = path.join(tmp, `${name}.ply`), csv = path.join(tmp, `${name}.csv`);
+  writePly(ply, mesh);
+  const run = spawnSync(cli, ['curvature', '--mesh', ply, '--rings', String(rings), '--out', csv, '--quiet'], { encoding: 'utf8' });
+  assert.equal(run.status, 0, `native curvature failed: ${run.stderr}`);
+  const [header, ...rows] = fs.readFileSync(csv, 'utf8').trim().split('\n');
+  const columns = header.split(',');
+  const table = Object.fromEntries(columns.map((c) => [c, []]));
+  for (const row of rows) row.split(',').forEach((x, c) => table[columns[c]].push(x));
+  return table;
+}
+
+// Compares a WASM Float64Array with a CSV column (text, %.9g); returns the agreement numbers.
+function compareColumn(wasm, text, name) {
+  assert.equal(wasm.length, text.length, `${name}: vertex count`);
+  let scale = 0;
+  for (const x of wasm) scale = Math.max(scale, Math.abs(x));
+  const floor = 1e-9 * scale;
+  let same = 0, worst = 0;
+  for (let v = 0; v < wasm.length; ++v) {
+    const n = Number(text[v]), w = wasm[v];
+    const err = Math.abs(w - n);
+    assert.ok(err <= 5e-9 * Math.abs(n) * (1 + 1e-6) + floor, `${name}[${v}]: WASM ${w}, native ${text[v]}`);
+    if (Math.abs(n) > floor) worst = Math.max(worst, err / Math.abs(n));
+    // %.9g and toPrecision(9) round the same double the same way.
+    if (Number(w.toPrecision(9)) === n) ++same;
+  }
+  return { same, count: wasm.length, worst };
+}
+
+describe('computeCurvature', () => {
+  for (const [name, mesh, rings] of [
+    ['bumpy-torus-r2', bumpyTorus(10, 3, 80, 40), 2],
+    ['bumpy-torus-r1', bumpyTorus(10, 3, 60, 30, 0.4), 1],
+    ['icosphere-r3', icosphere(5, 4), 3],
+  ])
+    test(`agrees with the native CLI: ${name}`, (t) => {
+      const table = nativeCurvature(mesh, rings, name);
+      const w = bf.computeCurvature(mesh.positions, mesh.indices, { rings });
+      const report = [];
+      for (const [key, column] of [['k1', 'k1'], ['k2', 'k2'], ['mean', 'mean'], ['gauss', 'gauss'],
+        ['curvedness', 'curvedness'], ['shapeIndex', 'shape_index']]) {
+        const r = compareColumn(w[key], table[column], `${name} ${key}`);
+        report.push(`${key} ${r.same}/${r.count} identical to 9 digits, worst rel ${r.worst.toExponential(2)}`);
+        // All but a handful (last-digit ties of differently rounded doubles) print identically.
+        assert.ok(r.same >= r.count - Math.ceil(r.count * 1e-3), `${name} ${key}: ${report.at(-1)}`);
+      }
+      assert.deepEqual(Array.from(w.region), table.region.map(Number), `${name}: region`);
+      t.diagnostic(`${name} (${mesh.positions.length / 3} vertices, ${rings} rings): ${report.join('; ')}`);
+    });
+
+  test('a sphere has k1 = k2 = 1/r, mean 1/r, gauss 1/r^2', () => {
+    const R = 4;
+    const { positions, indices } = icosphere(R, 4);
+    const c = bf.computeCurvature(positions, indices, { rings: 2 });
+    assert.ok(c.k1 instanceof Float64Array && c.region instanceof Int32Array && c.d1 instanceof Float32Array);
+    assert.equal(c.d1.length, positions.length);
+    for (let v = 0; v < c.k1.length; ++v) {
+      assert.ok(Math.abs(c.k1[v] - 1 / R) < 0.01 / R, `k1[${v}] = ${c.k1[v]}`);
+      assert.ok(Math.abs(c.k2[v] - 1 / R) < 0.01 / R, `k2[${v}] = ${c.k2[v]}`);
+      assert.ok(Math.abs(c.mean[v] - 1 / R) < 0.01 / R);
+      assert.ok(Math.abs(c.gauss[v] - 1 / R ** 2) < 0.02 / R ** 2);
+      const d1 = Math.hypot(c.d1[3 * v], c.d1[3 * v + 1], c.d1[3 * v + 2]);
+      assert.ok(Math.abs(d1 - 1) < 1e-6);
+    }
+  });
+
+  test('bad arguments throw BrainForestError', () => {
+    const { positions, indices } = icosphere(1, 1);
+    const bad = [
+      [() => bf.computeCurvature(Array.from(positions), indices), /positions must be a Float32Array/],
+      [() => bf.computeCurvature(positions, Int32Array.from(indices)), /indices must be a Uint32Array/],
+      [() => bf.computeCurvature(positions.subarray(1), indices), /not a multiple of 3/],
+      [() => bf.computeCurvature(positions, indices.subarray(1)), /not a multiple of 3/],
+      [() => bf.computeCurvature(positions, Uint32Array.from([0, 1, 9999])), /out of range/],
+      [() => bf.computeCurvature(positions, indices, { rings: 0 }), /rings must be an integer in 1..4/],
+      [() => bf.computeCurvature(positions, indices, { rings: 5 }), /rings must be an integer in 1..4/],
+      [() => bf.computeCurvature(positions, indices, { rings: 1.5 }), /rings/],
+      [() => bf.computeCurvature(positions, indices, { ring: 2 }), /unknown option "ring"/],
+      [() => bf.computeCurvature(Float32Array.from([0, 0, NaN]), new Uint32Array(0)), /finite/],
+      // The core's own check, returned as a value: a triangle with a repeated vertex.
+      [() => bf.computeCurvature(positions, Uint32Array.from([0, 1, 1])), /computeCurvature: .*triangle 0/],
+    ];
+    for (const [call, message] of bad) assert.throws(call, (e) => e instanceof BrainForestError && message.test(e.message));
+  });
+});
+
+describe('sliceMesh', () => {
+  const polylines = (s) =>
+    Array.from({ length: s.closed.length }, (_, i) => {
+      const pts = [];
+      for (let k = s.offsets[i]; k < s.offsets[i + 1]; ++k) pts.push([s.points[3 * k], s.points[3 * k + 1], s.points[3 * k + 2]]);
+      let length = 0;
+      for (let k = 1; k < pts.length; ++k) length += Math.hypot(...pts[k].map((x, c) => x - pts[k - 1][c]));
+      if (s.closed[i]) length += Math.hypot(...pts[0].map((x, c) => x - pts.at(-1)[c]));
+      return { pts, closed: s.closed[i] === 1, length };
+    });
+
+  test('the equator of an icosphere is one closed loop of length 2 pi r within 0.5 %', () => {
+    const R = 5;
+    const { positions, indices } = icosphere(R, 5);
+    for (const [point, normal] of [[[0, 0, 0], [0, 0, 1]], [[0, 0, 0], [1, 2, 2]], [[0.1, -0.2, 0.05], [0.3, -1, 0.2]]]) {
+      const s = bf.sliceMesh(positions, indices, point, normal);
+      assert.ok(s.points instanceof Float32Array && s.offsets instanceof Uint32Array && s.closed instanceof Uint8Array);
+      const p = polylines(s);
+      assert.equal(p.length, 1);
+      assert.ok(p[0].closed);
+      const circle = 2 * Math.PI * R; // the centre offsets are tiny: r = sqrt(R^2 - h^2) within 0.1 %
+      assert.ok(Math.abs(p[0].length - circle) < 0.005 * circle, `length ${p[0].length}, circle ${circle}`);
+    }
+  });
+
+  test('a torus cut through its axis gives two closed loops; a missing plane none', () => {
+    const { positions, indices } = bumpyTorus(10, 3, 80, 40);
+    const s = polylines(bf.sliceMesh(positions, indices, [0, 0, 0], [0, 1, 0]));
+    assert.equal(s.length, 2);
+    assert.ok(s.every((p) => p.closed));
+    const none = bf.sliceMesh(positions, indices, [0, 0, 50], [0, 0, 1]);
+    assert.equal(none.closed.length, 0);
+    assert.deepEqual(Array.from(none.offsets), [0]);
+  });
+
+  test('bad arguments throw BrainForestError', () => {
+    const { positions, indices } = icosphere(1, 1);
+    const bad = [
+      [() => bf.sliceMesh(positions, indices, [0, 0], [0, 0, 1]), /point must be 3 finite numbers/],
+      [() => bf.sliceMesh(positions, indices, [0, 0, 0], [0, 0, 0]), /normal must not be the zero vector/],
+      [() => bf.sliceMesh(positions, indices, [0, 0, 0], [0, NaN, 1]), /normal must be 3 finite numbers/],
+      [() => bf.sliceMesh(positions, new Uint32Array([0, 1, 100]), [0, 0, 0], [0, 0, 1]), /out of range/],
+      [() => bf.sliceMesh(new Float64Array(positions), indices, [0, 0, 0], [0, 0, 1]), /Float32Array/],
+    ];
+    for (const [call, message] of bad) assert.throws(call, (e) => e instanceof BrainForestError && message.test(e.message));
+  });
+});

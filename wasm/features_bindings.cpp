@@ -1,0 +1,142 @@
+// embind bindings of the feature stage (shared/features/surface_features.h):
+// principal curvatures, shape metrics, extremality and topological regions of
+// a triangle mesh (thesis Chapter III), and the mesh-plane sections of
+// shared/surfaces/mesh_plane_section.h the viewer draws.
+//
+// Same conventions as wasm/bindings.cpp: flat typed arrays in and out (copied,
+// so they stay valid when the heap grows), and every function returns
+// {ok: false, error} instead of throwing.  The JS layer
+// (wasm/features_api.mjs) checks argument types, lengths and index ranges
+// first; the mesh is validated again here by triangleMeshFromArrays, which
+// also guards direct raw calls.
+//
+// A mesh crosses the boundary as positions (Float32Array, 3 #V, x0 y0 z0 x1 ...)
+// and indices (Uint32Array, 3 #T); positions are widened to double exactly, so
+// the core sees the same numbers as the native CLI reading the same float32
+// coordinates.
+#include <emscripten/bind.h>
+#include <emscripten/val.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "features/surface_features.h"
+#include "surfaces/mesh_plane_section.h"
+#include "surfaces/triangle_mesh.h"
+
+namespace {
+
+using emscripten::val;
+
+template <class T>
+val typedArrayCopy(const char* ctor, const std::vector<T>& data) {
+  return val::global(ctor).new_(emscripten::typed_memory_view(data.size(), data.data()));
+}
+
+val failure(const std::string& message) {
+  val r = val::object();
+  r.set("ok", false);
+  r.set("error", message);
+  return r;
+}
+
+val success() {
+  val r = val::object();
+  r.set("ok", true);
+  r.set("error", std::string());
+  return r;
+}
+
+// The mesh of positions (3 #V numbers) and indices (3 #T vertex indices), validated.
+bf::Result<bf::TriangleMesh> meshFromVal(const val& jpositions, const val& jindices, const char* what) {
+  using R = bf::Result<bf::TriangleMesh>;
+  const std::vector<double> positions = emscripten::convertJSArrayToNumberVector<double>(jpositions);
+  const std::vector<double> indices = emscripten::convertJSArrayToNumberVector<double>(jindices);
+  const std::string w(what);
+  if (positions.size() % 3 != 0)
+    return R::fail(w + ": positions has " + std::to_string(positions.size()) + " numbers, not a multiple of 3");
+  if (indices.size() % 3 != 0)
+    return R::fail(w + ": indices has " + std::to_string(indices.size()) + " numbers, not a multiple of 3");
+  std::vector<int> triangles(indices.size());
+  const double nv = static_cast<double>(positions.size() / 3);
+  for (size_t i = 0; i < indices.size(); ++i) {
+    if (!(indices[i] >= 0 && indices[i] < nv && indices[i] == std::floor(indices[i])))
+      return R::fail(w + ": index " + std::to_string(i) + " is not a vertex index in 0.." +
+                     std::to_string(positions.size() / 3 - 1));
+    triangles[i] = static_cast<int>(indices[i]);
+  }
+  auto mesh = bf::triangleMeshFromArrays(positions, triangles);
+  if (!mesh) return R::fail(w + ": " + mesh.message());
+  return mesh;
+}
+
+// computeCurvature(positions, indices, rings) -> {ok, error, k1, k2, mean, gauss, curvedness,
+//   shapeIndex, eMax, eMin: Float64Array (#V); region: Int32Array (#V, RegionType of the vertex,
+//   as the CLI's `region` column); regionId: Int32Array (#V, index of its topological region);
+//   d1, d2: Float32Array (3 #V, unit principal directions); normal: Float32Array (3 #V)}
+val computeCurvature(const val& jpositions, const val& jindices, int rings) {
+  auto mesh = meshFromVal(jpositions, jindices, "computeCurvature");
+  if (!mesh) return failure(mesh.message());
+  if (rings < 1 || rings > 4) return failure("computeCurvature: rings must be 1, 2, 3 or 4");
+  bf::SurfaceFeatureOptions options;
+  options.curvature.neighbourhood.rings = rings;
+  auto f = bf::surfaceFeatures(*mesh, options);
+  if (!f) return failure("computeCurvature: " + f.message());
+  val r = success();
+  r.set("k1", typedArrayCopy("Float64Array", f->curvatures.k1));
+  r.set("k2", typedArrayCopy("Float64Array", f->curvatures.k2));
+  r.set("mean", typedArrayCopy("Float64Array", f->metrics.mean));
+  r.set("gauss", typedArrayCopy("Float64Array", f->metrics.gauss));
+  r.set("curvedness", typedArrayCopy("Float64Array", f->metrics.curvedness));
+  r.set("shapeIndex", typedArrayCopy("Float64Array", f->metrics.shapeIndex));
+  r.set("eMax", typedArrayCopy("Float64Array", f->extremality.eMax));
+  r.set("eMin", typedArrayCopy("Float64Array", f->extremality.eMin));
+  const std::vector<int> region(f->regions.vertexType.begin(), f->regions.vertexType.end());
+  r.set("region", typedArrayCopy("Int32Array", region));
+  r.set("regionId", typedArrayCopy("Int32Array", f->regions.vertexRegion));
+  const std::vector<float> d1(f->curvatures.direction1.begin(), f->curvatures.direction1.end());
+  const std::vector<float> d2(f->curvatures.direction2.begin(), f->curvatures.direction2.end());
+  const std::vector<float> normal(f->curvatures.normal.begin(), f->curvatures.normal.end());
+  r.set("d1", typedArrayCopy("Float32Array", d1));
+  r.set("d2", typedArrayCopy("Float32Array", d2));
+  r.set("normal", typedArrayCopy("Float32Array", normal));
+  return r;
+}
+
+// sliceMesh(positions, indices, point (3 numbers), normal (3 numbers)) -> {ok, error,
+//   points: Float32Array (3 #points), offsets: Uint32Array (#polylines + 1; polyline i is
+//   points offsets[i] .. offsets[i+1]-1), closed: Uint8Array (#polylines, 1 = closed loop whose
+//   first point is not repeated)}
+val sliceMesh(const val& jpositions, const val& jindices, const val& jpoint, const val& jnormal) {
+  auto mesh = meshFromVal(jpositions, jindices, "sliceMesh");
+  if (!mesh) return failure(mesh.message());
+  const std::vector<double> p = emscripten::convertJSArrayToNumberVector<double>(jpoint);
+  const std::vector<double> n = emscripten::convertJSArrayToNumberVector<double>(jnormal);
+  if (p.size() != 3 || n.size() != 3) return failure("sliceMesh: point and normal must have 3 numbers each");
+  auto s = bf::slice(*mesh, Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector3d(n[0], n[1], n[2]));
+  if (!s) return failure("sliceMesh: " + s.message());
+  std::vector<float> points;
+  std::vector<std::uint32_t> offsets{0};
+  std::vector<std::uint8_t> closed;
+  for (const auto& pl : s->polylines) {
+    for (const auto& q : pl.points)
+      for (int c = 0; c < 3; ++c) points.push_back(static_cast<float>(q[c]));
+    offsets.push_back(static_cast<std::uint32_t>(points.size() / 3));
+    closed.push_back(pl.closed ? 1 : 0);
+  }
+  val r = success();
+  r.set("points", typedArrayCopy("Float32Array", points));
+  r.set("offsets", typedArrayCopy("Uint32Array", offsets));
+  r.set("closed", typedArrayCopy("Uint8Array", closed));
+  return r;
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(brainforest_features) {
+  emscripten::function("computeCurvature", &computeCurvature);
+  emscripten::function("sliceMesh", &sliceMesh);
+}
