@@ -1,6 +1,6 @@
-// Mesh-plane section: the polylines where a plane cuts a triangle mesh (the
-// "slice" of a surface the viewer draws and the anatomy stage measures, e.g.
-// a sulcus profile).  One algorithm, plain structs.
+// Mesh-plane section: the polylines where a plane cuts a triangle mesh (a
+// "slice" of a surface; exposed to JS as sliceMesh in wasm/features_api.mjs).
+// One algorithm, plain structs.
 //
 // Each vertex gets its signed distance d = n . (p - planePoint).  Vertices
 // exactly on the plane (d == 0) are treated by symbolic perturbation: the
@@ -15,7 +15,9 @@
 //
 // The crossing point of an edge is computed once from the edge (lower vertex
 // index first), so both triangles see the identical point.  Consecutive equal
-// points (several crossings through one on-plane vertex) are merged.
+// points (several crossings through one on-plane vertex) are merged, and a
+// loop that collapses to fewer than 3 points (a plane touching the mesh at a
+// vertex only) is dropped.
 // Direction: each segment runs from the edge that goes + -> - to the edge that
 // goes - -> + in the triangle's vertex order; on a consistently oriented mesh
 // neighbouring segments then agree, and each polyline follows them.
