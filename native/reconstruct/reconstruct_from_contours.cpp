@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <iterator>
 #include <memory>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -547,6 +548,89 @@ class Reconstructor {
     return toggled;
   }
 
+  // Saddles and ears the greedy flips cannot open: each flip alone makes
+  // things worse, only several together help.  Around a vertex still
+  // defective, remove connected groups (face-adjacent, up to kMaxGroup) of its
+  // kept heuristic cells together, keeping a group removal when it lowers the defects
+  // of the vertices those cells touch (a cell's state changes the defects of
+  // its four vertices only, so the comparison is exact and every kept flip
+  // strictly lowers the total: it terminates).  Forced cells stay as they are.
+  int repairClusters(Dt3& dt, int k, std::vector<Dt3::Vertex_handle>& remaining) {
+    constexpr size_t kMaxGroup = 8;
+    int toggled = 0;
+    // By id: the order of the vertices decides which flips win.
+    std::sort(remaining.begin(), remaining.end(),
+              [](Dt3::Vertex_handle a, Dt3::Vertex_handle b) { return a->info() < b->info(); });
+    std::vector<Dt3::Cell_handle> cells, soft, scratch;
+    std::vector<Dt3::Vertex_handle> still, around;
+    for (auto v : remaining) {
+      for (int iteration = 0; iteration < 16 && vertexDefects(dt, v, k, scratch) > 0; ++iteration) {
+        cells.clear();
+        dt.finite_incident_cells(v, std::back_inserter(cells));
+        soft.clear();
+        for (auto c : cells)
+          if (c->info() & kSoft) soft.push_back(c);
+        std::unordered_map<Dt3::Cell_handle, int> index;
+        for (size_t i = 0; i < soft.size(); ++i) index.emplace(soft[i], static_cast<int>(i));
+        std::vector<std::vector<int>> adjacent(soft.size());
+        for (size_t i = 0; i < soft.size(); ++i)
+          for (int f = 0; f < 4; ++f)
+            if (auto it = index.find(soft[i]->neighbor(f)); it != index.end()) adjacent[i].push_back(it->second);
+        // Connected groups, each once (sorted index lists).
+        std::set<std::vector<int>> groups;
+        std::vector<std::vector<int>> frontier;
+        for (size_t i = 0; i < soft.size(); ++i) frontier.push_back({static_cast<int>(i)});
+        for (size_t size = 1; size <= kMaxGroup && !frontier.empty(); ++size) {
+          std::vector<std::vector<int>> grown;
+          for (const auto& g : frontier) {
+            if (!groups.insert(g).second) continue;
+            if (size == kMaxGroup) continue;
+            for (int i : g)
+              for (int j : adjacent[i]) {
+                if (std::find(g.begin(), g.end(), j) != g.end()) continue;
+                auto h = g;
+                h.insert(std::lower_bound(h.begin(), h.end(), j), j);
+                if (!groups.count(h)) grown.push_back(std::move(h));
+              }
+          }
+          frontier = std::move(grown);
+        }
+        bool improved = false;
+        for (const auto& g : groups) {
+          around.clear();
+          for (int i : g)
+            for (int q = 0; q < 4; ++q)
+              if (!dt.is_infinite(soft[i]->vertex(q))) around.push_back(soft[i]->vertex(q));
+          std::sort(around.begin(), around.end());
+          around.erase(std::unique(around.begin(), around.end()), around.end());
+          auto sum = [&]() {
+            int total = 0;
+            for (auto w : around) total += vertexDefects(dt, w, k, scratch);
+            return total;
+          };
+          // Only removals: adding cells here can bridge two objects (the
+          // fewest defects do not see components), removing cannot.
+          bool allKept = true;
+          for (int i : g)
+            if (!(soft[i]->info() & kKept)) allKept = false;
+          if (!allKept) continue;
+          const int before = sum();
+          for (int i : g) soft[i]->info() ^= kKept;
+          if (sum() < before) {
+            toggled += static_cast<int>(g.size());
+            improved = true;
+            break;
+          }
+          for (int i : g) soft[i]->info() ^= kKept;
+        }
+        if (!improved) break;
+      }
+      if (vertexDefects(dt, v, k, scratch) > 0) still.push_back(v);
+    }
+    remaining = still;
+    return toggled;
+  }
+
   SlabOutput reconstructSlab(int k) {
     SlabOutput out;
     const SectionMesh& A = sections_[k];
@@ -690,6 +774,7 @@ class Reconstructor {
       unresolved = classify();
       out.repaired += repairSlab(dt, k, defective);
     }
+    if (!defective.empty()) out.repaired += repairClusters(dt, k, defective);
     out.conflicts = unresolved;
 
     for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {

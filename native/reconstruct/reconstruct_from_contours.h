@@ -30,7 +30,11 @@
 //     whose slab surface is not one fan (one path between its two contour
 //     neighbours, one cycle for a mid-height point) the heuristic decisions
 //     (never the forced ones) are flipped greedily while that lowers the
-//     defects (repairSlab).
+//     defects (repairSlab).  Saddles and ears no single flip opens: around
+//     each vertex still defective, connected groups of up to 8 face-adjacent
+//     kept heuristic cells are removed together when that strictly lowers the
+//     defects of the vertices they touch (repairClusters; removals only, so
+//     that no flip bridges two objects).
 //  5. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
 //     capped by their internal triangles).
