@@ -6,14 +6,26 @@
 // loadSpline draws a SPLINE.json surface, showPatch fits grid data {u, v, values, dim, smoothing |
 // relativeSmoothing, periodicU, periodicV} in WASM and draws it (patch_view.js); stats().patch
 // describes the patch shown.
+// Surfaces (surfaces.js, thesis Chapter III Mesh Viewer):
+//   loadModel(url | [urls], {append}) -> {surfaces: [{name, vertices, triangles}]}   (glb)
+//   setColorMap('shape_index' | 'curvedness' | 'mean' | 'gauss' | 'region') -> legend
+//   recompute(rings) -> {ms, rings, values: {k1, k2, mean, gauss, shapeIndex, curvedness, ...}}
+//   slice(axis, offset) | slice({normal, offset | point}) -> {plane, polylines: [{surface, closed,
+//     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
+//   setGlyphs(visible), view([dx, dy, dz]), project([x, y, z]) -> client {x, y}, meshData(name)
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
-// comma-separated, else out/contours/{pial,white}.json when present) were tried.
+// comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
+// else out/pial.glb and out/white.glb when present) were tried.
 import { loadCore } from './core.js';
 import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack } from './loading.js';
 import { ContourScene } from './scene.js';
 import { SectionView } from './section_view.js';
 import { Ui } from './ui.js';
 import { PatchLayer, PatchModel, fitPatch } from './patch_view.js';
+import { findDefaultModels } from './surface_loading.js';
+import { SurfaceLayer } from './surface_view.js';
+import { SurfacePanel } from './surface_ui.js';
+import { SurfaceController } from './surfaces.js';
 
 const ui = new Ui();
 let core = null;
@@ -24,6 +36,7 @@ let section = null;
 let lastError = null;
 let patch = null;
 let patchLayer = null;
+let surfaces = null;
 const timings = {};
 let queue = Promise.resolve();
 
@@ -87,6 +100,7 @@ function stats() {
         }
       : { index: -1, offset: null, contours: 0, count: 0, perStack: [] },
     patch: patch ? { ...patch.summary(), drawn: patchLayer?.drawn() ?? null } : null,
+    ...(surfaces?.stats() ?? { surfaces: [] }),
     error: lastError,
     timings: { ...timings },
   };
@@ -224,17 +238,64 @@ async function initialSources() {
   return asked.length ? asked : findDefaultSources();
 }
 
+async function initialModels() {
+  const asked = new URLSearchParams(location.search)
+    .getAll('model')
+    .flatMap((s) => s.split(','))
+    .filter(Boolean);
+  return asked.length ? asked : findDefaultModels();
+}
+
+const isGlb = (file) => /\.glb$/i.test(file.name);
+
+function wireSurfaces(surfaceLayer) {
+  const panel = new SurfacePanel();
+  surfaces = new SurfaceController({ layer: surfaceLayer, panel, ui, runQueued, timings });
+  panel.onColorMap((map) => {
+    try {
+      surfaces.setColorMap(map);
+    } catch {
+      // shown in the page
+    }
+  });
+  panel.onGlyphs((visible) => surfaceLayer?.setGlyphsVisible(visible));
+  panel.onRecompute((rings) => surfaces.recompute(rings).catch(() => {}));
+  panel.onSlice((offset) => surfaces.slice('coronal', offset).catch(() => {}));
+  panel.onModelFiles((files) => surfaces.loadModel(files).catch(() => {}));
+  const canvas = document.getElementById('canvas3d');
+  canvas.addEventListener('pointermove', (e) => {
+    if (e.buttons === 0) surfaces.hover(e.clientX, e.clientY);
+  });
+  canvas.addEventListener('pointerleave', () => panel.setHover(null));
+  // A click is a press and release without dragging (dragging orbits).
+  let down = null;
+  canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
+  canvas.addEventListener('pointerup', (e) => {
+    if (down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 4 && surfaces.models.length)
+      surfaces.pick(e.clientX, e.clientY);
+    down = null;
+  });
+}
+
 async function boot() {
   const t0 = performance.now();
+  let surfaceLayer = null;
   try {
     scene = new ContourScene(document.getElementById('canvas3d'));
     patchLayer = new PatchLayer(scene);
+    surfaceLayer = new SurfaceLayer(scene);
   } catch (e) {
     ui.showError(`3D view unavailable (WebGL): ${e.message}. The section view still works.`);
   }
   sectionView = new SectionView(document.getElementById('canvas2d'));
+  wireSurfaces(surfaceLayer);
   ui.onSection((i) => setSection(i));
-  ui.onFiles((files) => loadContours(files).catch(() => {}));
+  ui.onFiles((files) => {
+    const glbs = files.filter(isGlb);
+    const stacks = files.filter((f) => !isGlb(f));
+    if (glbs.length) surfaces.loadModel(glbs).catch(() => {});
+    if (stacks.length) loadContours(stacks).catch(() => {});
+  });
   try {
     core = await loadCore();
   } catch (e) {
@@ -251,10 +312,29 @@ async function boot() {
     ui.setStatus(
       `WASM core ${core.version()} ready. No out/contours/ yet: run brainforest build, or open a file.`,
     );
+  const models = await initialModels();
+  if (models.length) await surfaces.loadModel(models).catch(() => {});
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
 }
 
-window.brainforest = { loadContours, setSection, stats, loadSpline, showPatch, patchVertex, ready: null };
+window.brainforest = {
+  loadContours,
+  setSection,
+  stats,
+  loadSpline,
+  showPatch,
+  patchVertex,
+  loadModel: (sources, options) => surfaces.loadModel(sources, options),
+  setColorMap: (map) => surfaces.setColorMap(map),
+  recompute: (rings) => surfaces.recompute(rings),
+  slice: (axisOrPlane, offset) => surfaces.slice(axisOrPlane, offset),
+  pick: (x, y) => surfaces.pick(x, y),
+  setGlyphs: (visible) => surfaces.layer?.setGlyphsVisible(visible),
+  project: (point) => surfaces.layer?.project(point) ?? null,
+  view: (direction) => surfaces.layer?.view(direction),
+  meshData: (name) => surfaces.meshData(name),
+  ready: null,
+};
 window.brainforest.ready = boot();
 window.brainforest.ready.catch((e) => console.error(e));

@@ -135,11 +135,15 @@ export class ContourScene {
     this.content.add(this.plane);
   }
 
-  fit(box) {
+  // Frame `box`, looking at its centre from `direction` (default: front-right, above).
+  fit(box, direction = [1, -0.9, 0.6]) {
     const center = box.getCenter(new THREE.Vector3());
     const radius = Math.max(1e-3, 0.5 * box.getSize(new THREE.Vector3()).length());
     const distance = radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2));
-    const direction = new THREE.Vector3(1, -0.9, 0.6).normalize();
+    direction = new THREE.Vector3(...direction).normalize();
+    // Keep 'up' (z) usable when looking straight along it.
+    this.camera.up.set(0, 0, 1);
+    if (Math.abs(direction.z) > 0.999) this.camera.up.set(0, 1, 0);
     this.camera.position.copy(center).addScaledVector(direction, distance * 1.05);
     this.camera.near = Math.max(0.01, distance - 2 * radius);
     this.camera.far = distance + 4 * radius;

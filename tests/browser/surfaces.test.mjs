@@ -1,0 +1,602 @@
+// The surface viewer in headless Chromium (thesis Chapter III, Mesh Viewer), on glbs made at test
+// time from analytic meshes by the native CLI (tests/support/surface_fixtures.mjs):
+//   loading (counts, vertices on the sphere), every colour map drawn with a legend whose range is
+//   the attribute's, the hover readout, recompute(2) in the worker against `brainforest curvature`
+//   on the very float32 positions the page decoded, cuts against the analytic circles (equator
+//   length 2 pi r within 0.5 %), the 2 mm coronal stepper, pick against the analytic region types
+//   of a dented sphere, crest/valley glyphs, readable errors for corrupt and missing glbs, the
+//   default out/pial.glb + out/white.glb, and timings on a 240,000-vertex surface.
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { after, before, describe, test } from 'node:test';
+
+import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
+import { decodePng } from '../support/png.mjs';
+import {
+  bumpyTorus,
+  dentedSphere,
+  icosphere,
+  kDent,
+  makeSurfaceGlb,
+  nativeCurvatureCsv,
+  writePly,
+} from '../support/surface_fixtures.mjs';
+
+const kRadius = 20;
+const kMaps = ['shape_index', 'curvedness', 'mean', 'gauss', 'region'];
+const kAttributeOf = {
+  shape_index: '_shape_index',
+  curvedness: '_curvedness',
+  mean: '_mean',
+  gauss: '_gauss',
+  region: '_region_type',
+};
+
+// Typed arrays do not survive page.evaluate; these copy what a test reads back into plain arrays.
+const readMesh = (page, name) =>
+  page.evaluate((name) => {
+    const d = window.brainforest.meshData(name);
+    const metrics = Object.fromEntries(Object.entries(d.metrics).map(([k, v]) => [k, Array.from(v)]));
+    return { positions: Array.from(d.positions), indices: Array.from(d.indices), metrics, extras: d.extras };
+  }, name);
+
+function minMax(values) {
+  let [lo, hi] = [Infinity, -Infinity];
+  for (const x of values) [lo, hi] = [Math.min(lo, x), Math.max(hi, x)];
+  return [lo, hi];
+}
+
+// Rendering is on demand; two frames make sure the last change reached the canvas.
+const frames = (page) =>
+  page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+describe('viewer: surfaces', () => {
+  let server;
+  let browser;
+  let dir;
+  let fixtures;
+  before(async () => {
+    dir = fs.mkdtempSync(path.join(os.tmpdir(), 'bf-surfaces-'));
+    fixtures = {
+      sphere: makeSurfaceGlb(dir, 'sphere', icosphere(kRadius, 5)),
+      dented: makeSurfaceGlb(dir, 'dented', dentedSphere(kDent, 5)),
+    };
+    const good = fs.readFileSync(fixtures.sphere.glb);
+    // A glb cut short inside its binary chunk, and one whose JSON chunk is garbage.
+    fs.writeFileSync(path.join(dir, 'truncated.glb'), good.subarray(0, Math.floor(good.length / 3)));
+    const garbled = Buffer.from(good);
+    garbled.fill(0x7b, 20, 60);
+    fs.writeFileSync(path.join(dir, 'garbled.glb'), garbled);
+    fs.writeFileSync(path.join(dir, 'text.glb'), 'this is not a glb\n');
+    [server, browser] = await Promise.all([startServer({ outDir: dir }), launchBrowser()]);
+  });
+  after(async () => {
+    await Promise.all([server?.close(), browser?.close()]);
+    fs.rmSync(dir, { recursive: true, force: true });
+  });
+
+  test('loads a surface glb: counts, vertices on the sphere, no errors', async (t) => {
+    t.diagnostic(
+      fixtures.sphere.native
+        ? 'glbs written by the native CLI (brainforest curvature --out X.glb)'
+        : 'the CLI writes no .glb yet: glbs assembled from the CLI per-vertex PLY (uncompressed, no Draco)',
+    );
+    const { page, problems } = await openViewer(browser.context, server.url);
+    const r = await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    // Icosphere of level 5: 10 * 4^5 + 2 vertices, 20 * 4^5 triangles.
+    assert.deepEqual(r, { surfaces: [{ name: 'sphere', vertices: 10242, triangles: 20480 }] });
+    const s = await page.evaluate(() => window.brainforest.stats());
+    t.diagnostic(
+      `sphere glb loaded in ${s.timings.lastModelLoadMs.toFixed(0)} ms, shown in ${s.timings.lastModelShowMs.toFixed(0)} ms`,
+    );
+    assert.equal(s.surfaces[0].rings, 2);
+    assert.equal(s.error, null);
+    const mesh = await readMesh(page, 'sphere');
+    let worst = 0;
+    for (let i = 0; i < mesh.positions.length; i += 3)
+      worst = Math.max(worst, Math.abs(Math.hypot(...mesh.positions.slice(i, i + 3)) - kRadius));
+    // float32 (and Draco's position quantization, if any) keep vertices within 0.01 mm.
+    assert.ok(worst < 0.01, `vertex off the sphere by ${worst} mm`);
+    assert.match(await page.textContent('#surface-body'), /sphere\s*10,242\s*20,480\s*2/);
+    assert.equal(await page.isVisible('#legend'), true);
+    assert.deepEqual(problems, []);
+    await page.close();
+  });
+
+  test('every colour map draws, with a legend whose range is the attribute', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    const mesh = await readMesh(page, 'dented');
+    const shots = {};
+    for (const map of kMaps) {
+      const legend = await page.evaluate((map) => window.brainforest.setColorMap(map), map);
+      assert.equal(legend.map, map);
+      const values = mesh.metrics[kAttributeOf[map]];
+      if (map === 'region') {
+        // Categorical legend: the four types, with the attribute's vertex counts.
+        const counts = [0, 0, 0, 0];
+        for (const x of values) ++counts[x];
+        assert.deepEqual(legend.counts, counts);
+        const items = await page.$$eval('#legend-categories li', (li) => li.map((x) => x.textContent));
+        assert.equal(items.length, 4);
+        ['plain', 'protrusion', 'depression', 'saddle'].forEach((name, i) =>
+          assert.ok(
+            items[i].startsWith(name) && items[i].includes(counts[i].toLocaleString('en-US')),
+            items[i],
+          ),
+        );
+        assert.equal(await page.isVisible('#legend-bar'), false);
+      } else {
+        // The legend's min/max are the file's metric_ranges, which are the attribute's extremes.
+        const [lo, hi] = minMax(values);
+        assert.deepEqual(legend.range, mesh.extras.metric_ranges[kAttributeOf[map].toUpperCase()]);
+        assert.ok(
+          Math.abs(legend.range[0] - lo) <= 1e-6 * Math.max(1, Math.abs(lo)),
+          `${map} min ${legend.range[0]} vs ${lo}`,
+        );
+        assert.ok(
+          Math.abs(legend.range[1] - hi) <= 1e-6 * Math.max(1, Math.abs(hi)),
+          `${map} max ${legend.range[1]} vs ${hi}`,
+        );
+        assert.equal(Number(await page.getAttribute('#legend-min', 'data-value')), legend.range[0]);
+        assert.equal(Number(await page.getAttribute('#legend-max', 'data-value')), legend.range[1]);
+        assert.ok((await page.textContent('#legend-title')).includes(legend.label));
+        if (legend.units) assert.ok((await page.textContent('#legend-title')).includes(legend.units));
+        assert.equal(await page.isVisible('#legend-bar'), true);
+      }
+      await frames(page);
+      shots[map] = decodePng(await page.locator('#canvas3d').screenshot());
+    }
+    // Each map colours the surface differently: pairwise, a good share of pixels change.
+    const changed = (a, b) => {
+      let n = 0;
+      for (let i = 0; i < a.data.length; i += 4)
+        if (
+          Math.abs(a.data[i] - b.data[i]) +
+            Math.abs(a.data[i + 1] - b.data[i + 1]) +
+            Math.abs(a.data[i + 2] - b.data[i + 2]) >
+          30
+        )
+          ++n;
+      return n / (a.width * a.height);
+    };
+    for (let i = 0; i < kMaps.length; ++i)
+      for (let j = i + 1; j < kMaps.length; ++j) {
+        const f = changed(shots[kMaps[i]], shots[kMaps[j]]);
+        t.diagnostic(`${kMaps[i]} vs ${kMaps[j]}: ${(100 * f).toFixed(1)} % of pixels differ`);
+        assert.ok(f > 0.005, `${kMaps[i]} and ${kMaps[j]} look the same (${f})`);
+      }
+    // An unknown map is an error in the page.
+    const message = await page.evaluate(() => {
+      try {
+        window.brainforest.setColorMap('rainbow');
+      } catch (e) {
+        return e.message;
+      }
+      return null;
+    });
+    assert.match(message, /unknown colour map "rainbow"/);
+    assert.match(await page.textContent('#error'), /rainbow/);
+    await page.close();
+  });
+
+  test('the hover readout shows the value under the cursor', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    await page.evaluate(() => window.brainforest.setColorMap('curvedness'));
+    // The vertex nearest the camera's side of the sphere, projected to the screen.
+    const mesh = await readMesh(page, 'sphere');
+    await page.evaluate(() => window.brainforest.view([0, 0, 1]));
+    let top = 0;
+    for (let v = 0; v < mesh.positions.length / 3; ++v)
+      if (mesh.positions[3 * v + 2] > mesh.positions[3 * top + 2]) top = v;
+    const at = await page.evaluate(
+      (p) => window.brainforest.project(p),
+      mesh.positions.slice(3 * top, 3 * top + 3),
+    );
+    await page.mouse.move(at.x, at.y);
+    await page.waitForSelector('#hover-readout:not([hidden])');
+    const hover = await page.evaluate(() => window.brainforest.stats().hover);
+    assert.equal(hover.map, 'curvedness');
+    // The hit triangle's corner nearest the cursor: the vertex under it or a neighbour of it.
+    const p = mesh.positions.slice(3 * hover.vertex, 3 * hover.vertex + 3);
+    assert.ok(
+      Math.hypot(...p.map((x, c) => x - mesh.positions[3 * top + c])) < 1.5,
+      `hovered vertex ${hover.vertex}`,
+    );
+    assert.equal(hover.value, mesh.metrics._curvedness[hover.vertex]);
+    const text = await page.textContent('#hover-readout');
+    assert.ok(
+      text.includes('curvedness') && text.includes('1/mm') && text.includes(`vertex ${hover.vertex}`),
+      text,
+    );
+    // Curvedness of a sphere of radius 20 mm is 1/20 /mm: the readout shows 0.05.
+    assert.match(text, /curvedness 0\.05\d* 1\/mm/);
+    await page.close();
+  });
+
+  test('recompute(2) in the worker gives the native CLI values on the same float32 mesh', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    // The mesh as the page decoded it (Draco may reorder vertices), run through the native CLI.
+    const mesh = await readMesh(page, 'dented');
+    const ply = path.join(dir, 'dented-decoded.ply');
+    writePly(ply, { positions: Float32Array.from(mesh.positions), indices: Uint32Array.from(mesh.indices) });
+    const native = nativeCurvatureCsv(ply, path.join(dir, 'dented-decoded.csv'), 2);
+    const r = await page.evaluate(() =>
+      window.brainforest.recompute(2).then((r) => ({
+        ms: r.ms,
+        rings: r.rings,
+        values: Object.fromEntries(Object.entries(r.values).map(([k, v]) => [k, Array.from(v)])),
+      })),
+    );
+    t.diagnostic(
+      `recompute(2) of 10,242 vertices in the worker: ${r.ms.toFixed(0)} ms (first call loads the core)`,
+    );
+    assert.equal(r.rings, 2);
+    const columns = {
+      k1: 'k1',
+      k2: 'k2',
+      mean: 'mean',
+      gauss: 'gauss',
+      shapeIndex: 'shape_index',
+      curvedness: 'curvedness',
+      eMax: 'e_max',
+      eMin: 'e_min',
+    };
+    for (const [key, column] of Object.entries(columns)) {
+      const w = r.values[key];
+      const n = native[column];
+      assert.equal(w.length, n.length, key);
+      const scale = Math.max(...n.map(Math.abs));
+      let worst = 0;
+      for (let v = 0; v < n.length; ++v) {
+        const err = Math.abs(w[v] - n[v]);
+        // The CSV holds 9 significant digits: 1e-8 relative, with a floor for values near zero.
+        assert.ok(err <= 1e-8 * Math.abs(n[v]) + 1e-9 * scale, `${key}[${v}]: page ${w[v]}, native ${n[v]}`);
+        if (Math.abs(n[v]) > 1e-6 * scale) worst = Math.max(worst, err / Math.abs(n[v]));
+      }
+      t.diagnostic(`${key}: worst relative difference ${worst.toExponential(2)}`);
+    }
+    assert.deepEqual(r.values.region, Array.from(native.region));
+    // Recoloured from the new values: the legend's range is theirs.
+    const s = await page.evaluate(() => window.brainforest.stats());
+    assert.deepEqual(s.colorMap.range, minMax(r.values.shapeIndex));
+    assert.equal(s.surfaces[0].recomputed, true);
+    assert.match(await page.textContent('#recompute-status'), /done in [\d.]+ s \(rings 2\)/);
+    assert.equal(await page.isVisible('#recompute-progress'), false);
+    // Bad rings are refused with a message in the page.
+    const bad = await page.evaluate(() =>
+      window.brainforest.recompute(7).then(
+        () => null,
+        (e) => e.message,
+      ),
+    );
+    assert.match(bad, /rings must be an integer in 1\.\.4, got 7/);
+    assert.match(await page.textContent('#error'), /rings/);
+    await page.close();
+  });
+
+  test('cuts: the equator is one closed polyline of length 2 pi r; oblique planes; 2 mm coronal steps', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    const plain = (r) => ({ ...r, polylines: r.polylines.map((p) => ({ ...p })) });
+    const equator = plain(await page.evaluate(() => window.brainforest.slice('z', 0)));
+    assert.equal(equator.polylines.length, 1);
+    const [loop] = equator.polylines;
+    assert.equal(loop.closed, true);
+    const truth = 2 * Math.PI * kRadius;
+    const error = Math.abs(loop.length - truth) / truth;
+    t.diagnostic(
+      `equator: ${loop.points.length} points, length ${loop.length.toFixed(4)} mm vs 2 pi r = ${truth.toFixed(4)} (${(100 * error).toFixed(3)} %), ${equator.ms.toFixed(1)} ms`,
+    );
+    assert.ok(error < 0.005, `equator length off by ${(100 * error).toFixed(3)} %`);
+    for (const [x, y, z] of loop.points) {
+      assert.ok(Math.abs(z) < 1e-5, `point off the plane: z = ${z}`);
+      assert.ok(Math.abs(Math.hypot(x, y) - kRadius) < 0.05, `point off the circle: r = ${Math.hypot(x, y)}`);
+    }
+    // The polyline's length is that of its points, closed.
+    let length = 0;
+    loop.points.forEach(
+      (p, i) => (length += Math.hypot(...p.map((c, k) => c - loop.points[(i + 1) % loop.points.length][k]))),
+    );
+    assert.ok(Math.abs(length - loop.length) < 1e-6 * length);
+    assert.equal((await page.evaluate(() => window.brainforest.stats().cut)).segments, loop.points.length);
+
+    // Oblique plane n.x = 10 with n = (1, 1, 1)/sqrt(3): a circle of radius sqrt(r^2 - 10^2).
+    const oblique = await page.evaluate(() => window.brainforest.slice({ normal: [1, 1, 1], offset: 10 }));
+    assert.equal(oblique.polylines.length, 1);
+    const small = 2 * Math.PI * Math.sqrt(kRadius ** 2 - 100);
+    assert.ok(
+      Math.abs(oblique.polylines[0].length - small) / small < 0.005,
+      `${oblique.polylines[0].length} vs ${small}`,
+    );
+    // A plane that misses the sphere cuts nothing.
+    assert.deepEqual((await page.evaluate(() => window.brainforest.slice('x', 25))).polylines, []);
+
+    // The coronal stepper: 2 mm steps along y, each a circle of radius sqrt(r^2 - y^2).
+    const start = await page.evaluate(() => window.brainforest.slice('coronal', 0));
+    assert.equal(start.polylines.length, 1);
+    assert.equal(await page.getAttribute('#slice-slider', 'step'), '2');
+    for (const y of [2, 4]) {
+      await page.click('#slice-next');
+      await page.waitForFunction((y) => window.brainforest.stats().cut?.plane.point[1] === y, y);
+      assert.equal(await page.textContent('#slice-offset'), y.toFixed(1));
+      const readout = await page.textContent('#slice-readout');
+      const mm = Number(readout.match(/([\d.]+) mm in all/)[1]);
+      const c = 2 * Math.PI * Math.sqrt(kRadius ** 2 - y * y);
+      assert.ok(Math.abs(mm - c) / c < 0.005, `coronal y = ${y}: ${readout} vs ${c.toFixed(1)}`);
+    }
+    await page.click('#slice-prev');
+    await page.waitForFunction(() => window.brainforest.stats().cut?.plane.point[1] === 2);
+    const bad = await page.evaluate(() =>
+      window.brainforest.slice('w', 1).then(
+        () => null,
+        (e) => e.message,
+      ),
+    );
+    assert.match(bad, /unknown axis "w"/);
+    await page.close();
+  });
+
+  test('pick: the dent centre is a depression, the far side a protrusion, with the region highlighted', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    const mesh = await readMesh(page, 'dented');
+    const regions = new Map(mesh.extras.regions.map((r) => [r.id, r]));
+    // The vertex whose direction is nearest `dir` (the analytic centre of the dent, or its antipode).
+    const nearest = (dir) => {
+      let best = 0;
+      let bestCos = -2;
+      for (let v = 0; v < mesh.positions.length / 3; ++v) {
+        const p = mesh.positions.slice(3 * v, 3 * v + 3);
+        const cos = (p[0] * dir[0] + p[1] * dir[1] + p[2] * dir[2]) / Math.hypot(...p);
+        if (cos > bestCos) [best, bestCos] = [v, cos];
+      }
+      return best;
+    };
+    for (const [dir, type, name] of [
+      [kDent.at, 2, 'depression'],
+      [kDent.far, 1, 'protrusion'],
+    ]) {
+      await page.evaluate((d) => window.brainforest.view(d), dir);
+      const v = nearest(dir);
+      const at = await page.evaluate(
+        (p) => window.brainforest.project(p),
+        mesh.positions.slice(3 * v, 3 * v + 3),
+      );
+      const pick = await page.evaluate(([x, y]) => window.brainforest.pick(x, y), [at.x, at.y]);
+      assert.ok(pick, `nothing picked at the ${name}`);
+      const d = Math.hypot(...pick.position.map((x, c) => x - mesh.positions[3 * v + c]));
+      assert.ok(d < 1, `picked vertex ${pick.vertex} is ${d} mm from vertex ${v}`);
+      assert.equal(pick.regionType, type, `${name}: ${JSON.stringify(pick)}`);
+      assert.equal(pick.regionTypeName, name);
+      assert.equal(pick.regionId, mesh.metrics._region_id[pick.vertex]);
+      const region = regions.get(pick.regionId);
+      assert.equal(pick.areaMm2, region.area_mm2);
+      assert.equal(pick.highlighted, region.vertices);
+      assert.match(await page.textContent('#pick-info'), new RegExp(`region ${pick.regionId}, ${name}`));
+      // A mouse click at the same place picks the same.
+      await page.mouse.click(at.x, at.y);
+      assert.equal((await page.evaluate(() => window.brainforest.stats().pick)).regionId, pick.regionId);
+    }
+    // Off the surface nothing is picked.
+    assert.equal(await page.evaluate(() => window.brainforest.pick(2, 2)), null);
+    await page.close();
+  });
+
+  test('crest and valley points are drawn as glyphs and toggled', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    const mesh = await readMesh(page, 'dented');
+    let g = await page.evaluate(() => window.brainforest.stats().glyphs);
+    assert.deepEqual(g, {
+      crest: mesh.extras.crest_points.length,
+      valley: mesh.extras.valley_points.length,
+      visible: true,
+    });
+    assert.ok(g.crest + g.valley > 0, 'the dent has extremal points');
+    await frames(page);
+    const on = decodePng(await page.locator('#canvas3d').screenshot());
+    await page.click('#glyph-toggle');
+    g = await page.evaluate(() => window.brainforest.stats().glyphs);
+    assert.equal(g.visible, false);
+    await frames(page);
+    const off = decodePng(await page.locator('#canvas3d').screenshot());
+    let diff = 0;
+    for (let i = 0; i < on.data.length; i += 4)
+      if (on.data[i] !== off.data[i] || on.data[i + 2] !== off.data[i + 2]) ++diff;
+    assert.ok(diff > 20, `hiding the glyphs changed ${diff} pixels`);
+    await page.close();
+  });
+
+  test('corrupt, truncated, non-glb and missing files show a readable error and keep the surface', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    for (const [file, words] of [
+      ['truncated.glb', /truncated\.glb: corrupt glb/],
+      ['garbled.glb', /garbled\.glb: corrupt glb/],
+      ['text.glb', /text\.glb: not a glb file/],
+      ['absent.glb', /absent\.glb: HTTP 404/],
+    ]) {
+      const message = await page.evaluate(
+        (url) =>
+          window.brainforest.loadModel(url).then(
+            () => null,
+            (e) => e.message,
+          ),
+        `/out/${file}`,
+      );
+      assert.match(message ?? '', words, file);
+      assert.equal(await page.isVisible('#error'), true, file);
+      assert.equal(await page.textContent('#error'), message);
+      const s = await page.evaluate(() => window.brainforest.stats());
+      assert.deepEqual(
+        s.surfaces.map((x) => x.name),
+        ['sphere'],
+        `${file}: the sphere stays`,
+      );
+    }
+    // A good load clears the error.
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    assert.equal(await page.isVisible('#error'), false);
+    await page.close();
+  });
+
+  test('contour stacks, spline patches and surfaces share the view', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    const s = await page.evaluate(() => window.brainforest.stats());
+    assert.equal(s.stacks.length, 0);
+    assert.equal(s.surfaces.length, 1);
+    assert.equal(s.section.index, -1);
+    await page.close();
+  });
+});
+
+describe('viewer: out/pial.glb and out/white.glb by default', () => {
+  let server;
+  let browser;
+  let dir;
+  before(async () => {
+    dir = fs.mkdtempSync(path.join(os.tmpdir(), 'bf-surfaces-default-'));
+    makeSurfaceGlb(dir, 'pial', icosphere(30, 4));
+    makeSurfaceGlb(dir, 'white', icosphere(25, 4));
+    [server, browser] = await Promise.all([startServer({ outDir: dir }), launchBrowser()]);
+  });
+  after(async () => {
+    await Promise.all([server?.close(), browser?.close()]);
+    fs.rmSync(dir, { recursive: true, force: true });
+  });
+
+  test('both load at start, and ?model= overrides them', async () => {
+    let { page, problems } = await openViewer(browser.context, server.url);
+    let s = await page.evaluate(() => window.brainforest.stats());
+    assert.deepEqual(
+      s.surfaces.map((x) => [x.name, x.vertices]),
+      [
+        ['pial', 2562],
+        ['white', 2562],
+      ],
+    );
+    assert.deepEqual(problems, []);
+    // Two concentric spheres: the coronal cut at y = 0 gives two circles, 2 pi 30 and 2 pi 25.
+    const cut = await page.evaluate(() =>
+      window.brainforest
+        .slice('coronal', 0)
+        .then((r) => r.polylines.map((p) => [p.surface, p.closed, p.length])),
+    );
+    assert.deepEqual(
+      cut.map((c) => [c[0], c[1]]),
+      [
+        ['pial', true],
+        ['white', true],
+      ],
+    );
+    for (const [i, r] of [30, 25].entries())
+      assert.ok(
+        Math.abs(cut[i][2] - 2 * Math.PI * r) / (2 * Math.PI * r) < 0.005,
+        `${cut[i][0]}: ${cut[i][2]}`,
+      );
+    await page.close();
+    ({ page } = await openViewer(browser.context, server.url + '?model=/out/white.glb'));
+    s = await page.evaluate(() => window.brainforest.stats());
+    assert.deepEqual(
+      s.surfaces.map((x) => x.name),
+      ['white'],
+    );
+    await page.close();
+  });
+});
+
+// A surface of a cortex's size: 240,000 vertices, 480,000 triangles.  Measures load, colouring,
+// recompute in the worker (with the longest stall of the page's thread meanwhile), a cut and a
+// pick; asserts only what holds on any machine: the page's thread stays free during recompute.
+describe('viewer: a 240,000-vertex surface', () => {
+  let server;
+  let browser;
+  let dir;
+  before(async () => {
+    dir = fs.mkdtempSync(path.join(os.tmpdir(), 'bf-surfaces-big-'));
+    makeSurfaceGlb(dir, 'torus', bumpyTorus(40, 15, 600, 400));
+    [server, browser] = await Promise.all([startServer({ outDir: dir }), launchBrowser()]);
+  });
+  after(async () => {
+    await Promise.all([server?.close(), browser?.close()]);
+    fs.rmSync(dir, { recursive: true, force: true });
+  });
+
+  test('load, recompute, cut and pick times; the page stays responsive', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    const r = await page.evaluate(async () => {
+      const frames = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+      const t0 = performance.now();
+      const loaded = await window.brainforest.loadModel('/out/torus.glb');
+      const load = performance.now() - t0;
+      await frames();
+      const t1 = performance.now();
+      window.brainforest.setColorMap('mean');
+      const color = performance.now() - t1;
+      await frames();
+      const t3 = performance.now();
+      window.brainforest.view([1, -0.5, 0.8]);
+      await frames();
+      const frame = performance.now() - t3;
+      // A timer every 10 ms on the page's thread; its gaps while the worker computes are the
+      // page's stalls.  (The recolouring and drawing afterwards are on the page's thread and on
+      // SwiftShader's, which shares the 2 cores; they are measured apart as recolorMs.)
+      const gaps = [];
+      let last = performance.now();
+      let running = true;
+      const tick = () => {
+        const now = performance.now();
+        gaps.push([now, now - last]);
+        last = now;
+        if (running) setTimeout(tick, 10);
+      };
+      tick();
+      const rc = await window.brainforest.recompute(2);
+      running = false;
+      const during = gaps.filter(([at]) => at > rc.startedAt && at <= rc.computedAt);
+      const maxGap = Math.max(...during.map(([, g]) => g));
+      await frames();
+      const cut = await window.brainforest.slice('y', 0);
+      const p = window.brainforest.project([55, 0, 0]);
+      const t2 = performance.now();
+      const pick = window.brainforest.pick(p.x, p.y);
+      const pickMs = performance.now() - t2;
+      return {
+        loaded,
+        load,
+        color,
+        frame,
+        recompute: rc.ms,
+        computeMs: rc.computeMs,
+        recolorMs: rc.recolorMs,
+        ticks: during.length,
+        maxGap,
+        cut: cut.ms,
+        cutCompute: cut.computeMs,
+        lines: cut.polylines.length,
+        pick: pickMs,
+        picked: pick !== null,
+      };
+    });
+    t.diagnostic(
+      `240K vertices: load ${r.load.toFixed(0)} ms, colour map ${r.color.toFixed(0)} ms, one frame (SwiftShader) ${r.frame.toFixed(0)} ms; ` +
+        `recompute(2) ${r.recompute.toFixed(0)} ms (WASM ${r.computeMs.toFixed(0)} ms in the worker, recolour ${r.recolorMs.toFixed(0)} ms), ` +
+        `longest page stall while computing ${r.maxGap.toFixed(0)} ms over ${r.ticks} ticks; ` +
+        `cut ${r.cut.toFixed(0)} ms (WASM ${r.cutCompute.toFixed(0)} ms); pick ${r.pick.toFixed(0)} ms`,
+    );
+    assert.deepEqual(r.loaded.surfaces, [{ name: 'torus', vertices: 240000, triangles: 480000 }]);
+    // The plane y = 0 cuts the torus tube twice.
+    assert.equal(r.lines, 2);
+    assert.equal(r.picked, true);
+    // Curvature ran off the page's thread: the timer kept ticking.
+    assert.ok(r.ticks > 5, `${r.ticks} ticks during a ${r.computeMs} ms compute`);
+    assert.ok(r.maxGap < 250, `the page stalled ${r.maxGap} ms while the worker computed`);
+    await page.close();
+  });
+});

@@ -1,0 +1,275 @@
+// Surfaces in the 3D view (thesis Chapter III, Mesh Viewer): each SurfaceModel as a lit mesh
+// coloured per vertex by the current colour map, its crest/valley points as small spheres, the
+// polylines of the current cut, and a picked region highlighted.  Lives in the ContourScene
+// (scene.js) next to the contour stacks and the spline patch, and renders on demand as it does.
+import * as THREE from 'three';
+
+import { colorOf, kColorMaps, rangeKeyOf, rangeOf } from './color_maps.js';
+
+const kHighlight = [1.0, 0.1, 0.85]; // magenta: in none of the maps
+const kHighlightMix = 0.65;
+const kCrestColor = 0xffe14d;
+const kValleyColor = 0x27e0ff;
+
+// Index pairs along each polyline (closed ones back to their first point).
+function polylineSegments(offsets, closed) {
+  const pairs = [];
+  for (let l = 0; l + 1 < offsets.length; ++l) {
+    const [a, b] = [offsets[l], offsets[l + 1]];
+    for (let i = a; i + 1 < b; ++i) pairs.push(i, i + 1);
+    if (closed[l] && b - a > 2) pairs.push(b - 1, a);
+  }
+  return new Uint32Array(pairs);
+}
+
+export class SurfaceLayer {
+  constructor(scene) {
+    this.scene = scene; // ContourScene
+    this.group = new THREE.Group();
+    this.group.name = 'surfaces';
+    const hemi = new THREE.HemisphereLight(0xffffff, 0x30303a, 1.1);
+    const sun = new THREE.DirectionalLight(0xffffff, 1.4);
+    // The key light follows the camera, so the side one looks at is always lit.
+    scene.camera.add(sun);
+    sun.position.set(0.3, 0.5, 1);
+    scene.scene.add(scene.camera);
+    this.lights = [hemi];
+    this.sun = sun;
+    this.entries = []; // {model, mesh, colors, glyphs}
+    this.map = 'shape_index';
+    this.range = [0, 1];
+    this.highlight = null; // {surface, regionId, vertices}
+    this.cut = null;
+    this.glyphsVisible = true;
+    this.raycaster = new THREE.Raycaster();
+    scene.scene.add(this.group);
+  }
+
+  clear() {
+    this.group.traverse((o) => {
+      o.geometry?.dispose();
+      o.material?.dispose();
+    });
+    this.group.clear();
+    this.entries = [];
+    this.highlight = null;
+    this.cut = null;
+  }
+
+  setSurfaces(models) {
+    this.clear();
+    this.sun.visible = models.length > 0;
+    if (!models.length) return this.scene.render();
+    this.group.add(...this.lights);
+    const box = new THREE.Box3();
+    for (const model of models) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(model.positions, 3));
+      if (model.normals) g.setAttribute('normal', new THREE.BufferAttribute(model.normals, 3));
+      g.setIndex(new THREE.BufferAttribute(model.indices, 1));
+      if (!model.normals) g.computeVertexNormals();
+      const colors = new Float32Array(model.positions.length);
+      g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+      g.computeBoundingBox();
+      g.computeBoundingSphere();
+      box.union(g.boundingBox);
+      const mesh = new THREE.Mesh(
+        g,
+        new THREE.MeshLambertMaterial({
+          vertexColors: true,
+          side: THREE.DoubleSide,
+          polygonOffset: true, // cut lines on the surface stay visible
+          polygonOffsetFactor: 1,
+          polygonOffsetUnits: 1,
+        }),
+      );
+      mesh.name = `surface:${model.name}`;
+      this.group.add(mesh);
+      this.entries.push({ model, mesh, colors, glyphs: null });
+    }
+    this.box = box;
+    this.glyphRadius = 0.006 * box.getSize(new THREE.Vector3()).length();
+    for (const entry of this.entries) this.makeGlyphs(entry);
+    this.scene.fit(box);
+    this.recolor();
+  }
+
+  // Crest and valley points of the file (extras.crest_points / valley_points: vertex indices).
+  makeGlyphs(entry) {
+    const { model } = entry;
+    const sphere = new THREE.SphereGeometry(this.glyphRadius, 10, 6);
+    const make = (vertices, color, name) => {
+      const list = (vertices ?? []).filter((v) => Number.isInteger(v) && v >= 0 && v < model.vertexCount);
+      const m = new THREE.InstancedMesh(
+        sphere,
+        new THREE.MeshBasicMaterial({ color }),
+        Math.max(1, list.length),
+      );
+      m.count = list.length;
+      const t = new THREE.Matrix4();
+      list.forEach((v, i) => {
+        const p = model.positions;
+        m.setMatrixAt(i, t.makeTranslation(p[3 * v], p[3 * v + 1], p[3 * v + 2]));
+      });
+      m.instanceMatrix.needsUpdate = true;
+      m.computeBoundingSphere();
+      m.name = name;
+      m.visible = this.glyphsVisible;
+      return m;
+    };
+    const crest = make(model.extras?.crest_points, kCrestColor, `crest:${model.name}`);
+    const valley = make(model.extras?.valley_points, kValleyColor, `valley:${model.name}`);
+    entry.glyphs = { crest, valley };
+    this.group.add(crest, valley);
+  }
+
+  setGlyphsVisible(visible) {
+    this.glyphsVisible = Boolean(visible);
+    for (const e of this.entries)
+      for (const g of Object.values(e.glyphs ?? {})) g.visible = this.glyphsVisible;
+    this.scene.render();
+  }
+
+  glyphCounts() {
+    const sum = (k) => this.entries.reduce((n, e) => n + (e.glyphs?.[k].count ?? 0), 0);
+    return { crest: sum('crest'), valley: sum('valley'), visible: this.glyphsVisible };
+  }
+
+  // The colour range of `map` over every surface shown: the file's metric_ranges when the values
+  // are the file's, else the values' own extremes (after a recompute).
+  rangeFor(map) {
+    const def = kColorMaps[map];
+    if (def.kind === 'categorical') return [0, 3];
+    let [lo, hi] = [Infinity, -Infinity];
+    for (const { model } of this.entries) {
+      const fileRange = model.values ? null : model.extras?.metric_ranges?.[rangeKeyOf(def.attribute)];
+      const values = model.value(def.key);
+      if (!values) throw new Error(`${model.name}: no ${def.label} values`);
+      const r = Array.isArray(fileRange) && fileRange.length === 2 ? fileRange : rangeOf(values);
+      [lo, hi] = [Math.min(lo, r[0]), Math.max(hi, r[1])];
+    }
+    return [lo, hi];
+  }
+
+  setColorMap(map) {
+    this.map = map;
+    this.recolor();
+    return this.range;
+  }
+
+  recolor() {
+    if (!this.entries.length) return;
+    const def = kColorMaps[this.map];
+    this.range = this.rangeFor(this.map);
+    for (const entry of this.entries) {
+      const values = entry.model.value(def.key);
+      const c = entry.colors;
+      for (let v = 0, n = values.length; v < n; ++v) colorOf(this.map, values[v], this.range, c, 3 * v);
+      const h = this.highlight;
+      if (h && h.surface === entry.model.name)
+        for (const v of h.vertices)
+          for (let k = 0; k < 3; ++k) c[3 * v + k] += kHighlightMix * (kHighlight[k] - c[3 * v + k]);
+      entry.mesh.geometry.getAttribute('color').needsUpdate = true;
+    }
+    this.scene.render();
+  }
+
+  // Highlight region `regionId` of surface `name` (null clears).
+  setHighlight(name, regionId) {
+    this.highlight = null;
+    const entry = this.entries.find((e) => e.model.name === name);
+    if (entry && regionId !== null && regionId !== undefined) {
+      const ids = entry.model.value('regionId');
+      const vertices = [];
+      for (let v = 0; v < ids.length; ++v) if (ids[v] === regionId) vertices.push(v);
+      this.highlight = { surface: name, regionId, vertices };
+    }
+    this.recolor();
+    return this.highlight ? this.highlight.vertices.length : 0;
+  }
+
+  // The surface vertex under client (page CSS pixel) coordinates: {entry, vertex, point} or null.
+  // The vertex is the hit triangle's corner nearest the hit point.
+  hitAt(clientX, clientY) {
+    if (!this.entries.length) return null;
+    const rect = this.scene.canvas.getBoundingClientRect();
+    const ndc = new THREE.Vector2(
+      ((clientX - rect.left) / rect.width) * 2 - 1,
+      -((clientY - rect.top) / rect.height) * 2 + 1,
+    );
+    if (Math.abs(ndc.x) > 1 || Math.abs(ndc.y) > 1) return null;
+    this.raycaster.setFromCamera(ndc, this.scene.camera);
+    const hits = this.raycaster.intersectObjects(
+      this.entries.map((e) => e.mesh),
+      false,
+    );
+    if (!hits.length) return null;
+    const hit = hits[0];
+    const entry = this.entries.find((e) => e.mesh === hit.object);
+    const p = entry.model.positions;
+    let best = -1;
+    let bestD = Infinity;
+    for (const v of [hit.face.a, hit.face.b, hit.face.c]) {
+      const d =
+        (p[3 * v] - hit.point.x) ** 2 + (p[3 * v + 1] - hit.point.y) ** 2 + (p[3 * v + 2] - hit.point.z) ** 2;
+      if (d < bestD) [best, bestD] = [v, d];
+    }
+    return { entry, vertex: best, point: hit.point.toArray() };
+  }
+
+  // Look at the surfaces from `direction` (3 numbers, from the centre towards the camera).
+  view(direction) {
+    if (!this.box) return;
+    this.scene.fit(this.box, direction);
+    this.scene.render();
+  }
+
+  // Client coordinates of a world point (what the tests click on).
+  project(point) {
+    const rect = this.scene.canvas.getBoundingClientRect();
+    const v = new THREE.Vector3(...point).project(this.scene.camera);
+    return {
+      x: rect.left + ((v.x + 1) / 2) * rect.width,
+      y: rect.top + ((1 - v.y) / 2) * rect.height,
+      depth: v.z,
+    };
+  }
+
+  // Draw the cut polylines: [{points: Float32Array, offsets, closed}] per surface.
+  setCut(cuts) {
+    if (this.cut) {
+      this.cut.geometry.dispose();
+      this.cut.material.dispose();
+      this.group.remove(this.cut);
+      this.cut = null;
+    }
+    const all = [];
+    let base = 0;
+    const pairs = [];
+    for (const c of cuts ?? []) {
+      all.push(c.points);
+      for (const i of polylineSegments(c.offsets, c.closed)) pairs.push(i + base);
+      base += c.points.length / 3;
+    }
+    if (base > 0) {
+      const points = new Float32Array(3 * base);
+      let o = 0;
+      for (const p of all) {
+        points.set(p, o);
+        o += p.length;
+      }
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(points, 3));
+      g.setIndex(new THREE.BufferAttribute(new Uint32Array(pairs), 1));
+      this.cut = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: 0xffffff }));
+      this.cut.name = 'surface-cut';
+      this.cut.renderOrder = 3;
+      this.group.add(this.cut);
+    }
+    this.scene.render();
+  }
+
+  cutSegments() {
+    return this.cut ? this.cut.geometry.getIndex().count / 2 : 0;
+  }
+}

@@ -1,0 +1,59 @@
+// Module worker that runs the feature stage of the WASM core off the page's thread: curvature of a
+// ~240K-vertex surface takes seconds, and the page must keep orbiting, hovering and answering
+// meanwhile.  It loads its own copy of the web ES6 build (/wasm/brainforest.mjs ->
+// brainforest_core.mjs, linked with ENVIRONMENT=web,worker) and keeps each surface's arrays, so a
+// mesh crosses to the worker once and later requests name it by key.
+//
+// Messages in:  {id, op: 'setMesh', key, positions: Float32Array, indices: Uint32Array}
+//               {id, op: 'curvature', key, rings}
+//               {id, op: 'slice', key, point: [3], normal: [3]}
+// Messages out: {id, progress: {stage, ...}} while working, then {id, ok: true, result} or
+//               {id, ok: false, error: message}.
+let corePromise = null;
+const meshes = new Map();
+
+function core() {
+  corePromise ??= import('/wasm/brainforest.mjs').then((m) => m.loadBrainForest());
+  return corePromise;
+}
+
+const buffersOf = (obj) =>
+  Object.values(obj)
+    .filter((x) => ArrayBuffer.isView(x))
+    .map((x) => x.buffer);
+
+async function handle({ id, op, key, ...args }) {
+  const progress = (stage, extra = {}) => postMessage({ id, progress: { stage, ...extra } });
+  if (op === 'setMesh') {
+    meshes.set(key, { positions: args.positions, indices: args.indices });
+    return { vertices: args.positions.length / 3 };
+  }
+  const mesh = meshes.get(key);
+  if (!mesh) throw new Error(`${op}: no mesh "${key}" in the worker`);
+  progress('loading the WASM core');
+  const bf = await core();
+  if (op === 'curvature') {
+    progress('computing curvature', { vertices: mesh.positions.length / 3, rings: args.rings });
+    const t0 = performance.now();
+    const values = bf.computeCurvature(mesh.positions, mesh.indices, { rings: args.rings });
+    return { values, ms: performance.now() - t0 };
+  }
+  if (op === 'slice') {
+    const t0 = performance.now();
+    const cut = bf.sliceMesh(mesh.positions, mesh.indices, args.point, args.normal);
+    return { ...cut, ms: performance.now() - t0 };
+  }
+  throw new Error(`unknown operation "${op}"`);
+}
+
+self.onmessage = async (event) => {
+  const { id } = event.data;
+  try {
+    const result = await handle(event.data);
+    // Typed arrays of the result are transferred, not copied (values of a big surface are MBs).
+    const transfer = [...buffersOf(result), ...(result.values ? buffersOf(result.values) : [])];
+    postMessage({ id, ok: true, result }, transfer);
+  } catch (e) {
+    postMessage({ id, ok: false, error: e?.message ?? String(e) });
+  }
+};

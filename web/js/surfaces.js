@@ -1,0 +1,424 @@
+// The surface viewer's actions behind window.brainforest (main.js): loadModel, setColorMap,
+// recompute, slice, pick, and the hover readout.  Curvature and cuts run in the WASM core inside a
+// module worker (surface_worker.js), so the page keeps drawing and answering while a big surface
+// is processed; the results come back as the same typed arrays features_api.mjs documents.
+import { kColorMaps, kRegionTypes } from './color_maps.js';
+import { loadSurfaceGlb } from './surface_loading.js';
+import { formatValue } from './surface_ui.js';
+
+export const kSliceStepMm = 2; // the thesis's coronal section spacing for the Mesh Viewer
+
+const kAxes = {
+  x: [1, 0, 0],
+  y: [0, 1, 0],
+  z: [0, 0, 1],
+  sagittal: [1, 0, 0],
+  coronal: [0, 1, 0],
+  axial: [0, 0, 1],
+};
+
+// Requests to the module worker, answered by id; progress messages go to the request's callback.
+class FeatureWorker {
+  constructor() {
+    this.worker = new Worker(new URL('./surface_worker.js', import.meta.url), { type: 'module' });
+    this.pending = new Map();
+    this.next = 1;
+    this.worker.onmessage = ({ data }) => {
+      const p = this.pending.get(data.id);
+      if (!p) return;
+      if (data.progress) return p.onProgress?.(data.progress);
+      this.pending.delete(data.id);
+      if (data.ok) p.resolve(data.result);
+      else p.reject(new Error(data.error));
+    };
+    // A worker that fails to start (module not found, syntax) fails every pending request.
+    this.worker.onerror = (e) => {
+      const error = new Error(`the curvature worker failed: ${e.message || 'could not start'}`);
+      for (const p of this.pending.values()) p.reject(error);
+      this.pending.clear();
+    };
+  }
+  request(message, { transfer = [], onProgress } = {}) {
+    const id = this.next++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
+      this.worker.postMessage({ id, ...message }, transfer);
+    });
+  }
+}
+
+// Length of a polyline of points[3a .. 3b), closed back to its start if `closed`.
+function polylineLength(points, a, b, closed) {
+  let length = 0;
+  const d = (i, j) =>
+    Math.hypot(
+      points[3 * j] - points[3 * i],
+      points[3 * j + 1] - points[3 * i + 1],
+      points[3 * j + 2] - points[3 * i + 2],
+    );
+  for (let i = a; i + 1 < b; ++i) length += d(i, i + 1);
+  if (closed && b - a > 2) length += d(b - 1, a);
+  return length;
+}
+
+// Area of every region: one third of each incident triangle per vertex, as the core defines it
+// (shared/features/topological_regions.h), for regions of a recompute (the file's come in extras).
+function regionAreas(model, regionId) {
+  const area = new Map();
+  const p = model.positions;
+  const t = model.indices;
+  for (let i = 0; i < t.length; i += 3) {
+    const [a, b, c] = [3 * t[i], 3 * t[i + 1], 3 * t[i + 2]];
+    const [ux, uy, uz] = [p[b] - p[a], p[b + 1] - p[a + 1], p[b + 2] - p[a + 2]];
+    const [vx, vy, vz] = [p[c] - p[a], p[c + 1] - p[a + 1], p[c + 2] - p[a + 2]];
+    const third = Math.hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx) / 6;
+    for (const v of [t[i], t[i + 1], t[i + 2]]) {
+      const r = regionId[v];
+      area.set(r, (area.get(r) ?? 0) + third);
+    }
+  }
+  return area;
+}
+
+export class SurfaceController {
+  constructor({ layer, panel, ui, runQueued, timings }) {
+    this.layer = layer; // SurfaceLayer or null (no WebGL)
+    this.panel = panel;
+    this.ui = ui;
+    this.runQueued = runQueued;
+    this.timings = timings;
+    this.models = [];
+    this.map = 'shape_index';
+    this.worker = null;
+    this.lastCut = null;
+    this.lastPick = null;
+    this.areas = new Map(); // surface name -> Map(regionId -> mm^2) of a recompute
+    this.hoverPending = false;
+  }
+
+  ensureWorker() {
+    this.worker ??= new FeatureWorker();
+    return this.worker;
+  }
+
+  summary() {
+    return this.models.map((m) => ({ name: m.name, vertices: m.vertexCount, triangles: m.triangleCount }));
+  }
+
+  // One or more glbs (URLs, ArrayBuffers or Files) replace the surfaces shown; all or nothing.
+  loadModel(sources, { append = false } = {}) {
+    const list = Array.isArray(sources) ? sources : [sources];
+    return this.runQueued(async () => {
+      if (!this.layer) throw new Error('loadModel: the 3D view is unavailable (no WebGL)');
+      const t0 = performance.now();
+      const loaded = [];
+      for (const source of list) {
+        this.ui.setStatus(`Loading ${typeof source === 'string' ? source : (source.name ?? 'surface')}…`);
+        loaded.push(...(await loadSurfaceGlb(source)));
+      }
+      const models = append ? [...this.models, ...loaded] : loaded;
+      const names = new Set();
+      for (const m of models) {
+        // Names key the worker's meshes and the picks: keep them unique.
+        let name = m.name;
+        for (let k = 2; names.has(name); ++k) name = `${m.name} (${k})`;
+        m.name = name;
+        names.add(name);
+      }
+      this.timings.lastModelLoadMs = performance.now() - t0;
+      this.models = models;
+      this.areas.clear();
+      this.lastCut = null;
+      this.lastPick = null;
+      const worker = this.ensureWorker();
+      for (const m of loaded)
+        worker.request(
+          { op: 'setMesh', key: m.name, positions: m.positions.slice(), indices: m.indices.slice() },
+          {},
+        );
+      this.layer.setSurfaces(models);
+      this.panel.setSurfaces(models);
+      this.applyColorMap(this.map);
+      this.initSliceRange();
+      this.panel.setPick('Click the surface to pick a region.');
+      this.timings.lastModelShowMs = performance.now() - t0;
+      const v = models.reduce((n, m) => n + m.vertexCount, 0);
+      this.ui.setStatus(
+        `${models.length} surface(s), ${v.toLocaleString('en-US')} vertices, loaded in ${(this.timings.lastModelShowMs / 1000).toFixed(2)} s.`,
+      );
+      return { surfaces: this.summary() };
+    });
+  }
+
+  initSliceRange() {
+    const b = this.layer.box;
+    const lo = kSliceStepMm * Math.floor(b.min.y / kSliceStepMm);
+    const hi = kSliceStepMm * Math.ceil(b.max.y / kSliceStepMm);
+    const mid = kSliceStepMm * Math.round((b.min.y + b.max.y) / 2 / kSliceStepMm);
+    this.panel.setSliceRange(lo, hi, mid);
+    this.panel.setSliceReadout(mid, null);
+  }
+
+  applyColorMap(map) {
+    const range = this.layer.setColorMap(map);
+    this.map = map;
+    let counts = null;
+    if (kColorMaps[map].kind === 'categorical') {
+      counts = [0, 0, 0, 0];
+      for (const m of this.models) for (const t of m.value('region')) ++counts[t & 3];
+    }
+    const legend = {
+      map,
+      label: kColorMaps[map].label,
+      units: kColorMaps[map].units,
+      range: [...range],
+      counts,
+    };
+    this.panel.setLegend(legend);
+    return legend;
+  }
+
+  // Synchronous: colouring 240K vertices takes milliseconds.  Unknown names and a viewer without
+  // surfaces are errors shown in the page.
+  setColorMap(map) {
+    try {
+      if (!Object.hasOwn(kColorMaps, map))
+        throw new Error(
+          `setColorMap: unknown colour map "${map}" (known: ${Object.keys(kColorMaps).join(', ')})`,
+        );
+      if (!this.models.length) throw new Error('setColorMap: no surface loaded (loadModel first)');
+      const legend = this.applyColorMap(map);
+      this.ui.clearError();
+      return legend;
+    } catch (e) {
+      this.ui.showError(e.message);
+      throw e;
+    }
+  }
+
+  // Curvature of every surface again, in the worker, with `rings` (1..4); recolours.
+  recompute(rings = 2) {
+    return this.runQueued(async () => {
+      if (!this.models.length) throw new Error('recompute: no surface loaded (loadModel first)');
+      if (!Number.isInteger(rings) || rings < 1 || rings > 4)
+        throw new Error(`recompute: rings must be an integer in 1..4, got ${rings}`);
+      const worker = this.ensureWorker();
+      const t0 = performance.now();
+      let stage = 'starting the worker';
+      let current = '';
+      this.panel.startProgress(() => `${current}: ${stage}…`);
+      const surfaces = [];
+      try {
+        for (const m of this.models) {
+          current = `${m.name} (${m.vertexCount.toLocaleString('en-US')} vertices, ${rings} rings)`;
+          const r = await worker.request(
+            { op: 'curvature', key: m.name, rings },
+            { onProgress: (p) => (stage = p.stage) },
+          );
+          m.values = r.values;
+          m.rings = rings;
+          this.areas.set(m.name, regionAreas(m, r.values.regionId));
+          surfaces.push({ name: m.name, ms: r.ms, values: r.values });
+        }
+      } catch (e) {
+        this.panel.stopProgress('failed');
+        throw e;
+      }
+      const computedAt = performance.now();
+      this.lastPick = null;
+      this.layer.setHighlight(null, null);
+      this.applyColorMap(this.map);
+      this.panel.setSurfaces(this.models);
+      const end = performance.now();
+      const ms = end - t0;
+      this.timings.lastRecomputeMs = ms;
+      this.panel.stopProgress(`done in ${(ms / 1000).toFixed(2)} s (rings ${rings})`);
+      // ms: the whole call; computeMs: inside WASM (sum over surfaces); recolorMs: recolouring and
+      // drawing afterwards on the page's thread; startedAt/computedAt: performance.now() stamps.
+      const computeMs = surfaces.reduce((a, x) => a + x.ms, 0);
+      return {
+        ms,
+        computeMs,
+        recolorMs: end - computedAt,
+        startedAt: t0,
+        computedAt,
+        rings,
+        values: surfaces[0].values,
+        surfaces,
+      };
+    });
+  }
+
+  // slice(axis, offset): the plane axis = offset ('x'|'y'|'z' or sagittal|coronal|axial);
+  // slice({normal, offset}) the plane n.x = offset with n normalised, or slice({normal, point}).
+  slice(axisOrPlane, offset) {
+    return this.runQueued(async () => {
+      if (!this.models.length) throw new Error('slice: no surface loaded (loadModel first)');
+      let normal;
+      let point;
+      if (typeof axisOrPlane === 'string') {
+        normal = kAxes[axisOrPlane.toLowerCase()];
+        if (!normal)
+          throw new Error(`slice: unknown axis "${axisOrPlane}" (x, y, z, sagittal, coronal, axial)`);
+        if (!Number.isFinite(offset))
+          throw new Error(`slice: offset must be a finite number of mm, got ${offset}`);
+        point = normal.map((c) => c * offset);
+      } else if (axisOrPlane && typeof axisOrPlane === 'object') {
+        const n = axisOrPlane.normal;
+        if (!Array.isArray(n) || n.length !== 3 || !n.every(Number.isFinite) || Math.hypot(...n) === 0)
+          throw new Error('slice: normal must be 3 finite numbers, not all zero');
+        const len = Math.hypot(...n);
+        normal = n.map((c) => c / len);
+        if (axisOrPlane.point !== undefined) {
+          point = axisOrPlane.point;
+          if (!Array.isArray(point) || point.length !== 3 || !point.every(Number.isFinite))
+            throw new Error('slice: point must be 3 finite numbers');
+        } else {
+          const o = axisOrPlane.offset ?? 0;
+          if (!Number.isFinite(o)) throw new Error(`slice: offset must be a finite number of mm, got ${o}`);
+          point = normal.map((c) => c * o);
+        }
+      } else {
+        throw new Error('slice: expected (axis, offset) or ({normal, offset | point})');
+      }
+      const worker = this.ensureWorker();
+      const t0 = performance.now();
+      const cuts = [];
+      const polylines = [];
+      let computeMs = 0;
+      for (const m of this.models) {
+        const r = await worker.request({ op: 'slice', key: m.name, point, normal });
+        cuts.push(r);
+        computeMs += r.ms;
+        for (let l = 0; l + 1 < r.offsets.length; ++l) {
+          const [a, b] = [r.offsets[l], r.offsets[l + 1]];
+          const closed = r.closed[l] === 1;
+          polylines.push({
+            surface: m.name,
+            closed,
+            length: polylineLength(r.points, a, b, closed),
+            points: Array.from({ length: b - a }, (_, i) => [
+              ...r.points.subarray(3 * (a + i), 3 * (a + i) + 3),
+            ]),
+          });
+        }
+      }
+      const ms = performance.now() - t0;
+      this.timings.lastSliceMs = ms;
+      this.layer.setCut(cuts);
+      // ms: the whole call; computeMs: sliceMesh inside WASM.
+      const result = { plane: { point, normal }, polylines, ms, computeMs };
+      this.lastCut = result;
+      const coronal = normal[0] === 0 && normal[1] === 1 && normal[2] === 0;
+      this.panel.setSliceReadout(coronal ? point[1] : null, result);
+      return result;
+    });
+  }
+
+  // What the vertex `vertex` of `model` is: region id and type, the region's area.
+  describeVertex(model, vertex) {
+    const regionId = model.value('regionId')[vertex];
+    const regionType = model.value('region')[vertex];
+    let areaMm2 = null;
+    const recomputed = this.areas.get(model.name);
+    if (model.values && recomputed) areaMm2 = recomputed.get(regionId) ?? null;
+    else {
+      const r = (model.extras?.regions ?? []).find((x) => x.id === regionId);
+      areaMm2 = r ? r.area_mm2 : null;
+    }
+    return { regionId, regionType, regionTypeName: kRegionTypes[regionType]?.name ?? 'unknown', areaMm2 };
+  }
+
+  // pick(x, y) at client coordinates: the vertex under the cursor and its region (highlighted),
+  // or null (nothing under the cursor; the highlight is cleared).
+  pick(x, y) {
+    if (!Number.isFinite(x) || !Number.isFinite(y)) throw new Error('pick: x and y must be finite numbers');
+    const hit = this.layer?.hitAt(x, y);
+    if (!hit) {
+      this.layer?.setHighlight(null, null);
+      this.lastPick = null;
+      this.panel.setPick('Nothing picked.');
+      return null;
+    }
+    const model = hit.entry.model;
+    const info = this.describeVertex(model, hit.vertex);
+    const p = model.positions;
+    const highlighted = this.layer.setHighlight(model.name, info.regionId);
+    const result = {
+      surface: model.name,
+      vertex: hit.vertex,
+      position: [p[3 * hit.vertex], p[3 * hit.vertex + 1], p[3 * hit.vertex + 2]],
+      ...info,
+      highlighted,
+    };
+    this.lastPick = result;
+    this.panel.setPick(
+      `${model.name} vertex ${hit.vertex}: region ${info.regionId}, ${info.regionTypeName}, ` +
+        `${info.areaMm2 === null ? '?' : info.areaMm2.toFixed(1)} mm², ${highlighted.toLocaleString('en-US')} vertices`,
+    );
+    return result;
+  }
+
+  // The value of the current map under the cursor, at most once per frame (a raycast over a big
+  // surface takes tens of milliseconds).
+  hover(x, y) {
+    this.hoverAt = [x, y];
+    if (this.hoverPending) return;
+    this.hoverPending = true;
+    requestAnimationFrame(() => {
+      this.hoverPending = false;
+      const [hx, hy] = this.hoverAt;
+      const hit = this.models.length ? this.layer?.hitAt(hx, hy) : null;
+      if (!hit) return this.panel.setHover(null);
+      const def = kColorMaps[this.map];
+      const model = hit.entry.model;
+      const value = model.value(def.key)[hit.vertex];
+      const info = this.describeVertex(model, hit.vertex);
+      const shown =
+        def.kind === 'categorical'
+          ? info.regionTypeName
+          : `${formatValue(value)}${def.units ? ` ${def.units}` : ''}`;
+      this.lastHover = { surface: model.name, vertex: hit.vertex, map: this.map, value };
+      this.panel.setHover(
+        `${def.label} ${shown} · ${model.name} vertex ${hit.vertex} · ${info.regionTypeName}`,
+      );
+    });
+  }
+
+  // Per-vertex data of a surface for tests and the console: positions, indices, the values shown.
+  meshData(name) {
+    const m = name === undefined ? this.models[0] : this.models.find((x) => x.name === name);
+    if (!m) return null;
+    return {
+      name: m.name,
+      positions: m.positions,
+      indices: m.indices,
+      metrics: m.metrics,
+      values: m.values,
+      extras: m.extras,
+    };
+  }
+
+  stats() {
+    return {
+      surfaces: this.models.map((m) => ({
+        name: m.name,
+        vertices: m.vertexCount,
+        triangles: m.triangleCount,
+        rings: m.rings,
+        recomputed: Boolean(m.values),
+      })),
+      colorMap: this.models.length ? { map: this.map, range: [...this.layer.range] } : null,
+      glyphs: this.layer && this.models.length ? this.layer.glyphCounts() : null,
+      cut: this.lastCut
+        ? {
+            polylines: this.lastCut.polylines.length,
+            segments: this.layer.cutSegments(),
+            plane: this.lastCut.plane,
+          }
+        : null,
+      pick: this.lastPick,
+      hover: this.lastHover ?? null,
+    };
+  }
+}
