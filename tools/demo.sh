@@ -29,5 +29,20 @@ for f in out/contours/pial.json out/contours/white.json out/report.json; do
   [[ -f $f ]] || echo "demo.sh: WARNING: $f is missing; the viewer shows what there is" >&2
 done
 
+# The viewer opens out/pial.glb and out/white.glb (surfaces with their curvature) when present.
+# `brainforest build` writes them; from a build that wrote only out/surfaces/NAME.ply they are made
+# here by `brainforest curvature`, if this program writes glbs.
+for name in pial white; do
+  glb=out/$name.glb
+  ply=out/surfaces/$name.ply
+  if [[ ! -f $glb || ( -f $ply && $ply -nt $glb ) ]] && [[ -f $ply ]] && "$exe" curvature --help | grep -q '\.glb'; then
+    echo "demo.sh: $exe curvature --mesh $ply --out $glb"
+    "$exe" curvature --mesh "$ply" --name "$name" --out "$glb" --quiet > /dev/null ||
+      echo "demo.sh: WARNING: could not make $glb" >&2
+  fi
+  [[ -f $glb ]] && echo "demo.sh: the viewer opens $glb" ||
+    echo "demo.sh: no $glb (no reconstructed $name surface yet); the viewer shows the contours" >&2
+done
+
 echo "demo.sh: open http://127.0.0.1:$port/ (Ctrl-C stops the server)"
 exec node tools/serve.mjs --port "$port"

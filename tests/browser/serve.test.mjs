@@ -51,6 +51,10 @@ describe('serve.mjs', () => {
       ['/out/contours/pial.json', 200, 'application/json'],
       ['/three/build/three.module.js', 200, 'text/javascript'],
       ['/three/examples/jsm/controls/OrbitControls.js', 200, 'text/javascript'],
+      // The Draco decoder of the surface glbs, served locally (no CDN).
+      ['/three/examples/jsm/libs/draco/draco_wasm_wrapper.js', 200, 'text/javascript'],
+      ['/three/examples/jsm/libs/draco/draco_decoder.wasm', 200, 'application/wasm'],
+      ['/js/surface_worker.js', 200, 'text/javascript'],
       ['/wasm/brainforest.mjs', 200, 'text/javascript'],
       ['/wasm/brainforest_core.mjs', 200, 'text/javascript'],
       ['/wasm/brainforest_core.wasm', 200, 'application/wasm'],

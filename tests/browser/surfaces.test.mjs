@@ -13,7 +13,7 @@ import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
 import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
-import { decodePng } from '../support/png.mjs';
+import { countNonBackground, decodePng } from '../support/png.mjs';
 import {
   bumpyTorus,
   dentedSphere,
@@ -129,17 +129,16 @@ describe('viewer: surfaces', () => {
         );
         assert.equal(await page.isVisible('#legend-bar'), false);
       } else {
-        // The legend's min/max are the file's metric_ranges, which are the attribute's extremes.
+        // The legend's min/max are the file's metric_ranges, which are the attribute's extremes up to
+        // the file's quantization (Draco: a grid of 2^bits - 1 steps over [min, max]) and float32.
+        const key = kAttributeOf[map].toUpperCase();
         const [lo, hi] = minMax(values);
-        assert.deepEqual(legend.range, mesh.extras.metric_ranges[kAttributeOf[map].toUpperCase()]);
-        assert.ok(
-          Math.abs(legend.range[0] - lo) <= 1e-6 * Math.max(1, Math.abs(lo)),
-          `${map} min ${legend.range[0]} vs ${lo}`,
-        );
-        assert.ok(
-          Math.abs(legend.range[1] - hi) <= 1e-6 * Math.max(1, Math.abs(hi)),
-          `${map} max ${legend.range[1]} vs ${hi}`,
-        );
+        assert.deepEqual(legend.range, mesh.extras.metric_ranges[key]);
+        const bits = mesh.extras.quantization_bits?.[key];
+        const tolerance =
+          (bits ? (hi - lo) / (2 ** bits - 1) : 0) + 1e-7 * Math.max(Math.abs(lo), Math.abs(hi));
+        assert.ok(Math.abs(legend.range[0] - lo) <= tolerance, `${map} min ${legend.range[0]} vs ${lo}`);
+        assert.ok(Math.abs(legend.range[1] - hi) <= tolerance, `${map} max ${legend.range[1]} vs ${hi}`);
         assert.equal(Number(await page.getAttribute('#legend-min', 'data-value')), legend.range[0]);
         assert.equal(Number(await page.getAttribute('#legend-max', 'data-value')), legend.range[1]);
         assert.ok((await page.textContent('#legend-title')).includes(legend.label));
@@ -152,7 +151,7 @@ describe('viewer: surfaces', () => {
     // Each map colours the surface differently: pairwise, a good share of pixels change.
     const changed = (a, b) => {
       let n = 0;
-      for (let i = 0; i < a.data.length; i += 4)
+      for (let i = 0; i < a.data.length; i += a.channels)
         if (
           Math.abs(a.data[i] - b.data[i]) +
             Math.abs(a.data[i + 1] - b.data[i + 1]) +
@@ -331,6 +330,10 @@ describe('viewer: surfaces', () => {
     }
     await page.click('#slice-prev');
     await page.waitForFunction(() => window.brainforest.stats().cut?.plane.point[1] === 2);
+    // With no contour stack, the section view draws the cut (a circle) in its own plane.
+    const section = decodePng(await page.locator('#canvas2d').screenshot());
+    const drawn = countNonBackground(section) / (section.width * section.height);
+    assert.ok(drawn > 0.003 && drawn < 0.2, `section view: ${(100 * drawn).toFixed(2)} % drawn`);
     const bad = await page.evaluate(() =>
       window.brainforest.slice('w', 1).then(
         () => null,
@@ -406,7 +409,7 @@ describe('viewer: surfaces', () => {
     await frames(page);
     const off = decodePng(await page.locator('#canvas3d').screenshot());
     let diff = 0;
-    for (let i = 0; i < on.data.length; i += 4)
+    for (let i = 0; i < on.data.length; i += on.channels)
       if (on.data[i] !== off.data[i] || on.data[i + 2] !== off.data[i + 2]) ++diff;
     assert.ok(diff > 20, `hiding the glyphs changed ${diff} pixels`);
     await page.close();

@@ -250,7 +250,7 @@ const isGlb = (file) => /\.glb$/i.test(file.name);
 
 function wireSurfaces(surfaceLayer) {
   const panel = new SurfacePanel();
-  surfaces = new SurfaceController({ layer: surfaceLayer, panel, ui, runQueued, timings });
+  surfaces = new SurfaceController({ layer: surfaceLayer, panel, ui, runQueued, timings, sectionView });
   panel.onColorMap((map) => {
     try {
       surfaces.setColorMap(map);

@@ -2,6 +2,28 @@
 // every stack, drawn in the first stack's section coordinates (u right, v up, millimetres) with
 // even-odd filling so that holes show as holes, and a 10 mm scale bar.  The scale is fixed for a
 // stack set, so sizes compare between sections while the slider moves.
+//
+// A cut of the surfaces (surfaces.js slice) is drawn here too: over the stacks' section when its
+// plane is the stacks' section plane (the contours a surface was rebuilt from lie on its cut), or
+// alone, in its own plane's coordinates at a scale fixed by the surfaces' bounding box, when no
+// stack is shown.
+const kCutColors = { pial: '#f0a35e', white: '#8fc7ff' };
+const kCutPalette = ['#e38ad6', '#9be07b', '#f5e26b', '#7fe0d8'];
+
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const normalize = (a) => {
+  const l = Math.hypot(...a);
+  return a.map((x) => x / l);
+};
+
+// In-plane axes of a cut with unit normal n: for a coronal cut (n = y) u = x (right) and v = z (up).
+export function cutFrame({ point, normal }) {
+  const helper = Math.abs(normal[2]) < 0.9 ? [0, 0, 1] : [0, 1, 0];
+  const u = normalize(cross(normal, helper));
+  const v = cross(u, normal);
+  return { origin: point, u, v, normal };
+}
 
 export class SectionView {
   constructor(canvas) {
@@ -11,7 +33,60 @@ export class SectionView {
     this.projected = [];
     this.bounds = null;
     this.section = null;
+    this.cut = null;
+    this.cutBox = null;
     new ResizeObserver(() => this.draw()).observe(canvas);
+  }
+
+  // cut: {plane: {point, normal}, polylines: [{surface, closed, points: [[x, y, z]...]}]} or null;
+  // box: {min: [3], max: [3]} of the surfaces (fixes the scale of a cut shown alone).
+  setCut(cut, box) {
+    this.cut = cut;
+    this.cutBox = box;
+    this.draw();
+  }
+
+  cutColor(name) {
+    if (kCutColors[name]) return kCutColors[name];
+    const names = [...new Set(this.cut.polylines.map((p) => p.surface))];
+    return kCutPalette[names.indexOf(name) % kCutPalette.length];
+  }
+
+  drawCut(ctx, frame, X, Y, dpr) {
+    const { origin: o, u, v } = frame;
+    for (const p of this.cut.polylines) {
+      ctx.beginPath();
+      p.points.forEach((q, i) => {
+        const d = [q[0] - o[0], q[1] - o[1], q[2] - o[2]];
+        const [x, y] = [X(dot(d, u)), Y(dot(d, v))];
+        if (i === 0) ctx.moveTo(x, y);
+        else ctx.lineTo(x, y);
+      });
+      if (p.closed) ctx.closePath();
+      ctx.strokeStyle = this.cutColor(p.surface);
+      ctx.lineWidth = 1.5 * dpr;
+      ctx.setLineDash(this.bounds && this.section ? [4 * dpr, 3 * dpr] : []);
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+  }
+
+  // The cut shown alone: its plane's frame, bounds of the surfaces' box corners in it.
+  cutAlone() {
+    const frame = cutFrame(this.cut.plane);
+    const b = this.cutBox;
+    let [umin, vmin, umax, vmax] = [Infinity, Infinity, -Infinity, -Infinity];
+    for (let k = 0; k < 8; ++k) {
+      const c = [0, 1, 2].map((a) => ((k >> a) & 1 ? b.max[a] : b.min[a]) - frame.origin[a]);
+      const [pu, pv] = [dot(c, frame.u), dot(c, frame.v)];
+      [umin, umax, vmin, vmax] = [
+        Math.min(umin, pu),
+        Math.max(umax, pu),
+        Math.min(vmin, pv),
+        Math.max(vmax, pv),
+      ];
+    }
+    return { frame, bounds: { umin, umax, vmin, vmax } };
   }
 
   setStacks(stacks) {
@@ -59,12 +134,14 @@ export class SectionView {
     ctx.fillStyle = '#000';
     ctx.fillRect(0, 0, w, h);
     ctx.font = `${12 * dpr}px system-ui, sans-serif`;
-    if (!this.bounds || !this.section) {
+    const stacksShown = Boolean(this.bounds && this.section);
+    if (!stacksShown && !(this.cut && this.cutBox)) {
       ctx.fillStyle = '#9aa3ad';
       ctx.fillText('No section to show.', 10 * dpr, 20 * dpr);
       return;
     }
-    const b = this.bounds;
+    const alone = stacksShown ? null : this.cutAlone();
+    const b = alone ? alone.bounds : this.bounds;
     const margin = 24 * dpr;
     const scale = Math.min(
       (w - 2 * margin) / Math.max(b.umax - b.umin, 1e-6),
@@ -75,6 +152,21 @@ export class SectionView {
     const X = (u) => ox + scale * u;
     const Y = (v) => oy - scale * v;
 
+    if (alone) {
+      this.drawCut(ctx, alone.frame, X, Y, dpr);
+      const n = this.cut.plane.normal;
+      const offset = dot(n, this.cut.plane.point);
+      this.drawScale(
+        ctx,
+        w,
+        h,
+        margin,
+        scale,
+        dpr,
+        `cut ${offset.toFixed(2)} mm along (${n.map((c) => c.toFixed(2)).join(', ')})`,
+      );
+      return;
+    }
     this.stacks.forEach((stack, s) => {
       const k = this.section.perStack[s]?.index ?? -1;
       if (k < 0) return;
@@ -98,7 +190,25 @@ export class SectionView {
       ctx.stroke();
     });
 
-    // 10 mm scale bar and the section's offset.
+    // The surfaces' cut (dashed) when it is parallel to the sections and nearer this section than
+    // any other (within half the section spacing).
+    const f = this.stacks[0].frame;
+    let caption = `offset ${this.section.offset.toFixed(2)} mm`;
+    if (this.cut && Math.abs(dot(this.cut.plane.normal, f.normal)) > 1 - 1e-9) {
+      const offset = dot(
+        [0, 1, 2].map((a) => this.cut.plane.point[a] - f.origin[a]),
+        f.normal,
+      );
+      if (Math.abs(offset - this.section.offset) <= this.stacks[0].matchTolerance()) {
+        this.drawCut(ctx, f, X, Y, dpr);
+        caption += `, surface cut at ${offset.toFixed(2)} mm (dashed)`;
+      }
+    }
+    this.drawScale(ctx, w, h, margin, scale, dpr, caption);
+  }
+
+  // 10 mm scale bar and a caption (the section's offset).
+  drawScale(ctx, w, h, margin, scale, dpr, caption) {
     ctx.fillStyle = '#e4e7eb';
     ctx.strokeStyle = '#e4e7eb';
     ctx.lineWidth = 2 * dpr;
@@ -107,6 +217,6 @@ export class SectionView {
     ctx.lineTo(margin + 10 * scale, h - margin / 2);
     ctx.stroke();
     ctx.fillText('10 mm', margin, h - margin / 2 - 4 * dpr);
-    ctx.fillText(`offset ${this.section.offset.toFixed(2)} mm`, margin, margin - 6 * dpr);
+    ctx.fillText(caption, margin, margin - 6 * dpr);
   }
 }

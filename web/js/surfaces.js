@@ -81,8 +81,9 @@ function regionAreas(model, regionId) {
 }
 
 export class SurfaceController {
-  constructor({ layer, panel, ui, runQueued, timings }) {
+  constructor({ layer, panel, ui, runQueued, timings, sectionView }) {
     this.layer = layer; // SurfaceLayer or null (no WebGL)
+    this.sectionView = sectionView; // the 2D view shows the cut too
     this.panel = panel;
     this.ui = ui;
     this.runQueued = runQueued;
@@ -111,11 +112,11 @@ export class SurfaceController {
     return this.runQueued(async () => {
       if (!this.layer) throw new Error('loadModel: the 3D view is unavailable (no WebGL)');
       const t0 = performance.now();
-      const loaded = [];
-      for (const source of list) {
-        this.ui.setStatus(`Loading ${typeof source === 'string' ? source : (source.name ?? 'surface')}…`);
-        loaded.push(...(await loadSurfaceGlb(source)));
-      }
+      // All files at once: DRACOLoader decodes each in its own worker (pial and white in parallel).
+      this.ui.setStatus(
+        `Loading ${list.map((x) => (typeof x === 'string' ? x : (x.name ?? 'surface'))).join(', ')}…`,
+      );
+      const loaded = (await Promise.all(list.map((source) => loadSurfaceGlb(source)))).flat();
       const models = append ? [...this.models, ...loaded] : loaded;
       const names = new Set();
       for (const m of models) {
@@ -129,6 +130,7 @@ export class SurfaceController {
       this.models = models;
       this.areas.clear();
       this.lastCut = null;
+      this.sectionView?.setCut(null, null);
       this.lastPick = null;
       const worker = this.ensureWorker();
       for (const m of loaded)
@@ -306,6 +308,11 @@ export class SurfaceController {
       const ms = performance.now() - t0;
       this.timings.lastSliceMs = ms;
       this.layer.setCut(cuts);
+      const box = this.layer.box;
+      this.sectionView?.setCut(
+        { plane: { point, normal }, polylines },
+        { min: box.min.toArray(), max: box.max.toArray() },
+      );
       // ms: the whole call; computeMs: sliceMesh inside WASM.
       const result = { plane: { point, normal }, polylines, ms, computeMs };
       this.lastCut = result;
