@@ -412,6 +412,9 @@ describe('viewer: surfaces', () => {
     for (let i = 0; i < on.data.length; i += on.channels)
       if (on.data[i] !== off.data[i] || on.data[i + 2] !== off.data[i + 2]) ++diff;
     assert.ok(diff > 20, `hiding the glyphs changed ${diff} pixels`);
+    // After a recompute with other rings the glyphs are labelled as the file's.
+    await page.evaluate(() => window.brainforest.recompute(1));
+    assert.match(await page.textContent('#glyph-label'), /from the file, rings 2/);
     await page.close();
   });
 
@@ -445,6 +448,22 @@ describe('viewer: surfaces', () => {
     // A good load clears the error.
     await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
     assert.equal(await page.isVisible('#error'), false);
+    await page.close();
+  });
+
+  test('a chosen .glb file is loaded', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.setInputFiles('#model-input', {
+      name: 'sphere.glb',
+      mimeType: 'model/gltf-binary',
+      buffer: fs.readFileSync(fixtures.sphere.glb),
+    });
+    await page.waitForFunction(() => window.brainforest.stats().surfaces.length === 1);
+    const s = await page.evaluate(() => window.brainforest.stats());
+    assert.deepEqual(
+      s.surfaces.map((x) => [x.name, x.vertices]),
+      [['sphere', 10242]],
+    );
     await page.close();
   });
 

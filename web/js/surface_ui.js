@@ -19,6 +19,7 @@ export class SurfacePanel {
     this.body = $('surface-body');
     this.select = $('colormap-select');
     this.glyphToggle = $('glyph-toggle');
+    this.glyphLabel = $('glyph-label');
     this.rings = $('rings-select');
     this.recomputeButton = $('recompute-button');
     this.progress = $('recompute-progress');
@@ -112,6 +113,15 @@ export class SurfacePanel {
       $('legend-min').dataset.value = String(range[0]);
       $('legend-max').dataset.value = String(range[1]);
     }
+  }
+
+  // The crest/valley glyphs are the file's (computeCurvature returns no extremal points): after a
+  // recompute with other rings than the file's, the label says so.
+  setGlyphSource(fileRings, rings) {
+    const stale = fileRings && rings !== null && fileRings.some((r) => r !== rings);
+    this.glyphLabel.textContent = stale
+      ? ` crest/valley points (from the file, rings ${[...new Set(fileRings)].join('/')})`
+      : ' crest/valley points';
   }
 
   setHover(text) {

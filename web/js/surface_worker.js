@@ -7,6 +7,7 @@
 // Messages in:  {id, op: 'setMesh', key, positions: Float32Array, indices: Uint32Array}
 //               {id, op: 'curvature', key, rings}
 //               {id, op: 'slice', key, point: [3], normal: [3]}
+//               {id, op: 'forget', keep: [keys]}   (drops every other mesh)
 // Messages out: {id, progress: {stage, ...}} while working, then {id, ok: true, result} or
 //               {id, ok: false, error: message}.
 let corePromise = null;
@@ -27,6 +28,10 @@ async function handle({ id, op, key, ...args }) {
   if (op === 'setMesh') {
     meshes.set(key, { positions: args.positions, indices: args.indices });
     return { vertices: args.positions.length / 3 };
+  }
+  if (op === 'forget') {
+    for (const k of [...meshes.keys()]) if (!args.keep.includes(k)) meshes.delete(k);
+    return { meshes: meshes.size };
   }
   const mesh = meshes.get(key);
   if (!mesh) throw new Error(`${op}: no mesh "${key}" in the worker`);

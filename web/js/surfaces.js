@@ -133,6 +133,8 @@ export class SurfaceController {
       this.sectionView?.setCut(null, null);
       this.lastPick = null;
       const worker = this.ensureWorker();
+      // The worker keeps only the meshes shown (a replaced hemisphere is tens of MB).
+      worker.request({ op: 'forget', keep: models.filter((m) => !loaded.includes(m)).map((m) => m.name) });
       for (const m of loaded)
         worker.request(
           { op: 'setMesh', key: m.name, positions: m.positions.slice(), indices: m.indices.slice() },
@@ -140,6 +142,7 @@ export class SurfaceController {
         );
       this.layer.setSurfaces(models);
       this.panel.setSurfaces(models);
+      this.panel.setGlyphSource(null, null);
       this.applyColorMap(this.map);
       this.initSliceRange();
       this.panel.setPick('Click the surface to pick a region.');
@@ -231,6 +234,10 @@ export class SurfaceController {
       this.layer.setHighlight(null, null);
       this.applyColorMap(this.map);
       this.panel.setSurfaces(this.models);
+      this.panel.setGlyphSource(
+        this.models.map((m) => m.extras?.rings ?? null),
+        rings,
+      );
       const end = performance.now();
       const ms = end - t0;
       this.timings.lastRecomputeMs = ms;
