@@ -622,3 +622,65 @@ describe('viewer: a 240,000-vertex surface', () => {
     await page.close();
   });
 });
+
+// The real thing, when `brainforest build` (tools/test.sh runs it into $BF_BUILD_OUT) wrote
+// pial.glb and white.glb: they only exist when every surface guarantee held.  Counts must equal
+// those of the PLY surfaces the same run wrote.
+const buildOut = process.env.BF_BUILD_OUT;
+const builtGlbs = buildOut
+  ? ['pial', 'white'].filter((n) => fs.existsSync(path.join(buildOut, `${n}.glb`)))
+  : [];
+describe(
+  'viewer on out/{pial,white}.glb of `brainforest build`',
+  {
+    skip: !buildOut
+      ? 'BF_BUILD_OUT is not set'
+      : !builtGlbs.length && `${buildOut} has no pial.glb or white.glb (no surface met every guarantee)`,
+  },
+  () => {
+    let server;
+    let browser;
+    before(async () => {
+      [server, browser] = await Promise.all([startServer({ outDir: buildOut }), launchBrowser()]);
+    });
+    after(async () => {
+      await Promise.all([server?.close(), browser?.close()]);
+    });
+
+    test('the built surfaces load by default with the PLY counts, and cut and recolour', async (t) => {
+      const expected = builtGlbs.map((name) => {
+        const ply = fs.readFileSync(path.join(buildOut, 'surfaces', `${name}.ply`));
+        const header = ply.subarray(0, ply.indexOf('end_header')).toString('latin1');
+        return {
+          name,
+          vertices: Number(header.match(/element vertex (\d+)/)[1]),
+          triangles: Number(header.match(/element face (\d+)/)[1]),
+        };
+      });
+      const { page, problems, loadMs } = await openViewer(browser.context, server.url);
+      const s = await page.evaluate(() => window.brainforest.stats());
+      t.diagnostic(
+        `${expected.map((e) => `${e.name} ${e.vertices} vertices`).join(', ')}: viewer ready in ${loadMs} ms, ` +
+          `glbs loaded in ${s.timings.lastModelLoadMs?.toFixed(0)} ms, shown in ${s.timings.lastModelShowMs?.toFixed(0)} ms`,
+      );
+      assert.deepEqual(
+        s.surfaces.map(({ name, vertices, triangles }) => ({ name, vertices, triangles })),
+        expected,
+      );
+      assert.equal(s.error, null);
+      assert.deepEqual(problems, []);
+      // A coronal cut through the middle gives closed loops on every surface.
+      const y = await page.evaluate(() => Number(document.getElementById('slice-slider').value));
+      const cut = await page.evaluate((y) => window.brainforest.slice('coronal', y), y);
+      t.diagnostic(`coronal cut at y = ${y}: ${cut.polylines.length} polylines in ${cut.ms.toFixed(0)} ms`);
+      for (const e of expected)
+        assert.ok(
+          cut.polylines.some((p) => p.surface === e.name && p.closed),
+          `${e.name}: no closed loop at y = ${y}`,
+        );
+      const rc = await page.evaluate(() => window.brainforest.recompute(2).then((r) => r.computeMs));
+      t.diagnostic(`recompute(2) of the built surfaces in the worker: ${rc.toFixed(0)} ms`);
+      await page.close();
+    });
+  },
+);
