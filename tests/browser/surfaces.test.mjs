@@ -167,6 +167,18 @@ describe('viewer: surfaces', () => {
         t.diagnostic(`${kMaps[i]} vs ${kMaps[j]}: ${(100 * f).toFixed(1)} % of pixels differ`);
         assert.ok(f > 0.005, `${kMaps[i]} and ${kMaps[j]} look the same (${f})`);
       }
+    // The robust range: the 2nd and 98th percentiles of the attribute (nearest rank), and a fixed one.
+    const sorted = Float64Array.from(mesh.metrics._gauss).sort();
+    const rank = (q) => sorted[Math.round(q * (sorted.length - 1))];
+    const robust = await page.evaluate(() => window.brainforest.setColorMap('gauss', { range: 'robust' }));
+    assert.deepEqual(robust.range, [rank(0.02), rank(0.98)]);
+    assert.equal(robust.rangeMode, 'robust');
+    assert.match(await page.textContent('#legend-title'), /2–98 %/);
+    assert.equal(await page.isChecked('#robust-toggle'), true);
+    const fixed = await page.evaluate(() => window.brainforest.setColorMap('mean', { range: [-0.1, 0.1] }));
+    assert.deepEqual(fixed.range, [-0.1, 0.1]);
+    const full = await page.evaluate(() => window.brainforest.setColorMap('mean', { range: 'full' }));
+    assert.deepEqual(full.range, mesh.extras.metric_ranges._MEAN);
     // An unknown map is an error in the page.
     const message = await page.evaluate(() => {
       try {

@@ -8,7 +8,8 @@
 // describes the patch shown.
 // Surfaces (surfaces.js, thesis Chapter III Mesh Viewer):
 //   loadModel(url | [urls], {append}) -> {surfaces: [{name, vertices, triangles}]}   (glb)
-//   setColorMap('shape_index' | 'curvedness' | 'mean' | 'gauss' | 'region') -> legend
+//   setColorMap('shape_index' | 'curvedness' | 'mean' | 'gauss' | 'region', {range: 'full' |
+//     'robust' | [lo, hi]}) -> legend {map, label, units, range, rangeMode, counts}
 //   recompute(rings) -> {ms, rings, values: {k1, k2, mean, gauss, shapeIndex, curvedness, ...}}
 //   slice(axis, offset) | slice({normal, offset | point}) -> {plane, polylines: [{surface, closed,
 //     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
@@ -251,9 +252,9 @@ const isGlb = (file) => /\.glb$/i.test(file.name);
 function wireSurfaces(surfaceLayer) {
   const panel = new SurfacePanel();
   surfaces = new SurfaceController({ layer: surfaceLayer, panel, ui, runQueued, timings, sectionView });
-  panel.onColorMap((map) => {
+  panel.onColorMap((map, range) => {
     try {
-      surfaces.setColorMap(map);
+      surfaces.setColorMap(map, { range });
     } catch {
       // shown in the page
     }
@@ -326,7 +327,7 @@ window.brainforest = {
   showPatch,
   patchVertex,
   loadModel: (sources, options) => surfaces.loadModel(sources, options),
-  setColorMap: (map) => surfaces.setColorMap(map),
+  setColorMap: (map, options) => surfaces.setColorMap(map, options),
   recompute: (rings) => surfaces.recompute(rings),
   slice: (axisOrPlane, offset) => surfaces.slice(axisOrPlane, offset),
   pick: (x, y) => surfaces.pick(x, y),

@@ -20,6 +20,7 @@ export class SurfacePanel {
     this.select = $('colormap-select');
     this.glyphToggle = $('glyph-toggle');
     this.glyphLabel = $('glyph-label');
+    this.robust = $('robust-toggle');
     this.rings = $('rings-select');
     this.recomputeButton = $('recompute-button');
     this.progress = $('recompute-progress');
@@ -80,12 +81,15 @@ export class SurfacePanel {
     this.sliceReadout.textContent = `${plane}${n} polyline(s), ${closed} closed, ${length.toFixed(1)} mm in all`;
   }
 
-  // legend: {map, range, units, label, counts?}
-  setLegend({ map, range, counts }) {
+  // legend: {map, range, rangeMode, units, label, counts?}
+  setLegend({ map, range, rangeMode, counts }) {
     const def = kColorMaps[map];
     this.select.value = map;
+    this.robust.checked = rangeMode === 'robust';
     this.legend.hidden = false;
-    $('legend-title').textContent = def.units ? `${def.label} (${def.units})` : def.label;
+    const note = rangeMode === 'robust' ? ', 2–98 %' : Array.isArray(rangeMode) ? ', fixed range' : '';
+    $('legend-title').textContent =
+      `${def.label}${def.units || note ? ` (${[def.units, note.slice(2)].filter(Boolean).join(', ')})` : ''}`;
     const categorical = def.kind === 'categorical';
     $('legend-bar').hidden = categorical;
     $('legend-ticks').hidden = categorical;
@@ -156,8 +160,11 @@ export class SurfacePanel {
     this.recomputeStatus.textContent = text;
   }
 
+  // callback(map, rangeMode)
   onColorMap(callback) {
-    this.select.addEventListener('change', () => callback(this.select.value));
+    const fire = () => callback(this.select.value, this.robust.checked ? 'robust' : 'full');
+    this.select.addEventListener('change', fire);
+    this.robust.addEventListener('change', fire);
   }
   onGlyphs(callback) {
     this.glyphToggle.addEventListener('change', () => callback(this.glyphToggle.checked));

@@ -38,6 +38,7 @@ export class SurfaceLayer {
     this.entries = []; // {model, mesh, colors, glyphs}
     this.map = 'shape_index';
     this.range = [0, 1];
+    this.rangeMode = 'full';
     this.highlight = null; // {surface, regionId, vertices}
     this.cut = null;
     this.glyphsVisible = true;
@@ -135,11 +136,16 @@ export class SurfaceLayer {
     return { crest: sum('crest'), valley: sum('valley'), visible: this.glyphsVisible };
   }
 
-  // The colour range of `map` over every surface shown: the file's metric_ranges when the values
-  // are the file's, else the values' own extremes (after a recompute).
+  // The colour range of `map` over every surface shown.  rangeMode 'full': the file's
+  // metric_ranges when the values are the file's, else the values' own extremes (after a
+  // recompute); 'robust': the 2nd and 98th percentiles, since on a cortex a few vertices at sharp
+  // folds stretch the full range of mean and Gaussian curvature until most of the surface looks
+  // flat; [lo, hi]: as given.
   rangeFor(map) {
     const def = kColorMaps[map];
     if (def.kind === 'categorical') return [0, 3];
+    if (Array.isArray(this.rangeMode)) return [...this.rangeMode];
+    if (this.rangeMode === 'robust') return this.percentiles(def, 0.02, 0.98);
     let [lo, hi] = [Infinity, -Infinity];
     for (const { model } of this.entries) {
       const fileRange = model.values ? null : model.extras?.metric_ranges?.[rangeKeyOf(def.attribute)];
@@ -151,8 +157,25 @@ export class SurfaceLayer {
     return [lo, hi];
   }
 
-  setColorMap(map) {
+  // Percentiles of the values of every surface, on an even sample of at most 200K of them.
+  percentiles(def, a, b) {
+    const total = this.entries.reduce((n, e) => n + e.model.vertexCount, 0);
+    const stride = Math.max(1, Math.ceil(total / 200000));
+    const sample = [];
+    for (const { model } of this.entries) {
+      const values = model.value(def.key);
+      for (let v = 0; v < values.length; v += stride) if (Number.isFinite(values[v])) sample.push(values[v]);
+    }
+    if (!sample.length) return [0, 0];
+    const sorted = Float64Array.from(sample).sort();
+    const at = (q) => sorted[Math.min(sorted.length - 1, Math.max(0, Math.round(q * (sorted.length - 1))))];
+    return [at(a), at(b)];
+  }
+
+  // rangeMode: 'full' (default), 'robust' or [lo, hi] (see rangeFor).
+  setColorMap(map, rangeMode = 'full') {
     this.map = map;
+    this.rangeMode = rangeMode;
     this.recolor();
     return this.range;
   }

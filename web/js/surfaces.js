@@ -90,6 +90,7 @@ export class SurfaceController {
     this.timings = timings;
     this.models = [];
     this.map = 'shape_index';
+    this.rangeMode = 'full';
     this.worker = null;
     this.lastCut = null;
     this.lastPick = null;
@@ -164,9 +165,10 @@ export class SurfaceController {
     this.panel.setSliceReadout(mid, null);
   }
 
-  applyColorMap(map) {
-    const range = this.layer.setColorMap(map);
+  applyColorMap(map, rangeMode = this.rangeMode ?? 'full') {
+    const range = this.layer.setColorMap(map, rangeMode);
     this.map = map;
+    this.rangeMode = rangeMode;
     let counts = null;
     if (kColorMaps[map].kind === 'categorical') {
       counts = [0, 0, 0, 0];
@@ -177,22 +179,33 @@ export class SurfaceController {
       label: kColorMaps[map].label,
       units: kColorMaps[map].units,
       range: [...range],
+      rangeMode: Array.isArray(rangeMode) ? [...rangeMode] : rangeMode,
       counts,
     };
     this.panel.setLegend(legend);
     return legend;
   }
 
-  // Synchronous: colouring 240K vertices takes milliseconds.  Unknown names and a viewer without
-  // surfaces are errors shown in the page.
-  setColorMap(map) {
+  // setColorMap(map, {range: 'full' | 'robust' | [lo, hi]}); the range stays for later maps until
+  // given again.  Synchronous: colouring 240K vertices takes milliseconds.  Unknown names, bad
+  // ranges and a viewer without surfaces are errors shown in the page.
+  setColorMap(map, { range } = {}) {
     try {
       if (!Object.hasOwn(kColorMaps, map))
         throw new Error(
           `setColorMap: unknown colour map "${map}" (known: ${Object.keys(kColorMaps).join(', ')})`,
         );
       if (!this.models.length) throw new Error('setColorMap: no surface loaded (loadModel first)');
-      const legend = this.applyColorMap(map);
+      const ok =
+        range === undefined ||
+        range === 'full' ||
+        range === 'robust' ||
+        (Array.isArray(range) && range.length === 2 && range.every(Number.isFinite) && range[0] < range[1]);
+      if (!ok)
+        throw new Error(
+          `setColorMap: range must be 'full', 'robust' or [lo, hi] with lo < hi, got ${JSON.stringify(range)}`,
+        );
+      const legend = this.applyColorMap(map, range ?? this.rangeMode ?? 'full');
       this.ui.clearError();
       return legend;
     } catch (e) {
@@ -373,30 +386,41 @@ export class SurfaceController {
     return result;
   }
 
-  // The value of the current map under the cursor, at most once per frame (a raycast over a big
-  // surface takes tens of milliseconds).
+  // The value of the current map under the cursor, at most once per frame; when a raycast is slow
+  // (tens of ms on a big surface without a GPU), only once the pointer rests, so moving stays smooth.
   hover(x, y) {
     this.hoverAt = [x, y];
+    clearTimeout(this.hoverTimer);
+    if (this.slowHover) {
+      this.hoverTimer = setTimeout(() => this.hoverNow(), 80);
+      return;
+    }
     if (this.hoverPending) return;
     this.hoverPending = true;
     requestAnimationFrame(() => {
       this.hoverPending = false;
-      const [hx, hy] = this.hoverAt;
-      const hit = this.models.length ? this.layer?.hitAt(hx, hy) : null;
-      if (!hit) return this.panel.setHover(null);
-      const def = kColorMaps[this.map];
-      const model = hit.entry.model;
-      const value = model.value(def.key)[hit.vertex];
-      const info = this.describeVertex(model, hit.vertex);
-      const shown =
-        def.kind === 'categorical'
-          ? info.regionTypeName
-          : `${formatValue(value)}${def.units ? ` ${def.units}` : ''}`;
-      this.lastHover = { surface: model.name, vertex: hit.vertex, map: this.map, value };
-      this.panel.setHover(
-        `${def.label} ${shown} · ${model.name} vertex ${hit.vertex} · ${info.regionTypeName}`,
-      );
+      this.hoverNow();
     });
+  }
+
+  hoverNow() {
+    const t0 = performance.now();
+    const [hx, hy] = this.hoverAt;
+    const hit = this.models.length ? this.layer?.hitAt(hx, hy) : null;
+    this.slowHover = performance.now() - t0 > 30;
+    if (!hit) return this.panel.setHover(null);
+    const def = kColorMaps[this.map];
+    const model = hit.entry.model;
+    const value = model.value(def.key)[hit.vertex];
+    const info = this.describeVertex(model, hit.vertex);
+    const shown =
+      def.kind === 'categorical'
+        ? info.regionTypeName
+        : `${formatValue(value)}${def.units ? ` ${def.units}` : ''}`;
+    this.lastHover = { surface: model.name, vertex: hit.vertex, map: this.map, value };
+    this.panel.setHover(
+      `${def.label} ${shown} · ${model.name} vertex ${hit.vertex} · ${info.regionTypeName}`,
+    );
   }
 
   // Per-vertex data of a surface for tests and the console: positions, indices, the values shown.
