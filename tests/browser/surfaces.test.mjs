@@ -83,8 +83,17 @@ describe('viewer: surfaces', () => {
         ? 'glbs written by the native CLI (brainforest curvature --out X.glb)'
         : 'the CLI writes no .glb yet: glbs assembled from the CLI per-vertex PLY (uncompressed, no Draco)',
     );
+    // Every request stays on the viewer's server (the Draco decoder included): no CDN.
+    const foreign = [];
+    const watch = (request) => {
+      const url = request.url();
+      if (!url.startsWith(server.url) && !/^(blob|data):/.test(url)) foreign.push(url);
+    };
+    browser.context.on('request', watch);
     const { page, problems } = await openViewer(browser.context, server.url);
     const r = await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    browser.context.off('request', watch);
+    assert.deepEqual(foreign, []);
     // Icosphere of level 5: 10 * 4^5 + 2 vertices, 20 * 4^5 triangles.
     assert.deepEqual(r, { surfaces: [{ name: 'sphere', vertices: 10242, triangles: 20480 }] });
     const s = await page.evaluate(() => window.brainforest.stats());
