@@ -219,7 +219,9 @@ export function writeSurfaceGlb(file, surfaces) {
   const accessors = [];
   const add = (array, type, componentType, extra = {}) => {
     const bytes = Buffer.from(array.buffer, array.byteOffset, array.byteLength);
-    bufferViews.push({ buffer: 0, byteOffset: offset, byteLength: bytes.length });
+    // target: ARRAY_BUFFER for vertex attributes, ELEMENT_ARRAY_BUFFER for indices.
+    const target = componentType === 5125 ? 34963 : 34962;
+    bufferViews.push({ buffer: 0, byteOffset: offset, byteLength: bytes.length, target });
     chunks.push(bytes);
     offset += bytes.length;
     const pad = (4 - (offset % 4)) % 4;
