@@ -22,6 +22,7 @@ import {
   makeSurfaceGlb,
   nativeCurvatureCsv,
   writePly,
+  writeSurfaceGlb,
 } from '../support/surface_fixtures.mjs';
 
 const kRadius = 20;
@@ -70,6 +71,31 @@ describe('viewer: surfaces', () => {
     garbled.fill(0x7b, 20, 60);
     fs.writeFileSync(path.join(dir, 'garbled.glb'), garbled);
     fs.writeFileSync(path.join(dir, 'text.glb'), 'this is not a glb\n');
+    // A well-formed glb whose mesh the core refuses: a triangle repeating a vertex.
+    const bad = icosphere(10, 1);
+    const zeros = new Float32Array(bad.positions.length / 3);
+    const metrics = Object.fromEntries(
+      [
+        '_SHAPE_INDEX',
+        '_CURVEDNESS',
+        '_MEAN',
+        '_GAUSS',
+        '_K1',
+        '_K2',
+        '_E_MAX',
+        '_E_MIN',
+        '_REGION_TYPE',
+        '_REGION_ID',
+      ].map((k) => [k, zeros]),
+    );
+    writeSurfaceGlb(path.join(dir, 'degenerate.glb'), [
+      {
+        name: 'degenerate',
+        mesh: { positions: bad.positions, indices: Uint32Array.from([...bad.indices, 0, 0, 1]) },
+        metrics,
+        extras: { surface: 'degenerate', rings: 2, regions: [], crest_points: [], valley_points: [] },
+      },
+    ]);
     [server, browser] = await Promise.all([startServer({ outDir: dir }), launchBrowser()]);
   });
   after(async () => {
@@ -469,6 +495,29 @@ describe('viewer: surfaces', () => {
     // A good load clears the error.
     await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
     assert.equal(await page.isVisible('#error'), false);
+    await page.close();
+  });
+
+  test('a mesh the core refuses: recompute and slice show the core message from the worker', async () => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/degenerate.glb'));
+    for (const call of ['recompute', 'slice']) {
+      const message = await page.evaluate(
+        (call) =>
+          (call === 'recompute' ? window.brainforest.recompute(2) : window.brainforest.slice('z', 0)).then(
+            () => null,
+            (e) => e.message,
+          ),
+        call,
+      );
+      assert.ok(message, `${call} succeeded on a degenerate mesh`);
+      assert.match(message, call === 'recompute' ? /^computeCurvature: / : /^sliceMesh: /);
+      assert.equal(await page.textContent('#error'), message);
+    }
+    // The page is still usable: a good surface loads and recomputes.
+    await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
+    const r = await page.evaluate(() => window.brainforest.recompute(1).then((r) => r.values.k1.length));
+    assert.equal(r, 10242);
     await page.close();
   });
 

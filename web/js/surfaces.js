@@ -134,13 +134,22 @@ export class SurfaceController {
       this.sectionView?.setCut(null, null);
       this.lastPick = null;
       const worker = this.ensureWorker();
-      // The worker keeps only the meshes shown (a replaced hemisphere is tens of MB).
-      worker.request({ op: 'forget', keep: models.filter((m) => !loaded.includes(m)).map((m) => m.name) });
-      for (const m of loaded)
-        worker.request(
-          { op: 'setMesh', key: m.name, positions: m.positions.slice(), indices: m.indices.slice() },
-          {},
-        );
+      // The worker keeps only the meshes shown (a replaced hemisphere is tens of MB) and gets its
+      // own copies, transferred.  Failures here (a worker that cannot start) reach the user through
+      // the next recompute or slice, which fail with the worker's message.
+      const quiet = () => {};
+      worker
+        .request({ op: 'forget', keep: models.filter((m) => !loaded.includes(m)).map((m) => m.name) })
+        .catch(quiet);
+      for (const m of loaded) {
+        const [positions, indices] = [m.positions.slice(), m.indices.slice()];
+        worker
+          .request(
+            { op: 'setMesh', key: m.name, positions, indices },
+            { transfer: [positions.buffer, indices.buffer] },
+          )
+          .catch(quiet);
+      }
       this.layer.setSurfaces(models);
       this.panel.setSurfaces(models);
       this.panel.setGlyphSource(null, null);
