@@ -1,13 +1,22 @@
 // Hamann's osculating-paraboloid curvature estimate with normal refinement
 // (see principal_curvatures.h).  B. Hamann 1993, "Curvature approximation for
 // triangulated surfaces"; thesis Chapter III-B, steps 1-8.
+//
+// Speed (tools/bench/curvature.py; goal >= 1 M vertices/s on one core at 1
+// ring): the per-vertex work allocates nothing (neighbourhood and
+// local-coordinate buffers are reused; a 1-ring is read from the adjacency in
+// place), the normal equations are accumulated as the 12 moment sums u^i v^j
+// (i + j = 2..4) and 5 right-hand sums they are made of instead of a rank-1
+// update of a 5x5 matrix per neighbour, and are solved by an unrolled
+// fixed-size LDL^T factorisation; the 2x2 eigen-problem is solved by
+// half-angle formulas without trigonometry, the graph's frame in closed form.
+// All of it stays in double: the fallback fit shares the same sums.
 #include "features/principal_curvatures.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
 namespace bf {
@@ -17,8 +26,9 @@ struct Frame {
   Eigen::Vector3d n, b1, b2;
 };
 
-// Step 3: two unit vectors spanning the plane P with normal n.  b1 comes from
-// the coordinate axis least aligned with n, so the cross product is never small.
+// Step 3: two unit vectors spanning the plane P with normal n, (b1, b2, n)
+// right-handed.  b1 comes from the coordinate axis least aligned with n, so
+// the cross product is never small.
 Frame frameFrom(const Eigen::Vector3d& n) {
   const double ax = std::abs(n.x()), ay = std::abs(n.y()), az = std::abs(n.z());
   const Eigen::Vector3d axis = ax <= ay && ax <= az ? Eigen::Vector3d::UnitX()
@@ -26,149 +36,222 @@ Frame frameFrom(const Eigen::Vector3d& n) {
                                                     : Eigen::Vector3d::UnitZ();
   Frame f;
   f.n = n;
-  f.b1 = n.cross(axis).normalized();
+  const Eigen::Vector3d b1 = n.cross(axis);
+  f.b1 = b1 * (1.0 / b1.norm());
   f.b2 = n.cross(f.b1);
   return f;
 }
 
-// Eigen-pairs of the symmetric [[p, q], [q, r]]: e1 >= e2, (c, s) the unit eigenvector of e1.
+// Eigen-pairs of the symmetric [[p, q], [q, r]]: e1 >= e2, (c, s) the unit
+// eigenvector of e1, at the angle theta = atan2(2q, p - r) / 2 in [-pi/2, pi/2]
+// from the first axis.  With h = |((p - r) / 2, q)|, cos 2theta = (p - r) / 2h
+// and the half-angle formula is taken on the side where it does not cancel.
 void symmetricEigen2(double p, double q, double r, double& e1, double& e2, double& c, double& s) {
-  const double m = 0.5 * (p + r), h = std::hypot(0.5 * (p - r), q);
+  const double m = 0.5 * (p + r), d = 0.5 * (p - r);
+  double h = std::sqrt(d * d + q * q);
+  if (!std::isfinite(h)) h = std::hypot(d, q);  // overflow of the squares only
   e1 = m + h;
   e2 = m - h;
-  const double theta = 0.5 * std::atan2(2.0 * q, p - r);
-  c = std::cos(theta);
-  s = std::sin(theta);
+  if (!(h > 0.0)) {  // umbilic: any direction
+    c = 1.0;
+    s = 0.0;
+  } else if (d >= 0.0) {
+    c = std::sqrt(0.5 * (1.0 + d / h));
+    s = q / (2.0 * h * c);
+  } else {
+    s = std::copysign(std::sqrt(0.5 * (1.0 - d / h)), q);
+    c = q / (2.0 * h * s);
+  }
 }
 
-// Steps 4-6: neighbours in the frame, scaled by their RMS tangential distance
-// so that the normal equations are well conditioned at any mesh size.
+// Steps 4-6: neighbours in the frame, and the scale (their RMS tangential
+// distance) by which they are divided so that the normal equations are well
+// conditioned at any mesh size.  The buffers are reused from vertex to vertex.
 struct LocalPoints {
-  std::vector<double> u, v, d;
-  double scale = 0.0;
+  std::vector<double> u, v, d;  // unscaled, mm
+  double scale = 0.0, invScale = 0.0;
 };
 
-void toFrame(const TriangleMesh& mesh, int vertex, const std::vector<int>& nb, const Frame& f, LocalPoints& lp) {
-  const size_t n = nb.size();
-  lp.u.resize(n);
-  lp.v.resize(n);
-  lp.d.resize(n);
+void toFrame(const TriangleMesh& mesh, int vertex, const int* nb, size_t n, const Frame& f, LocalPoints& lp) {
+  if (lp.u.size() < n) {
+    lp.u.resize(n);
+    lp.v.resize(n);
+    lp.d.resize(n);
+  }
   const Eigen::Vector3d& p = mesh.vertices[vertex];
+  double* u = lp.u.data();
+  double* v = lp.v.data();
+  double* d = lp.d.data();
   double sum = 0.0;
   for (size_t j = 0; j < n; ++j) {
     const Eigen::Vector3d x = mesh.vertices[nb[j]] - p;
-    lp.u[j] = x.dot(f.b1);
-    lp.v[j] = x.dot(f.b2);
-    lp.d[j] = x.dot(f.n);
-    sum += lp.u[j] * lp.u[j] + lp.v[j] * lp.v[j];
+    u[j] = x.dot(f.b1);
+    v[j] = x.dot(f.b2);
+    d[j] = x.dot(f.n);
+    sum += u[j] * u[j] + v[j] * v[j];
   }
   lp.scale = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
   if (!(lp.scale > 0.0) || !std::isfinite(lp.scale)) {
-    lp.scale = 0.0;
+    lp.scale = lp.invScale = 0.0;
     return;
   }
-  const double inv = 1.0 / lp.scale;
+  lp.invScale = 1.0 / lp.scale;
+}
+
+// Normal equations of d = a u + b v + 1/2 (c20 u^2 + 2 c11 uv + c02 v^2) in
+// scaled units, the rows being (u, v, u^2/2, uv, v^2/2): m (lower triangle)
+// and rhs.  The pure
+// quadratic of Hamann's fit is the trailing 3x3 block of the same system.
+struct NormalEquations {
+  double m[5][5];
+  double rhs[5];
+};
+
+NormalEquations normalEquations(const LocalPoints& lp, size_t n) {
+  double uu = 0, uv = 0, vv = 0;                      // degree 2
+  double uuu = 0, uuv = 0, uvv = 0, vvv = 0;          // degree 3
+  double u4 = 0, u3v = 0, u2v2 = 0, uv3 = 0, v4 = 0;  // degree 4
+  double du = 0, dv = 0, duu = 0, duv = 0, dvv = 0;   // right-hand side
+  const double* pu = lp.u.data();
+  const double* pv = lp.v.data();
+  const double* pd = lp.d.data();
+  const double inv = lp.invScale;
   for (size_t j = 0; j < n; ++j) {
-    lp.u[j] *= inv;
-    lp.v[j] *= inv;
-    lp.d[j] *= inv;
+    const double u = pu[j] * inv, v = pv[j] * inv, d = pd[j] * inv;
+    const double a = u * u, b = u * v, c = v * v;
+    uu += a;
+    uv += b;
+    vv += c;
+    uuu += a * u;
+    uuv += a * v;
+    uvv += c * u;
+    vvv += c * v;
+    u4 += a * a;
+    u3v += a * b;
+    u2v2 += a * c;
+    uv3 += b * c;
+    v4 += c * c;
+    du += d * u;
+    dv += d * v;
+    duu += d * a;
+    duv += d * b;
+    dvv += d * c;
   }
+  NormalEquations e;
+  auto& m = e.m;
+  m[0][0] = uu;
+  m[1][0] = uv, m[1][1] = vv;
+  m[2][0] = 0.5 * uuu, m[2][1] = 0.5 * uuv, m[2][2] = 0.25 * u4;
+  m[3][0] = uuv, m[3][1] = uvv, m[3][2] = 0.5 * u3v, m[3][3] = u2v2;
+  m[4][0] = 0.5 * uvv, m[4][1] = 0.5 * vvv, m[4][2] = 0.25 * u2v2, m[4][3] = 0.5 * uv3, m[4][4] = 0.25 * v4;
+  e.rhs[0] = du, e.rhs[1] = dv, e.rhs[2] = 0.5 * duu, e.rhs[3] = duv, e.rhs[4] = 0.5 * dvv;
+  return e;
 }
 
 // Step 7: least squares with a relative ridge of 1e-10 (invisible for a
-// well-posed fit, decisive for a rank-deficient one).  `rankDeficient` is set
-// when a pivot of the Cholesky factor is below 1e-8 of the diagonal.
+// well-posed fit, decisive for a rank-deficient one), by LDL^T factorisation
+// of the N x N system whose lower triangle starts at m[first][first]: the
+// pivots are those of Cholesky (the squares of its diagonal) without its
+// square roots, one division per column on the critical path.
+// `rankDeficient` is set when a pivot is below 1e-8 of the largest diagonal
+// entry or not positive (x = 0 then).  The loops are unrolled (GCC and Clang
+// both read the pragma) so that the factors stay in registers.
+#define BF_UNROLL _Pragma("GCC unroll 8")
+
 template <int N>
-Eigen::Matrix<double, N, 1> solveRidge(Eigen::Matrix<double, N, N>& m, const Eigen::Matrix<double, N, 1>& rhs,
-                                       bool& rankDeficient) {
-  const double trace = m.trace();
+void solveRidge(const NormalEquations& e, int first, double (&x)[N], bool& rankDeficient) {
+  double ld[N][N], l[N][N], dInv[N];  // ld = L D, l = L (below the diagonal)
+  double trace = 0.0, maxDiag = -INFINITY;
+  BF_UNROLL for (int i = 0; i < N; ++i) {
+    const double di = e.m[first + i][first + i];
+    trace += di;
+    maxDiag = std::max(maxDiag, di);
+  }
   const double ridge = 1e-10 * (trace > 0.0 ? trace / N : 1.0);
-  const double maxDiag = m.diagonal().maxCoeff();
-  m.diagonal().array() += ridge;
-  Eigen::LLT<Eigen::Matrix<double, N, N>> llt(m);
-  const auto& l = llt.matrixLLT();
-  double minPivot = l(0, 0) * l(0, 0);
-  for (int i = 1; i < N; ++i) minPivot = std::min(minPivot, l(i, i) * l(i, i));
-  rankDeficient = llt.info() != Eigen::Success || minPivot < 1e-8 * maxDiag;
-  if (llt.info() != Eigen::Success) return Eigen::Matrix<double, N, 1>::Zero();
-  return llt.solve(rhs);
+  double minPivot = INFINITY;
+  BF_UNROLL for (int j = 0; j < N; ++j) {
+    double pivot = e.m[first + j][first + j] + ridge;
+    BF_UNROLL for (int k = 0; k < j; ++k) pivot -= ld[j][k] * l[j][k];
+    if (!(pivot > 0.0)) {
+      rankDeficient = true;
+      BF_UNROLL for (int i = 0; i < N; ++i) x[i] = 0.0;
+      return;
+    }
+    minPivot = std::min(minPivot, pivot);
+    dInv[j] = 1.0 / pivot;
+    BF_UNROLL for (int i = j + 1; i < N; ++i) {
+      double s = e.m[first + i][first + j];
+      BF_UNROLL for (int k = 0; k < j; ++k) s -= ld[i][k] * l[j][k];
+      ld[i][j] = s;
+      l[i][j] = s * dInv[j];
+    }
+  }
+  rankDeficient = minPivot < 1e-8 * maxDiag;
+  double y[N];
+  BF_UNROLL for (int i = 0; i < N; ++i) {
+    double s = e.rhs[first + i];
+    BF_UNROLL for (int k = 0; k < i; ++k) s -= l[i][k] * y[k];
+    y[i] = s;
+  }
+  BF_UNROLL for (int i = N - 1; i >= 0; --i) {
+    double s = y[i] * dInv[i];
+    BF_UNROLL for (int k = i + 1; k < N; ++k) s -= l[k][i] * x[k];
+    x[i] = s;
+  }
 }
 
-// d = 1/2 (c20 u^2 + 2 c11 uv + c02 v^2): returns (c20, c11, c02) in scaled units.
-Eigen::Vector3d fitQuadratic(const LocalPoints& lp, bool& rankDeficient) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (size_t j = 0; j < lp.u.size(); ++j) {
-    const Eigen::Vector3d row(0.5 * lp.u[j] * lp.u[j], lp.u[j] * lp.v[j], 0.5 * lp.v[j] * lp.v[j]);
-    m.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    rhs += row * lp.d[j];
-  }
-  m = m.selfadjointView<Eigen::Lower>();
-  return solveRidge<3>(m, rhs, rankDeficient);
-}
-
-// d = a u + b v + 1/2 (c20 u^2 + 2 c11 uv + c02 v^2): returns (a, b, c20, c11, c02), scaled units.
-Eigen::Matrix<double, 5, 1> fitQuadraticWithSlope(const LocalPoints& lp, bool& rankDeficient) {
-  using Vec5 = Eigen::Matrix<double, 5, 1>;
-  Eigen::Matrix<double, 5, 5> m = Eigen::Matrix<double, 5, 5>::Zero();
-  Vec5 rhs = Vec5::Zero();
-  for (size_t j = 0; j < lp.u.size(); ++j) {
-    Vec5 row;
-    row << lp.u[j], lp.v[j], 0.5 * lp.u[j] * lp.u[j], lp.u[j] * lp.v[j], 0.5 * lp.v[j] * lp.v[j];
-    m.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    rhs += row * lp.d[j];
-  }
-  m = m.selfadjointView<Eigen::Lower>();
-  return solveRidge<5>(m, rhs, rankDeficient);
-}
+#undef BF_UNROLL
 
 struct VertexCurvature {
   double k1 = 0.0, k2 = 0.0;
   Eigen::Vector3d d1, d2, n;
 };
 
-// Step 8 for the pure quadratic: k = eigenvalues of -C (outward normal, convex positive).
-VertexCurvature fromQuadratic(const Eigen::Vector3d& c, double scale, const Frame& f) {
+// Step 8 for the pure quadratic (c20, c11, c02): k = eigenvalues of -C
+// (outward normal, convex positive).
+VertexCurvature fromQuadratic(const double (&c)[3], double invScale, const Frame& f) {
   VertexCurvature out;
   double cs, sn;
-  symmetricEigen2(-c[0] / scale, -c[1] / scale, -c[2] / scale, out.k1, out.k2, cs, sn);
+  symmetricEigen2(-c[0] * invScale, -c[1] * invScale, -c[2] * invScale, out.k1, out.k2, cs, sn);
   out.d1 = cs * f.b1 + sn * f.b2;
   out.n = f.n;
   out.d2 = f.n.cross(out.d1);
   return out;
 }
 
-// Curvatures of the graph d = f(u, v) at the origin with slope (a, b): shape
-// operator in an orthonormal basis (e1, e2) of the graph's tangent plane.
-VertexCurvature fromGraph(const Eigen::Matrix<double, 5, 1>& c, double scale, const Frame& f) {
+// Curvatures of the graph d = f(u, v) at the origin with slope (a, b) and
+// quadratic (c20, c11, c02): shape operator in the orthonormal basis (e1, e2)
+// of the graph's tangent plane that Gram-Schmidt makes of t1 = b1 + a n,
+// t2 = b2 + b n.  With t = E P, P = [[l11, l12], [0, l22]] and, since (b1, b2,
+// n) is orthonormal, l11 = |t1| = sqrt(1 + a^2), l12 = t2.e1 = ab / l11,
+// l22 = w / l11 with w = sqrt(1 + a^2 + b^2).  The parameter-space second
+// fundamental form against the graph normal is II_w = C / w, and
+// II_e = P^-T II_w P^-1 with P^-1 = [[alpha, beta], [0, gamma]].
+VertexCurvature fromGraph(const double (&c)[5], double invScale, const Frame& f) {
   const double a = c[0], b = c[1];
-  const double w = std::sqrt(1.0 + a * a + b * b);
-  const Eigen::Vector3d t1 = f.b1 + a * f.n, t2 = f.b2 + b * f.n;
-  const double l11 = t1.norm();
-  const Eigen::Vector3d e1 = t1 / l11;
-  const double l12 = t2.dot(e1);
-  const Eigen::Vector3d t2o = t2 - l12 * e1;
-  const double l22 = t2o.norm();
-  const Eigen::Vector3d e2 = t2o / l22;
-  // Parameter-space second fundamental form against the graph normal, then
-  // II_e = P^-T II_w P^-1 with P = [[l11, l12], [0, l22]] (t = E P).
-  Eigen::Matrix2d iiW;
-  iiW << c[2], c[3], c[3], c[4];
-  iiW /= (w * scale);
-  Eigen::Matrix2d pInv;
-  pInv << 1.0 / l11, -l12 / (l11 * l22), 0.0, 1.0 / l22;
-  const Eigen::Matrix2d iiE = pInv.transpose() * iiW * pInv;
+  const double w = std::sqrt(1.0 + a * a + b * b), l11 = std::sqrt(1.0 + a * a);
+  const double wInv = 1.0 / w, l11Inv = 1.0 / l11;
+  const double l12 = a * b * l11Inv;
+  const double alpha = l11Inv, beta = -l12 * wInv, gamma = l11 * wInv;  // gamma = 1 / l22
+  const Eigen::Vector3d e1 = (f.b1 + a * f.n) * l11Inv;
+  const Eigen::Vector3d e2 = (f.b2 + b * f.n - l12 * e1) * gamma;
+  const double ws = wInv * invScale;
+  const double p = c[2] * ws, q = c[3] * ws, r = c[4] * ws;
+  const double e00 = p * alpha * alpha;
+  const double e01 = alpha * (p * beta + q * gamma);
+  const double e11 = p * beta * beta + 2.0 * q * beta * gamma + r * gamma * gamma;
   VertexCurvature out;
   double cs, sn;
-  symmetricEigen2(-iiE(0, 0), -0.5 * (iiE(0, 1) + iiE(1, 0)), -iiE(1, 1), out.k1, out.k2, cs, sn);
-  out.n = (f.n - a * f.b1 - b * f.b2) / w;
+  symmetricEigen2(-e00, -e01, -e11, out.k1, out.k2, cs, sn);
+  out.n = (f.n - a * f.b1 - b * f.b2) * wInv;
   out.d1 = cs * e1 + sn * e2;
   out.d2 = out.n.cross(out.d1);
   return out;
 }
 
 bool allFinite(const VertexCurvature& c) {
-  return std::isfinite(c.k1) && std::isfinite(c.k2) && c.d1.allFinite() && c.d2.allFinite() && c.n.allFinite();
+  return std::isfinite(c.k1) && std::isfinite(c.k2) && c.d1.allFinite() && c.d2.allFinite() &&
+         c.n.allFinite();
 }
 
 }  // namespace
@@ -189,52 +272,66 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
     return Result<PrincipalCurvatures>::failFrom(s);
   const int nv = static_cast<int>(mesh.vertices.size());
   PrincipalCurvatures out;
-  out.k1.assign(nv, 0.0);
-  out.k2.assign(nv, 0.0);
-  out.direction1.assign(3 * static_cast<size_t>(nv), 0.0);
-  out.direction2.assign(3 * static_cast<size_t>(nv), 0.0);
-  out.normal.assign(3 * static_cast<size_t>(nv), 0.0);
-  out.neighbourCount.assign(nv, 0);
-  out.flags.assign(nv, 0);
+  out.k1.resize(nv);
+  out.k2.resize(nv);
+  out.direction1.resize(3 * static_cast<size_t>(nv));
+  out.direction2.resize(3 * static_cast<size_t>(nv));
+  out.normal.resize(3 * static_cast<size_t>(nv));
+  out.neighbourCount.resize(nv);
+  out.flags.resize(nv);
 
   const VertexNormals normals = vertexNormals(mesh, options.normalWeighting);
-  NeighbourhoodCollector collector(mesh, adjacency, options.neighbourhood);
-  std::vector<int> nb;
+  const NeighbourhoodOptions& hood = options.neighbourhood;
+  // One ring that is large enough is the adjacency list itself (the
+  // collector would copy it in the same order): no copy, no visit stamps.
+  const bool plainOneRing = !(hood.radius > 0.0) && hood.rings == 1;
+  NeighbourhoodCollector collector(mesh, adjacency, hood);
+  std::vector<int> collected;
   LocalPoints lp;
   const int reportEvery = std::max(1, nv / 20);
   for (int v = 0; v < nv; ++v) {
     if (v % reportEvery == 0) progress.report("principal curvatures", static_cast<double>(v) / nv);
     std::uint8_t flags = normals.fallback[v] ? kCurvatureNormalFallback : 0;
-    if (collector.collect(v, nb) > 0) flags |= kCurvatureGrownNeighbourhood;
+    const int* nb;
+    size_t count;
+    if (plainOneRing && adjacency.valence(v) >= hood.minNeighbours) {
+      nb = adjacency.neighboursBegin(v);
+      count = static_cast<size_t>(adjacency.valence(v));
+    } else {
+      if (collector.collect(v, collected) > 0) flags |= kCurvatureGrownNeighbourhood;
+      nb = collected.data();
+      count = collected.size();
+    }
     const Eigen::Vector3d n0(normals.normals[3 * v], normals.normals[3 * v + 1], normals.normals[3 * v + 2]);
     Frame frame = frameFrom(n0);
     VertexCurvature c;
-    c.n = frame.n;
-    c.d1 = frame.b1;
-    c.d2 = frame.b2;
-    toFrame(mesh, v, nb, frame, lp);
+    toFrame(mesh, v, nb, count, frame, lp);
     bool fitted = false;
     if (lp.scale > 0.0) {
-      bool deficient = false;
-      if (options.normalRefinement != NormalRefinement::kNone && nb.size() >= 5) {
-        const auto c5 = fitQuadraticWithSlope(lp, deficient);
+      NormalEquations eq = normalEquations(lp, count);
+      if (options.normalRefinement != NormalRefinement::kNone && count >= 5) {
+        double c5[5];
+        bool deficient = false;
+        solveRidge<5>(eq, 0, c5, deficient);
         // A slope beyond 45 degrees means the face normal and the fit disagree
         // so much that the neighbourhood is not a graph over P: keep the face frame.
         if (!deficient && c5[0] * c5[0] + c5[1] * c5[1] < 1.0) {
           if (options.normalRefinement == NormalRefinement::kGraph) {
-            c = fromGraph(c5, lp.scale, frame);
+            c = fromGraph(c5, lp.invScale, frame);
             fitted = allFinite(c);
           } else {
             frame = frameFrom((frame.n - c5[0] * frame.b1 - c5[1] * frame.b2).normalized());
-            toFrame(mesh, v, nb, frame, lp);
+            toFrame(mesh, v, nb, count, frame, lp);
+            if (lp.scale > 0.0) eq = normalEquations(lp, count);
           }
         }
       }
       if (!fitted && lp.scale > 0.0) {
-        deficient = false;
-        const Eigen::Vector3d c3 = fitQuadratic(lp, deficient);
+        double c3[3];
+        bool deficient = false;
+        solveRidge<3>(eq, 2, c3, deficient);
         if (deficient) flags |= kCurvatureRankDeficient;
-        c = fromQuadratic(c3, lp.scale, frame);
+        c = fromQuadratic(c3, lp.invScale, frame);
         fitted = allFinite(c);
       }
     }
@@ -252,7 +349,7 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
       out.direction2[3 * v + k] = c.d2[k];
       out.normal[3 * v + k] = c.n[k];
     }
-    out.neighbourCount[v] = static_cast<int>(nb.size());
+    out.neighbourCount[v] = static_cast<int>(count);
     out.flags[v] = flags;
   }
   progress.report("principal curvatures", 1.0);

@@ -72,14 +72,27 @@ void RingCollector::grow(int more, std::vector<int>& out) {
   for (int r = 0; r < more; ++r) {
     const size_t end = out.size();
     if (begin == end) break;  // the component is exhausted
+    // Room for every candidate, then a branch-free append: each neighbour is
+    // written at the end and kept (the end advanced) only if not yet visited,
+    // since whether it was is unpredictable.  Same order as one push_back
+    // per new vertex.
+    size_t bound = end;
+    for (size_t i = begin; i < end; ++i) bound += static_cast<size_t>(adjacency_.valence(out[i]));
+    out.resize(bound);
+    int* o = out.data();
+    std::uint32_t* stamp = stamp_.data();
+    const std::uint32_t current = current_;
+    size_t n = end;
     for (size_t i = begin; i < end; ++i) {
-      const int u = out[i];
-      for (const int* w = adjacency_.neighboursBegin(u); w != adjacency_.neighboursEnd(u); ++w)
-        if (stamp_[*w] != current_) {
-          stamp_[*w] = current_;
-          out.push_back(*w);
-        }
+      const int u = o[i];
+      for (const int* w = adjacency_.neighboursBegin(u); w != adjacency_.neighboursEnd(u); ++w) {
+        const int x = *w;
+        o[n] = x;
+        n += stamp[x] != current;
+        stamp[x] = current;
+      }
     }
+    out.resize(n);
     begin = end;
   }
   lastRingBegin_ = begin;

@@ -8,6 +8,9 @@ Rows (error against analytic truth on irregular meshes, and time):
   * VTK: vtkCurvatures (mean and Gaussian only, 1-ring by construction), timed in this interpreter;
   * Workbench: `wb_command -surface-curvature` (mean and Gaussian only), timed as a process (includes GIFTI I/O).
 Ours and CGAL are timed in-process without file I/O and with the adjacency built once outside the timing.
+A second table gives ours alone in M vertices/s, one thread, median of max(5, RUNS) runs, at 1 and 2 rings (the
+goal: >= 1 M vertices/s on one core at 1 ring on the ~100K-270K vertex meshes), by wall time and by the thread's
+CPU time (the time it had a core; on a loaded machine the wall time also counts the wait for one).
 Meshes: jittered, Delaunay-flipped sphere (R 10 mm) and torus (10/3 mm) from tests/native/feature_meshes.h, and,
 if mricron-data is installed, a brain surface (flying edges on Colin27 ch2better at 2x downsampling): no truth
 there, so its rows show time and the correlation of H with ours.  Times are medians of RUNS; the machine is
@@ -217,6 +220,7 @@ def main():
         if brain_mesh(obj):
             meshes.append((f"brain {len(read_obj(obj)[0])}", obj, None))
 
+    throughput = []
     print("| mesh | method | rings | k1 p50/p95 % | k2 p50/p95 % | H p50/p95 % | K p50/p95 % | dir p50/p95 deg | time s | vertices/s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, obj, truth in meshes:
@@ -225,9 +229,10 @@ def main():
         rows = []
         for rings in (1, 2):
             out = os.path.join(tmp, "ours.bin")
-            r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(args.runs), out], check=True,
+            r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(max(5, args.runs)), out], check=True,
                                           capture_output=True, text=True).stdout)
             est = np.fromfile(out).reshape(-1, 5)
+            throughput.append((name, n, rings, r))
             ours_h[rings] = 0.5 * (est[:, 0] + est[:, 1])
             rows.append(("ours (Hamann + refinement)", rings, est, r["median_s"]))
             for degree in (2, 4):
@@ -251,6 +256,14 @@ def main():
                 cols = ["-", "-", f"r(H, ours) = {corr:.3f}", "-", "-"]
             print(f"| {name} | {method} | {rings} | " + " | ".join(cols) + f" | {seconds:.4f} | {n / seconds:,.0f} |")
         sys.stdout.flush()
+    print()
+    print(f"ours, bf::principalCurvatures on one thread (median of {max(5, args.runs)} runs; goal >= 1 M vertices/s at 1 ring):")
+    print()
+    print("| mesh | vertices | rings | wall median s | wall min s | CPU median s | M vertices/s (wall) | M vertices/s (CPU) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, n, rings, r in throughput:
+        print(f"| {name} | {n} | {rings} | {r['median_s']:.4f} | {r['min_s']:.4f} | {r['cpu_median_s']:.4f} | "
+              f"{n / r['median_s'] / 1e6:.2f} | {n / r['cpu_median_s'] / 1e6:.2f} |")
     shutil.rmtree(tmp, ignore_errors=True)
 
 

@@ -3,12 +3,16 @@
 //       an irregular analytic mesh (tests/native/feature_meshes.h) and its
 //       analytic k1, k2, d1 per vertex (float64: k1 k2 d1x d1y d1z per vertex);
 //   curvature_bench run MESH.obj RINGS RUNS OUT.bin
-//       bf::principalCurvatures RUNS times (adjacency built once, outside the
-//       timing, as for the CGAL peer); prints the median seconds; writes
+//       bf::principalCurvatures RUNS times on this thread (adjacency built
+//       once, outside the timing, as for the CGAL peer); prints the median and
+//       minimum wall seconds, the median CPU seconds of this thread (the time
+//       it had a core: on a shared machine the wall time also counts waiting
+//       for one) and the median throughputs in M vertices/s; writes
 //       k1 k2 d1x d1y d1z per vertex.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -18,6 +22,12 @@
 #include "io/obj_io.h"
 
 using namespace bf;
+
+static double threadCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 static void writeDoubles(const std::string& path, const std::vector<double>& v) {
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
@@ -51,21 +61,29 @@ int main(int argc, char** argv) {
     const MeshAdjacency adj = buildMeshAdjacency(*mesh);
     CurvatureOptions o;
     o.neighbourhood.rings = std::stoi(argv[3]);
-    const int runs = std::stoi(argv[4]);
-    std::vector<double> seconds;
+    const int runs = std::max(1, std::stoi(argv[4]));
+    std::vector<double> seconds, cpu;
     PrincipalCurvatures pc;
     for (int r = 0; r < runs; ++r) {
+      const double c0 = threadCpuSeconds();
       const auto t0 = std::chrono::steady_clock::now();
       auto res = principalCurvatures(*mesh, adj, o);
       seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      cpu.push_back(threadCpuSeconds() - c0);
       pc = std::move(*res);
     }
     std::sort(seconds.begin(), seconds.end());
+    std::sort(cpu.begin(), cpu.end());
     std::vector<double> out;
     for (size_t v = 0; v < mesh->vertices.size(); ++v)
       out.insert(out.end(), {pc.k1[v], pc.k2[v], pc.direction1[3 * v], pc.direction1[3 * v + 1], pc.direction1[3 * v + 2]});
     writeDoubles(argv[5], out);
-    std::printf("{\"median_s\": %.6f, \"vertices\": %zu}\n", seconds[seconds.size() / 2], mesh->vertices.size());
+    const double median = seconds[seconds.size() / 2], cpuMedian = cpu[cpu.size() / 2];
+    const double nv = static_cast<double>(mesh->vertices.size());
+    std::printf(
+        "{\"median_s\": %.6f, \"min_s\": %.6f, \"cpu_median_s\": %.6f, \"runs\": %d, \"vertices\": %zu, "
+        "\"mvps\": %.3f, \"cpu_mvps\": %.3f}\n",
+        median, seconds.front(), cpuMedian, runs, mesh->vertices.size(), nv / median / 1e6, nv / cpuMedian / 1e6);
     return 0;
   }
   std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin | run MESH.obj RINGS RUNS OUT.bin\n");
