@@ -1,5 +1,5 @@
-# Native side: adapters to libraries that stay native (niftiio now; CGAL, Draco,
-# tinygltf, giftiio later) and the `brainforest` command-line program.
+# Native side: adapters to libraries that stay native (niftiio, giftiio, CGAL,
+# Draco, tinygltf) and the `brainforest` command-line program.
 find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
 find_library(NIFTI_LIBRARY niftiio REQUIRED)
 find_library(ZNZ_LIBRARY znz REQUIRED)
@@ -10,11 +10,17 @@ find_library(GIFTI_LIBRARY giftiio REQUIRED)
 # CGAL 5.5 is header-only; exact predicates bring GMP/MPFR with CGAL::CGAL.
 find_package(CGAL REQUIRED)
 
+# Surface .glb (io/gltf_writer): Debian's libdraco-dev ships a CMake config
+# (draco::draco); libtinygltf-dev builds tinygltf as a shared library with a
+# CMake config (TinyGLTF::TinyGLTF), so no TINYGLTF_IMPLEMENTATION here.
+find_package(draco CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+
 file(GLOB BF_NATIVE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
 file(GLOB BF_NATIVE_RECONSTRUCT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reconstruct/*.cpp)
 add_library(bf_native STATIC ${BF_NATIVE_IO_SOURCES} ${BF_NATIVE_RECONSTRUCT_SOURCES})
 target_include_directories(bf_native PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${NIFTI_INCLUDE_DIR} ${GIFTI_INCLUDE_DIR})
-target_link_libraries(bf_native PUBLIC bf_core PRIVATE CGAL::CGAL ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
+target_link_libraries(bf_native PUBLIC bf_core PRIVATE CGAL::CGAL draco::draco TinyGLTF::TinyGLTF ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
 target_compile_options(bf_native PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 file(GLOB BF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -4,6 +4,7 @@
 //   out/segment/{white,pial,ribbon}.nii.gz, out/segment/segment.json
 //   out/contours/{pial,white}.json     (brainforest-contours v1)
 //   out/surfaces/{pial,white}.ply, .surf.gii (Delaunay reconstruction, when every guarantee holds)
+//   out/{pial,white}.glb               (each written surface with its features, for the viewer)
 //   out/report.json                    (the whole run, stage by stage)
 // Later stages (surfaces, features, patches, elements, web model) extend it.
 #include <chrono>
@@ -19,7 +20,9 @@
 #include "contours/contour_stack_io.h"
 #include "contours/section_contours.h"
 #include "core/parallel.h"
+#include "features/surface_features.h"
 #include "io/file_io.h"
+#include "io/gltf_writer.h"
 #include "io/mesh_writers.h"
 #include "reconstruct/checked_reconstruction.h"
 
@@ -30,7 +33,8 @@ const char* kBuildUsage =
     "usage: brainforest build [--t1 T1.nii.gz] [--atlas LABELS.nii.gz] [--atlas-table TABLE.txt]\n"
     "                         [--hemisphere left|right] [--atlas-shift DX,DY,DZ]\n"
     "                         [--spacing MM] [--point-spacing MM] [--out DIR] [--quiet]\n"
-    "Runs segment -> contours -> surfaces (pial and white) and writes DIR (default out/) with report.json.\n"
+    "Runs segment -> contours -> surfaces (pial and white) -> features and writes DIR (default out/) with\n"
+    "report.json; each surface that meets every guarantee also as DIR/NAME.glb for the viewer.\n"
     "Defaults: Colin27 ch2better + AAL (Debian mricron-data), right hemisphere, 0.7 mm coronal sections.\n";
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -169,6 +173,46 @@ int runBuild(const Argv& argv) {
       if (const Json* ribbon = seg->find("ribbon"))
         if (const Json* ml = ribbon->find("volume_ml")) surfacesJson.set("ribbon_volume_ml", *ml);
     surfacesJson.set("all_guarantees_met", allMet);
+
+    // ---- Stage 4: features of each written surface -> out/<name>.glb ----
+    // The feature stage (2-ring curvatures, regions, extremal points) and the
+    // viewer's Draco-compressed glb (io/gltf_writer.h), side by side.
+    struct GlbJob {
+      std::string name;
+      const TriangleMesh* mesh;
+      std::string path;
+      Status status;
+      std::size_t bytes = 0;
+      double seconds = 0;
+    };
+    std::vector<GlbJob> glbJobs;
+    for (SurfaceJob& job : surfaceJobs)
+      if (job.result->guarantees.firstFailure().empty())
+        glbJobs.push_back({job.stack->name, &job.result->reconstruction.surface, out + "/" + job.stack->name + ".glb",
+                           Status::ok(), 0, 0});
+    std::vector<std::function<void()>> glbTasks;
+    for (GlbJob& job : glbJobs)
+      glbTasks.push_back([&job, quiet] {
+        const auto g0 = std::chrono::steady_clock::now();
+        ProgressPrinter printer("features " + job.name, quiet);
+        SurfaceFeatureOptions options;
+        options.curvature.neighbourhood.rings = 2;
+        auto features = surfaceFeatures(*job.mesh, options, printer.progress());
+        if (!features) {
+          job.status = Status::fail("features of the " + job.name + " surface: " + features.message());
+          return;
+        }
+        io::GlbStats stats;
+        job.status = io::writeSurfaceGlb(
+            job.path, {io::glbSurfaceOf(job.name, *job.mesh, *features, options.curvature.neighbourhood)}, {}, &stats);
+        job.bytes = stats.bytes;
+        job.seconds = secondsSince(g0);
+      });
+    parallelInvoke(glbTasks);
+    for (GlbJob& job : glbJobs) {
+      if (!job.status) return fail(job.status.message());
+      if (Json* j = surfacesJson.find(job.name)) j->set("glb", job.path).set("glb_bytes", job.bytes).set("features_s", job.seconds);
+    }
     report.set("surfaces", surfacesJson);
   }
 

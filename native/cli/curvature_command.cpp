@@ -2,8 +2,9 @@
 // triangle mesh (shared/features/surface_features.h): principal curvatures
 // and directions (Hamann's osculating paraboloid), shape metrics,
 // extremality, topological regions and extremal points, written as CSV, PLY
-// with vertex properties, or a GIFTI metric file (docs/formats.md
-// "Curvature outputs").  A JSON summary goes to stdout, progress to stderr.
+// with vertex properties, a GIFTI metric file, or a Draco-compressed glTF
+// binary for the viewer (docs/formats.md "Curvature outputs", "Surface glb").
+// A JSON summary goes to stdout, progress to stderr.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "features/surface_features.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
+#include "io/gltf_writer.h"
 #include "io/mesh_reader.h"
 #include "io/ply_io.h"
 
@@ -24,24 +26,27 @@ namespace bf::cli {
 namespace {
 
 const char* kCurvatureUsage =
-    "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii)\n"
-    "                             [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
+    "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
+    "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
     "                             [--extremal-points POINTS.csv] [--quiet]\n"
     "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
     "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
-    "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n";
+    "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n"
+    ".glb: Draco-compressed glTF with the metrics as vertex attributes; NAME names its node and mesh\n"
+    "(default: the input file name without its extension).\n";
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class OutFormat { kCsv, kPly, kGifti, kUnknown };
+enum class OutFormat { kCsv, kPly, kGifti, kGlb, kUnknown };
 
 OutFormat outFormat(const std::string& path) {
   if (endsWith(path, ".csv")) return OutFormat::kCsv;
   if (endsWith(path, ".ply")) return OutFormat::kPly;
   if (endsWith(path, ".func.gii") || endsWith(path, ".shape.gii")) return OutFormat::kGifti;
+  if (endsWith(path, ".glb")) return OutFormat::kGlb;
   return OutFormat::kUnknown;
 }
 
@@ -72,15 +77,23 @@ std::vector<io::NamedVertexArray> vertexArrays(const SurfaceFeatures& f) {
   return a;
 }
 
+// The input's file name without directory and mesh extension: "lh.pial" for /d/lh.pial.surf.gii.
+std::string surfaceNameOf(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  for (const char* ext : {".surf.gii", ".gii", ".ply", ".obj"})
+    if (endsWith(name, ext) && name.size() > std::string(ext).size()) return name.substr(0, name.size() - std::string(ext).size());
+  return name;
+}
+
 std::string csvTable(const TriangleMesh& mesh, const SurfaceFeatures& f) {
   const auto& pc = f.curvatures;
   std::string out = "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z\n";
-  out.reserve(out.size() + mesh.vertices.size() * 200);
-  char buf[512];
+  out.reserve(out.size() + mesh.vertices.size() * 380);
+  char buf[640];
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     const auto& p = mesh.vertices[v];
     std::snprintf(buf, sizeof buf,
-                  "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", p.x(),
+                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.x(),
                   p.y(), p.z(), pc.k1[v], pc.k2[v], f.metrics.mean[v], f.metrics.gauss[v], f.metrics.curvedness[v],
                   f.metrics.shapeIndex[v], f.extremality.eMax[v], f.extremality.eMin[v],
                   static_cast<int>(f.regions.vertexType[v]), pc.direction1[3 * v], pc.direction1[3 * v + 1],
@@ -95,7 +108,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
   std::string out = "x,y,z,kind,vertex,region,curvature\n";
   char buf[256];
   for (size_t i = 0; i < e.vertex.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%s,%d,%d,%.9g\n", e.position[3 * i], e.position[3 * i + 1],
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%d,%d,%.17g\n", e.position[3 * i], e.position[3 * i + 1],
                   e.position[3 * i + 2], e.kind[i] == static_cast<std::uint8_t>(ExtremalKind::kCrest) ? "crest" : "valley",
                   e.vertex[i], e.region[i], e.curvature[i]);
     out += buf;
@@ -106,7 +119,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "rings", "radius", "flatness", "normals", "refine", "extremal-points"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "extremal-points"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -120,7 +133,9 @@ int runCurvature(const Argv& argv) {
   const std::string meshPath = args->get("mesh"), outPath = args->get("out");
   const OutFormat format = outFormat(outPath);
   if (format == OutFormat::kUnknown)
-    return fail("curvature: --out " + outPath + ": unknown output format (expected .csv, .ply or .func.gii)");
+    return fail("curvature: --out " + outPath + ": unknown output format (expected .csv, .ply, .func.gii or .glb)");
+  const std::string surfaceName = args->has("name") ? args->get("name") : surfaceNameOf(meshPath);
+  if (surfaceName.empty()) return fail("curvature: --name must not be empty");
 
   SurfaceFeatureOptions options;
   if (args->has("rings") && args->has("radius")) return fail("curvature: give --rings or --radius, not both");
@@ -163,7 +178,8 @@ int runCurvature(const Argv& argv) {
   Status written;
   if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features));
   else if (format == OutFormat::kPly) written = io::writePlyWithVertexData(outPath, *mesh, vertexArrays(*features));
-  else written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
+  else if (format == OutFormat::kGifti) written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
+  else written = io::writeSurfaceGlb(outPath, {io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood)});
   if (!written) return fail("curvature: " + written.message());
   if (args->has("extremal-points"))
     if (Status s = io::writeFileAtomic(args->get("extremal-points"), extremalCsv(*features)); !s)

@@ -149,7 +149,7 @@ TEST(FeatureCli, BadInputsGiveOneClearLineAndExitOne) {
       {"curvature --mesh " + q(dir / "broken.ply") + " --out " + out,
        "broken.ply: line 13: face 0: vertex index 5 out of range (3 vertices)"},
       {"curvature --mesh " + q(dir / "empty.obj") + " --out " + out, "empty.obj: no faces"},
-      {"curvature --mesh " + ok + " --out " + q(dir / "out.txt"), "unknown output format (expected .csv, .ply or .func.gii)"},
+      {"curvature --mesh " + ok + " --out " + q(dir / "out.txt"), "unknown output format (expected .csv, .ply, .func.gii or .glb)"},
       {"curvature --mesh " + ok + " --out " + out + " --rings 7", "--rings must be 1, 2, 3 or 4 (got 7)"},
       {"curvature --mesh " + ok + " --out " + out + " --rings 1.5", "--rings must be 1, 2, 3 or 4 (got 1.5)"},
       {"curvature --mesh " + ok + " --out " + out + " --rings two", "option --rings: 'two' is not a number"},

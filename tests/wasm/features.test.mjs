@@ -3,10 +3,11 @@
 // coordinates the WASM build gets, so both cores see identical input), sphere curvature against
 // 1/r, sliceMesh against the analytic equator, and the JS layer's argument checks.
 //
-// The CLI's CSV prints 9 significant digits (%.9g), so the comparison is: the WASM value printed
-// the same way gives the same text (an independent build of the same core gives the same double),
-// and in any case the two differ by no more than that rounding, 5e-9 relative, with an absolute
-// floor of 1e-9 of the mesh's largest |k| for values near zero.
+// The CLI's CSV prints 17 significant digits (%.17g), which reads back as the very double, so the
+// comparison is: WASM and native agree to 1e-9 relative, with an absolute floor of 1e-12 of the
+// mesh's largest |k| for values near zero.  They are not the same double in general (an independent
+// build of the same core: Emscripten's libm and code generation round differently): measured, a
+// quarter to a half of the values are identical and the worst difference is 4e-13 relative.
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -113,20 +114,20 @@ function nativeCurvature(mesh, rings, name) {
   return table;
 }
 
-// Compares a WASM Float64Array with a CSV column (text, %.9g); returns the agreement numbers.
+// Compares a WASM Float64Array with a CSV column (text, %.17g: the exact double); returns the
+// agreement numbers.
 function compareColumn(wasm, text, name) {
   assert.equal(wasm.length, text.length, `${name}: vertex count`);
   let scale = 0;
   for (const x of wasm) scale = Math.max(scale, Math.abs(x));
-  const floor = 1e-9 * scale;
+  const floor = 1e-12 * scale;
   let same = 0, worst = 0;
   for (let v = 0; v < wasm.length; ++v) {
     const n = Number(text[v]), w = wasm[v];
     const err = Math.abs(w - n);
-    assert.ok(err <= 5e-9 * Math.abs(n) * (1 + 1e-6) + floor, `${name}[${v}]: WASM ${w}, native ${text[v]}`);
+    assert.ok(err <= 1e-9 * Math.abs(n) + floor, `${name}[${v}]: WASM ${w}, native ${text[v]}`);
     if (Math.abs(n) > floor) worst = Math.max(worst, err / Math.abs(n));
-    // %.9g and toPrecision(9) round the same double the same way.
-    if (Number(w.toPrecision(9)) === n) ++same;
+    if (w === n) ++same;
   }
   return { same, count: wasm.length, worst };
 }
@@ -144,9 +145,7 @@ describe('computeCurvature', () => {
       for (const [key, column] of [['k1', 'k1'], ['k2', 'k2'], ['mean', 'mean'], ['gauss', 'gauss'],
         ['curvedness', 'curvedness'], ['shapeIndex', 'shape_index']]) {
         const r = compareColumn(w[key], table[column], `${name} ${key}`);
-        report.push(`${key} ${r.same}/${r.count} identical to 9 digits, worst rel ${r.worst.toExponential(2)}`);
-        // All but a handful (last-digit ties of differently rounded doubles) print identically.
-        assert.ok(r.same >= r.count - Math.ceil(r.count * 1e-3), `${name} ${key}: ${report.at(-1)}`);
+        report.push(`${key} ${r.same}/${r.count} identical doubles, worst rel ${r.worst.toExponential(2)}`);
       }
       assert.deepEqual(Array.from(w.region), table.region.map(Number), `${name}: region`);
       t.diagnostic(`${name} (${mesh.positions.length / 3} vertices, ${rings} rings): ${report.join('; ')}`);
