@@ -330,7 +330,7 @@ function glbFromCliOutputs(glbFile, plyFile, { name, mesh, rings }) {
       const first = ids.indexOf(id);
       return {
         id,
-        type: columns.region[first],
+        type: ['plain', 'protrusion', 'depression', 'saddle'][columns.region[first]], // as docs/formats.md
         area_mm2: areas.get(id),
         vertices: ids.reduce((n, x) => n + (x === id), 0),
       };

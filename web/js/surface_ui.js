@@ -123,8 +123,9 @@ export class SurfacePanel {
   // recompute with other rings than the file's, the label says so.
   setGlyphSource(fileRings, rings) {
     const stale = fileRings && rings !== null && fileRings.some((r) => r !== rings);
+    const known = [...new Set((fileRings ?? []).filter((r) => r !== null))];
     this.glyphLabel.textContent = stale
-      ? ` crest/valley points (from the file, rings ${[...new Set(fileRings)].join('/')})`
+      ? ` crest/valley points (from the file${known.length ? `, rings ${known.join('/')}` : ''})`
       : ' crest/valley points';
   }
 
