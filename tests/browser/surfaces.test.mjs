@@ -377,6 +377,22 @@ describe('viewer: surfaces', () => {
     }
     await page.click('#slice-prev');
     await page.waitForFunction(() => window.brainforest.stats().cut?.plane.point[1] === 2);
+    // Dragging the slider over 20 steps at once makes the last cut, not 20 queued ones.
+    const before = (await page.evaluate(() => window.brainforest.stats().cut)).count;
+    await page.evaluate(() => {
+      const slider = document.getElementById('slice-slider');
+      for (let i = 0; i < 20; ++i) {
+        slider.value = String(-18 + 2 * i);
+        slider.dispatchEvent(new Event('input'));
+      }
+    });
+    await page.waitForFunction(() => window.brainforest.stats().cut?.plane.point[1] === 20);
+    await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
+    const made = (await page.evaluate(() => window.brainforest.stats().cut)).count - before;
+    assert.ok(made >= 1 && made <= 3, `${made} cuts made for 20 slider moves`);
+    assert.equal((await page.evaluate(() => window.brainforest.stats().cut)).plane.point[1], 20);
+    await page.click('#slice-prev');
+    await page.waitForFunction(() => window.brainforest.stats().cut?.plane.point[1] === 18);
     // With no contour stack, the section view draws the cut (a circle) in its own plane.
     const section = decodePng(await page.locator('#canvas2d').screenshot());
     const drawn = countNonBackground(section) / (section.width * section.height);

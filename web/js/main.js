@@ -261,7 +261,20 @@ function wireSurfaces(surfaceLayer) {
   });
   panel.onGlyphs((visible) => surfaceLayer?.setGlyphsVisible(visible));
   panel.onRecompute((rings) => surfaces.recompute(rings).catch(() => {}));
-  panel.onSlice((offset) => surfaces.slice('coronal', offset).catch(() => {}));
+  // Dragging the slider asks for many cuts; only the latest one waiting is made.
+  let wanted = null;
+  let cutting = false;
+  panel.onSlice(async (offset) => {
+    wanted = offset;
+    if (cutting) return;
+    cutting = true;
+    while (wanted !== null) {
+      const y = wanted;
+      wanted = null;
+      await surfaces.slice('coronal', y).catch(() => {});
+    }
+    cutting = false;
+  });
   panel.onModelFiles((files) => surfaces.loadModel(files).catch(() => {}));
   const canvas = document.getElementById('canvas3d');
   canvas.addEventListener('pointermove', (e) => {

@@ -345,6 +345,7 @@ export class SurfaceController {
       // ms: the whole call; computeMs: sliceMesh inside WASM.
       const result = { plane: { point, normal }, polylines, ms, computeMs };
       this.lastCut = result;
+      this.cutCount = (this.cutCount ?? 0) + 1;
       const coronal = normal[0] === 0 && normal[1] === 1 && normal[2] === 0;
       this.panel.setSliceReadout(coronal ? point[1] : null, result);
       return result;
@@ -459,6 +460,7 @@ export class SurfaceController {
       glyphs: this.layer && this.models.length ? this.layer.glyphCounts() : null,
       cut: this.lastCut
         ? {
+            count: this.cutCount, // cuts made since the page opened
             polylines: this.lastCut.polylines.length,
             segments: this.layer.cutSegments(),
             plane: this.lastCut.plane,
