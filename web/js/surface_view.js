@@ -10,6 +10,8 @@ const kHighlight = [1.0, 0.1, 0.85]; // magenta: in none of the maps
 const kHighlightMix = 0.65;
 const kCrestColor = 0xffe14d;
 const kValleyColor = 0x27e0ff;
+const kMaxGlyphSpheres = 5000; // per kind and surface; more are drawn as points
+const kMaxGlyphsShown = 20000; // over all surfaces; more start hidden
 
 // Index pairs along each polyline (closed ones back to their first point).
 function polylineSegments(offsets, closed) {
@@ -90,30 +92,42 @@ export class SurfaceLayer {
     }
     this.box = box;
     this.glyphRadius = 0.006 * box.getSize(new THREE.Vector3()).length();
+    // Tens of thousands of glyphs hide the surface they mark: start with them off then.
+    const glyphs = models.reduce(
+      (n, m) => n + (m.extras?.crest_points?.length ?? 0) + (m.extras?.valley_points?.length ?? 0),
+      0,
+    );
+    this.glyphsVisible = glyphs <= kMaxGlyphsShown;
     for (const entry of this.entries) this.makeGlyphs(entry);
     this.scene.fit(box);
     this.recolor();
   }
 
-  // Crest and valley points of the file (extras.crest_points / valley_points: vertex indices).
+  // Crest and valley points of the file (extras.crest_points / valley_points: vertex indices): small
+  // spheres, or points when there are many (a cortex has ~10^5; 10^5 spheres are 10^7 triangles).
   makeGlyphs(entry) {
     const { model } = entry;
-    const sphere = new THREE.SphereGeometry(this.glyphRadius, 10, 6);
+    const p = model.positions;
     const make = (vertices, color, name) => {
       const list = (vertices ?? []).filter((v) => Number.isInteger(v) && v >= 0 && v < model.vertexCount);
-      const m = new THREE.InstancedMesh(
-        sphere,
-        new THREE.MeshBasicMaterial({ color }),
-        Math.max(1, list.length),
-      );
-      m.count = list.length;
-      const t = new THREE.Matrix4();
-      list.forEach((v, i) => {
-        const p = model.positions;
-        m.setMatrixAt(i, t.makeTranslation(p[3 * v], p[3 * v + 1], p[3 * v + 2]));
-      });
-      m.instanceMatrix.needsUpdate = true;
-      m.computeBoundingSphere();
+      let m;
+      if (list.length > kMaxGlyphSpheres) {
+        const g = new THREE.BufferGeometry();
+        const xyz = new Float32Array(3 * list.length);
+        list.forEach((v, i) => xyz.set(p.subarray(3 * v, 3 * v + 3), 3 * i));
+        g.setAttribute('position', new THREE.BufferAttribute(xyz, 3));
+        m = new THREE.Points(g, new THREE.PointsMaterial({ color, size: this.glyphRadius }));
+        m.userData.count = list.length;
+      } else {
+        const sphere = new THREE.SphereGeometry(this.glyphRadius, 10, 6);
+        m = new THREE.InstancedMesh(sphere, new THREE.MeshBasicMaterial({ color }), Math.max(1, list.length));
+        m.count = list.length;
+        const t = new THREE.Matrix4();
+        list.forEach((v, i) => m.setMatrixAt(i, t.makeTranslation(p[3 * v], p[3 * v + 1], p[3 * v + 2])));
+        m.instanceMatrix.needsUpdate = true;
+        m.computeBoundingSphere();
+        m.userData.count = list.length;
+      }
       m.name = name;
       m.visible = this.glyphsVisible;
       return m;
@@ -132,7 +146,7 @@ export class SurfaceLayer {
   }
 
   glyphCounts() {
-    const sum = (k) => this.entries.reduce((n, e) => n + (e.glyphs?.[k].count ?? 0), 0);
+    const sum = (k) => this.entries.reduce((n, e) => n + (e.glyphs?.[k].userData.count ?? 0), 0);
     return { crest: sum('crest'), valley: sum('valley'), visible: this.glyphsVisible };
   }
 

@@ -153,6 +153,7 @@ export class SurfaceController {
       this.layer.setSurfaces(models);
       this.panel.setSurfaces(models);
       this.panel.setGlyphSource(null, null);
+      this.panel.glyphToggle.checked = this.layer.glyphsVisible;
       this.applyColorMap(this.map);
       this.initSliceRange();
       this.panel.setPick('Click the surface to pick a region.');
