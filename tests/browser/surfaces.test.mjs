@@ -643,6 +643,11 @@ describe('viewer: a 240,000-vertex surface', () => {
       const t0 = performance.now();
       const loaded = await window.brainforest.loadModel('/out/torus.glb');
       const load = performance.now() - t0;
+      const { extras } = window.brainforest.meshData('torus');
+      const glyphs = {
+        shown: window.brainforest.stats().glyphs,
+        file: { crest: extras.crest_points.length, valley: extras.valley_points.length },
+      };
       await frames();
       const t1 = performance.now();
       window.brainforest.setColorMap('mean');
@@ -677,6 +682,7 @@ describe('viewer: a 240,000-vertex surface', () => {
       const pickMs = performance.now() - t2;
       return {
         loaded,
+        glyphs,
         load,
         color,
         frame,
@@ -699,6 +705,10 @@ describe('viewer: a 240,000-vertex surface', () => {
         `cut ${r.cut.toFixed(0)} ms (WASM ${r.cutCompute.toFixed(0)} ms); pick ${r.pick.toFixed(0)} ms`,
     );
     assert.deepEqual(r.loaded.surfaces, [{ name: 'torus', vertices: 240000, triangles: 480000 }]);
+    // Thousands of extremal points (drawn as points beyond 5000 of a kind), all of the file's.
+    const { shown, file } = r.glyphs;
+    assert.deepEqual({ crest: shown.crest, valley: shown.valley }, file);
+    assert.ok(file.crest + file.valley > 1000, JSON.stringify(file));
     // The plane y = 0 cuts the torus tube twice.
     assert.equal(r.lines, 2);
     assert.equal(r.picked, true);
