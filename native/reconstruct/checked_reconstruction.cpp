@@ -8,9 +8,14 @@
 namespace bf {
 
 Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, const Progress& progress) {
+  return reconstructAndCheck(stack, ReconstructionOptions{}, progress);
+}
+
+Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, const ReconstructionOptions& options,
+                                                  const Progress& progress) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  auto r = reconstructFromContours(stack, {}, progress);
+  auto r = reconstructFromContours(stack, options, progress);
   if (!r) return Result<CheckedReconstruction>::failFrom(r);
   CheckedReconstruction out;
   out.reconstruction = std::move(*r);
@@ -42,6 +47,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("skeleton_points", r.skeletonPoints);
   j.set("unresolved_conflicts", r.unresolvedConflicts);
   j.set("repaired_cells", r.repairedCells);
+  j.set("prism_slabs", r.prismSlabs);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("area_mm2", guarantees.area);

@@ -23,5 +23,7 @@ struct CheckedReconstruction {
 // Fails only when reconstruction itself fails; guarantees are reported in the
 // result (guarantees.firstFailure() names the first one not met).
 Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, const Progress& progress = {});
+Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, const ReconstructionOptions& options,
+                                                  const Progress& progress = {});
 
 }  // namespace bf

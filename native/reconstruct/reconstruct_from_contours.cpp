@@ -6,9 +6,12 @@
 // orthonormal and right-handed, so orientation and volume carry over to world.
 #include "reconstruct/reconstruct_from_contours.h"
 
+#include "reconstruct/prism_slab.h"
+
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Random.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -58,6 +61,7 @@ struct SectionMesh {
   std::unique_ptr<Dt2> dt;
   // Face info = region component; component 0 is the unbounded exterior.
   std::vector<char> componentInside;
+  std::vector<std::array<int, 3>> inner;  // internal triangles, local ids
   int steiner = 0;
 
   bool empty() const { return points.empty(); }
@@ -206,7 +210,58 @@ Status buildSection(const Section& section, int index, SectionMesh& out) {
     seeds.pop_back();
     if (f->info() < 0) flood(f, flag, false);
   }
+  for (auto f = out.dt->finite_faces_begin(); f != out.dt->finite_faces_end(); ++f) {
+    if (!out.componentInside[f->info()]) continue;
+    out.inner.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  }
   return Status::ok();
+}
+
+// Whether a slab's lateral surface (its faces off the section planes) is a
+// union of planar pieces: every connected piece is a sphere with holes, the
+// holes being the slab's contours, so that V - E + F = 2 - (its contours)
+// for each.  A Delaunay slab that is not has a tunnel between its two
+// planes, or a closed bubble, which the sections do not show.
+template <class InPlane>
+bool planarPatches(const std::vector<std::array<int, 3>>& faces, InPlane inPlane,
+                   const std::vector<const std::vector<int>*>& contours, const std::vector<int>& contourBase) {
+  std::unordered_map<int, int> parent;
+  auto find = [&](int x) {
+    int r = x;
+    while (parent.at(r) != r) r = parent.at(r);
+    while (parent.at(x) != r) {
+      const int next = parent.at(x);
+      parent[x] = r;
+      x = next;
+    }
+    return r;
+  };
+  std::unordered_set<std::uint64_t> edges;
+  long f = 0;
+  for (const auto& t : faces) {
+    if (inPlane(t)) continue;
+    ++f;
+    for (int i = 0; i < 3; ++i) {
+      parent.emplace(t[i], t[i]);
+      edges.insert(edgeKey(t[i], t[(i + 1) % 3]));
+    }
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  const long chi = static_cast<long>(parent.size()) - static_cast<long>(edges.size()) + f;
+  std::unordered_map<int, long> holes;  // component root -> contours on it
+  for (const auto& [v, p] : parent)
+    if (find(v) == v) holes.emplace(v, 0);
+  for (size_t c = 0; c < contours.size(); ++c) {
+    const int g = contourBase[c] + contours[c]->front();
+    if (parent.count(g)) ++holes[find(g)];
+  }
+  long planar = 0;
+  for (const auto& [root, b] : holes) {
+    if (b == 0) return false;  // a closed piece inside the slab
+    planar += 2 - b;
+  }
+  return chi == planar;
 }
 
 enum class Part { None, Contour, Internal, External };
@@ -215,6 +270,7 @@ struct SlabOutput {
   std::vector<std::array<int, 3>> faces;
   std::vector<std::array<int, 4>> tets;
   int internal = 0, skeleton = 0, conflicts = 0, repaired = 0;
+  bool prism = false;  // the Delaunay slab was replaced by mid-height prisms
 };
 
 // Cell info bits: kept in the solid; decided by a heuristic rule (may be
@@ -250,6 +306,7 @@ class Reconstructor {
       result.skeletonPoints += slab.skeleton;
       result.unresolvedConflicts += slab.conflicts;
       result.repairedCells += slab.repaired;
+      result.prismSlabs += slab.prism ? 1 : 0;
       progress.report("slab tetrahedra", (k + 1.0) / (n - 1));
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
@@ -541,7 +598,9 @@ class Reconstructor {
       if (!changed) break;
       candidates = bad;
       for (auto v : touched) candidates.push_back(v);
-      std::sort(candidates.begin(), candidates.end());
+      // By id, not by handle address: the order decides which flips win.
+      std::sort(candidates.begin(), candidates.end(),
+                [](Dt3::Vertex_handle a, Dt3::Vertex_handle b) { return a->info() < b->info(); });
       candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     }
     remaining = bad;
@@ -776,6 +835,26 @@ class Reconstructor {
     }
     if (!defective.empty()) out.repaired += repairClusters(dt, k, defective);
     out.conflicts = unresolved;
+    // Locally valid: no defect left, and no kept tetrahedron whose centroid
+    // or mid-height vertex lies farther than the spacing outside both
+    // sections in projection (a spike to a branching point or a bridge
+    // across a concavity, which no topology count sees; the wall of an
+    // oblique surface lies outside both by less).
+    bool locallyValid = defective.empty();
+    const double reach = std::abs(zB - zA);
+    auto far = [&](const Eigen::Vector3d& p) {
+      return std::min(A.signedDistance(p.x(), p.y()), B.signedDistance(p.x(), p.y())) > reach;
+    };
+    for (auto c = dt.finite_cells_begin(); locallyValid && c != dt.finite_cells_end(); ++c) {
+      if (!(c->info() & kKept)) continue;
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      for (int i = 0; i < 4; ++i) {
+        const int v = c->vertex(i)->info();
+        g += 0.25 * position_[v];
+        if (section_[v] < 0 && far(position_[v])) locallyValid = false;
+      }
+      if (far(g)) locallyValid = false;
+    }
 
     for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c) {
       if (!(c->info() & kKept)) continue;
@@ -795,7 +874,69 @@ class Reconstructor {
         out.faces.push_back({c->vertex(f[0])->info(), c->vertex(f[1])->info(), c->vertex(f[2])->info()});
       }
     }
+    acceptOrReplace(k, locallyValid, out);
     return out;
+  }
+
+  PrismSection prismSection(int k) const {
+    const SectionMesh& S = sections_[k];
+    PrismSection p;
+    p.offset = S.offset;
+    p.points = &S.points;
+    p.base = base_[k];
+    p.triangles = S.inner;
+    for (const auto& c : S.contours)
+      for (size_t i = 0; i < c.size(); ++i) p.contourEdges.push_back({c[i], c[(i + 1) % c.size()]});
+    return p;
+  }
+
+  // The Delaunay slab stands when it has no local defect left, carries each
+  // section's internal triangles exactly (so it closes against the next
+  // slab), and its lateral surface is planar pieces (no tunnel, no bubble);
+  // otherwise the mid-height prisms (prism_slab.h), valid by construction,
+  // take its place.
+  void acceptOrReplace(int k, bool locallyValid, SlabOutput& out) {
+    const int firstNew = static_cast<int>(position_.size());
+    auto prism = prismSlab(prismSection(k), prismSection(k + 1), firstNew);
+    if (!prism) return;  // keep the Delaunay slab; the guarantees will say what fails
+    auto sectionOf = [&](int g) { return g < firstNew ? section_[g] : -1; };
+    auto inPlane = [&](const std::array<int, 3>& t) {
+      const int s = sectionOf(t[0]);
+      return s >= 0 && s == sectionOf(t[1]) && s == sectionOf(t[2]);
+    };
+    bool valid = locallyValid && !options_.prismsOnly;
+    if (valid) {
+      std::vector<std::array<int, 3>> have, want;
+      for (auto t : out.faces)
+        if (inPlane(t)) {
+          std::sort(t.begin(), t.end());
+          have.push_back(t);
+        }
+      for (int j : {k, k + 1})
+        for (auto t : sections_[j].inner) {
+          for (int& x : t) x += base_[j];
+          std::sort(t.begin(), t.end());
+          want.push_back(t);
+        }
+      std::sort(have.begin(), have.end());
+      std::sort(want.begin(), want.end());
+      valid = have == want;
+    }
+    if (valid) {
+      std::vector<const std::vector<int>*> contours;
+      std::vector<int> bases;
+      for (int j : {k, k + 1})
+        for (const auto& c : sections_[j].contours) {
+          contours.push_back(&c);
+          bases.push_back(base_[j]);
+        }
+      valid = planarPatches(out.faces, inPlane, contours, bases);
+    }
+    if (valid) return;
+    for (const auto& p : prism->newPoints) addMidPoint(p.x(), p.y(), p.z());
+    out.faces = std::move(prism->faces);
+    out.tets = std::move(prism->tets);
+    out.prism = true;
   }
 
   const ContourStack& stack_;
@@ -810,6 +951,9 @@ class Reconstructor {
 
 Result<ContourReconstruction> reconstructFromContours(const ContourStack& stack, const ReconstructionOptions& options,
                                                       const Progress& progress) {
+  // CGAL's spatial sorting shuffles with its default generator: reseed it so
+  // that the result does not depend on what ran before in the process.
+  CGAL::get_default_random() = CGAL::Random(0);
   Reconstructor r(stack, options);
   return r.run(progress);
 }

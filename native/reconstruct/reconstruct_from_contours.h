@@ -35,7 +35,13 @@
 //     kept heuristic cells are removed together when that strictly lowers the
 //     defects of the vertices they touch (repairClusters; removals only, so
 //     that no flip bridges two objects).
-//  5. The faces of kept tetrahedra not shared by another kept tetrahedron are
+//  5. Each slab is then checked: no defect left, its in-plane faces exactly
+//     the two sections' internal triangles, no kept tetrahedron (centroid or
+//     mid-height vertex) farther than the spacing outside both sections in
+//     projection, and its lateral surface planar pieces (no tunnel or bubble
+//     inside one slab).  A slab that fails is replaced by mid-height prisms
+//     (prism_slab.h), valid by construction; `prismSlabs` counts them.
+//  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
 //     capped by their internal triangles).
 // The result is checked by surfaces/surface_guarantees.h, not trusted.
@@ -68,10 +74,12 @@ struct ContourReconstruction {
   int skeletonPoints = 0;  // of which from skeletons of appearing/vanishing regions
   int unresolvedConflicts = 0;  // internal-over-external tetrahedra left after the rounds
   int repairedCells = 0;        // heuristic decisions flipped by the local manifold repair
+  int prismSlabs = 0;           // slabs replaced by mid-height prisms (prism_slab.h)
 };
 
 struct ReconstructionOptions {
   int branchingRounds = 8;  // rounds of mid-height point insertion
+  bool prismsOnly = false;  // every slab by mid-height prisms (prism_slab.h): tests the fallback alone
 };
 
 // Errors: a section whose contours cannot be made conforming (edges shorter

@@ -179,7 +179,10 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
       } while (cur != link[begin].first && steps <= end - begin);
       ok = ok && steps == end - begin && cur == link[begin].first;
     }
-    if (!ok) ++g.nonManifoldVertices;
+    if (!ok) {
+      ++g.nonManifoldVertices;
+      if (g.nonManifoldAt.size() < 16) g.nonManifoldAt.push_back(mesh.vertices[v]);
+    }
   }
   g.closed = g.boundaryEdges == 0 && nt > 0;
   g.manifold = g.nonManifoldEdges == 0 && g.nonManifoldVertices == 0 && nt > 0;
@@ -288,6 +291,11 @@ Json SurfaceGuarantees::toJson() const {
   j.set("first_failure", firstFailure());
   j.set("closed", closed).set("boundary_edges", boundaryEdges);
   j.set("manifold", manifold).set("non_manifold_edges", nonManifoldEdges).set("non_manifold_vertices", nonManifoldVertices);
+  if (!nonManifoldAt.empty()) {
+    Json at = Json::array();
+    for (const auto& p : nonManifoldAt) at.push(Json::numbers(p.data(), p.data() + 3));
+    j.set("non_manifold_vertices_at", at);
+  }
   j.set("oriented", oriented).set("misoriented_edges", misorientedEdges).set("outward", outward);
   j.set("containment", containment).set("exact_input_vertices", exactInputVertices).set("steiner_points", steinerPoints);
   if (!containmentProblem.empty()) j.set("containment_problem", containmentProblem);

@@ -32,6 +32,7 @@ struct SurfaceGuarantees {
   // each edge traverse it in opposite directions.  Outward: enclosed volume > 0.
   bool closed = false, manifold = false, oriented = false, outward = false;
   int boundaryEdges = 0, nonManifoldEdges = 0, nonManifoldVertices = 0, misorientedEdges = 0;
+  std::vector<Eigen::Vector3d> nonManifoldAt;  // the first 16 non-manifold vertices (world mm), for the report
   // Containment: the input points are surface vertices at their exact
   // positions, and the surface edges lying in section k are exactly the
   // contour edges of section k (input edges, subdivided only at `steinerPoints`

@@ -16,6 +16,7 @@
 #include "volume/tissue_mixture.h"
 #include "volume/topology_preserving_growth.h"
 #include "volume/ventricle_fill.h"
+#include "volume/well_composed_repair.h"
 
 namespace bf {
 namespace {
@@ -260,6 +261,11 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   white.data[seed] = 1;
   auto whiteGrowth = growPreservingTopology(white, whiteCandidates, priority, progress);
   if (!whiteGrowth) return Fail::failFrom(whiteGrowth);
+  // Well-composed, so that its iso-surface (the contours' source) is a
+  // sphere like the digital solid; the flips are simple points, anywhere in
+  // the grid (held to the hemisphere, contacts at its cut plane stay).
+  auto whiteComposed = makeWellComposed(white, {nullptr, nullptr});
+  if (!whiteComposed) return Fail::failFrom(whiteComposed);
   lap("white_growth_s");
 
   // 7. Pial solid: grow from the white solid into all hemisphere tissue above
@@ -274,6 +280,8 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   MaskVolume pial = white;
   auto pialGrowth = growPreservingTopology(pial, pialCandidates, priority, progress);
   if (!pialGrowth) return Fail::failFrom(pialGrowth);
+  auto pialComposed = makeWellComposed(pial, {nullptr, &white});
+  if (!pialComposed) return Fail::failFrom(pialComposed);
   priority = {};
   lap("pial_growth_s");
 
@@ -378,12 +386,22 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   white_j.set("rejected_for_topology", whiteGrowth->rejected);
   white_j.set("ventricle_fill_voxels", filledVoxels);
   white_j.set("ventricle_fill_ml", filledVoxels * voxelVolume / 1000.0);
+  white_j.set("well_composed", Json::object()
+                                  .set("added", static_cast<double>(whiteComposed->added))
+                                  .set("removed", static_cast<double>(whiteComposed->removed))
+                                  .set("critical_left", static_cast<double>(whiteComposed->remaining))
+                                  .set("passes", whiteComposed->passes));
 
   white_j.set("naive_threshold", topologyJson(naiveWhite, voxelVolume));
   report.set("white", white_j);
   Json pial_j = topologyJson(pialTopology, voxelVolume);
   pial_j.set("candidates", pialGrowth->candidates + pialGrowth->seedVoxels);
   pial_j.set("rejected_for_topology", pialGrowth->rejected);
+  pial_j.set("well_composed", Json::object()
+                                 .set("added", static_cast<double>(pialComposed->added))
+                                 .set("removed", static_cast<double>(pialComposed->removed))
+                                 .set("critical_left", static_cast<double>(pialComposed->remaining))
+                                 .set("passes", pialComposed->passes));
   pial_j.set("naive_threshold", topologyJson(naivePial, voxelVolume));
   report.set("pial", pial_j);
   Json ribbon_j = Json::object();

@@ -1,15 +1,20 @@
 // The main job on the real default data (Colin27 + AAL from Debian's
 // mricron-data): `brainforest build` must give topological balls, a cortical
-// thickness in the physiological range and the thesis's section count.
+// thickness in the physiological range, the thesis's section count, and
+// both surfaces written, closed and enclosing the solid they were cut from.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
+
+#include <Eigen/Geometry>
 
 #include "cli_runner.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
 #include "io/file_io.h"
 #include "io/nifti_io.h"
+#include "io/ply_io.h"
 #include "volume/digital_topology.h"
 
 namespace bf {
@@ -59,6 +64,36 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
   }
   auto pial = parseContourStack(*io::readTextFile((dir / "out" / "contours" / "pial.json").string()));
   EXPECT_NEAR(static_cast<double>(pial->sections.size()), 256, 3);
+
+  // Surfaces: every guarantee met, so written (PLY and glb); recounted here
+  // from the file: every edge in exactly two triangles, used once each way;
+  // enclosed volume against the solid's voxel count (independent of the
+  // reconstruction; the two differ by the sections' sampling, < 1 %).
+  const Json* surfaces = report->find("surfaces");
+  ASSERT_NE(surfaces, nullptr);
+  for (const char* name : {"pial", "white"}) {
+    const Json* s = surfaces->find(name);
+    ASSERT_NE(s, nullptr) << name;
+    EXPECT_TRUE(s->find("guarantees")->find("all_met")->asBool()) << name;
+    EXPECT_TRUE(fs::exists(dir / "out" / (std::string(name) + ".glb"))) << name;
+    auto mesh = io::readPly((dir / "out" / "surfaces" / (std::string(name) + ".ply")).string());
+    ASSERT_TRUE(mesh.isOk()) << mesh.message();
+    std::map<std::pair<int, int>, int> directed;
+    double volume = 0;
+    for (const auto& t : mesh->triangles) {
+      for (int c = 0; c < 3; ++c) ++directed[{t[c], t[(c + 1) % 3]}];
+      const Eigen::Vector3d &a = mesh->vertices[t[0]], &b = mesh->vertices[t[1]], &c = mesh->vertices[t[2]];
+      volume += a.dot(b.cross(c)) / 6.0;
+    }
+    int bad = 0;
+    for (const auto& [e, n] : directed) {
+      auto back = directed.find({e.second, e.first});
+      if (n != 1 || back == directed.end() || back->second != 1) ++bad;
+    }
+    EXPECT_EQ(bad, 0) << name << ": edges not used once each way";
+    const double voxelMl = seg.find(name)->find("volume_ml")->asNumber();
+    EXPECT_NEAR(volume / 1000.0, voxelMl, 0.01 * voxelMl) << name;
+  }
 }
 
 }  // namespace

@@ -32,17 +32,19 @@ using V = Eigen::Vector3d;
 constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
 constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
 
-void expectReconstruction(const AnalyticSolid& solid, const char* name) {
+void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false) {
   const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
-  auto r = reconstructAndCheck(stack);
+  ReconstructionOptions options;
+  options.prismsOnly = prismsOnly;
+  auto r = reconstructAndCheck(stack, options);
   ASSERT_TRUE(r.isOk()) << r.message();
   const SurfaceGuarantees& g = r->guarantees;
   const auto& rec = r->reconstruction;
   std::printf("[%s] sections %zu, V %zu, T %zu, tets %zu, steiner %d, internal %d (skeleton %d), conflicts %d, "
-              "components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
+              "prism slabs %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
               name, stack.sections.size(), rec.surface.vertices.size(), rec.surface.triangles.size(),
               rec.solid.tetrahedra.size(), rec.steinerPoints, rec.internalPoints, rec.skeletonPoints,
-              rec.unresolvedConflicts, g.components, g.genus, g.enclosedVolume, g.solidVolume,
+              rec.unresolvedConflicts, rec.prismSlabs, g.components, g.genus, g.enclosedVolume, g.solidVolume,
               g.firstFailure().c_str(), g.containmentProblem.c_str());
   EXPECT_TRUE(g.closed) << g.boundaryEdges << " boundary edges";
   EXPECT_TRUE(g.manifold) << g.nonManifoldEdges << " non-manifold edges, " << g.nonManifoldVertices
@@ -55,6 +57,12 @@ void expectReconstruction(const AnalyticSolid& solid, const char* name) {
   EXPECT_TRUE(g.selfIntersectionChecked && g.selfIntersectionFree);
   EXPECT_EQ(g.components, solid.components);
   EXPECT_EQ(g.genus, solid.genus);
+  if (prismsOnly) {
+    // Every slab by prisms: the guarantees and the topology above are the
+    // test; the staircase is not held to the Delaunay bound.
+    EXPECT_EQ(rec.prismSlabs, static_cast<int>(stack.sections.size()) - 1);
+    return;
+  }
   const double h = test::hausdorff(rec.surface, test::sampleSurface(solid, 0.1), 1.0);
   const double bound = kSpacing + kStep;
   std::printf("[%s] Hausdorff %.3f mm (bound %.3f)\n", name, h, bound);
@@ -67,11 +75,7 @@ TEST(ReconstructShapes, Sphere) {
   expectReconstruction(s, "sphere");
 }
 
-// Known failure, issue 3 still open: the reconstruction leaves non-manifold
-// vertices (saddle/ear cases the local repair cannot reach) on this torus and
-// on the double torus, so the guarantees fail.  Disabled rather than deleted:
-// run with --gtest_also_run_disabled_tests; enable when the repair handles them.
-TEST(ReconstructShapes, DISABLED_TorusLyingAcrossSections) {
+TEST(ReconstructShapes, TorusLyingAcrossSections) {
   // Axis in the section planes: sections go 1 -> 2 -> 1 contours (branching).
   AnalyticSolid s{[](const V& p) { return test::torusSdf(p, V(0, 0, 0), V(1, 0, 0), 5.0, 2.0); },
                   V(-2.5, -7.5, -7.5), V(2.5, 7.5, 7.5), 1, 1};
@@ -85,7 +89,7 @@ TEST(ReconstructShapes, TorusAlongSections) {
   expectReconstruction(s, "torus-along");
 }
 
-TEST(ReconstructShapes, DISABLED_DoubleTorus) {  // known failure, see DISABLED_TorusLyingAcrossSections
+TEST(ReconstructShapes, DoubleTorus) {
   AnalyticSolid s{[](const V& p) {
                     return std::min(test::torusSdf(p, V(-4.2, 0, 0), V(0, 1, 0), 4.0, 1.6),
                                     test::torusSdf(p, V(4.2, 0, 0), V(0, 1, 0), 4.0, 1.6));
@@ -128,6 +132,26 @@ TEST(ReconstructShapes, TwoSeparateBlobs) {
                   },
                   V(-9, -4, -4), V(9, 5, 5), 2, 0};
   expectReconstruction(s, "two-blobs");
+}
+
+// The fallback alone (mid-height prisms in every slab) on the branching
+// shapes: closed, manifold, oriented, contained, volume, no self-
+// intersection, and the analytic genus and components.
+TEST(ReconstructShapes, PrismsOnlyKeepEveryGuarantee) {
+  const AnalyticSolid shapes[] = {
+      {[](const V& p) { return test::torusSdf(p, V(0, 0, 0), V(1, 0, 0), 5.0, 2.0); }, V(-2.5, -7.5, -7.5),
+       V(2.5, 7.5, 7.5), 1, 1},
+      {[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5), V(7.5, 7.5, 7.5),
+       2, 0},
+      {[](const V& p) {
+         return std::min({test::capsuleSdf(p, V(0, 0, -8), V(0, 0, 0), 2.0),
+                          test::capsuleSdf(p, V(0, 0, 0), V(-5, 0, 7), 2.0),
+                          test::capsuleSdf(p, V(0, 0, 0), V(5, 0, 7), 2.0)});
+       },
+       V(-7.5, -2.5, -10.5), V(7.5, 2.5, 9.5), 1, 0},
+  };
+  const char* names[] = {"prisms torus-across", "prisms hollow-shell", "prisms y-branch"};
+  for (int i = 0; i < 3; ++i) expectReconstruction(shapes[i], names[i], true);
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+// The slab between two adjacent sections as two prisms meeting at
+// mid-height: each section's solid is extruded half-way towards the other
+// section, and at mid-height the two cross-sections are joined through their
+// overlap (the union of A x [zA, zm] and B x [zm, zB]).  The Delaunay slab
+// (reconstruct_from_contours.cpp, Boissonnat's method) is the reconstruction;
+// this is its fallback for a slab whose tetrahedra leave a defect the local
+// repair cannot remove or join the contours with another topology than their
+// overlap does.  It is valid by construction: the mid-height plane carries
+// the common refinement of both sections' triangulations (a constrained
+// triangulation of all their edges, crossings inserted), so
+//  - the lateral surface is vertical walls along the contours plus the
+//    horizontal faces of the symmetric difference A (+) B at mid-height, a
+//    2-manifold whose boundary is exactly the two sections' contours (where a
+//    contour of A crosses one of B the four quadrants A n B, A \ B, B \ A and
+//    neither meet, which is a staircase, not a pinch);
+//  - its topology is the overlap topology: regions of A and B are joined when
+//    they overlap in projection;
+//  - the solid is tetrahedralised column by column: over each triangle of a
+//    section the column up to mid-height is a convex prism whose boundary is
+//    triangulated (its top by the refinement, its sides by fans shared with
+//    the neighbouring columns), coned from its centroid, so the tetrahedra
+//    conform to each other, to the Delaunay slabs on either side (which
+//    share the section triangles) and to the surface.
+// The price is geometric: the surface steps at mid-height, by half the
+// horizontal shift of the contours between the sections.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/result.h"
+
+namespace bf {
+
+struct PrismSection {
+  double offset = 0.0;
+  const std::vector<Eigen::Vector2d>* points = nullptr;  // (u, v), local ids
+  int base = 0;                                          // global id of local point 0
+  std::vector<std::array<int, 3>> triangles;             // internal triangles, local ids
+  std::vector<std::array<int, 2>> contourEdges;          // local ids
+};
+
+struct PrismSlab {
+  std::vector<Eigen::Vector3d> newPoints;  // (u, v, w); global ids firstNewId, firstNewId + 1, ...
+  std::vector<std::array<int, 3>> faces;   // outward; includes both sections' internal triangles
+  std::vector<std::array<int, 4>> tets;    // positively oriented
+};
+
+// Errors: a degenerate column (zero-volume tetrahedron), which happens only
+// for a degenerate section triangle or coincident planes.
+Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId);
+
+}  // namespace bf
