@@ -19,7 +19,12 @@ p50 / p95; direction error of t1 in degrees where the truth is not umbilic.  Sig
 ours (outward normal, convex positive) by their documented or measured convention (VTK and Workbench give +1/R on
 an outward sphere already; CGAL's jet normal is oriented and its sign flipped in the peer program).
 
-usage: tools/bench/curvature.py [--runs N] [--build-dir DIR] [--no-brain]
+--mesh PATH (repeatable) adds an external surface (OBJ, or PLY as written by BrainForest: float x y z, triangle
+lists), e.g. a reconstructed pial surface; no truth there either, so its rows show time and the correlation of H
+and K with ours at the same rings (Pearson, and rank: sliver triangles give a few huge values that swamp Pearson).
+--no-synthetic leaves out the analytic meshes.
+
+usage: tools/bench/curvature.py [--runs N] [--build-dir DIR] [--no-brain] [--no-synthetic] [--mesh PATH ...]
 """
 import argparse
 import base64
@@ -198,6 +203,75 @@ def brain_mesh(path):
     return True
 
 
+PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
+             "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
+             "float": "f4", "float32": "f4", "double": "f8", "float64": "f8"}
+
+
+def read_ply(path):
+    """Vertices (x y z) and triangles of an ASCII or binary PLY whose faces are all triangles."""
+    with open(path, "rb") as fh:
+        if fh.readline().strip() != b"ply":
+            sys.exit(f"{path}: not a PLY file")
+        fmt_, elems = None, []
+        while True:
+            words = fh.readline().decode("ascii").split()
+            if not words or words[0] in ("comment", "obj_info"):
+                continue
+            if words[0] == "format":
+                fmt_ = words[1]
+            elif words[0] == "element":
+                elems.append([words[1], int(words[2]), []])
+            elif words[0] == "property":
+                elems[-1][2].append(words[1:])
+            elif words[0] == "end_header":
+                break
+        data = fh.read()
+    if fmt_ == "ascii":
+        tokens, pos, out = data.split(), 0, {}
+        for name, count, props in elems:
+            if name == "face":
+                rows = []
+                for _ in range(count):
+                    k = int(tokens[pos])
+                    rows.append([int(t) for t in tokens[pos + 1:pos + 1 + k]])
+                    pos += 1 + k
+                out[name] = rows
+            else:
+                width = len(props)
+                out[name] = np.array(tokens[pos:pos + count * width], dtype=float).reshape(count, width)
+                pos += count * width
+        names = [p[-1] for p in dict((e[0], e[2]) for e in elems)["vertex"]]
+        v = out["vertex"][:, [names.index(c) for c in "xyz"]]
+        f = np.array([r for r in out["face"] if len(r) == 3], dtype=np.int64)
+        return v, f
+    end = "<" if fmt_ == "binary_little_endian" else ">"
+    offset, v, f = 0, None, None
+    for name, count, props in elems:
+        if any(p[0] == "list" for p in props):
+            if name != "face" or len(props) != 1:
+                sys.exit(f"{path}: unsupported list element {name}")
+            ct, it = PLY_TYPES[props[0][1]], PLY_TYPES[props[0][2]]
+            dt = np.dtype([("n", end + ct), ("i", end + it, (3,))])
+            rec = np.frombuffer(data, dtype=dt, count=count, offset=offset)
+            if np.any(rec["n"] != 3):
+                sys.exit(f"{path}: only triangle faces are supported")
+            f = rec["i"].astype(np.int64)
+        else:
+            dt = np.dtype([(p[-1], end + PLY_TYPES[p[0]]) for p in props])
+            rec = np.frombuffer(data, dtype=dt, count=count, offset=offset)
+            if name == "vertex":
+                v = np.stack([rec[c].astype(float) for c in "xyz"], axis=1)
+        offset += dt.itemsize * count
+    return v, f
+
+
+def write_obj(path, v, f):
+    with open(path, "w") as o:
+        np.savetxt(o, v, fmt="v %.9g %.9g %.9g")
+        np.savetxt(o, f + 1, fmt="f %d %d %d")
+
+
 def fmt(pair):
     return "      -      " if pair is None else f"{pair[0]:5.2f} / {pair[1]:5.2f}"
 
@@ -207,11 +281,14 @@ def main():
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--build-dir", default=os.path.join(ROOT, "build", "h-features"))
     ap.add_argument("--no-brain", action="store_true")
+    ap.add_argument("--no-synthetic", action="store_true", help="leave out the analytic sphere and torus meshes")
+    ap.add_argument("--mesh", action="append", default=[], metavar="PATH",
+                    help="an external surface (.obj or .ply) timed and compared against ours (no truth)")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="bf_curvature_bench_")
     ours, cgal = build(os.path.join(args.build_dir, "bench"), args.build_dir)
     meshes = []
-    for kind, n in (("sphere", 41), ("torus", 72), ("sphere", 130)):
+    for kind, n in () if args.no_synthetic else (("sphere", 41), ("torus", 72), ("sphere", 130)):
         obj, truth = os.path.join(tmp, f"{kind}{n}.obj"), os.path.join(tmp, f"{kind}{n}.truth")
         subprocess.run([ours, "generate", kind, str(n), obj, truth], check=True, capture_output=True)
         meshes.append((f"{kind} {len(np.fromfile(truth)) // 5}", obj, np.fromfile(truth).reshape(-1, 5)))
@@ -219,13 +296,18 @@ def main():
         obj = os.path.join(tmp, "brain.obj")
         if brain_mesh(obj):
             meshes.append((f"brain {len(read_obj(obj)[0])}", obj, None))
+    for i, path in enumerate(args.mesh):
+        v, f = read_ply(path) if path.lower().endswith(".ply") else read_obj(path)
+        obj = os.path.join(tmp, f"mesh{i}.obj")
+        write_obj(obj, v, f)
+        meshes.append((f"{os.path.splitext(os.path.basename(path))[0]} {len(v)}", obj, None))
 
     throughput = []
     print("| mesh | method | rings | k1 p50/p95 % | k2 p50/p95 % | H p50/p95 % | K p50/p95 % | dir p50/p95 deg | time s | vertices/s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, obj, truth in meshes:
         n = len(read_obj(obj)[0]) if truth is None else len(truth)
-        ours_h = {}
+        ours_h, ours_k = {}, {}
         rows = []
         for rings in (1, 2):
             out = os.path.join(tmp, "ours.bin")
@@ -234,6 +316,7 @@ def main():
             est = np.fromfile(out).reshape(-1, 5)
             throughput.append((name, n, rings, r))
             ours_h[rings] = 0.5 * (est[:, 0] + est[:, 1])
+            ours_k[rings] = est[:, 0] * est[:, 1]
             rows.append(("ours (Hamann + refinement)", rings, est, r["median_s"]))
             for degree in (2, 4):
                 out = os.path.join(tmp, "cgal.bin")
@@ -250,10 +333,19 @@ def main():
                 e = errors(est, truth)
                 cols = [fmt(e["k1"]), fmt(e["k2"]), fmt(e["H"]), fmt(e["K"]), fmt(e["dir"])]
             else:
-                h = 0.5 * (est[:, 0] + est[:, 1])
-                ok = np.isfinite(h)
+                h, k = 0.5 * (est[:, 0] + est[:, 1]), est[:, 0] * est[:, 1]
+                ok = np.isfinite(h) & np.isfinite(ours_h[rings])
                 corr = np.corrcoef(h[ok], ours_h[rings][ok])[0, 1]
-                cols = ["-", "-", f"r(H, ours) = {corr:.3f}", "-", "-"]
+                if name.startswith("brain "):
+                    cols = ["-", "-", f"r(H, ours) = {corr:.3f}", "-", "-"]
+                else:  # external meshes: K too, Pearson and rank (Spearman: robust to slivers' outliers)
+                    okk = np.isfinite(k) & np.isfinite(ours_k[rings])
+                    rk = np.corrcoef(k[okk], ours_k[rings][okk])[0, 1]
+                    rank = lambda x: np.argsort(np.argsort(x))
+                    sh = np.corrcoef(rank(h[ok]), rank(ours_h[rings][ok]))[0, 1]
+                    sk = np.corrcoef(rank(k[okk]), rank(ours_k[rings][okk]))[0, 1]
+                    cols = ["-", "-", f"r(H, ours) = {corr:.3f}, rank {sh:.3f}",
+                            f"r(K, ours) = {rk:.3f}, rank {sk:.3f}", "-"]
             print(f"| {name} | {method} | {rings} | " + " | ".join(cols) + f" | {seconds:.4f} | {n / seconds:,.0f} |")
         sys.stdout.flush()
     print()
