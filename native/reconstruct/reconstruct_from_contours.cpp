@@ -897,8 +897,6 @@ class Reconstructor {
   // take its place.
   void acceptOrReplace(int k, bool locallyValid, SlabOutput& out) {
     const int firstNew = static_cast<int>(position_.size());
-    auto prism = prismSlab(prismSection(k), prismSection(k + 1), firstNew);
-    if (!prism) return;  // keep the Delaunay slab; the guarantees will say what fails
     auto sectionOf = [&](int g) { return g < firstNew ? section_[g] : -1; };
     auto inPlane = [&](const std::array<int, 3>& t) {
       const int s = sectionOf(t[0]);
@@ -933,6 +931,8 @@ class Reconstructor {
       valid = planarPatches(out.faces, inPlane, contours, bases);
     }
     if (valid) return;
+    auto prism = prismSlab(prismSection(k), prismSection(k + 1), firstNew);
+    if (!prism) return;  // keep the Delaunay slab; the guarantees will say what fails
     for (const auto& p : prism->newPoints) addMidPoint(p.x(), p.y(), p.z());
     out.faces = std::move(prism->faces);
     out.tets = std::move(prism->tets);
