@@ -140,7 +140,13 @@ int runBuild(const Argv& argv) {
                                 {&jobs[1], ProgressPrinter("surface white", quiet)}};
     std::vector<std::function<void()>> surfaceTasks;
     for (SurfaceJob& job : surfaceJobs)
-      surfaceTasks.push_back([&job] { job.result = reconstructAndCheck(*job.stack->stack, job.printer.progress()); });
+      surfaceTasks.push_back([&job] {
+        // The segmentation guarantees balls (segment_step.cpp): a cavity is
+        // the sections' doing, and sulcal channels reopen it.
+        ReconstructionOptions options;
+        options.openCavities = true;
+        job.result = reconstructAndCheck(*job.stack->stack, options, job.printer.progress());
+      });
     parallelInvoke(surfaceTasks);
     Json surfacesJson = Json::object();
     double enclosed[2] = {0, 0};

@@ -20,12 +20,15 @@ namespace {
 
 const char* kReconstructUsage =
     "usage: brainforest reconstruct --contours STACK.json --out SURFACE.(ply|obj|surf.gii)\n"
-    "                               [--solid SOLID.vtu] [--report REPORT.json] [--structure NAME] [--quiet]\n"
+    "                               [--solid SOLID.vtu] [--report REPORT.json] [--structure NAME]\n"
+    "                               [--open-cavities] [--quiet]\n"
     "Reconstructs the closed surface bounded by the contours (Delaunay tetrahedra between adjacent\n"
     "sections, Boissonnat & Geiger), checks it (closed, manifold, outward-oriented, contour\n"
     "containment, volume, topology, no self-intersection) and writes it only if every check passes;\n"
     "otherwise names the first failed guarantee and exits 1.  PLY is binary little-endian;\n"
     "--structure sets GIFTI's AnatomicalStructurePrimary (e.g. CortexRight).\n"
+    "--open-cavities: the object has no cavity (a segmented ball, as `build` guarantees): where the\n"
+    "slabs close one off (a thin oblique gap cut apart by the sections), sulcal channels reopen it.\n"
     "Prints a JSON summary on stdout; --report writes it with the guarantee details.\n";
 
 bool endsWith(const std::string& s, const std::string& e) {
@@ -50,7 +53,7 @@ struct ProgressLines {
 }  // namespace
 
 int runReconstruct(const Argv& argv) {
-  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure"}, {"help", "quiet"});
+  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure"}, {"help", "quiet", "open-cavities"});
   if (!args) return fail("reconstruct: " + args.message() + "\n" + kReconstructUsage);
   if (args->has("help")) {
     std::fputs(kReconstructUsage, stdout);
@@ -78,7 +81,9 @@ int runReconstruct(const Argv& argv) {
 
   ProgressLines lines;
   lines.quiet = args->has("quiet");
-  auto checked = reconstructAndCheck(*stack, Progress{&ProgressLines::callback, &lines});
+  ReconstructionOptions options;
+  options.openCavities = args->has("open-cavities");
+  auto checked = reconstructAndCheck(*stack, options, Progress{&ProgressLines::callback, &lines});
   if (!checked) return fail(stackPath + ": " + checked.message());
   const SurfaceGuarantees& g = checked->guarantees;
 

@@ -48,6 +48,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("unresolved_conflicts", r.unresolvedConflicts);
   j.set("repaired_cells", r.repairedCells);
   j.set("prism_slabs", r.prismSlabs);
+  j.set("sulcal_channels", r.sulcalChannels);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("area_mm2", guarantees.area);

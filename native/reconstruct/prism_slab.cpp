@@ -17,6 +17,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <tuple>
 
 #include <Eigen/Geometry>
 
@@ -39,36 +40,281 @@ double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen:
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
-}  // namespace
-
-Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId) {
-  PrismSlab out;
-  const double zm = 0.5 * (A.offset + B.offset);
-  const PrismSection* sections[2] = {&A, &B};
-
-  CdtPlus cdt;
+// The common refinement of both sections' triangulations (and of the
+// channel strips) with, per face, the section triangle it lies in.
+struct Refinement {
   struct Chain {
     CdtPlus::Constraint_id id;
     int first;  // global id the chain starts at
   };
-  std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain at mid-height
-  for (const PrismSection* s : sections)
+  CdtPlus cdt;
+  std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain
+  std::unordered_map<CdtPlus::Vertex_handle, int> index;
+  std::unordered_map<CdtPlus::Face_handle, int> owner[2];
+  std::unordered_set<CdtPlus::Face_handle> channel;
+
+  int idx(CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; }
+  std::vector<CdtPlus::Vertex_handle> chainHandles(int p, int q) const {
+    const Chain& c = chains.at(edgeKey(p, q));
+    std::vector<CdtPlus::Vertex_handle> hs(cdt.vertices_in_constraint_begin(c.id), cdt.vertices_in_constraint_end(c.id));
+    if (c.first != p) std::reverse(hs.begin(), hs.end());
+    return hs;
+  }
+  bool inA(CdtPlus::Face_handle f) const { return owner[0].count(f) > 0; }
+  bool inB(CdtPlus::Face_handle f) const { return owner[1].count(f) > 0; }
+  bool inM(CdtPlus::Face_handle f) const { return inA(f) && inB(f) && !channel.count(f); }
+};
+
+using Quad = std::array<Eigen::Vector2d, 4>;  // counter-clockwise
+
+void buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads, Refinement& r) {
+  for (int side = 0; side < 2; ++side) {
+    const PrismSection* s = sections[side];
     for (const auto& t : s->triangles)
       for (int i = 0; i < 3; ++i) {
         const int a = t[i], b = t[(i + 1) % 3];
         const int ga = s->base + a, gb = s->base + b;
-        if (chains.count(edgeKey(ga, gb))) continue;
+        if (r.chains.count(edgeKey(ga, gb))) continue;
         const Eigen::Vector2d& pa = (*s->points)[a];
         const Eigen::Vector2d& pb = (*s->points)[b];
-        auto id = cdt.insert_constraint(K::Point_2(pa.x(), pa.y()), K::Point_2(pb.x(), pb.y()));
-        chains.emplace(edgeKey(ga, gb), Chain{id, ga});
+        auto id = r.cdt.insert_constraint(K::Point_2(pa.x(), pa.y()), K::Point_2(pb.x(), pb.y()));
+        r.chains.emplace(edgeKey(ga, gb), Refinement::Chain{id, ga});
       }
-  if (cdt.number_of_faces() == 0) return out;
+  }
+  for (const Quad& q : quads)
+    for (int i = 0; i < 4; ++i)
+      r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
+  if (r.cdt.number_of_faces() == 0) return;
+  // Which section triangle each refinement face lies in, combinatorially:
+  // from the faces just inside each triangle's edges, flood across the
+  // refinement's edges that are not pieces of that section's edges (a
+  // point location of the face centroid can err on slivers along an edge).
+  for (int side = 0; side < 2; ++side) {
+    const PrismSection& s = *sections[side];
+    std::unordered_set<std::uint64_t> pieces;  // sub-edges of this section's edges, as refinement indices
+    std::vector<CdtPlus::Face_handle> queue;
+    for (size_t ti = 0; ti < s.triangles.size(); ++ti) {
+      std::array<int, 3> t = s.triangles[ti];
+      const auto& P = *s.points;
+      if (orient2d(P[t[0]], P[t[1]], P[t[2]]) < 0) std::swap(t[1], t[2]);
+      for (int i = 0; i < 3; ++i) {
+        const auto hs = r.chainHandles(s.base + t[i], s.base + t[(i + 1) % 3]);
+        for (size_t j = 0; j + 1 < hs.size(); ++j) {
+          pieces.insert(edgeKey(r.idx(hs[j]), r.idx(hs[j + 1])));
+          CdtPlus::Face_handle f;
+          int e;
+          if (!r.cdt.is_edge(hs[j], hs[j + 1], f, e)) continue;
+          // The face to the left of hs[j] -> hs[j + 1] (inside the ccw triangle).
+          if (f->vertex(CdtPlus::ccw(e)) != hs[j]) f = f->neighbor(e);
+          if (r.owner[side].emplace(f, static_cast<int>(ti)).second) queue.push_back(f);
+        }
+      }
+    }
+    while (!queue.empty()) {
+      auto f = queue.back();
+      queue.pop_back();
+      const int t = r.owner[side].at(f);
+      for (int e = 0; e < 3; ++e) {
+        if (pieces.count(edgeKey(r.idx(f->vertex(CdtPlus::cw(e))), r.idx(f->vertex(CdtPlus::ccw(e))))))
+          continue;
+        auto g = f->neighbor(e);
+        if (r.cdt.is_infinite(g)) continue;
+        if (r.owner[side].emplace(g, t).second) queue.push_back(g);
+      }
+    }
+  }
+  // Faces inside a strip: its edges are constraints, so a face lies wholly
+  // inside or outside, and its exact centroid decides.
+  if (quads.empty()) return;
+  for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) {
+    const K::Point_2 g = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    for (const Quad& q : quads) {
+      bool in = true;
+      for (int i = 0; i < 4 && in; ++i)
+        in = CGAL::orientation(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()),
+                               g) == CGAL::LEFT_TURN;
+      if (in) {
+        r.channel.insert(f);
+        break;
+      }
+    }
+  }
+}
 
-  std::unordered_map<CdtPlus::Vertex_handle, int> mid;
-  auto midId = [&](CdtPlus::Vertex_handle v) {
-    auto [it, fresh] = mid.emplace(v, firstNewId + static_cast<int>(out.newPoints.size()));
-    if (fresh) out.newPoints.emplace_back(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()), zm);
+// Connected components of the faces for which `member` holds, across
+// refinement edges; infinite faces join the unbounded component when
+// `member` holds for them.  Returns the count; label -1 for non-members.
+template <class Member>
+int faceComponents(const Refinement& r, Member member, std::unordered_map<CdtPlus::Face_handle, int>& label) {
+  label.clear();
+  int count = 0;
+  std::vector<CdtPlus::Face_handle> stack;
+  for (auto f = r.cdt.all_faces_begin(); f != r.cdt.all_faces_end(); ++f) {
+    if (label.count(f) || !member(f)) continue;
+    label[f] = count;
+    stack.push_back(f);
+    while (!stack.empty()) {
+      auto g = stack.back();
+      stack.pop_back();
+      for (int e = 0; e < 3; ++e) {
+        auto h = g->neighbor(e);
+        if (label.count(h) || !member(h)) continue;
+        label[h] = count;
+        stack.push_back(h);
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Eigen::Vector2d& at) {
+  const Eigen::Vector2d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  at = a + t * d;
+  return (at - p).norm();
+}
+
+int findRoot(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
+
+// Channel strips for one slab from the plain refinement: between pieces of
+// the complement of M = A n B that border the same component of M and carry
+// labels with different roots, shortest first, each uniting the two roots.
+std::vector<Quad> chooseChannels(const PrismSection* const sections[2], Refinement& r, PrismChannels& ch) {
+  std::vector<Quad> quads;
+  // Sub-edge (refinement indices) -> label outside the section edge it is part of.
+  std::unordered_map<std::uint64_t, int> edgeLabel;
+  for (int side = 0; side < 2; ++side) {
+    const PrismSection& s = *sections[side];
+    const auto& labels = *ch.outsideLabel[side];
+    for (size_t e = 0; e < s.contourEdges.size(); ++e) {
+      const auto hs = r.chainHandles(s.base + s.contourEdges[e][0], s.base + s.contourEdges[e][1]);
+      for (size_t j = 0; j + 1 < hs.size(); ++j) edgeLabel[edgeKey(r.idx(hs[j]), r.idx(hs[j + 1]))] = labels[e];
+    }
+  }
+  std::unordered_map<CdtPlus::Face_handle, int> mLabel, gapLabel;
+  faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
+  const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
+  // Per gap piece: its label and its boundary segments, grouped by the M component across.
+  std::vector<int> pieceLabel(gaps, -1);
+  struct Side {
+    int gap, m;
+    Eigen::Vector2d a, b;
+  };
+  std::vector<Side> boundary;
+  for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) {
+    if (!r.inM(f)) continue;
+    for (int e = 0; e < 3; ++e) {
+      auto g = f->neighbor(e);
+      if (!r.cdt.is_infinite(g) && r.inM(g)) continue;
+      auto va = f->vertex(CdtPlus::cw(e)), vb = f->vertex(CdtPlus::ccw(e));
+      const int gap = gapLabel.at(g);
+      if (auto it = edgeLabel.find(edgeKey(r.idx(va), r.idx(vb))); it != edgeLabel.end() && pieceLabel[gap] < 0)
+        pieceLabel[gap] = it->second;
+      boundary.push_back({gap, mLabel.at(f), toEigen(va->point()), toEigen(vb->point())});
+    }
+  }
+  std::vector<int>& parent = *ch.parent;
+  const int keep = findRoot(parent, ch.keepRoot);
+  struct Candidate {
+    double length;
+    int x, y;
+    Eigen::Vector2d p, q;
+  };
+  std::vector<Candidate> candidates;
+  // From every boundary segment of a piece still needing a channel, the
+  // nearest point of another piece across the same M component.
+  std::unordered_map<long long, size_t> best;  // (gap x, gap y) -> candidate
+  for (const Side& s : boundary) {
+    if (pieceLabel[s.gap] < 0 || findRoot(parent, pieceLabel[s.gap]) == keep) continue;
+    const int rx = findRoot(parent, pieceLabel[s.gap]);
+    for (const Side& t : boundary) {
+      if (t.m != s.m || t.gap == s.gap || pieceLabel[t.gap] < 0 || findRoot(parent, pieceLabel[t.gap]) == rx) continue;
+      Eigen::Vector2d at, bt, p = s.a, q = t.a;
+      double d = 1e300;
+      const double d1 = pointSegment(s.a, t.a, t.b, at), d2 = pointSegment(s.b, t.a, t.b, bt);
+      if (d1 < d) d = d1, p = s.a, q = at;
+      if (d2 < d) d = d2, p = s.b, q = bt;
+      const double d3 = pointSegment(t.a, s.a, s.b, at), d4 = pointSegment(t.b, s.a, s.b, bt);
+      if (d3 < d) d = d3, p = at, q = t.a;
+      if (d4 < d) d = d4, p = bt, q = t.b;
+      if (!(d > 1e-4) || d > ch.maxLength) continue;
+      const long long key = static_cast<long long>(s.gap) * gaps + t.gap;
+      auto [it, fresh] = best.emplace(key, candidates.size());
+      if (fresh)
+        candidates.push_back({d, s.gap, t.gap, p, q});
+      else if (d < candidates[it->second].length)
+        candidates[it->second] = {d, s.gap, t.gap, p, q};
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.length != b.length ? a.length < b.length : std::tie(a.x, a.y) < std::tie(b.x, b.y);
+  });
+  for (const Candidate& c : candidates) {
+    const int rx = findRoot(parent, pieceLabel[c.x]), ry = findRoot(parent, pieceLabel[c.y]);
+    if (rx == ry) continue;
+    parent[rx] = ry;
+    // The strip overlaps both pieces by its half-width, so it opens into them
+    // across their boundary instead of touching it.
+    const Eigen::Vector2d d = (c.q - c.p) / c.length, n(-d.y(), d.x());
+    const double w = ch.halfWidth;
+    const Eigen::Vector2d p = c.p - w * d, q = c.q + w * d;
+    quads.push_back({p - w * n, q - w * n, q + w * n, p + w * n});
+  }
+  return quads;
+}
+
+// A channel must join exactly two pieces of the gap and leave M in one piece
+// per component, each vertex seeing M in at most one fan (no pinch).
+bool channelsValid(const Refinement& plain, const Refinement& cut, size_t channels) {
+  std::unordered_map<CdtPlus::Face_handle, int> label;
+  auto m = [](const Refinement& r) {
+    return [&r](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); };
+  };
+  auto gap = [](const Refinement& r) {
+    return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
+  };
+  if (faceComponents(cut, m(cut), label) != faceComponents(plain, m(plain), label)) return false;
+  if (faceComponents(cut, gap(cut), label) + static_cast<int>(channels) != faceComponents(plain, gap(plain), label))
+    return false;
+  for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {
+    auto f = cut.cdt.incident_faces(v), done = f;
+    int changes = 0;
+    do {
+      auto g = f;
+      ++g;
+      const bool a = !cut.cdt.is_infinite(f) && cut.inM(f), b = !cut.cdt.is_infinite(g) && cut.inM(g);
+      changes += a != b;
+    } while (++f != done);
+    if (changes > 2) return false;
+  }
+  return true;
+}
+
+// The slab from a refinement: two layers meeting at mid-height (no
+// channels), or three with the middle layer M = A n B minus the channels.
+Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r, int firstNewId, bool threeLayers) {
+  const PrismSection& A = *sections[0];
+  const PrismSection& B = *sections[1];
+  PrismSlab out;
+  const double zA = A.offset, zB = B.offset;
+  const double zm = 0.5 * (zA + zB);
+  const double zTop[2] = {threeLayers ? zA + (zB - zA) / 3.0 : zm, threeLayers ? zA + 2.0 * (zB - zA) / 3.0 : zm};
+  CdtPlus& cdt = r.cdt;
+
+  std::unordered_map<CdtPlus::Vertex_handle, int> mid[2];
+  // The copy of a refinement vertex at layer `side`'s height (one copy when
+  // the layers meet at mid-height).
+  auto midId = [&](CdtPlus::Vertex_handle v, int side) {
+    auto& map = mid[threeLayers ? side : 0];
+    auto [it, fresh] = map.emplace(v, firstNewId + static_cast<int>(out.newPoints.size()));
+    if (fresh) out.newPoints.emplace_back(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()), zTop[side]);
     return it->second;
   };
   auto position = [&](int g, const PrismSection& s) -> Eigen::Vector3d {
@@ -76,16 +322,9 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     const Eigen::Vector2d& p = (*s.points)[g - s.base];
     return {p.x(), p.y(), s.offset};
   };
-  // The refinement's vertices along a section edge, from global id p to q.
-  auto chainHandles = [&](int p, int q) {
-    const Chain& c = chains.at(edgeKey(p, q));
-    std::vector<CdtPlus::Vertex_handle> hs(cdt.vertices_in_constraint_begin(c.id), cdt.vertices_in_constraint_end(c.id));
-    if (c.first != p) std::reverse(hs.begin(), hs.end());
-    return hs;
-  };
-  auto chain = [&](int p, int q) {
+  auto chain = [&](int p, int q, int side) {
     std::vector<int> ids;
-    for (auto h : chainHandles(p, q)) ids.push_back(midId(h));
+    for (auto h : r.chainHandles(p, q)) ids.push_back(midId(h, side));
     return ids;
   };
   // The wall under (A) or over (B) the section edge p -> q, as triangles
@@ -95,7 +334,7 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     // Fanned from the lower id whichever way the edge is walked.
     const bool flip = p > q;
     if (flip) std::swap(p, q);
-    const std::vector<int> c = chain(p, q);
+    const std::vector<int> c = chain(p, q, below ? 0 : 1);
     const size_t n = c.size() - 1;
     const size_t first = tris.size();
     if (below) {
@@ -108,65 +347,79 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     if (flip)
       for (size_t i = first; i < tris.size(); ++i) std::swap(tris[i][1], tris[i][2]);
   };
+  auto point3 = [&](const Eigen::Vector3d& p) { return K::Point_3(p.x(), p.y(), p.z()); };
+  // Tetrahedra coning a closed convex cell's outward boundary from a point inside.
+  auto cone = [&](const std::vector<std::array<int, 3>>& boundary, int centre, const PrismSection& s) -> bool {
+    const K::Point_3 pc3 = point3(position(centre, s));
+    for (const auto& b : boundary) {
+      // Exact orientation: slivers from nearly coincident crossings are
+      // thin but valid; only a flat tetrahedron is an error.
+      const auto o =
+          CGAL::orientation(point3(position(b[0], s)), point3(position(b[1], s)), point3(position(b[2], s)), pc3);
+      if (o == CGAL::COPLANAR) return false;
+      if (o == CGAL::POSITIVE)
+        out.tets.push_back({b[0], b[1], b[2], centre});
+      else
+        out.tets.push_back({b[0], b[2], b[1], centre});
+    }
+    return true;
+  };
+  const std::string where = "mid-height prisms between sections at " + std::to_string(A.offset) + " and " +
+                            std::to_string(B.offset) + " mm: a degenerate column";
 
-  // Refinement faces: tops of A's columns, bottoms of B's; the symmetric
-  // difference is surface.
-  // Which section triangle each refinement face lies in, combinatorially:
-  // from the faces just inside each triangle's edges, flood across the
-  // refinement's edges that are not pieces of that section's edges (a
-  // point location of the face centroid can err on slivers along an edge).
-  std::unordered_map<CdtPlus::Face_handle, int> owner[2];
-  for (int side = 0; side < 2; ++side) {
-    const PrismSection& s = *sections[side];
-    std::unordered_set<std::uint64_t> pieces;  // sub-edges of this section's edges, as mid-height ids
-    std::vector<CdtPlus::Face_handle> queue;
-    for (size_t ti = 0; ti < s.triangles.size(); ++ti) {
-      std::array<int, 3> t = s.triangles[ti];
-      const auto& P = *s.points;
-      if (orient2d(P[t[0]], P[t[1]], P[t[2]]) < 0) std::swap(t[1], t[2]);
-      for (int i = 0; i < 3; ++i) {
-        const auto hs = chainHandles(s.base + t[i], s.base + t[(i + 1) % 3]);
-        for (size_t j = 0; j + 1 < hs.size(); ++j) {
-          pieces.insert(edgeKey(midId(hs[j]), midId(hs[j + 1])));
-          CdtPlus::Face_handle f;
-          int e;
-          if (!cdt.is_edge(hs[j], hs[j + 1], f, e)) continue;
-          // The face to the left of hs[j] -> hs[j + 1] (inside the ccw triangle).
-          if (f->vertex(CdtPlus::ccw(e)) != hs[j]) f = f->neighbor(e);
-          if (owner[side].emplace(f, static_cast<int>(ti)).second) queue.push_back(f);
-        }
-      }
-    }
-    while (!queue.empty()) {
-      auto f = queue.back();
-      queue.pop_back();
-      const int t = owner[side].at(f);
-      for (int e = 0; e < 3; ++e) {
-        if (pieces.count(edgeKey(midId(f->vertex(CdtPlus::cw(e))), midId(f->vertex(CdtPlus::ccw(e)))))) continue;
-        auto g = f->neighbor(e);
-        if (cdt.is_infinite(g)) continue;
-        if (owner[side].emplace(g, t).second) queue.push_back(g);
-      }
-    }
-  }
+  // Refinement faces: tops of A's columns, bottoms of B's; what the middle
+  // layer (or, with two layers, the other section) does not cover is surface.
   std::vector<std::vector<std::array<int, 3>>> capOf[2];
   capOf[0].resize(A.triangles.size());
   capOf[1].resize(B.triangles.size());
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    const auto ia = owner[0].find(f), ib = owner[1].find(f);
-    const int ta = ia == owner[0].end() ? -1 : ia->second;
-    const int tb = ib == owner[1].end() ? -1 : ib->second;
+    const auto ia = r.owner[0].find(f), ib = r.owner[1].find(f);
+    const int ta = ia == r.owner[0].end() ? -1 : ia->second;
+    const int tb = ib == r.owner[1].end() ? -1 : ib->second;
     if (ta < 0 && tb < 0) continue;
-    const std::array<int, 3> up{midId(f->vertex(0)), midId(f->vertex(1)), midId(f->vertex(2))};  // ccw: +w
-    if (ta >= 0) capOf[0][ta].push_back(up);
-    if (tb >= 0) capOf[1][tb].push_back(up);
-    if (ta >= 0 && tb < 0) out.faces.push_back(up);                    // solid below
-    if (tb >= 0 && ta < 0) out.faces.push_back({up[0], up[2], up[1]});  // solid above
+    const bool covered = threeLayers ? r.inM(f) : (ta >= 0 && tb >= 0);
+    auto up = [&](int side) {  // ccw: facing +w
+      return std::array<int, 3>{midId(f->vertex(0), side), midId(f->vertex(1), side), midId(f->vertex(2), side)};
+    };
+    const std::array<int, 3> upA = ta >= 0 ? up(0) : std::array<int, 3>{}, upB = tb >= 0 ? up(1) : std::array<int, 3>{};
+    if (ta >= 0) capOf[0][ta].push_back(upA);
+    if (tb >= 0) capOf[1][tb].push_back(upB);
+    if (ta >= 0 && !covered) out.faces.push_back(upA);                    // solid below
+    if (tb >= 0 && !covered) out.faces.push_back({upB[0], upB[2], upB[1]});  // solid above
+    if (!threeLayers || !covered) continue;
+    // The middle layer over f: a triangular prism between z1 and z2, its
+    // sides split by the diagonal from the lower-index vertex's bottom (the
+    // same split from the prism across the edge), coned from its centre.
+    std::vector<std::array<int, 3>> boundary{{upA[0], upA[2], upA[1]}, upB};
+    for (int i = 0; i < 3; ++i) {
+      auto va = f->vertex(i), vb = f->vertex((i + 1) % 3);
+      const int a1 = midId(va, 0), b1 = midId(vb, 0), a2 = midId(va, 1), b2 = midId(vb, 1);
+      std::array<int, 3> t1, t2;
+      if (r.idx(va) < r.idx(vb)) {
+        t1 = {a1, b1, b2};
+        t2 = {a1, b2, a2};
+      } else {
+        t1 = {a1, b1, a2};
+        t2 = {b1, b2, a2};
+      }
+      boundary.push_back(t1);
+      boundary.push_back(t2);
+      auto across = f->neighbor((i + 2) % 3);  // the face across edge (va, vb)
+      if (cdt.is_infinite(across) || !r.inM(across)) {
+        out.faces.push_back(t1);
+        out.faces.push_back(t2);
+      }
+    }
+    const Eigen::Vector2d c2 =
+        (toEigen(f->vertex(0)->point()) + toEigen(f->vertex(1)->point()) + toEigen(f->vertex(2)->point())) / 3.0;
+    const int centre = firstNewId + static_cast<int>(out.newPoints.size());
+    out.newPoints.emplace_back(c2.x(), c2.y(), 0.5 * (zTop[0] + zTop[1]));
+    if (!cone(boundary, centre, A)) return Result<PrismSlab>::fail(where);
   }
 
   for (int side = 0; side < 2; ++side) {
     const PrismSection& s = *sections[side];
-    const bool below = side == 0;  // A's columns lie below mid-height
+    const bool below = side == 0;  // A's columns lie below the middle
     std::unordered_map<std::uint64_t, int> third;  // contour edge -> the third vertex of its internal triangle
     for (size_t ti = 0; ti < s.triangles.size(); ++ti) {
       std::array<int, 3> t = s.triangles[ti];
@@ -186,25 +439,8 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
       for (int i = 0; i < 3; ++i) wall(g[i], g[(i + 1) % 3], below, boundary);
       const Eigen::Vector2d c2 = (P[t[0]] + P[t[1]] + P[t[2]]) / 3.0;
       const int centre = firstNewId + static_cast<int>(out.newPoints.size());
-      out.newPoints.emplace_back(c2.x(), c2.y(), 0.5 * (s.offset + zm));
-      const Eigen::Vector3d pc = out.newPoints.back();
-      auto point3 = [&](int g) {
-        const Eigen::Vector3d p = position(g, s);
-        return K::Point_3(p.x(), p.y(), p.z());
-      };
-      const K::Point_3 pc3(pc.x(), pc.y(), pc.z());
-      for (const auto& b : boundary) {
-        // Exact orientation: slivers from nearly coincident crossings are
-        // thin but valid; only a flat tetrahedron is an error.
-        const auto o = CGAL::orientation(point3(b[0]), point3(b[1]), point3(b[2]), pc3);
-        if (o == CGAL::COPLANAR)
-          return Result<PrismSlab>::fail("mid-height prisms between sections at " + std::to_string(A.offset) +
-                                         " and " + std::to_string(B.offset) + " mm: a degenerate column");
-        if (o == CGAL::POSITIVE)
-          out.tets.push_back({b[0], b[1], b[2], centre});
-        else
-          out.tets.push_back({b[0], b[2], b[1], centre});
-      }
+      out.newPoints.emplace_back(c2.x(), c2.y(), 0.5 * (s.offset + zTop[side]));
+      if (!cone(boundary, centre, s)) return Result<PrismSlab>::fail(where);
     }
     // Walls along the contours face away from the solid.
     for (const auto& e : s.contourEdges) {
@@ -220,6 +456,32 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     }
   }
   return out;
+}
+
+}  // namespace
+
+Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId, PrismChannels* channels) {
+  const PrismSection* const sections[2] = {&A, &B};
+  Refinement plain;
+  buildRefinement(sections, {}, plain);
+  if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
+  if (channels && channels->parent && channels->outsideLabel[0] && channels->outsideLabel[1]) {
+    const std::vector<int> saved = *channels->parent;
+    const std::vector<Quad> quads = chooseChannels(sections, plain, *channels);
+    if (!quads.empty()) {
+      Refinement cut;
+      buildRefinement(sections, quads, cut);
+      if (channelsValid(plain, cut, quads.size())) {
+        auto slab = buildSlab(sections, cut, firstNewId, true);
+        if (slab) {
+          slab->channels = static_cast<int>(quads.size());
+          return slab;
+        }
+      }
+      *channels->parent = saved;  // nothing cut: the labels stay apart
+    }
+  }
+  return buildSlab(sections, plain, firstNewId, false);
 }
 
 }  // namespace bf

@@ -23,6 +23,17 @@
 //    share the section triangles) and to the surface.
 // The price is geometric: the surface steps at mid-height, by half the
 // horizontal shift of the contours between the sections.
+//
+// Sulcal channels (PrismChannels): the overlap topology closes a thin
+// oblique gap of the complement (a sulcus cut at an angle: its cross-sections
+// in the two sections do not overlap) into a cavity.  With channels the slab
+// gets three layers, A x [zA, z1], M x [z1, z2], B x [z2, zB] at the thirds,
+// whose middle M is the overlap A n B minus thin strips ("channels") that join
+// two pieces of the complement across it: the slab's complement is that of M,
+// so each channel merges two complement pieces (a cavity with the outside or
+// with another cavity) without splitting M or pinching it, which would add a
+// tunnel instead.  The caller labels the complement outside each contour edge
+// and owns the union-find that keeps the choice acyclic over the whole stack.
 #pragma once
 
 #include <array>
@@ -46,10 +57,28 @@ struct PrismSlab {
   std::vector<Eigen::Vector3d> newPoints;  // (u, v, w); global ids firstNewId, firstNewId + 1, ...
   std::vector<std::array<int, 3>> faces;   // outward; includes both sections' internal triangles
   std::vector<std::array<int, 4>> tets;    // positively oriented
+  int channels = 0;                        // sulcal channels cut (three layers when > 0)
+};
+
+struct PrismChannels {
+  // Per section (a, b), per entry of its contourEdges: the label of the
+  // complement region outside that edge.
+  const std::vector<int>* outsideLabel[2] = {nullptr, nullptr};
+  // Union-find over labels (parent per label); channels are cut only between
+  // pieces whose labels have different roots, and their labels are united.
+  // Left unchanged when no channel is cut.
+  std::vector<int>* parent = nullptr;
+  // Labels whose root equals keepRoot's need no channel (the outside).
+  int keepRoot = 0;
+  double maxLength = 1.5;  // mm, longest channel (across the overlap)
+  double halfWidth = 0.05; // mm
 };
 
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
-// for a degenerate section triangle or coincident planes.
-Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId);
+// for a degenerate section triangle or coincident planes.  With `channels`,
+// a slab where no channel is wanted, or where the channels would pinch or
+// split the overlap, is the plain two-layer slab (channels == 0).
+Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
+                            PrismChannels* channels = nullptr);
 
 }  // namespace bf

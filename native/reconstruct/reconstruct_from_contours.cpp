@@ -296,12 +296,10 @@ class Reconstructor {
       progress.report("section triangulations", (k + 1.0) / n);
     }
     ContourReconstruction result;
-    std::vector<std::array<int, 3>> faces;
-    std::vector<std::array<int, 4>> tets;
+    std::vector<SlabOutput> slabs(n - 1);
     for (int k = 0; k + 1 < n; ++k) {
-      SlabOutput slab = reconstructSlab(k);
-      faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
-      tets.insert(tets.end(), slab.tets.begin(), slab.tets.end());
+      slabs[k] = reconstructSlab(k);
+      const SlabOutput& slab = slabs[k];
       result.internalPoints += slab.internal;
       result.skeletonPoints += slab.skeleton;
       result.unresolvedConflicts += slab.conflicts;
@@ -310,21 +308,16 @@ class Reconstructor {
       progress.report("slab tetrahedra", (k + 1.0) / (n - 1));
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
-
-    // Inner section planes are shared by the slabs on both sides: a kept
-    // internal triangle appears once from below and once from above, and cancels.
-    std::unordered_map<std::array<int, 3>, int, TripleHash> seen;
-    std::vector<char> drop(faces.size(), 0);
-    for (size_t f = 0; f < faces.size(); ++f) {
-      auto key = faces[f];
-      if (section_[key[0]] < 0 || section_[key[0]] != section_[key[1]] || section_[key[0]] != section_[key[2]]) continue;
-      std::sort(key.begin(), key.end());
-      auto [it, fresh] = seen.emplace(key, static_cast<int>(f));
-      if (!fresh && !drop[it->second]) {
-        drop[it->second] = 1;
-        drop[f] = 1;
-      }
+    if (options_.openCavities) result.sulcalChannels = cutSulcalChannels(slabs, progress);
+    result.prismSlabs += converted_;
+    std::vector<std::array<int, 3>> faces;
+    std::vector<std::array<int, 4>> tets;
+    for (auto& slab : slabs) {
+      faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
+      tets.insert(tets.end(), slab.tets.begin(), slab.tets.end());
+      slab = SlabOutput{};
     }
+    const std::vector<char> drop = cancelledFaces(faces);
 
     // Compact: surface vertices, then solid vertices.
     std::vector<int> surfaceIndex(position_.size(), -1), solidIndex(position_.size(), -1);
@@ -378,6 +371,158 @@ class Reconstructor {
              (static_cast<size_t>(t[2]) * 83492791u);
     }
   };
+
+  // Inner section planes are shared by the slabs on both sides: a kept
+  // internal triangle appears once from below and once from above, and cancels.
+  std::vector<char> cancelledFaces(const std::vector<std::array<int, 3>>& faces) const {
+    std::unordered_map<std::array<int, 3>, int, TripleHash> seen;
+    std::vector<char> drop(faces.size(), 0);
+    for (size_t f = 0; f < faces.size(); ++f) {
+      auto key = faces[f];
+      if (section_[key[0]] < 0 || section_[key[0]] != section_[key[1]] || section_[key[0]] != section_[key[2]]) continue;
+      std::sort(key.begin(), key.end());
+      auto [it, fresh] = seen.emplace(key, static_cast<int>(f));
+      if (!fresh && !drop[it->second]) {
+        drop[it->second] = 1;
+        drop[f] = 1;
+      }
+    }
+    return drop;
+  }
+
+  // Sulcal channels (prism_slab.h): the surface components enclosing
+  // negative volume are cavities, pieces of the complement the slabs cut off
+  // (a thin oblique sulcus whose cross-sections do not overlap).  Each prism
+  // slab where a contour bounds a cavity is rebuilt with channels through its
+  // overlap towards another piece of the complement; a union-find over the
+  // cavities (label 0 is the outside) keeps the channels from closing a
+  // loop, which would trade the cavity for a tunnel.  Returns the channels cut.
+  int cutSulcalChannels(std::vector<SlabOutput>& slabs, const Progress& progress) {
+    const int n = static_cast<int>(sections_.size());
+    std::vector<std::array<int, 3>> faces;
+    for (const auto& slab : slabs) faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
+    const std::vector<char> drop = cancelledFaces(faces);
+    std::vector<int> root(position_.size());
+    for (size_t i = 0; i < root.size(); ++i) root[i] = static_cast<int>(i);
+    auto find = [&](int x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (drop[f]) continue;
+      const int a = find(faces[f][0]), b = find(faces[f][1]), c = find(faces[f][2]);
+      root[b] = a;
+      root[find(c)] = a;
+    }
+    std::unordered_map<int, double> volume;  // per component root, in (u, v, w): the frame is orthonormal
+    for (size_t f = 0; f < faces.size(); ++f) {
+      if (drop[f]) continue;
+      const auto& t = faces[f];
+      volume[find(t[0])] += position_[t[0]].dot(position_[t[1]].cross(position_[t[2]])) / 6.0;
+    }
+    std::unordered_map<int, int> cavity;  // component root -> label 1, 2, ...
+    for (const auto& [r, v] : volume)
+      if (v < 0) cavity.emplace(r, 0);
+    if (cavity.empty()) return 0;
+    {
+      std::vector<int> roots;
+      for (const auto& [r, label] : cavity) roots.push_back(r);
+      std::sort(roots.begin(), roots.end());
+      for (size_t i = 0; i < roots.size(); ++i) cavity[roots[i]] = static_cast<int>(i) + 1;
+    }
+    // The label outside each contour edge, in prismSection's edge order.
+    std::vector<std::vector<int>> edgeLabel(n);
+    for (int k = 0; k < n; ++k)
+      for (const auto& c : sections_[k].contours) {
+        const auto it = cavity.find(find(base_[k] + c.front()));
+        edgeLabel[k].insert(edgeLabel[k].end(), c.size(), it == cavity.end() ? 0 : it->second);
+      }
+    std::vector<int> parent(cavity.size() + 1);
+    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+    auto labelRoot = [&](int x) {
+      while (parent[x] != x) x = parent[x];
+      return x;
+    };
+    int cut = 0;
+    for (int k = 0; k + 1 < n; ++k) {
+      bool wanted = false;
+      for (int j : {k, k + 1})
+        for (int label : edgeLabel[j]) wanted = wanted || labelRoot(label) != labelRoot(0);
+      if (!wanted) continue;
+      const int firstNew = static_cast<int>(position_.size());
+      if (!slabs[k].prism) {
+        // A Delaunay slab is rebuilt as prisms only where the prisms have its
+        // topology: the same lateral pieces, joining the same contours.
+        auto plain = prismSlab(prismSection(k), prismSection(k + 1), firstNew);
+        if (!plain || lateralSignature(plain->faces, k, firstNew) != lateralSignature(slabs[k].faces, k, firstNew))
+          continue;
+      }
+      PrismChannels channels;
+      channels.outsideLabel[0] = &edgeLabel[k];
+      channels.outsideLabel[1] = &edgeLabel[k + 1];
+      channels.parent = &parent;
+      channels.keepRoot = 0;
+      channels.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
+      auto prism = prismSlab(prismSection(k), prismSection(k + 1), firstNew, &channels);
+      if (prism && prism->channels > 0) {
+        for (const auto& p : prism->newPoints) addMidPoint(p.x(), p.y(), p.z());
+        slabs[k].faces = std::move(prism->faces);
+        slabs[k].tets = std::move(prism->tets);
+        if (!slabs[k].prism) ++converted_;
+        slabs[k].prism = true;
+        cut += prism->channels;
+      }
+      progress.report("sulcal channels", (k + 1.0) / (n - 1));
+    }
+    return cut;
+  }
+
+  // The slab's lateral surface (faces off the section planes) as pieces:
+  // per contour of sections k and k + 1 the piece it bounds (numbered by
+  // first appearance), then each piece's Euler characteristic.  Ids from
+  // firstNew on are the slab's own new points.
+  std::vector<int> lateralSignature(const std::vector<std::array<int, 3>>& faces, int k, int firstNew) const {
+    auto sectionOf = [&](int g) { return g < firstNew ? section_[g] : -1; };
+    std::unordered_map<int, int> root;
+    auto find = [&](int x) {
+      auto it = root.emplace(x, x).first;
+      while (it->second != x) {
+        x = it->second;
+        it = root.find(x);
+      }
+      return x;
+    };
+    std::vector<std::array<int, 3>> lateral;
+    for (const auto& t : faces) {
+      const int s = sectionOf(t[0]);
+      if (s >= 0 && s == sectionOf(t[1]) && s == sectionOf(t[2])) continue;
+      lateral.push_back(t);
+      const int a = find(t[0]);
+      root[find(t[1])] = a;
+      root[find(t[2])] = a;
+    }
+    std::unordered_map<int, int> piece;
+    std::vector<int> signature;
+    for (int j : {k, k + 1})
+      for (const auto& c : sections_[j].contours) {
+        const int r = find(base_[j] + c.front());
+        signature.push_back(piece.emplace(r, static_cast<int>(piece.size())).first->second);
+      }
+    std::vector<long long> chi(piece.size(), 0);
+    std::unordered_set<std::uint64_t> edges;
+    std::unordered_set<int> vertices;
+    for (const auto& t : lateral) {
+      const auto it = piece.find(find(t[0]));
+      if (it == piece.end()) return {-1};  // a closed piece bounding no contour: never the same topology
+      chi[it->second] += 1;
+      for (int i = 0; i < 3; ++i) {
+        if (vertices.insert(t[i]).second) chi[it->second] += 1;
+        if (edges.insert(edgeKey(t[i], t[(i + 1) % 3])).second) chi[it->second] -= 1;
+      }
+    }
+    for (long long c : chi) signature.push_back(static_cast<int>(c));
+    return signature;
+  }
 
   int addMidPoint(double u, double v, double w) {
     position_.emplace_back(u, v, w);
@@ -945,6 +1090,7 @@ class Reconstructor {
   std::vector<int> base_;
   std::vector<Eigen::Vector3d> position_;  // (u, v, offset) per global vertex id
   std::vector<int> section_;               // section per global id, -1 for mid-height points
+  int converted_ = 0;                      // Delaunay slabs rebuilt as prisms for channels
 };
 
 }  // namespace

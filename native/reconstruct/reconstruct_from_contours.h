@@ -41,6 +41,14 @@
 //     projection, and its lateral surface planar pieces (no tunnel or bubble
 //     inside one slab).  A slab that fails is replaced by mid-height prisms
 //     (prism_slab.h), valid by construction; `prismSlabs` counts them.
+//  5b. With openCavities (the object is known to have none): a surface
+//     component enclosing negative volume is a cavity, a piece of the
+//     complement the slabs cut off where a thin oblique sulcus's sections do
+//     not overlap.  Prism slabs at its contours (and Delaunay slabs whose
+//     lateral pieces and contour grouping the prisms reproduce) are rebuilt
+//     with sulcal channels (prism_slab.h) to another piece of the complement,
+//     shortest first, under a union-find over cavities so that no channel
+//     closes a loop (which would trade the cavity for a tunnel).
 //  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
 //     capped by their internal triangles).
@@ -75,11 +83,17 @@ struct ContourReconstruction {
   int unresolvedConflicts = 0;  // internal-over-external tetrahedra left after the rounds
   int repairedCells = 0;        // heuristic decisions flipped by the local manifold repair
   int prismSlabs = 0;           // slabs replaced by mid-height prisms (prism_slab.h)
+  int sulcalChannels = 0;       // channels cut through prism slabs to open cavities (prism_slab.h)
 };
 
 struct ReconstructionOptions {
   int branchingRounds = 8;  // rounds of mid-height point insertion
   bool prismsOnly = false;  // every slab by mid-height prisms (prism_slab.h): tests the fallback alone
+  // The object has no cavity (e.g. a segmented ball): a cavity the slabs
+  // closed is a thin oblique gap of the complement cut apart by the
+  // sections, and sulcal channels (prism_slab.h) reopen it.
+  bool openCavities = false;
+  double channelReach = 3.0;  // longest channel, in section spacings
 };
 
 // Errors: a section whose contours cannot be made conforming (edges shorter

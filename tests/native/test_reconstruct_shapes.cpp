@@ -18,6 +18,8 @@
 // sample over-estimate of the distance measurement).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "analytic_stacks.h"
@@ -32,19 +34,21 @@ using V = Eigen::Vector3d;
 constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
 constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
 
-void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false) {
+void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false,
+                          bool openCavities = false) {
   const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
   ReconstructionOptions options;
   options.prismsOnly = prismsOnly;
+  options.openCavities = openCavities;
   auto r = reconstructAndCheck(stack, options);
   ASSERT_TRUE(r.isOk()) << r.message();
   const SurfaceGuarantees& g = r->guarantees;
   const auto& rec = r->reconstruction;
   std::printf("[%s] sections %zu, V %zu, T %zu, tets %zu, steiner %d, internal %d (skeleton %d), conflicts %d, "
-              "prism slabs %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
+              "prism slabs %d, channels %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
               name, stack.sections.size(), rec.surface.vertices.size(), rec.surface.triangles.size(),
               rec.solid.tetrahedra.size(), rec.steinerPoints, rec.internalPoints, rec.skeletonPoints,
-              rec.unresolvedConflicts, rec.prismSlabs, g.components, g.genus, g.enclosedVolume, g.solidVolume,
+              rec.unresolvedConflicts, rec.prismSlabs, rec.sulcalChannels, g.components, g.genus, g.enclosedVolume, g.solidVolume,
               g.firstFailure().c_str(), g.containmentProblem.c_str());
   EXPECT_TRUE(g.closed) << g.boundaryEdges << " boundary edges";
   EXPECT_TRUE(g.manifold) << g.nonManifoldEdges << " non-manifold edges, " << g.nonManifoldVertices
@@ -132,6 +136,45 @@ TEST(ReconstructShapes, TwoSeparateBlobs) {
                   },
                   V(-9, -4, -4), V(9, 5, 5), 2, 0};
   expectReconstruction(s, "two-blobs");
+}
+
+// A ball cut by a thin slot (a sulcus) at 25 degrees to the sections,
+// closed at one end and open to the outside at the other: 0.3 mm thick, so
+// its cross-sections (0.71 mm wide holes) move 1.5 mm from section to
+// section and never overlap.  The slabs alone close each hole off as a
+// cavity; with openCavities the channels join them into the open slot: one
+// component, genus 0, every guarantee, within the bound.
+AnalyticSolid obliqueSlot() {
+  return {[](const V& p) {
+            const double theta = 25.0 * M_PI / 180.0;
+            const V n(std::sin(theta), 0.0, std::cos(theta));
+            const V along(std::cos(theta), 0.0, -std::sin(theta));  // in the slot, across y
+            const double slot = std::max({std::abs(p.dot(n)) - 0.15, std::abs(p.y()) - 3.0, -4.0 - p.dot(along)});
+            return std::max(p.norm() - 8.0, -slot);
+          },
+          V(-8.5, -8.5, -8.5), V(8.5, 8.5, 8.5), 1, 0};
+}
+
+TEST(ReconstructShapes, ObliqueSlotClosesIntoCavitiesWithoutChannels) {
+  const ContourStack stack = test::stackFromSolid(obliqueSlot(), kSpacing, kStep);
+  auto r = reconstructAndCheck(stack, ReconstructionOptions{});
+  ASSERT_TRUE(r.isOk()) << r.message();
+  std::printf("[oblique slot, no channels] components %d, genus %d\n", r->guarantees.components, r->guarantees.genus);
+  // The overlap rule cannot see the slot: the test below is not vacuous.
+  EXPECT_GT(r->guarantees.components, 3);
+  EXPECT_EQ(r->reconstruction.sulcalChannels, 0);
+}
+
+TEST(ReconstructShapes, ObliqueSlotReopenedBySulcalChannels) {
+  expectReconstruction(obliqueSlot(), "oblique-slot", false, true);
+}
+
+// A real cavity behind a wall thicker than the channels' reach (3 mm against
+// 3 x 0.7 mm) is left as it is, even with openCavities.
+TEST(ReconstructShapes, ThickWalledCavityIsNotOpened) {
+  AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
+                  V(7.5, 7.5, 7.5), 2, 0};
+  expectReconstruction(s, "hollow-shell, open cavities", false, true);
 }
 
 // The fallback alone (mid-height prisms in every slab) on the branching
