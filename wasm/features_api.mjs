@@ -63,7 +63,10 @@ export function featuresApi(raw, unwrap) {
     // as `brainforest curvature --rings K`: options {rings: 1..4, default 2}.  Returns
     // {k1, k2, mean, gauss, curvedness, shapeIndex, eMax, eMin: Float64Array (#V, 1/mm, 1/mm^2 for
     // gauss and e*), region: Int32Array (#V, vertex region type as the CLI's `region` column),
-    // regionId: Int32Array (#V), d1, d2, normal: Float32Array (3 #V, unit)}.
+    // regionId: Int32Array (#V), d1, d2, normal: Float32Array (3 #V, unit), crest, valley:
+    // Uint32Array (one vertex index per crest / valley point, thesis III-D: the vertices the CLI's
+    // --extremal-points lists as `crest` / `valley`, in its order, and a glb's crest_points /
+    // valley_points before Draco's renumbering)}.
     computeCurvature(positions, indices, opts) {
       const what = 'computeCurvature';
       checkMesh(positions, indices, what);
@@ -86,6 +89,8 @@ export function featuresApi(raw, unwrap) {
         d1: r.d1,
         d2: r.d2,
         normal: r.normal,
+        crest: r.crest,
+        valley: r.valley,
       };
     },
 

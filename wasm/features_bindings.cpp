@@ -76,7 +76,10 @@ bf::Result<bf::TriangleMesh> meshFromVal(const val& jpositions, const val& jindi
 // computeCurvature(positions, indices, rings) -> {ok, error, k1, k2, mean, gauss, curvedness,
 //   shapeIndex, eMax, eMin: Float64Array (#V); region: Int32Array (#V, RegionType of the vertex,
 //   as the CLI's `region` column); regionId: Int32Array (#V, index of its topological region);
-//   d1, d2: Float32Array (3 #V, unit principal directions); normal: Float32Array (3 #V)}
+//   d1, d2: Float32Array (3 #V, unit principal directions); normal: Float32Array (3 #V);
+//   crest, valley: Uint32Array (#crest, #valley points: the vertex that found each extremal point
+//   of that kind, in the order of SurfaceFeatures::extremalPoints, which is the order of the CLI's
+//   --extremal-points rows and of a glb's crest_points / valley_points)}
 val computeCurvature(const val& jpositions, const val& jindices, int rings) {
   auto mesh = meshFromVal(jpositions, jindices, "computeCurvature");
   if (!mesh) return failure(mesh.message());
@@ -103,6 +106,13 @@ val computeCurvature(const val& jpositions, const val& jindices, int rings) {
   r.set("d1", typedArrayCopy("Float32Array", d1));
   r.set("d2", typedArrayCopy("Float32Array", d2));
   r.set("normal", typedArrayCopy("Float32Array", normal));
+  std::vector<std::uint32_t> crest, valley;
+  const bf::ExtremalPoints& e = f->extremalPoints;
+  for (size_t i = 0; i < e.vertex.size(); ++i)
+    (e.kind[i] == static_cast<std::uint8_t>(bf::ExtremalKind::kCrest) ? crest : valley)
+        .push_back(static_cast<std::uint32_t>(e.vertex[i]));
+  r.set("crest", typedArrayCopy("Uint32Array", crest));
+  r.set("valley", typedArrayCopy("Uint32Array", valley));
   return r;
 }
 

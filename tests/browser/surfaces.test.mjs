@@ -4,7 +4,8 @@
 //   the attribute's, the hover readout, recompute(2) in the worker against `brainforest curvature`
 //   on the very float32 positions the page decoded, cuts against the analytic circles (equator
 //   length 2 pi r within 0.5 %), the 2 mm coronal stepper, pick against the analytic region types
-//   of a dented sphere, crest/valley glyphs, readable errors for corrupt and missing glbs, the
+//   of a dented sphere, crest/valley glyphs (the file's, then redrawn by recompute(k) at the native
+//   CLI's extremal points of the decoded mesh), readable errors for corrupt and missing glbs, the
 //   default out/pial.glb + out/white.glb, and timings on a 240,000-vertex surface.
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -21,6 +22,7 @@ import {
   kDent,
   makeSurfaceGlb,
   nativeCurvatureCsv,
+  nativeExtremalPoints,
   writePly,
   writeSurfaceGlb,
 } from '../support/surface_fixtures.mjs';
@@ -475,9 +477,69 @@ describe('viewer: surfaces', () => {
     for (let i = 0; i < on.data.length; i += on.channels)
       if (on.data[i] !== off.data[i] || on.data[i + 2] !== off.data[i + 2]) ++diff;
     assert.ok(diff > 20, `hiding the glyphs changed ${diff} pixels`);
-    // After a recompute with other rings the glyphs are labelled as the file's.
-    await page.evaluate(() => window.brainforest.recompute(1));
-    assert.match(await page.textContent('#glyph-label'), /from the file, rings 2/);
+    await page.close();
+  });
+
+  test('recompute(k) redraws the glyphs at the native CLI crest/valley points for k rings', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    const glyphs = () =>
+      page.evaluate(() => {
+        const d = window.brainforest.meshData('dented');
+        const { crest, valley } = window.brainforest.stats().glyphs;
+        return {
+          crest,
+          valley,
+          at: { crest: Array.from(d.glyphs.crest), valley: Array.from(d.glyphs.valley) },
+        };
+      });
+    // Before any recompute: the file's points (rings 2), drawn where the file says.
+    const mesh = await readMesh(page, 'dented');
+    const file = { crest: mesh.extras.crest_points, valley: mesh.extras.valley_points };
+    assert.equal(mesh.extras.rings, 2);
+    assert.deepEqual(await glyphs(), { crest: file.crest.length, valley: file.valley.length, at: file });
+    // The native CLI on the positions the page decoded (Draco-quantized, maybe reordered), for
+    // each k: the points recompute(k) must draw.
+    const ply = path.join(dir, 'dented-glyphs.ply');
+    writePly(ply, { positions: Float32Array.from(mesh.positions), indices: Uint32Array.from(mesh.indices) });
+    const native = Object.fromEntries(
+      [1, 2, 3].map((k) => [k, nativeExtremalPoints(ply, path.join(dir, `dented-glyphs-r${k}.csv`), k)]),
+    );
+    const count = (p) => `${p.crest.length}/${p.valley.length}`;
+    t.diagnostic(
+      `dented sphere crest/valley points: file (rings 2) ${count(file)}; native on the decoded mesh ` +
+        [1, 2, 3].map((k) => `rings ${k} ${count(native[k])}`).join(', '),
+    );
+    // A k whose points differ in number from the file's, so glyphs left from the file fail below.
+    const k = [1, 3].find((k) => count(native[k]) !== count(file));
+    assert.ok(k, 'the fixture has rings that change the number of crest/valley points');
+    for (const rings of [k, 2]) {
+      const r = await page.evaluate(
+        (rings) =>
+          window.brainforest.recompute(rings).then((r) => ({
+            crestPoints: r.crestPoints,
+            valleyPoints: r.valleyPoints,
+            crest: Array.from(r.values.crest),
+            valley: Array.from(r.values.valley),
+          })),
+        rings,
+      );
+      // The returned indices are the native CLI's, and the glyphs drawn are exactly those.
+      assert.deepEqual({ crest: r.crest, valley: r.valley }, native[rings], `rings ${rings}: indices`);
+      assert.equal(r.crestPoints, r.crest.length);
+      assert.equal(r.valleyPoints, r.valley.length);
+      assert.deepEqual(
+        await glyphs(),
+        { crest: r.crestPoints, valley: r.valleyPoints, at: { crest: r.crest, valley: r.valley } },
+        `rings ${rings}: glyphs drawn`,
+      );
+      if (rings === k)
+        assert.notEqual(count(r), count(file), `rings ${k}: the glyph count changed from the file's`);
+      assert.match(await page.textContent('#glyph-label'), new RegExp(`recomputed, rings ${rings}`));
+    }
+    // The toggle still hides the rebuilt glyphs.
+    await page.click('#glyph-toggle');
+    assert.equal((await page.evaluate(() => window.brainforest.stats().glyphs)).visible, false);
     await page.close();
   });
 

@@ -129,6 +129,25 @@ export function nativeCurvatureCsv(plyFile, csvFile, rings = 2) {
   return table;
 }
 
+// `brainforest curvature --extremal-points X.csv`: {crest, valley}, the vertex indices of the rows
+// of each kind in file order (what a glb's crest_points / valley_points hold before Draco).
+export function nativeExtremalPoints(plyFile, csvFile, rings = 2) {
+  const pointsFile = csvFile.replace(/\.csv$/, '') + '-points.csv';
+  runCli([
+    'curvature',
+    '--mesh',
+    plyFile,
+    '--rings',
+    String(rings),
+    '--out',
+    csvFile,
+    '--extremal-points',
+    pointsFile,
+    '--quiet',
+  ]);
+  return readExtremalCsv(pointsFile);
+}
+
 // True when this CLI writes surface glbs (the native writer of docs/formats.md).
 let glbSupport = null;
 export function cliWritesGlb() {

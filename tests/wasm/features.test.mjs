@@ -1,7 +1,8 @@
 // The feature stage in WASM under Node: computeCurvature against the native `brainforest curvature`
 // on the same irregular analytic meshes (the PLY the CLI reads holds the same float32-rounded
 // coordinates the WASM build gets, so both cores see identical input), sphere curvature against
-// 1/r, sliceMesh against the analytic equator, and the JS layer's argument checks.
+// 1/r, the crest/valley vertex indices against the CLI's --extremal-points (exactly, in order),
+// sliceMesh against the analytic equator, and the JS layer's argument checks.
 //
 // The CLI's CSV prints 17 significant digits (%.17g), which reads back as the very double, so the
 // comparison is: WASM and native agree to 1e-9 relative, with an absolute floor of 1e-12 of the
@@ -102,16 +103,51 @@ function writePly(file, { positions, indices }) {
   fs.writeFileSync(file, lines.join('\n') + '\n');
 }
 
-function nativeCurvature(mesh, rings, name) {
-  const ply = path.join(tmp, `${name}.ply`), csv = path.join(tmp, `${name}.csv`);
+// The CLI's CSV as {column: [text]}; with `points` also its --extremal-points CSV, as
+// {crest, valley}: the `vertex` column of the rows of each kind, in file order.
+function nativeCurvature(mesh, rings, name, { points = false } = {}) {
+  const ply = path.join(tmp, `${name}.ply`), csv = path.join(tmp, `${name}.csv`), pts = path.join(tmp, `${name}-points.csv`);
   writePly(ply, mesh);
-  const run = spawnSync(cli, ['curvature', '--mesh', ply, '--rings', String(rings), '--out', csv, '--quiet'], { encoding: 'utf8' });
+  const args = ['curvature', '--mesh', ply, '--rings', String(rings), '--out', csv, '--quiet'];
+  if (points) args.push('--extremal-points', pts);
+  const run = spawnSync(cli, args, { encoding: 'utf8' });
   assert.equal(run.status, 0, `native curvature failed: ${run.stderr}`);
   const [header, ...rows] = fs.readFileSync(csv, 'utf8').trim().split('\n');
   const columns = header.split(',');
   const table = Object.fromEntries(columns.map((c) => [c, []]));
   for (const row of rows) row.split(',').forEach((x, c) => table[columns[c]].push(x));
-  return table;
+  if (!points) return table;
+  const [pointHeader, ...pointRows] = fs.readFileSync(pts, 'utf8').trim().split('\n');
+  const col = pointHeader.split(',');
+  const [kind, vertex] = [col.indexOf('kind'), col.indexOf('vertex')];
+  assert.ok(kind >= 0 && vertex >= 0, `extremal points CSV header: ${pointHeader}`);
+  const extremal = { crest: [], valley: [] };
+  for (const row of pointRows) {
+    const c = row.split(',');
+    extremal[c[kind]].push(Number(c[vertex]));
+  }
+  return { table, extremal };
+}
+
+// A sphere of radius R (mm, radially jittered by 0.2 %) with Gaussian dents [{at: direction,
+// depth, sigma (mm, along the sphere)}]: depressions with valley points, and crest points on the
+// sphere and the ridges the dents leave between them.
+function dentedSphere(R, levels, dents) {
+  const { positions, indices } = icosphere(1, levels);
+  const out = new Float32Array(positions.length);
+  for (let i = 0; i < positions.length / 3; ++i) {
+    const d = [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]];
+    const n = Math.hypot(...d);
+    let r = R * (1 + 0.002 * wobble(i, 0, 2));
+    for (const { at, depth, sigma } of dents) {
+      const a = Math.hypot(...at);
+      const cos = Math.min(1, Math.max(-1, (d[0] * at[0] + d[1] * at[1] + d[2] * at[2]) / (n * a)));
+      const s = R * Math.acos(cos);
+      r -= depth * Math.exp(-(s * s) / (2 * sigma * sigma));
+    }
+    for (let c = 0; c < 3; ++c) out[3 * i + c] = (r * d[c]) / n;
+  }
+  return { positions: out, indices };
 }
 
 // Compares a WASM Float64Array with a CSV column (text, %.17g: the exact double); returns the
@@ -149,6 +185,42 @@ describe('computeCurvature', () => {
       }
       assert.deepEqual(Array.from(w.region), table.region.map(Number), `${name}: region`);
       t.diagnostic(`${name} (${mesh.positions.length / 3} vertices, ${rings} rings): ${report.join('; ')}`);
+    });
+
+  // Extremal points are decided per vertex by |delta| <= h/2 on values that agree to ~1e-13
+  // relative, so the two builds pick the same vertices unless one sits on the threshold: the
+  // indices must be identical, in the same order.  Fixtures where the rings change the points,
+  // so the comparison would catch points of another neighbourhood.  The torus has crests only
+  // (none of it is a folded depression); the dents give both kinds.
+  const kPointFixtures = [
+    ['bumpy-torus', ['crest'], () => bumpyTorus(10, 3, 80, 40)],
+    ['dented-sphere', ['crest', 'valley'], () => dentedSphere(20, 5, [
+      { at: [1, 0, 0], depth: 4, sigma: 3 },
+      { at: [0.8, 0.6, 0.1], depth: 3, sigma: 2.5 },
+      { at: [-0.3, 0.2, 1], depth: 5, sigma: 4 },
+    ])],
+  ];
+  for (const [name, kinds, make] of kPointFixtures)
+    test(`crest and valley vertices equal the native CLI's --extremal-points: ${name}`, (t) => {
+      const mesh = make();
+      const counts = [];
+      for (const rings of [1, 2, 3]) {
+        const { table, extremal } = nativeCurvature(mesh, rings, `${name}-points-r${rings}`, { points: true });
+        const w = bf.computeCurvature(mesh.positions, mesh.indices, { rings });
+        assert.ok(w.crest instanceof Uint32Array && w.valley instanceof Uint32Array, 'crest/valley are Uint32Arrays');
+        assert.deepEqual(Array.from(w.crest), extremal.crest, `${name} rings ${rings}: crest vertices`);
+        assert.deepEqual(Array.from(w.valley), extremal.valley, `${name} rings ${rings}: valley vertices`);
+        // Each point is found by a vertex of its kind of region: crests on protrusions (1),
+        // valleys on depressions (2), as the CLI's region column says.
+        for (const v of w.crest) assert.equal(table.region[v], '1', `${name}: crest vertex ${v} region`);
+        for (const v of w.valley) assert.equal(table.region[v], '2', `${name}: valley vertex ${v} region`);
+        counts.push([w.crest.length, w.valley.length]);
+      }
+      t.diagnostic(`${name} (${mesh.positions.length / 3} vertices): crest/valley points for rings 1, 2, 3: ` +
+        counts.map(([c, v]) => `${c}/${v}`).join(', '));
+      for (const [i, kind] of ['crest', 'valley'].entries())
+        assert.ok(counts.every((c) => c[i] > 0) || !kinds.includes(kind), `${name}: ${kind} points at every rings`);
+      assert.ok(new Set(counts.map(String)).size > 1, `${name}: the rings change the points`);
     });
 
   test('a sphere has k1 = k2 = 1/r, mean 1/r, gauss 1/r^2', () => {

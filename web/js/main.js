@@ -10,10 +10,13 @@
 //   loadModel(url | [urls], {append}) -> {surfaces: [{name, vertices, triangles}]}   (glb)
 //   setColorMap('shape_index' | 'curvedness' | 'mean' | 'gauss' | 'region', {range: 'full' |
 //     'robust' | [lo, hi]}) -> legend {map, label, units, range, rangeMode, counts}
-//   recompute(rings) -> {ms, rings, values: {k1, k2, mean, gauss, shapeIndex, curvedness, ...}}
+//   recompute(rings) -> {ms, rings, crestPoints, valleyPoints, values: {k1, k2, mean, gauss,
+//     shapeIndex, curvedness, ..., crest, valley}, surfaces: [{name, values, crestPoints, ...}]}
+//     (the glyphs are redrawn from the recomputed crest/valley points)
 //   slice(axis, offset) | slice({normal, offset | point}) -> {plane, polylines: [{surface, closed,
 //     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
 //   setGlyphs(visible), view([dx, dy, dz]), project([x, y, z]) -> client {x, y}, meshData(name)
+//     (meshData(name).glyphs: {crest, valley} vertex indices the glyphs are drawn at)
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
 // else out/pial.glb and out/white.glb when present) were tried.

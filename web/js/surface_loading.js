@@ -67,6 +67,13 @@ export class SurfaceModel {
     const attribute = Object.keys(kMetricAttributes).find((a) => kMetricAttributes[a] === key);
     return this.metrics[attribute] ?? null;
   }
+  // Vertex indices of the crest or valley points now shown ('crest' | 'valley'): those of the last
+  // recompute (computeCurvature's crest / valley), else the file's extras.crest_points /
+  // valley_points.
+  extremalVertices(kind) {
+    if (this.values) return this.values[kind] ?? [];
+    return this.extras?.[`${kind}_points`] ?? [];
+  }
 }
 
 async function fetchBytes(url) {

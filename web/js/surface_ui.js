@@ -119,14 +119,10 @@ export class SurfacePanel {
     }
   }
 
-  // The crest/valley glyphs are the file's (computeCurvature returns no extremal points): after a
-  // recompute with other rings than the file's, the label says so.
-  setGlyphSource(fileRings, rings) {
-    const stale = fileRings && rings !== null && fileRings.some((r) => r !== rings);
-    const known = [...new Set((fileRings ?? []).filter((r) => r !== null))];
-    this.glyphLabel.textContent = stale
-      ? ` crest/valley points (from the file${known.length ? `, rings ${known.join('/')}` : ''})`
-      : ' crest/valley points';
+  // Where the crest/valley glyphs come from: the file (rings null) or the last recompute (its rings).
+  setGlyphSource(rings) {
+    this.glyphLabel.textContent =
+      rings === null ? ' crest/valley points' : ` crest/valley points (recomputed, rings ${rings})`;
   }
 
   setHover(text) {

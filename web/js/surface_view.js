@@ -1,7 +1,8 @@
 // Surfaces in the 3D view (thesis Chapter III, Mesh Viewer): each SurfaceModel as a lit mesh
-// coloured per vertex by the current colour map, its crest/valley points as small spheres, the
-// polylines of the current cut, and a picked region highlighted.  Lives in the ContourScene
-// (scene.js) next to the contour stacks and the spline patch, and renders on demand as it does.
+// coloured per vertex by the current colour map, its crest/valley points as small spheres (the
+// file's, then those of the last recompute), the polylines of the current cut, and a picked region
+// highlighted.  Lives in the ContourScene (scene.js) next to the contour stacks and the spline
+// patch, and renders on demand as it does.
 import * as THREE from 'three';
 
 import { colorOf, kColorMaps, rangeKeyOf, rangeOf } from './color_maps.js';
@@ -94,7 +95,7 @@ export class SurfaceLayer {
     this.glyphRadius = 0.006 * box.getSize(new THREE.Vector3()).length();
     // Tens of thousands of glyphs hide the surface they mark: start with them off then.
     const glyphs = models.reduce(
-      (n, m) => n + (m.extras?.crest_points?.length ?? 0) + (m.extras?.valley_points?.length ?? 0),
+      (n, m) => n + m.extremalVertices('crest').length + m.extremalVertices('valley').length,
       0,
     );
     this.glyphsVisible = glyphs <= kMaxGlyphsShown;
@@ -103,13 +104,16 @@ export class SurfaceLayer {
     this.recolor();
   }
 
-  // Crest and valley points of the file (extras.crest_points / valley_points: vertex indices): small
-  // spheres, or points when there are many (a cortex has ~10^5; 10^5 spheres are 10^7 triangles).
+  // Crest and valley points of the model (SurfaceModel.extremalVertices: the file's, or the last
+  // recompute's vertex indices): small spheres, or points when there are many (a cortex has ~10^5;
+  // 10^5 spheres are 10^7 triangles).
   makeGlyphs(entry) {
     const { model } = entry;
     const p = model.positions;
     const make = (vertices, color, name) => {
-      const list = (vertices ?? []).filter((v) => Number.isInteger(v) && v >= 0 && v < model.vertexCount);
+      const list = Array.from(vertices ?? []).filter(
+        (v) => Number.isInteger(v) && v >= 0 && v < model.vertexCount,
+      );
       let m;
       if (list.length > kMaxGlyphSpheres) {
         const g = new THREE.BufferGeometry();
@@ -128,14 +132,35 @@ export class SurfaceLayer {
         m.computeBoundingSphere();
         m.userData.count = list.length;
       }
+      m.userData.vertices = Uint32Array.from(list);
       m.name = name;
       m.visible = this.glyphsVisible;
       return m;
     };
-    const crest = make(model.extras?.crest_points, kCrestColor, `crest:${model.name}`);
-    const valley = make(model.extras?.valley_points, kValleyColor, `valley:${model.name}`);
+    const crest = make(model.extremalVertices('crest'), kCrestColor, `crest:${model.name}`);
+    const valley = make(model.extremalVertices('valley'), kValleyColor, `valley:${model.name}`);
     entry.glyphs = { crest, valley };
     this.group.add(crest, valley);
+  }
+
+  // The glyphs again from each model's extremal points (after a recompute); visibility stays as set.
+  rebuildGlyphs() {
+    for (const entry of this.entries) {
+      for (const g of Object.values(entry.glyphs ?? {})) {
+        this.group.remove(g);
+        g.geometry.dispose();
+        g.material.dispose();
+      }
+      this.makeGlyphs(entry);
+    }
+    this.scene.render();
+  }
+
+  // The vertex indices the glyphs of surface `name` are drawn at: {crest, valley} (Uint32Array) or null.
+  glyphVertices(name) {
+    const entry = this.entries.find((e) => e.model.name === name);
+    if (!entry?.glyphs) return null;
+    return { crest: entry.glyphs.crest.userData.vertices, valley: entry.glyphs.valley.userData.vertices };
   }
 
   setGlyphsVisible(visible) {

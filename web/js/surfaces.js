@@ -152,7 +152,7 @@ export class SurfaceController {
       }
       this.layer.setSurfaces(models);
       this.panel.setSurfaces(models);
-      this.panel.setGlyphSource(null, null);
+      this.panel.setGlyphSource(null);
       this.panel.glyphToggle.checked = this.layer.glyphsVisible;
       this.applyColorMap(this.map);
       this.initSliceRange();
@@ -224,7 +224,9 @@ export class SurfaceController {
     }
   }
 
-  // Curvature of every surface again, in the worker, with `rings` (1..4); recolours.
+  // Curvature of every surface again, in the worker, with `rings` (1..4); recolours and redraws the
+  // crest/valley glyphs from the new extremal points.  All or nothing: if a surface fails, every
+  // surface keeps what it showed.
   recompute(rings = 2) {
     return this.runQueued(async () => {
       if (!this.models.length) throw new Error('recompute: no surface loaded (loadModel first)');
@@ -243,30 +245,38 @@ export class SurfaceController {
             { op: 'curvature', key: m.name, rings },
             { onProgress: (p) => (stage = p.stage) },
           );
-          m.values = r.values;
-          m.rings = rings;
-          this.areas.set(m.name, regionAreas(m, r.values.regionId));
-          surfaces.push({ name: m.name, ms: r.ms, values: r.values });
+          surfaces.push({
+            name: m.name,
+            ms: r.ms,
+            values: r.values,
+            crestPoints: r.values.crest.length,
+            valleyPoints: r.values.valley.length,
+          });
         }
       } catch (e) {
         this.panel.stopProgress('failed');
         throw e;
       }
       const computedAt = performance.now();
+      this.models.forEach((m, i) => {
+        m.values = surfaces[i].values;
+        m.rings = rings;
+        this.areas.set(m.name, regionAreas(m, m.values.regionId));
+      });
       this.lastPick = null;
       this.layer.setHighlight(null, null);
       this.applyColorMap(this.map);
+      this.layer.rebuildGlyphs();
       this.panel.setSurfaces(this.models);
-      this.panel.setGlyphSource(
-        this.models.map((m) => m.extras?.rings ?? null),
-        rings,
-      );
+      this.panel.setGlyphSource(rings);
       const end = performance.now();
       const ms = end - t0;
       this.timings.lastRecomputeMs = ms;
       this.panel.stopProgress(`done in ${(ms / 1000).toFixed(2)} s (rings ${rings})`);
       // ms: the whole call; computeMs: inside WASM (sum over surfaces); recolorMs: recolouring and
       // drawing afterwards on the page's thread; startedAt/computedAt: performance.now() stamps.
+      // crestPoints/valleyPoints: extremal points over every surface (the glyphs now drawn);
+      // values.crest/valley and surfaces[i].values.crest/valley: their vertex indices.
       const computeMs = surfaces.reduce((a, x) => a + x.ms, 0);
       return {
         ms,
@@ -275,6 +285,8 @@ export class SurfaceController {
         startedAt: t0,
         computedAt,
         rings,
+        crestPoints: surfaces.reduce((n, x) => n + x.crestPoints, 0),
+        valleyPoints: surfaces.reduce((n, x) => n + x.valleyPoints, 0),
         values: surfaces[0].values,
         surfaces,
       };
@@ -445,6 +457,7 @@ export class SurfaceController {
       metrics: m.metrics,
       values: m.values,
       extras: m.extras,
+      glyphs: this.layer?.glyphVertices(m.name) ?? null, // {crest, valley}: vertices drawn as glyphs
     };
   }
 
