@@ -28,13 +28,16 @@ namespace {
 const char* kCurvatureUsage =
     "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
     "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
-    "                             [--extremal-points POINTS.csv] [--quiet]\n"
+    "                             [--order 2|3|4] [--extremal-points POINTS.csv] [--quiet]\n"
     "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
     "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
     "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n"
     ".glb: Draco-compressed glTF with the metrics as vertex attributes; NAME names its node and mesh\n"
-    "(default: the input file name without its extension).\n";
+    "(default: the input file name without its extension).\n"
+    "--order 3|4 adds cubic (and quartic) terms to the paraboloid (default 2): more accurate on smooth,\n"
+    "noise-free meshes, where a vertex has >= 9 / 14 neighbours (others fall back to a lower order),\n"
+    "less accurate on noisy ones.\n";
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -119,7 +122,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "extremal-points"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "extremal-points"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -167,6 +170,12 @@ int runCurvature(const Argv& argv) {
   else if (refine == "refit") options.curvature.normalRefinement = NormalRefinement::kRefit;
   else if (refine == "none") options.curvature.normalRefinement = NormalRefinement::kNone;
   else return fail("curvature: --refine must be graph, refit or none (got '" + refine + "')");
+  if (args->has("order")) {
+    const std::string order = args->get("order");
+    if (order != "2" && order != "3" && order != "4")
+      return fail("curvature: --order must be 2, 3 or 4 (got '" + order + "')");
+    options.curvature.fitOrder = order[0] - '0';
+  }
 
   const auto start = std::chrono::steady_clock::now();
   auto mesh = io::readMesh(meshPath);
@@ -191,8 +200,11 @@ int runCurvature(const Argv& argv) {
   for (std::uint8_t t : r.regionType) ++counts[t & 3];
   int crests = 0;
   for (std::uint8_t k : features->extremalPoints.kind) crests += k == static_cast<std::uint8_t>(ExtremalKind::kCrest);
-  int grown = 0;
-  for (std::uint8_t fl : features->curvatures.flags) grown += (fl & kCurvatureGrownNeighbourhood) != 0;
+  int grown = 0, lowerOrder = 0;
+  for (std::uint8_t fl : features->curvatures.flags) {
+    grown += (fl & kCurvatureGrownNeighbourhood) != 0;
+    lowerOrder += (fl & kCurvatureLowerOrder) != 0;
+  }
   Json regions = Json::object();
   regions.set("protrusion", counts[1]).set("depression", counts[2]).set("saddle", counts[3]).set("plain", counts[0]);
   Json summary = Json::object();
@@ -206,6 +218,8 @@ int runCurvature(const Argv& argv) {
       .set("crest_points", crests)
       .set("valley_points", static_cast<int>(features->extremalPoints.kind.size()) - crests)
       .set("grown_neighbourhoods", grown)
+      .set("fit_order", options.curvature.fitOrder)
+      .set("lower_order_fits", lowerOrder)
       .set("time_s", std::round(seconds * 1000) / 1000);
   std::printf("%s\n", summary.dump().c_str());
   return 0;

@@ -148,6 +148,71 @@ NormalEquations normalEquations(const LocalPoints& lp, size_t n) {
   return e;
 }
 
+// Normal equations of the order-3 or order-4 height function: the columns
+// (u, v, u^2/2, uv, v^2/2) of the paraboloid with slope, then the monomials
+// u^i v^(k-i) of degree k = 3..Order, in scaled units.  Each entry is a moment
+// u^i v^j of degree 2..2 Order (42 of them for order 4) times the columns'
+// factors, so a neighbour costs one moment accumulation instead of a rank-1
+// update of the 14x14 matrix.
+//
+// Weights: on a smooth surface the residual of an order-m fit at distance r
+// is the truncated Taylor term, O(r^(m+1)), so neighbour j is weighted by the
+// inverse of its square, w = (1 + r^2 / s^2)^-(m+1) (s the RMS tangential
+// distance of the neighbourhood: the weights do not depend on the mesh's
+// size).  Measured at 2 rings on the irregular 10K sphere / 17K torus (order 4,
+// H p50): 2.0e-4 / 3.2e-3 % unweighted, 1.4e-4 / 1.8e-3 % weighted; stronger
+// weights gain a little more noise-free and lose it with noise (fewer
+// effective points).  Goldfeather & Interrante (2004) style constraints of the
+// slope at each neighbour by its vertex normal were also tried and rejected:
+// vertex normals of an irregular mesh are off by O(h), which put 1-3 % errors
+// into an otherwise 1e-4 % fit (they halve order 4's error with noise, but
+// order 2 stays the better choice there).
+template <int Order>
+struct HighOrder {
+  static constexpr int kTerms = (Order + 1) * (Order + 2) / 2 - 1;  // 9 or 14
+  static constexpr int kMoments = 2 * Order + 1;
+  double m[kTerms][kTerms];
+  double rhs[kTerms];
+};
+
+template <int Order>
+HighOrder<Order> highOrderEquations(const LocalPoints& lp, size_t n) {
+  using E = HighOrder<Order>;
+  constexpr int T = E::kTerms, P = E::kMoments;
+  int ei[T], ej[T];
+  double factor[T];
+  {
+    int t = 0;
+    for (int k = 1; k <= Order; ++k)
+      for (int i = k; i >= 0; --i, ++t) {
+        ei[t] = i, ej[t] = k - i;
+        factor[t] = k == 2 && i != 1 ? 0.5 : 1.0;
+      }
+  }
+  double mom[P][P] = {}, dm[Order + 1][Order + 1] = {};
+  const double inv = lp.invScale;
+  for (size_t j = 0; j < n; ++j) {
+    const double u = lp.u[j] * inv, v = lp.v[j] * inv, d = lp.d[j] * inv;
+    double up[P], vp[P];
+    const double t = 1.0 / (1.0 + u * u + v * v);
+    double w = t;
+    for (int k = 0; k < Order; ++k) w *= t;  // (1 + r^2)^-(Order + 1)
+    up[0] = w;
+    vp[0] = 1.0;
+    for (int k = 1; k < P; ++k) up[k] = up[k - 1] * u, vp[k] = vp[k - 1] * v;
+    for (int a = 0; a < P; ++a)
+      for (int b = std::max(0, 2 - a); a + b < P; ++b) mom[a][b] += up[a] * vp[b];
+    for (int a = 0; a <= Order; ++a)
+      for (int b = a == 0 ? 1 : 0; a + b <= Order; ++b) dm[a][b] += d * up[a] * vp[b];
+  }
+  E e;
+  for (int r = 0; r < T; ++r) {
+    for (int c = 0; c <= r; ++c) e.m[r][c] = factor[r] * factor[c] * mom[ei[r] + ei[c]][ej[r] + ej[c]];
+    e.rhs[r] = factor[r] * dm[ei[r]][ej[r]];
+  }
+  return e;
+}
+
 // Step 7: least squares with a relative ridge of 1e-10 (invisible for a
 // well-posed fit, decisive for a rank-deficient one), by LDL^T factorisation
 // of the N x N system whose lower triangle starts at m[first][first]: the
@@ -158,8 +223,8 @@ NormalEquations normalEquations(const LocalPoints& lp, size_t n) {
 // both read the pragma) so that the factors stay in registers.
 #define BF_UNROLL _Pragma("GCC unroll 8")
 
-template <int N>
-void solveRidge(const NormalEquations& e, int first, double (&x)[N], bool& rankDeficient) {
+template <int N, class Equations>
+void solveRidge(const Equations& e, int first, double (&x)[N], bool& rankDeficient) {
   double ld[N][N], l[N][N], dInv[N];  // ld = L D, l = L (below the diagonal)
   double trace = 0.0, maxDiag = -INFINITY;
   BF_UNROLL for (int i = 0; i < N; ++i) {
@@ -254,6 +319,40 @@ bool allFinite(const VertexCurvature& c) {
          c.n.allFinite();
 }
 
+// The fit of order 3 or 4 (Order) with the refinement's handling of the
+// normal, as for order 2: kGraph evaluates the graph with its slope, kRefit
+// turns the frame to the graph's normal and fits again without the linear
+// terms, kNone fits without them in the face-normal frame.  False (lp then
+// possibly in another frame) when the fit is rank deficient, steeper than
+// 45 degrees or not finite: the caller falls back to a lower order.
+template <int Order>
+bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t count, Frame frame,
+                  LocalPoints& lp, NormalRefinement refinement, VertexCurvature& out) {
+  constexpr int T = HighOrder<Order>::kTerms;
+  HighOrder<Order> eq = highOrderEquations<Order>(lp, count);
+  bool deficient = false;
+  if (refinement != NormalRefinement::kNone) {
+    double x[T];
+    solveRidge<T>(eq, 0, x, deficient);
+    if (deficient || !(x[0] * x[0] + x[1] * x[1] < 1.0)) return false;
+    if (refinement == NormalRefinement::kGraph) {
+      const double c5[5] = {x[0], x[1], x[2], x[3], x[4]};
+      out = fromGraph(c5, lp.invScale, frame);
+      return allFinite(out);
+    }
+    frame = frameFrom((frame.n - x[0] * frame.b1 - x[1] * frame.b2).normalized());
+    toFrame(mesh, vertex, nb, count, frame, lp);
+    if (!(lp.scale > 0.0)) return false;
+    eq = highOrderEquations<Order>(lp, count);
+  }
+  double x[T - 2];
+  solveRidge<T - 2>(eq, 2, x, deficient);
+  if (deficient) return false;
+  const double c3[3] = {x[0], x[1], x[2]};
+  out = fromQuadratic(c3, lp.invScale, frame);
+  return allFinite(out);
+}
+
 }  // namespace
 
 Status validateNeighbourhoodOptions(const NeighbourhoodOptions& o) {
@@ -270,6 +369,9 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
                                                 const CurvatureOptions& options, Progress progress) {
   if (Status s = validateNeighbourhoodOptions(options.neighbourhood); !s)
     return Result<PrincipalCurvatures>::failFrom(s);
+  if (options.fitOrder < 2 || options.fitOrder > 4)
+    return Result<PrincipalCurvatures>::fail("fitOrder must be 2, 3 or 4 (got " +
+                                             std::to_string(options.fitOrder) + ")");
   const int nv = static_cast<int>(mesh.vertices.size());
   PrincipalCurvatures out;
   out.k1.resize(nv);
@@ -307,7 +409,22 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
     VertexCurvature c;
     toFrame(mesh, v, nb, count, frame, lp);
     bool fitted = false;
-    if (lp.scale > 0.0) {
+    if (lp.scale > 0.0 && options.fitOrder > 2) {
+      const int order = count >= static_cast<size_t>(kMinNeighboursOrder4)   ? options.fitOrder
+                        : count >= static_cast<size_t>(kMinNeighboursOrder3) ? 3
+                                                                             : 2;
+      int fittedOrder = 2;
+      if (order == 4 && fitHighOrder<4>(mesh, v, nb, count, frame, lp, options.normalRefinement, c))
+        fittedOrder = 4;
+      if (fittedOrder == 2 && order >= 3) {
+        if (order == 4) toFrame(mesh, v, nb, count, frame, lp);  // kRefit may have turned it
+        if (fitHighOrder<3>(mesh, v, nb, count, frame, lp, options.normalRefinement, c)) fittedOrder = 3;
+      }
+      fitted = fittedOrder > 2;
+      if (fittedOrder < options.fitOrder) flags |= kCurvatureLowerOrder;
+      if (!fitted && order >= 3) toFrame(mesh, v, nb, count, frame, lp);
+    }
+    if (!fitted && lp.scale > 0.0) {
       NormalEquations eq = normalEquations(lp, count);
       if (options.normalRefinement != NormalRefinement::kNone && count >= 5) {
         double c5[5];

@@ -20,6 +20,22 @@
 // fits the pure quadratic again; kNone is Hamann's fit as printed.  Measured
 // errors of the three: tests/native/test_features_curvature.cpp.
 //
+// Higher orders (CurvatureOptions::fitOrder 3, 4): the quadratic cannot
+// absorb the cubic and quartic terms of the true height function (a sphere's
+// is r^2/2R + r^4/8R^3 + ...), so on asymmetric neighbourhoods they bias
+// (c20, c11, c02) by O(h) (cubic) and O(h^2) (quartic).  Order 3 adds
+// e30 u^3 + e21 u^2 v + e12 u v^2 + e03 v^3, order 4 also the five quartic
+// monomials; the fit still passes through p (no constant term: unlike a
+// jet fit, Cazals & Pouget 2005, the vertex is taken as on the surface) and
+// the curvatures are still those of the fitted graph at p, from (a, b, c20,
+// c11, c02) as above: the higher terms only take up the bias.  Neighbours are
+// weighted by the inverse square of the truncation residual (see the .cpp).
+// A vertex with fewer neighbours than the order needs (kMinNeighboursOrder3 /
+// 4), or whose higher-order fit is rank deficient or steeper than 45 degrees,
+// falls back to the next lower order and is flagged kCurvatureLowerOrder.  The higher terms also fit noise: with noise of a few
+// percent of the edge length order 2 is the more accurate (measured in
+// tools/bench/curvature.py and the tests).
+//
 // Sign convention: curvatures are measured against the outward normal
 // (counter-clockwise triangles) with k > 0 where the surface bends away from
 // the normal, i.e. k = eigenvalues of -C.  A protrusion (gyral crown, a sphere
@@ -52,13 +68,26 @@ struct CurvatureOptions {
   NeighbourhoodOptions neighbourhood;  // default 2 rings
   NormalWeighting normalWeighting = NormalWeighting::kAngle;
   NormalRefinement normalRefinement = NormalRefinement::kGraph;
+  int fitOrder = 2;  // 2 (Hamann's paraboloid), 3 or 4: degree of the height function fitted
 };
+
+// Fewest neighbours for a fit of order 3 (9 unknowns) and 4 (14 unknowns).
+// No margin: measured on irregular 2-rings (sphere 10K, torus 17K, order 4),
+// the fallback to a lower order costs far more than a just-determined fit
+// (H p95 5.0e-4 % with 14, 5.5e-4 % with 15, 4e-2 % with 16, 9e-2 % with 17:
+// 1 %, 2.5 %, 6 % and 14 % of the vertices fall back); degenerate
+// configurations are caught by the solver's rank test instead.  Set
+// NeighbourhoodOptions::minNeighbours to these to grow the neighbourhood
+// rather than fall back.
+constexpr int kMinNeighboursOrder3 = 9;
+constexpr int kMinNeighboursOrder4 = 14;
 
 // Per-vertex flags (bit set).
 constexpr std::uint8_t kCurvatureGrownNeighbourhood = 1;  // fewer than minNeighbours: rings added
 constexpr std::uint8_t kCurvatureRankDeficient = 2;       // neighbours did not span the fit; ridge decided
 constexpr std::uint8_t kCurvatureNoFit = 4;               // no usable neighbour: k1 = k2 = 0
 constexpr std::uint8_t kCurvatureNormalFallback = 8;      // no incident face with area: normal (0, 0, 1)
+constexpr std::uint8_t kCurvatureLowerOrder = 16;         // fitOrder > 2 not possible here: a lower order was fitted
 
 struct PrincipalCurvatures {
   std::vector<double> k1, k2;        // #V, 1/mm, k1 >= k2
@@ -70,7 +99,7 @@ struct PrincipalCurvatures {
 };
 
 // Fails only on invalid options (rings outside 1..4, negative or non-finite
-// radius, minNeighbours < 3).  The mesh must be valid (validateTriangleMesh).
+// radius, minNeighbours < 3, fitOrder not 2, 3 or 4).  The mesh must be valid (validateTriangleMesh).
 Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
                                                 const CurvatureOptions& options = {}, Progress progress = {});
 

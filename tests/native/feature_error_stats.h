@@ -80,7 +80,8 @@ inline ErrorStats curvatureErrors(const TestSurface& s, const MeshAdjacency& adj
 
 // One row of the accuracy table (percent and degrees), printed so the numbers are in the test log.
 inline void printErrorRow(const std::string& label, const ErrorStats& e) {
-  std::printf("| %-34s | %6d | %5.2f / %5.2f | %5.2f / %5.2f | %5.2f / %5.2f | %5.2f / %5.2f | %5.2f / %5.2f |\n",
+  // Scientific notation: higher-order fits reach 1e-4 % and would print as 0.00.
+  std::printf("| %-34s | %6d | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e |\n",
               label.c_str(), e.vertices, 100 * e.k1p50, 100 * e.k1p95, 100 * e.k2p50, 100 * e.k2p95, 100 * e.hp50,
               100 * e.hp95, 100 * e.kp50, 100 * e.kp95, e.dirP50, e.dirP95);
 }

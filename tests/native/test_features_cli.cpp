@@ -4,6 +4,7 @@
 // kind of bad input checking its message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -82,6 +83,32 @@ TEST(FeatureCli, CsvHasTheHeaderAndTheSphereCurvatures) {
   EXPECT_EQ(test::slurp(dir / "p.csv").rfind("x,y,z,kind,vertex,region,curvature\n", 0), 0u);
 }
 
+// --order 4: the quartic fit (a 1-ring falls back to order 2 everywhere, 2 rings fit order 4 almost everywhere).
+TEST(FeatureCli, OrderFourIsFarMoreAccurateOnTheSphere) {
+  const auto dir = scratchDir("feature_cli_order");
+  const test::TestSurface s = test::sphereSurface(10, 24);
+  ASSERT_TRUE(io::writeObjMesh((dir / "sphere.obj").string(), s.mesh));
+  auto medianError = [&](const std::string& csv) {
+    std::string header;
+    std::vector<double> e;
+    for (const auto& row : csvRows(test::slurp(dir / csv), header)) e.push_back(std::abs(row[5] - 0.1));
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  auto r2 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --out " + q(dir / "o2.csv"), dir);
+  auto r4 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --order 4 --out " + q(dir / "o4.csv"), dir);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  ASSERT_EQ(r4.code, 0) << r4.err;
+  EXPECT_NE(r2.out.find("\"fit_order\":2"), std::string::npos) << r2.out;
+  EXPECT_NE(r4.out.find("\"fit_order\":4"), std::string::npos) << r4.out;
+  EXPECT_NE(r2.out.find("\"lower_order_fits\":0"), std::string::npos) << r2.out;
+  EXPECT_LT(medianError("o4.csv"), 0.01 * medianError("o2.csv"));  // H, 1/mm
+  auto r1 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --order 4 --rings 1 --out " + q(dir / "o1.csv"),
+                   dir);
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  EXPECT_EQ(r1.out.find("\"lower_order_fits\":0"), std::string::npos) << r1.out;
+}
+
 TEST(FeatureCli, PlyOutputCarriesVertexProperties) {
   const auto dir = scratchDir("feature_cli_ply");
   const test::TestSurface s = test::torusSurface(10, 3, 60, 20);
@@ -158,6 +185,9 @@ TEST(FeatureCli, BadInputsGiveOneClearLineAndExitOne) {
       {"curvature --mesh " + ok + " --out " + out + " --flatness 0", "--flatness must be > 0"},
       {"curvature --mesh " + ok + " --out " + out + " --normals mean", "--normals must be angle or area (got 'mean')"},
       {"curvature --mesh " + ok + " --out " + out + " --refine yes", "--refine must be graph, refit or none (got 'yes')"},
+      {"curvature --mesh " + ok + " --out " + out + " --order 5", "--order must be 2, 3 or 4 (got '5')"},
+      {"curvature --mesh " + ok + " --out " + out + " --order 1", "--order must be 2, 3 or 4 (got '1')"},
+      {"curvature --mesh " + ok + " --out " + out + " --order 4.0", "--order must be 2, 3 or 4 (got '4.0')"},
       {"curvature --mesh " + ok + " --out " + out + " --ring 2", "unknown option --ring"},
       {"curvature --mesh " + ok + " --out " + q(dir / "no/such/dir/out.csv"), "out.csv: cannot write"},
   };

@@ -4,6 +4,8 @@
 // and saddle, at several resolutions, with and without noise; robustness at
 // low valence, boundaries and degenerate triangles; shape metrics and angle
 // deficit (shape_metrics.cpp, angle_deficit.cpp).  Thesis Chapter III-B/C.
+#include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/Simple_cartesian.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,14 +24,20 @@ namespace {
 using namespace bf;
 using namespace bf::test;
 
-ErrorStats measure(const TestSurface& s, int rings, NormalRefinement refine = NormalRefinement::kGraph) {
+ErrorStats measure(const TestSurface& s, int rings, NormalRefinement refine = NormalRefinement::kGraph,
+                   int order = 2) {
   const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
   CurvatureOptions o;
   o.neighbourhood.rings = rings;
   o.normalRefinement = refine;
+  o.fitOrder = order;
   auto pc = principalCurvatures(s.mesh, adj, o);
   EXPECT_TRUE(pc) << pc.message();
   return curvatureErrors(s, adj, *pc, rings + 1);
+}
+
+ErrorStats measureOrder(const TestSurface& s, int rings, int order) {
+  return measure(s, rings, NormalRefinement::kGraph, order);
 }
 
 // The table in the report: errors in percent of the local curvature scale,
@@ -52,20 +60,22 @@ TEST(FeatureCurvature, AccuracyTable) {
   cases.push_back({"saddle a=10", heightFieldSurface([](double x, double y) { return (x * x - y * y) / 20; }, -5, 5, -5, 5, 60, 60)});
   for (auto& c : cases) {
     const double h = meanEdgeLength(c.s.mesh);
-    for (int rings : {1, 2, 3}) {
-      char label[96];
-      std::snprintf(label, sizeof label, "%s %zu r%d", c.name.c_str(), c.s.mesh.vertices.size(), rings);
-      printErrorRow(label, measure(c.s, rings));
-    }
+    for (int rings : {1, 2, 3})
+      for (int order : {2, 3, 4}) {
+        char label[96];
+        std::snprintf(label, sizeof label, "%s %zu r%d o%d", c.name.c_str(), c.s.mesh.vertices.size(), rings, order);
+        printErrorRow(label, measureOrder(c.s, rings, order));
+      }
     for (double noise : {0.01, 0.05}) {
       TestSurface noisy = c.s;
       addNormalNoise(noisy, noise * h, 7);
-      for (int rings : {2, 3}) {
-        char label[96];
-        std::snprintf(label, sizeof label, "%s %zu r%d noise %.0f%%h", c.name.c_str(), c.s.mesh.vertices.size(), rings,
-                      100 * noise);
-        printErrorRow(label, measure(noisy, rings));
-      }
+      for (int rings : {2, 3})
+        for (int order : {2, 3, 4}) {
+          char label[96];
+          std::snprintf(label, sizeof label, "%s %zu r%d o%d noise %.0f%%h", c.name.c_str(), c.s.mesh.vertices.size(),
+                        rings, order, 100 * noise);
+          printErrorRow(label, measureOrder(noisy, rings, order));
+        }
     }
   }
   // Hamann's fit without the normal refinement, for the record.
@@ -119,6 +129,157 @@ TEST(FeatureCurvature, EveryAnalyticSurfaceWithinTolerance) {
     EXPECT_LE(e.k1p95, c.k) << c.name;
     EXPECT_LE(e.k2p95, c.k) << c.name;
     EXPECT_LE(e.dirP95, 5.0) << c.name;
+  }
+}
+
+// fitOrder 4 absorbs the quartic term a paraboloid cannot (tools/bench/curvature.py
+// has it beat CGAL's degree-4 jet); bounds are about 3x the measured p95 (in the
+// comments, fractions of the curvature scale) and far below order 2's.
+TEST(FeatureCurvature, OrderFourIsFarMoreAccurateOnSmoothSurfaces) {
+  struct Case {
+    const char* name;
+    TestSurface s;
+    double h, k, dir;  // p95 bounds of order 4: H, k1 and k2 (fractions), direction (degrees)
+  };
+  std::vector<Case> cases;
+  // Measured p95 (H, k1, k2, dir): sphere 5.0e-6, 3.7e-6, 7.3e-6; torus 5.9e-5, 1.3e-4, 7.3e-5, 0.0054 deg;
+  // ellipsoid 8.2e-5, 1.8e-4, 8.7e-5, 0.014 deg; cylinder 1.9e-5, 5.1e-5, 1.9e-5, 0.00068 deg;
+  // saddle 3.8e-7, 8.6e-7, 8.9e-7, 1.6e-5 deg.  Order 2: 2.6e-3 .. 9.8e-3 (H).
+  cases.push_back({"sphere", sphereSurface(10, 41), 1.5e-5, 2.5e-5, 0});
+  cases.push_back({"torus", torusSurface(10, 3, 240, 72), 2e-4, 4e-4, 0.02});
+  cases.push_back({"ellipsoid", ellipsoidSurface(10, 7, 5, 41), 2.5e-4, 5e-4, 0.05});
+  cases.push_back({"cylinder", cylinderSurface(5, 20, 80, 50), 6e-5, 1.5e-4, 0.002});
+  cases.push_back({"saddle", heightFieldSurface([](double x, double y) { return (x * x - y * y) / 20; }, -5, 5, -5, 5, 60, 60),
+                   1.5e-6, 3e-6, 5e-5});
+  for (auto& c : cases) {
+    const ErrorStats o2 = measureOrder(c.s, 2, 2), o3 = measureOrder(c.s, 2, 3), o4 = measureOrder(c.s, 2, 4);
+    EXPECT_LE(o4.hp95, c.h) << c.name;
+    EXPECT_LE(o4.k1p95, c.k) << c.name;
+    EXPECT_LE(o4.k2p95, c.k) << c.name;
+    if (c.dir > 0) EXPECT_LE(o4.dirP95, c.dir) << c.name;
+    EXPECT_LT(o4.hp95, 0.1 * o2.hp95) << c.name;
+    EXPECT_LT(o4.k1p95, 0.1 * o2.k1p95) << c.name;
+    EXPECT_LT(o3.k2p95, o2.k2p95) << c.name;
+  }
+}
+
+// Independent peer: CGAL's Monge_via_jet_fitting of degree 4 (Cazals & Pouget
+// 2005) on exactly the points ours fits (the vertex and its 2-ring grown to 14
+// neighbours, the bench's protocol).  Ours must be the more accurate (measured
+// H p95: sphere 4.8e-6 vs 8.7e-6, torus 5.8e-5 vs 2.4e-4).
+TEST(FeatureCurvature, OrderFourBeatsTheCgalJetOfDegreeFour) {
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+  for (const TestSurface& s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+    const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+    CurvatureOptions o;
+    o.fitOrder = 4;
+    o.neighbourhood.minNeighbours = kMinNeighboursOrder4;
+    auto ours = principalCurvatures(s.mesh, adj, o);
+    ASSERT_TRUE(ours);
+    PrincipalCurvatures jet = *ours;
+    NeighbourhoodCollector collector(s.mesh, adj, o.neighbourhood);
+    std::vector<int> nb;
+    std::vector<Kernel::Point_3> pts;
+    for (int v = 0; v < static_cast<int>(s.mesh.vertices.size()); ++v) {
+      collector.collect(v, nb);
+      pts.clear();
+      nb.insert(nb.begin(), v);  // CGAL evaluates the jet above the first point
+      for (int w : nb) pts.emplace_back(s.mesh.vertices[w].x(), s.mesh.vertices[w].y(), s.mesh.vertices[w].z());
+      ASSERT_GE(pts.size(), 15u);
+      Fitting fit;
+      const Fitting::Monge_form m = fit(pts.begin(), pts.end(), 4, 2);
+      // CGAL's curvatures are positive bending towards its (unoriented) normal; ours away from the outward one.
+      const Kernel::Vector_3 n = m.normal_direction();
+      const bool along = n.x() * ours->normal[3 * v] + n.y() * ours->normal[3 * v + 1] + n.z() * ours->normal[3 * v + 2] > 0;
+      double a = along ? -m.principal_curvatures(0) : m.principal_curvatures(0);
+      double b = along ? -m.principal_curvatures(1) : m.principal_curvatures(1);
+      Kernel::Vector_3 da = m.maximal_principal_direction(), db = m.minimal_principal_direction();
+      if (a < b) std::swap(a, b), std::swap(da, db);
+      jet.k1[v] = a, jet.k2[v] = b;
+      jet.direction1[3 * v] = da.x(), jet.direction1[3 * v + 1] = da.y(), jet.direction1[3 * v + 2] = da.z();
+    }
+    const ErrorStats e = curvatureErrors(s, adj, *ours, 0), c = curvatureErrors(s, adj, jet, 0);
+    std::printf("order 4 vs CGAL jet 4, %zu vertices: H p95 %.2e vs %.2e, k1 %.2e vs %.2e, k2 %.2e vs %.2e\n",
+                s.mesh.vertices.size(), e.hp95, c.hp95, e.k1p95, c.k1p95, e.k2p95, c.k2p95);
+    EXPECT_LT(e.hp95, c.hp95);
+    EXPECT_LT(e.k1p95, c.k1p95);
+    EXPECT_LT(e.k2p95, c.k2p95);
+    EXPECT_LT(e.hp50, c.hp50);
+  }
+}
+
+// Convergence: the paraboloid's bias on an irregular 2-ring is O(h^2); order
+// 4's error falls as h^4 (measured H p95 at 2.4K / 10K / 40K vertices:
+// 8.7e-5, 5.0e-6, 3.1e-7, a factor 16 per halving of h).
+TEST(FeatureCurvature, OrderFourConvergesAsTheFourthPowerOfTheEdgeLength) {
+  const ErrorStats coarse = measureOrder(sphereSurface(10, 20), 2, 4), fine = measureOrder(sphereSurface(10, 41), 2, 4);
+  const double ratio = coarse.hp95 / fine.hp95;  // h ratio ~2.05
+  EXPECT_GT(ratio, 10.0);
+  EXPECT_LT(ratio, 30.0);
+}
+
+// With noise the higher terms fit the noise: order 2 is the better choice
+// (measured on the 10K sphere, noise 1 % of the edge length, 2 rings: H p50
+// 11 % for order 2, 52 % for order 4).
+TEST(FeatureCurvature, OrderTwoIsMoreAccurateWithNoise) {
+  for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+    addNormalNoise(s, 0.01 * meanEdgeLength(s.mesh), 7);
+    const ErrorStats o2 = measureOrder(s, 2, 2), o4 = measureOrder(s, 2, 4);
+    EXPECT_GT(o4.hp50, 2.0 * o2.hp50);
+    EXPECT_GT(o4.k1p95, 2.0 * o2.k1p95);
+  }
+}
+
+// Too few neighbours for the order: the next lower order, flagged.  A 1-ring
+// (valence 4..9) never has the 14 neighbours of order 4, and has 9 for order
+// 3 only at valence 9; the result is then exactly order 2's (order 3's).
+TEST(FeatureCurvature, HigherOrdersFallBackWhereNeighboursAreTooFew) {
+  const TestSurface s = sphereSurface(10, 20);
+  const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+  CurvatureOptions o;
+  o.neighbourhood.rings = 1;
+  auto o2 = principalCurvatures(s.mesh, adj, o);
+  o.fitOrder = 3;
+  auto o3 = principalCurvatures(s.mesh, adj, o);
+  o.fitOrder = 4;
+  auto o4 = principalCurvatures(s.mesh, adj, o);
+  ASSERT_TRUE(o2 && o3 && o4);
+  int order2 = 0, order3 = 0;
+  for (size_t v = 0; v < s.mesh.vertices.size(); ++v) {
+    const int n = o2->neighbourCount[v];  // the 1-ring, or 2 rings at valence 4 (< minNeighbours 5)
+    EXPECT_FALSE(o2->flags[v] & kCurvatureLowerOrder);
+    EXPECT_TRUE(std::isfinite(o4->k1[v]) && std::isfinite(o4->k2[v]) && std::isfinite(o3->k1[v])) << v;
+    if (n >= kMinNeighboursOrder4) continue;
+    EXPECT_TRUE(o4->flags[v] & kCurvatureLowerOrder) << v;
+    const bool fitted3 = !(o3->flags[v] & kCurvatureLowerOrder);
+    if (n < kMinNeighboursOrder3) EXPECT_FALSE(fitted3) << v;
+    order2 += !fitted3;
+    order3 += fitted3;
+    EXPECT_EQ(o4->k1[v], fitted3 ? o3->k1[v] : o2->k1[v]) << v;
+    EXPECT_EQ(o4->k2[v], fitted3 ? o3->k2[v] : o2->k2[v]) << v;
+    if (!fitted3) EXPECT_EQ(o3->k1[v], o2->k1[v]) << v;
+  }
+  EXPECT_GT(order2, static_cast<int>(s.mesh.vertices.size()) / 2);
+  EXPECT_GT(order3, 0);
+  // Grown to the order's minimum instead (the bench's protocol), nothing falls back here.
+  o.neighbourhood.minNeighbours = kMinNeighboursOrder4;
+  auto grown = principalCurvatures(s.mesh, adj, o);
+  ASSERT_TRUE(grown);
+  int lower = 0;
+  for (std::uint8_t f : grown->flags) lower += (f & kCurvatureLowerOrder) != 0;
+  EXPECT_LT(lower, static_cast<int>(s.mesh.vertices.size()) / 50);
+  const ErrorStats e = curvatureErrors(s, adj, *grown, 0);
+  EXPECT_LT(e.hp95, 0.05 * curvatureErrors(s, adj, *o2, 0).hp95);
+}
+
+// The three normal refinements work at every order (kRefit, kNone as for order 2).
+TEST(FeatureCurvature, HigherOrdersWithEveryRefinement) {
+  const TestSurface s = ellipsoidSurface(10, 7, 5, 30);
+  for (auto refine : {NormalRefinement::kGraph, NormalRefinement::kRefit, NormalRefinement::kNone}) {
+    const ErrorStats o2 = measure(s, 2, refine, 2), o4 = measure(s, 2, refine, 4);
+    std::printf("refinement %d: k1 p95 order 2 %.2e, order 4 %.2e\n", static_cast<int>(refine), o2.k1p95, o4.k1p95);
+    if (refine != NormalRefinement::kNone) EXPECT_LT(o4.k1p95, 0.1 * o2.k1p95);
   }
 }
 
@@ -209,24 +370,27 @@ TEST(FeatureCurvature, DegenerateInputsNeverGiveNaN) {
   ASSERT_TRUE(validateTriangleMesh(m));
   const MeshAdjacency adj = buildMeshAdjacency(m);
   for (auto refine : {NormalRefinement::kNone, NormalRefinement::kGraph, NormalRefinement::kRefit})
-    for (int rings = 1; rings <= 4; ++rings) {
-      CurvatureOptions o;
-      o.neighbourhood.rings = rings;
-      o.normalRefinement = refine;
-      auto pc = principalCurvatures(m, adj, o);
-      ASSERT_TRUE(pc) << pc.message();
-      for (size_t v = 0; v < m.vertices.size(); ++v) {
-        EXPECT_TRUE(std::isfinite(pc->k1[v]) && std::isfinite(pc->k2[v])) << v;
-        EXPECT_GE(pc->k1[v], pc->k2[v]);
-        for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(pc->direction1[3 * v + k])) << v;
-        const Eigen::Vector3d d1(pc->direction1[3 * v], pc->direction1[3 * v + 1], pc->direction1[3 * v + 2]);
-        EXPECT_NEAR(d1.norm(), 1.0, 1e-9) << v;
+    for (int rings = 1; rings <= 4; ++rings)
+      for (int order = 2; order <= 4; ++order) {
+        CurvatureOptions o;
+        o.neighbourhood.rings = rings;
+        o.normalRefinement = refine;
+        o.fitOrder = order;
+        auto pc = principalCurvatures(m, adj, o);
+        ASSERT_TRUE(pc) << pc.message();
+        for (size_t v = 0; v < m.vertices.size(); ++v) {
+          EXPECT_TRUE(std::isfinite(pc->k1[v]) && std::isfinite(pc->k2[v])) << v;
+          EXPECT_GE(pc->k1[v], pc->k2[v]);
+          for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(pc->direction1[3 * v + k])) << v;
+          const Eigen::Vector3d d1(pc->direction1[3 * v], pc->direction1[3 * v + 1], pc->direction1[3 * v + 2]);
+          EXPECT_NEAR(d1.norm(), 1.0, 1e-9) << v;
+        }
+        EXPECT_TRUE(pc->flags[7] & kCurvatureNoFit);
+        EXPECT_EQ(pc->k1[7], 0.0);
+        EXPECT_TRUE(pc->flags[4] & kCurvatureNormalFallback);
+        EXPECT_TRUE(pc->flags[0] & kCurvatureGrownNeighbourhood);  // 3 neighbours < 5
+        if (order > 2) EXPECT_TRUE(pc->flags[0] & kCurvatureLowerOrder);  // 3 neighbours, at any rings
       }
-      EXPECT_TRUE(pc->flags[7] & kCurvatureNoFit);
-      EXPECT_EQ(pc->k1[7], 0.0);
-      EXPECT_TRUE(pc->flags[4] & kCurvatureNormalFallback);
-      EXPECT_TRUE(pc->flags[0] & kCurvatureGrownNeighbourhood);  // 3 neighbours < 5
-    }
   auto features = surfaceFeatures(m);
   ASSERT_TRUE(features) << features.message();
   for (double e : features->extremality.eMax) EXPECT_TRUE(std::isfinite(e));
@@ -245,6 +409,14 @@ TEST(FeatureCurvature, BadOptionsAndMeshesAreErrors) {
   r = principalCurvatures(s.mesh, adj, o);
   ASSERT_FALSE(r);
   EXPECT_NE(r.message().find("radius"), std::string::npos);
+  o.neighbourhood.radius = 0;
+  for (int order : {1, 5}) {
+    o.fitOrder = order;
+    r = principalCurvatures(s.mesh, adj, o);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.message().find("fitOrder must be 2, 3 or 4 (got " + std::to_string(order) + ")"), std::string::npos)
+        << r.message();
+  }
   TriangleMesh bad = s.mesh;
   bad.triangles[3][1] = 100000;
   auto f = surfaceFeatures(bad);

@@ -3,6 +3,9 @@
 
 Rows (error against analytic truth on irregular meshes, and time):
   * ours: bf::principalCurvatures (Hamann's osculating paraboloid, normal refinement), tools/bench/curvature_bench;
+    order 2 is the default fit, orders 3 and 4 add the cubic (and quartic) terms (CurvatureOptions::fitOrder) and
+    are run with the neighbourhood grown to the fit's minimum (9 / 14 neighbours, the vertex not counted), as CGAL's
+    below: the same points as CGAL degree 4 (15 with the vertex) at every vertex;
   * CGAL: Monge_via_jet_fitting, degree 2 and 4 (Monge degree 2), same k-ring neighbourhood grown to the
     fit's minimum (6 / 15 points), tools/bench/cgal_jet_curvature.cpp built here against Debian's libcgal-dev;
   * VTK: vtkCurvatures (mean and Gaussian only, 1-ring by construction), timed in this interpreter;
@@ -11,11 +14,16 @@ Ours and CGAL are timed in-process without file I/O and with the adjacency built
 A second table gives ours alone in M vertices/s, one thread, median of max(5, RUNS) runs, at 1 and 2 rings (the
 goal: >= 1 M vertices/s on one core at 1 ring on the ~100K-270K vertex meshes), by wall time and by the thread's
 CPU time (the time it had a core; on a loaded machine the wall time also counts the wait for one).
-Meshes: jittered, Delaunay-flipped sphere (R 10 mm) and torus (10/3 mm) from tests/native/feature_meshes.h, and,
+Meshes: jittered, Delaunay-flipped sphere (R 10 mm) and torus (10/3 mm) from tests/native/feature_meshes.h, the
+10K sphere and 17K torus again with Gaussian noise along the normal of 1 % and 5 % of the mean edge length ("noise
+1%h": the truth is that of the noise-free point; higher orders fit the noise too), and,
 if mricron-data is installed, a brain surface (flying edges on Colin27 ch2better at 2x downsampling): no truth
 there, so its rows show time and the correlation of H with ours.  Times are medians of RUNS; the machine is
 shared: compare ratios.  Errors: |dk| / max(|k1*|, |k2*|) in percent (H, K likewise, K over the scale squared),
-p50 / p95; direction error of t1 in degrees where the truth is not umbilic.  Signs: all peers are brought to
+p50 / p95, in scientific notation so that close results stay apart; direction error of t1 in degrees where the
+truth is not umbilic.  A third table names, per mesh and neighbourhood, the most accurate row by each p95 (VTK and
+Workbench are 1-ring methods and compete at 1 ring), with the runner-up and how many times ours is faster than CGAL
+at the same degree.  Signs: all peers are brought to
 ours (outward normal, convex positive) by their documented or measured convention (VTK and Workbench give +1/R on
 an outward sphere already; CGAL's jet normal is oriented and its sign flipped in the peer program).
 
@@ -273,7 +281,30 @@ def write_obj(path, v, f):
 
 
 def fmt(pair):
-    return "      -      " if pair is None else f"{pair[0]:5.2f} / {pair[1]:5.2f}"
+    return "        -        " if pair is None else f"{pair[0]:.2e} / {pair[1]:.2e}"
+
+
+# Neighbours the fits of order 3 and 4 need (shared/features/principal_curvatures.h kMinNeighboursOrder3/4); the
+# bench grows neighbourhoods to them for ours as cgal_jet_curvature.cpp does for CGAL.
+MIN_NEIGHBOURS = {2: 5, 3: 9, 4: 14}
+
+
+def winners(name, rows):
+    """Markdown rows: per neighbourhood, the most accurate method by each p95 criterion, and the runner-up."""
+    out = []
+    for rings in sorted({r[1] for r in rows}):
+        group = [r for r in rows if r[1] == rings]
+        cells = []
+        for key, label in (("H", "H"), ("K", "K"), ("k1", "k1"), ("k2", "k2"), ("dir", "dir")):
+            scored = sorted((r[4][key][1], r[0]) for r in group if r[4].get(key) is not None)
+            if not scored:
+                cells.append("-")
+            elif len(scored) == 1:
+                cells.append(f"{scored[0][1]} {scored[0][0]:.2e}")
+            else:
+                cells.append(f"**{scored[0][1]}** {scored[0][0]:.2e} (next: {scored[1][1]} {scored[1][0]:.2e})")
+        out.append(f"| {name} | {rings} | " + " | ".join(cells) + " |")
+    return out
 
 
 def main():
@@ -288,10 +319,13 @@ def main():
     tmp = tempfile.mkdtemp(prefix="bf_curvature_bench_")
     ours, cgal = build(os.path.join(args.build_dir, "bench"), args.build_dir)
     meshes = []
-    for kind, n in () if args.no_synthetic else (("sphere", 41), ("torus", 72), ("sphere", 130)):
-        obj, truth = os.path.join(tmp, f"{kind}{n}.obj"), os.path.join(tmp, f"{kind}{n}.truth")
-        subprocess.run([ours, "generate", kind, str(n), obj, truth], check=True, capture_output=True)
-        meshes.append((f"{kind} {len(np.fromfile(truth)) // 5}", obj, np.fromfile(truth).reshape(-1, 5)))
+    synthetic = (("sphere", 41, 0), ("torus", 72, 0), ("sphere", 130, 0), ("sphere", 41, 0.01), ("sphere", 41, 0.05),
+                 ("torus", 72, 0.01), ("torus", 72, 0.05))
+    for kind, n, noise in () if args.no_synthetic else synthetic:
+        obj, truth = os.path.join(tmp, f"{kind}{n}_{noise}.obj"), os.path.join(tmp, f"{kind}{n}_{noise}.truth")
+        subprocess.run([ours, "generate", kind, str(n), obj, truth, str(noise)], check=True, capture_output=True)
+        label = f"{kind} {len(np.fromfile(truth)) // 5}" + (f" noise {100 * noise:g}%h" if noise else "")
+        meshes.append((label, obj, np.fromfile(truth).reshape(-1, 5)))
     if not args.no_brain:
         obj = os.path.join(tmp, "brain.obj")
         if brain_mesh(obj):
@@ -302,7 +336,7 @@ def main():
         write_obj(obj, v, f)
         meshes.append((f"{os.path.splitext(os.path.basename(path))[0]} {len(v)}", obj, None))
 
-    throughput = []
+    throughput, summary = [], []
     print("| mesh | method | rings | k1 p50/p95 % | k2 p50/p95 % | H p50/p95 % | K p50/p95 % | dir p50/p95 deg | time s | vertices/s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, obj, truth in meshes:
@@ -310,14 +344,20 @@ def main():
         ours_h, ours_k = {}, {}
         rows = []
         for rings in (1, 2):
-            out = os.path.join(tmp, "ours.bin")
-            r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(max(5, args.runs)), out], check=True,
-                                          capture_output=True, text=True).stdout)
-            est = np.fromfile(out).reshape(-1, 5)
-            throughput.append((name, n, rings, r))
-            ours_h[rings] = 0.5 * (est[:, 0] + est[:, 1])
-            ours_k[rings] = est[:, 0] * est[:, 1]
-            rows.append(("ours (Hamann + refinement)", rings, est, r["median_s"]))
+            for order in (2, 3, 4):
+                out = os.path.join(tmp, "ours.bin")
+                r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(max(5, args.runs) if order == 2 else
+                                               max(1, args.runs // 2)), out, str(order), str(MIN_NEIGHBOURS[order])],
+                                              check=True, capture_output=True, text=True).stdout)
+                est = np.fromfile(out).reshape(-1, 5)
+                if order == 2:
+                    throughput.append((name, n, rings, r))
+                    ours_h[rings] = 0.5 * (est[:, 0] + est[:, 1])
+                    ours_k[rings] = est[:, 0] * est[:, 1]
+                    rows.append(("ours order 2 (Hamann + refinement)", rings, est, r["median_s"]))
+                else:
+                    fell = f", {r['lower_order']} fell back" if r["lower_order"] else ""
+                    rows.append((f"ours order {order}{fell}", rings, est, r["median_s"]))
             for degree in (2, 4):
                 out = os.path.join(tmp, "cgal.bin")
                 r = json.loads(subprocess.run([cgal, obj, str(rings), str(degree), str(max(1, args.runs // 2)), out],
@@ -328,10 +368,13 @@ def main():
         wb, wtime = wb_curvatures(obj, max(1, args.runs // 2), tmp)
         if wb is not None:
             rows.append(("wb_command (process, GIFTI I/O)", 1, hk_to_est(wb["mean"], wb["gauss"]), wtime))
+        scored = []
         for method, rings, est, seconds in rows:
             if truth is not None:
                 e = errors(est, truth)
                 cols = [fmt(e["k1"]), fmt(e["k2"]), fmt(e["H"]), fmt(e["K"]), fmt(e["dir"])]
+                scored.append((method.replace(" (process, GIFTI I/O)", "").split(",")[0].replace(" (Hamann + refinement)", ""),
+                               rings, est, seconds, e))
             else:
                 h, k = 0.5 * (est[:, 0] + est[:, 1]), est[:, 0] * est[:, 1]
                 ok = np.isfinite(h) & np.isfinite(ours_h[rings])
@@ -347,7 +390,23 @@ def main():
                     cols = ["-", "-", f"r(H, ours) = {corr:.3f}, rank {sh:.3f}",
                             f"r(K, ours) = {rk:.3f}, rank {sk:.3f}", "-"]
             print(f"| {name} | {method} | {rings} | " + " | ".join(cols) + f" | {seconds:.4f} | {n / seconds:,.0f} |")
+        if scored:
+            times = {(r[0], r[1]): r[3] for r in scored}
+            lines = winners(name, scored)
+            for i, rings in enumerate(sorted({r[1] for r in scored})):
+                speed = [f"{times[(f'CGAL jet degree {d}', rings)] / times[(f'ours order {d}', rings)]:.0f}x at degree {d}"
+                         for d in (2, 4) if (f"ours order {d}", rings) in times and (f"CGAL jet degree {d}", rings) in times]
+                summary.append(lines[i] + " " + ", ".join(speed) + " |")
         sys.stdout.flush()
+    if summary:
+        print()
+        print("Most accurate at each neighbourhood, by p95 error (bold; in brackets the runner-up), and ours' speed-up")
+        print("over CGAL at the same degree and rings:")
+        print()
+        print("| mesh | rings | H p95 % | K p95 % | k1 p95 % | k2 p95 % | dir p95 deg | ours vs CGAL time |")
+        print("|---|---|---|---|---|---|---|---|")
+        for line in summary:
+            print(line)
     print()
     print(f"ours, bf::principalCurvatures on one thread (median of {max(5, args.runs)} runs; goal >= 1 M vertices/s at 1 ring):")
     print()

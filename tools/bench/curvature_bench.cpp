@@ -1,9 +1,14 @@
 // Benchmark driver for tools/bench/curvature.py (not part of the product build):
-//   curvature_bench generate sphere|torus|ellipsoid N OUT.obj TRUTH.bin
+//   curvature_bench generate sphere|torus|ellipsoid N OUT.obj TRUTH.bin [NOISE]
 //       an irregular analytic mesh (tests/native/feature_meshes.h) and its
 //       analytic k1, k2, d1 per vertex (float64: k1 k2 d1x d1y d1z per vertex);
-//   curvature_bench run MESH.obj RINGS RUNS OUT.bin
-//       bf::principalCurvatures RUNS times on this thread (adjacency built
+//       NOISE > 0 moves every vertex along the analytic normal by Gaussian
+//       noise of NOISE x the mean edge length (the truth stays that of the
+//       noise-free point);
+//   curvature_bench run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS]]
+//       bf::principalCurvatures with fitOrder ORDER (default 2) and
+//       neighbourhoods grown to MIN_NEIGHBOURS (default 5), RUNS times on this
+//       thread, the vertices that fell back to a lower order counted (adjacency built
 //       once, outside the timing, as for the CGAL peer); prints the median and
 //       minimum wall seconds, the median CPU seconds of this thread (the time
 //       it had a core: on a shared machine the wall time also counts waiting
@@ -34,7 +39,7 @@ static void writeDoubles(const std::string& path, const std::vector<double>& v) 
 }
 
 int main(int argc, char** argv) {
-  if (argc == 6 && std::string(argv[1]) == "generate") {
+  if ((argc == 6 || argc == 7) && std::string(argv[1]) == "generate") {
     const std::string kind = argv[2];
     const int n = std::stoi(argv[3]);
     test::TestSurface s = kind == "sphere"      ? test::sphereSurface(10, n)
@@ -42,6 +47,7 @@ int main(int argc, char** argv) {
                           : kind == "ellipsoid" ? test::ellipsoidSurface(10, 7, 5, n)
                                                 : test::TestSurface();
     if (s.mesh.vertices.empty()) return 2;
+    if (argc == 7 && std::stod(argv[6]) > 0) test::addNormalNoise(s, std::stod(argv[6]) * test::meanEdgeLength(s.mesh), 7);
     if (!io::writeObjMesh(argv[4], s.mesh)) return 1;
     std::vector<double> t;
     for (size_t v = 0; v < s.mesh.vertices.size(); ++v) {
@@ -52,7 +58,7 @@ int main(int argc, char** argv) {
     std::printf("{\"vertices\": %zu}\n", s.mesh.vertices.size());
     return 0;
   }
-  if (argc == 6 && std::string(argv[1]) == "run") {
+  if (argc >= 6 && argc <= 8 && std::string(argv[1]) == "run") {
     auto mesh = io::readObj(argv[2]);
     if (!mesh) {
       std::fprintf(stderr, "%s\n", mesh.message().c_str());
@@ -61,6 +67,8 @@ int main(int argc, char** argv) {
     const MeshAdjacency adj = buildMeshAdjacency(*mesh);
     CurvatureOptions o;
     o.neighbourhood.rings = std::stoi(argv[3]);
+    o.fitOrder = argc >= 7 ? std::stoi(argv[6]) : 2;
+    if (argc == 8) o.neighbourhood.minNeighbours = std::stoi(argv[7]);
     const int runs = std::max(1, std::stoi(argv[4]));
     std::vector<double> seconds, cpu;
     PrincipalCurvatures pc;
@@ -68,6 +76,10 @@ int main(int argc, char** argv) {
       const double c0 = threadCpuSeconds();
       const auto t0 = std::chrono::steady_clock::now();
       auto res = principalCurvatures(*mesh, adj, o);
+      if (!res) {
+        std::fprintf(stderr, "%s\n", res.message().c_str());
+        return 1;
+      }
       seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       cpu.push_back(threadCpuSeconds() - c0);
       pc = std::move(*res);
@@ -78,14 +90,17 @@ int main(int argc, char** argv) {
     for (size_t v = 0; v < mesh->vertices.size(); ++v)
       out.insert(out.end(), {pc.k1[v], pc.k2[v], pc.direction1[3 * v], pc.direction1[3 * v + 1], pc.direction1[3 * v + 2]});
     writeDoubles(argv[5], out);
+    int lowerOrder = 0, noFit = 0;
+    for (std::uint8_t f : pc.flags) lowerOrder += (f & kCurvatureLowerOrder) != 0, noFit += (f & kCurvatureNoFit) != 0;
     const double median = seconds[seconds.size() / 2], cpuMedian = cpu[cpu.size() / 2];
     const double nv = static_cast<double>(mesh->vertices.size());
     std::printf(
         "{\"median_s\": %.6f, \"min_s\": %.6f, \"cpu_median_s\": %.6f, \"runs\": %d, \"vertices\": %zu, "
-        "\"mvps\": %.3f, \"cpu_mvps\": %.3f}\n",
-        median, seconds.front(), cpuMedian, runs, mesh->vertices.size(), nv / median / 1e6, nv / cpuMedian / 1e6);
+        "\"mvps\": %.3f, \"cpu_mvps\": %.3f, \"order\": %d, \"lower_order\": %d, \"no_fit\": %d}\n",
+        median, seconds.front(), cpuMedian, runs, mesh->vertices.size(), nv / median / 1e6, nv / cpuMedian / 1e6,
+        o.fitOrder, lowerOrder, noFit);
     return 0;
   }
-  std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin | run MESH.obj RINGS RUNS OUT.bin\n");
+  std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin [NOISE] | run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS]]\n");
   return 2;
 }
