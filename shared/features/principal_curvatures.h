@@ -32,9 +32,15 @@
 // weighted by the inverse square of the truncation residual (see the .cpp).
 // A vertex with fewer neighbours than the order needs (kMinNeighboursOrder3 /
 // 4), or whose higher-order fit is rank deficient or steeper than 45 degrees,
-// falls back to the next lower order and is flagged kCurvatureLowerOrder.  The higher terms also fit noise: with noise of a few
-// percent of the edge length order 2 is the more accurate (measured in
-// tools/bench/curvature.py and the tests).
+// falls back to the next lower order and is flagged kCurvatureLowerOrder.
+// The higher terms also fit noise: with noise of a few percent of the edge
+// length order 2 is the more accurate (measured in tools/bench/curvature.py
+// and the tests).  Passing through p has a price with noise too: p's own
+// noise goes straight into the fit, and CGAL's degree-2 jet, which fits a
+// constant term, is then about 2x more accurate at 2 rings (noise 1-5 % of
+// the edge length; noise-free, ours is).  A constant term plus p as a data
+// point reproduces the jet's errors there (measured, not adopted: it costs
+// 35 % noise-free).
 //
 // Sign convention: curvatures are measured against the outward normal
 // (counter-clockwise triangles) with k > 0 where the surface bends away from
