@@ -3,14 +3,24 @@
 // characteristics of the surface components and of the tetrahedral complex;
 // divergence-theorem volume; contour containment by vertex identity and
 // exact coordinates.
+//
+// Counting is done on sorted arrays and per-vertex stars (compressed rows),
+// not hash sets: a Colin27 surface has 1.5 M triangles over 5 M tetrahedra,
+// and hashing their edges and faces cost more than reconstructing them.  Each
+// count is the same count (distinct edges, distinct faces, uses per edge), so
+// the results do not depend on how it is made.  The surface, the solid and the
+// containment checks are independent and run side by side (core/parallel.h).
 #include "surfaces/surface_guarantees.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numeric>
-#include <unordered_map>
-#include <unordered_set>
+#include <utility>
+
+#include "core/parallel.h"
 
 namespace bf {
 namespace {
@@ -30,6 +40,11 @@ struct UnionFind {
   void unite(int a, int b) { parent[find(a)] = find(b); }
 };
 
+void sortUnique(std::vector<std::uint64_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
 // Segment distance in section coordinates, for Steiner points on input edges.
 double distanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d d = b - a;
@@ -48,7 +63,8 @@ void checkContainment(const TriangleMesh& mesh, const ContourStack& stack, const
     problem("embedding does not match the surface or the stack");
     return;
   }
-  std::vector<std::unordered_set<std::uint64_t>> contourEdges(n);
+  // Edge sets per section as sorted, duplicate-free key arrays.
+  std::vector<std::vector<std::uint64_t>> contourEdges(n);
   for (int k = 0; k < n; ++k) {
     const Section& s = stack.sections[k];
     if (emb.contourVertices[k].size() != s.contours.size()) {
@@ -86,14 +102,14 @@ void checkContainment(const TriangleMesh& mesh, const ContourStack& stack, const
                                              stack.toWorld(s.offset, s.contours[c][b]));
           if (d > 1e-9) problem(where + ": an inserted point is off its input edge by " + std::to_string(d) + " mm");
         }
-        contourEdges[k].insert(key2(v, ids[(i + 1) % ids.size()]));
+        contourEdges[k].push_back(key2(v, ids[(i + 1) % ids.size()]));
       }
       if (std::count(seen.begin(), seen.end(), 1) != static_cast<long>(seen.size()))
         problem(where + ": an input point is missing from the surface");
     }
   }
   // Surface edges and triangles in section planes.
-  std::vector<std::unordered_set<std::uint64_t>> surfaceEdges(n);
+  std::vector<std::vector<std::uint64_t>> surfaceEdges(n);
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     const int s0 = emb.vertexSection[tri[0]], s1 = emb.vertexSection[tri[1]], s2 = emb.vertexSection[tri[2]];
@@ -105,49 +121,29 @@ void checkContainment(const TriangleMesh& mesh, const ContourStack& stack, const
     for (int e = 0; e < 3; ++e) {
       const int a = tri[e], b = tri[(e + 1) % 3];
       const int sa = emb.vertexSection[a];
-      if (sa >= 0 && sa == emb.vertexSection[b]) surfaceEdges[sa].insert(key2(a, b));
+      if (sa >= 0 && sa == emb.vertexSection[b]) surfaceEdges[sa].push_back(key2(a, b));
     }
   }
   for (int k = 0; k < n; ++k) {
-    for (auto e : surfaceEdges[k])
-      if (!contourEdges[k].count(e)) {
-        problem("section " + std::to_string(k) + ": the surface has an edge in the section plane that is not a contour edge");
-        break;
-      }
-    for (auto e : contourEdges[k])
-      if (!surfaceEdges[k].count(e)) {
-        problem("section " + std::to_string(k) + ": a contour edge is not a surface edge");
-        break;
-      }
+    sortUnique(contourEdges[k]);
+    sortUnique(surfaceEdges[k]);
+    if (!std::includes(contourEdges[k].begin(), contourEdges[k].end(), surfaceEdges[k].begin(), surfaceEdges[k].end()))
+      problem("section " + std::to_string(k) + ": the surface has an edge in the section plane that is not a contour edge");
+    if (!std::includes(surfaceEdges[k].begin(), surfaceEdges[k].end(), contourEdges[k].begin(), contourEdges[k].end()))
+      problem("section " + std::to_string(k) + ": a contour edge is not a surface edge");
   }
   g.containment = g.containmentProblem.empty();
   g.exactInputVertices = g.containment && g.steinerPoints == 0;
 }
 
-}  // namespace
-
-SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const TetrahedralSolid& solid,
-                                         const ContourStack& stack, const ContourEmbedding& emb) {
-  SurfaceGuarantees g;
+// Closed, manifold, oriented; components with their Euler characteristic,
+// genus and signed volume; area.  Returns whether every component's Euler
+// characteristic is even.
+bool checkSurface(const TriangleMesh& mesh, SurfaceGuarantees& g) {
   const int nv = static_cast<int>(mesh.vertices.size());
   const int nt = static_cast<int>(mesh.triangles.size());
-
-  // Edges: undirected use count and directed balance.
-  std::unordered_map<std::uint64_t, std::pair<int, int>> edges;  // key -> (uses, a<b direction minus b>a)
-  edges.reserve(3 * static_cast<size_t>(nt));
-  for (const auto& t : mesh.triangles)
-    for (int e = 0; e < 3; ++e) {
-      const int a = t[e], b = t[(e + 1) % 3];
-      auto& x = edges[key2(a, b)];
-      ++x.first;
-      x.second += a < b ? 1 : -1;
-    }
-  for (const auto& [k, x] : edges) {
-    if (x.first == 1) ++g.boundaryEdges;
-    if (x.first != 2) ++g.nonManifoldEdges;
-    if (x.first == 2 && x.second != 0) ++g.misorientedEdges;
-  }
-  // Vertex links: the triangles around v, as link edges b -> c, must form one cycle.
+  // The star of each vertex v: per corner at v, the link edge b -> c of its
+  // triangle (v, b, c).  v -> b and c -> v are the triangle's two half-edges at v.
   std::vector<int> offset(nv + 1, 0);
   for (const auto& t : mesh.triangles)
     for (int c = 0; c < 3; ++c) ++offset[t[c] + 1];
@@ -158,26 +154,56 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
     for (const auto& t : mesh.triangles)
       for (int c = 0; c < 3; ++c) link[fill[t[c]]++] = {t[(c + 1) % 3], t[(c + 2) % 3]};
   }
-  std::unordered_map<int, int> next;
+  // Edges {a, b}, a < b, are counted at a: each half-edge a -> b is the
+  // out-edge of one corner at a, each b -> a the in-edge of one, so `uses` is
+  // the number of triangles on the edge and `balance` (a -> b minus b -> a)
+  // is 0 when they traverse it in opposite directions.  Per edge, its lower
+  // vertex is kept for the component count below.
+  std::vector<int> edgeLow;
+  edgeLow.reserve(3 * static_cast<size_t>(nt) / 2 + 1);
+  std::vector<std::pair<int, int>> half;  // (other vertex, +1 out / -1 in)
+  std::vector<std::pair<int, int>> star;  // the link edges of one vertex, by start
   for (int v = 0; v < nv; ++v) {
     const int begin = offset[v], end = offset[v + 1];
     if (begin == end) continue;  // unused vertex: not part of the surface
-    next.clear();
+    half.clear();
+    for (int i = begin; i < end; ++i) {
+      if (link[i].first > v) half.emplace_back(link[i].first, 1);
+      if (link[i].second > v) half.emplace_back(link[i].second, -1);
+      if (link[i].first == v) half.emplace_back(v, -1);  // a degenerate triangle's edge v -> v
+    }
+    std::sort(half.begin(), half.end());
+    for (size_t i = 0; i < half.size();) {
+      size_t j = i;
+      int balance = 0;
+      while (j < half.size() && half[j].first == half[i].first) balance += half[j++].second;
+      const size_t uses = j - i;
+      if (uses == 1) ++g.boundaryEdges;
+      if (uses != 2) ++g.nonManifoldEdges;
+      if (uses == 2 && balance != 0) ++g.misorientedEdges;
+      edgeLow.push_back(v);
+      i = j;
+    }
+    // The link edges must form one cycle: no two start at the same vertex,
+    // and following them from the first returns to it after all of them.
+    star.assign(link.begin() + begin, link.begin() + end);
+    std::sort(star.begin(), star.end());
     bool ok = true;
-    for (int i = begin; i < end; ++i)
-      if (!next.emplace(link[i].first, link[i].second).second) ok = false;
+    for (size_t i = 1; i < star.size() && ok; ++i)
+      if (star[i].first == star[i - 1].first) ok = false;
     if (ok) {
-      int steps = 0, cur = link[begin].first;
+      const int first = link[begin].first;
+      int steps = 0, cur = first;
       do {
-        auto it = next.find(cur);
-        if (it == next.end()) {
+        auto it = std::lower_bound(star.begin(), star.end(), std::make_pair(cur, -1));
+        if (it == star.end() || it->first != cur) {
           ok = false;
           break;
         }
         cur = it->second;
         ++steps;
-      } while (cur != link[begin].first && steps <= end - begin);
-      ok = ok && steps == end - begin && cur == link[begin].first;
+      } while (cur != first && steps <= end - begin);
+      ok = ok && steps == end - begin && cur == first;
     }
     if (!ok) {
       ++g.nonManifoldVertices;
@@ -188,7 +214,8 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
   g.manifold = g.nonManifoldEdges == 0 && g.nonManifoldVertices == 0 && nt > 0;
   g.oriented = g.manifold && g.misorientedEdges == 0;
 
-  // Components by shared vertices; Euler characteristic and signed volume each.
+  // Components by shared vertices, numbered by their lowest used vertex;
+  // Euler characteristic and signed volume each.
   UnionFind uf(nv);
   for (const auto& t : mesh.triangles) {
     uf.unite(t[0], t[1]);
@@ -197,19 +224,20 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   for (const auto& p : mesh.vertices) center += p;
   if (nv) center /= nv;
-  std::unordered_map<int, int> compOf;
+  std::vector<int> compOf(nv, -1);  // per union-find root
   std::vector<long> cv, ce, cf;
   auto comp = [&](int v) {
-    auto [it, fresh] = compOf.emplace(uf.find(v), static_cast<int>(cv.size()));
-    if (fresh) {
+    int& c = compOf[uf.find(v)];
+    if (c < 0) {
+      c = static_cast<int>(cv.size());
       cv.push_back(0), ce.push_back(0), cf.push_back(0);
       g.componentVolume.push_back(0);
     }
-    return it->second;
+    return c;
   };
   for (int v = 0; v < nv; ++v)
     if (offset[v + 1] > offset[v]) ++cv[comp(v)];
-  for (const auto& [k, x] : edges) ++ce[comp(static_cast<int>(k >> 32))];
+  for (int low : edgeLow) ++ce[comp(low)];
   for (const auto& t : mesh.triangles) {
     const int c = comp(t[0]);
     ++cf[c];
@@ -229,47 +257,87 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
     g.enclosedVolume += g.componentVolume[c];
   }
   g.outward = g.oriented && g.enclosedVolume > 0;
+  return evenChi;
+}
 
-  // The tetrahedral complex: V - E + F - T.
-  bool positive = true;
+// The tetrahedral complex: volume (every tetrahedron positive) and
+// V - E + F - T.  Distinct edges and faces are counted at their lowest
+// vertex over that vertex's tetrahedra.
+void checkSolid(const TetrahedralSolid& solid, SurfaceGuarantees& g, bool& positive) {
+  positive = true;
+  const int nv = static_cast<int>(solid.vertices.size());
+  for (const auto& t : solid.tetrahedra) {
+    const Eigen::Vector3d a = solid.vertices[t[0]], b = solid.vertices[t[1]], c = solid.vertices[t[2]],
+                          d = solid.vertices[t[3]];
+    const double vol = (b - a).cross(c - a).dot(d - a) / 6.0;
+    // Slivers of a Delaunay triangulation can be positive only in exact
+    // arithmetic: allow rounding-level negatives, relative to the edge size.
+    const double edge = std::max({(b - a).norm(), (c - a).norm(), (d - a).norm(), (c - b).norm(),
+                                  (d - b).norm(), (d - c).norm()});
+    if (!(vol > -1e-12 * edge * edge * edge) || !std::isfinite(vol)) positive = false;
+    g.solidVolume += vol;
+  }
+  std::vector<int> offset(nv + 1, 0);
+  for (const auto& t : solid.tetrahedra)
+    for (int i = 0; i < 4; ++i) ++offset[t[i] + 1];
+  for (int v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+  std::vector<int> star(offset[nv]);
   {
-    std::unordered_set<std::uint64_t> e;
-    std::unordered_set<std::uint64_t> used;
-    struct FaceHash {
-      size_t operator()(const std::array<int, 3>& t) const {
-        return static_cast<size_t>(t[0]) * 73856093u ^ static_cast<size_t>(t[1]) * 19349663u ^
-               static_cast<size_t>(t[2]) * 83492791u;
-      }
-    };
-    std::unordered_set<std::array<int, 3>, FaceHash> f;
-    for (const auto& t : solid.tetrahedra) {
-      const Eigen::Vector3d a = solid.vertices[t[0]], b = solid.vertices[t[1]], c = solid.vertices[t[2]],
-                            d = solid.vertices[t[3]];
-      const double vol = (b - a).cross(c - a).dot(d - a) / 6.0;
-      // Slivers of a Delaunay triangulation can be positive only in exact
-      // arithmetic: allow rounding-level negatives, relative to the edge size.
-      const double edge = std::max({(b - a).norm(), (c - a).norm(), (d - a).norm(), (c - b).norm(),
-                                    (d - b).norm(), (d - c).norm()});
-      if (!(vol > -1e-12 * edge * edge * edge) || !std::isfinite(vol)) positive = false;
-      g.solidVolume += vol;
-      for (int i = 0; i < 4; ++i) {
-        used.insert(static_cast<std::uint64_t>(t[i]));
-        for (int j = i + 1; j < 4; ++j) e.insert(key2(t[i], t[j]));
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (size_t t = 0; t < solid.tetrahedra.size(); ++t)
+      for (int i = 0; i < 4; ++i) star[fill[solid.tetrahedra[t][i]]++] = static_cast<int>(t);
+  }
+  long used = 0, edges = 0, faces = 0;
+  std::vector<int> mark(nv, -1);        // mark[w] == v: edge {v, w} counted
+  std::vector<std::uint64_t> opposite;  // faces {v, a, b}, v <= a <= b, as (a, b)
+  for (int v = 0; v < nv; ++v) {
+    if (offset[v] == offset[v + 1]) continue;
+    ++used;
+    opposite.clear();
+    for (int i = offset[v]; i < offset[v + 1]; ++i) {
+      const auto& t = solid.tetrahedra[star[i]];
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          const int lo = std::min(t[a], t[b]), hi = std::max(t[a], t[b]);
+          if (lo == v && mark[hi] != v) {
+            mark[hi] = v;
+            ++edges;
+          }
+        }
+      for (int skip = 0; skip < 4; ++skip) {
         std::array<int, 3> tri;
         for (int j = 0, m = 0; j < 4; ++j)
-          if (j != i) tri[m++] = t[j];
+          if (j != skip) tri[m++] = t[j];
         std::sort(tri.begin(), tri.end());
-        f.insert(tri);
+        if (tri[0] == v) opposite.push_back(key2(tri[1], tri[2]));
       }
     }
-    g.solidEulerCharacteristic = static_cast<int>(used.size()) - static_cast<int>(e.size()) +
-                                 static_cast<int>(f.size()) - static_cast<int>(solid.tetrahedra.size());
+    sortUnique(opposite);
+    faces += static_cast<long>(opposite.size());
   }
+  g.solidEulerCharacteristic =
+      static_cast<int>(used - edges + faces - static_cast<long>(solid.tetrahedra.size()));
+}
+
+}  // namespace
+
+SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const TetrahedralSolid& solid,
+                                         const ContourStack& stack, const ContourEmbedding& emb) {
+  // Three independent parts, each writing its own fields of its own copy.
+  SurfaceGuarantees g, fromSolid, fromContours;
+  bool positive = true, evenChi = true;
+  parallelInvoke({[&] { evenChi = checkSurface(mesh, g); }, [&] { checkSolid(solid, fromSolid, positive); },
+                  [&] { checkContainment(mesh, stack, emb, fromContours); }});
+  g.solidEulerCharacteristic = fromSolid.solidEulerCharacteristic;
+  g.solidVolume = fromSolid.solidVolume;
+  g.containment = fromContours.containment;
+  g.exactInputVertices = fromContours.exactInputVertices;
+  g.steinerPoints = fromContours.steinerPoints;
+  g.containmentProblem = std::move(fromContours.containmentProblem);
+
   const double scale = std::max(std::abs(g.solidVolume), 1e-300);
   g.volumeMatches = positive && std::abs(g.enclosedVolume - g.solidVolume) <= 1e-7 * scale;
   g.topologyConsistent = g.manifold && evenChi && g.eulerCharacteristic == 2 * g.solidEulerCharacteristic;
-
-  checkContainment(mesh, stack, emb, g);
   return g;
 }
 
