@@ -23,15 +23,18 @@ Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, con
   const ContourReconstruction& rec = out.reconstruction;
   ContourEmbedding emb{rec.vertexSection, rec.contourVertices, rec.contourInputPoint};
   out.guarantees = checkSurfaceGuarantees(rec.surface, rec.solid, stack, emb);
-  // CGAL's Surface_mesh holds only 2-manifolds: the self-intersection test
-  // runs when the combinatorial checks passed.
+  // The self-intersection test reads a shared pair of vertices as a shared
+  // edge, which holds in a 2-manifold: it runs when the combinatorial checks passed.
+  const auto t2 = Clock::now();
   if (out.guarantees.manifold && out.guarantees.oriented) {
     auto si = meshSelfIntersects(rec.surface);
     out.guarantees.selfIntersectionChecked = si.isOk();
     out.guarantees.selfIntersectionFree = si.isOk() && !*si;
   }
   out.reconstructSeconds = std::chrono::duration<double>(t1 - t0).count();
-  out.checkSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  const auto t3 = Clock::now();
+  out.checkSeconds = std::chrono::duration<double>(t3 - t1).count();
+  out.selfIntersectionSeconds = std::chrono::duration<double>(t3 - t2).count();
   return out;
 }
 
@@ -54,6 +57,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("volume_mm3", guarantees.enclosedVolume);
   j.set("reconstruct_s", reconstructSeconds);
   j.set("check_s", checkSeconds);
+  j.set("self_intersection_s", selfIntersectionSeconds);
   j.set("guarantees", guarantees.toJson());
   return j;
 }

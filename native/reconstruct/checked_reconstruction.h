@@ -15,7 +15,8 @@ namespace bf {
 struct CheckedReconstruction {
   ContourReconstruction reconstruction;
   SurfaceGuarantees guarantees;
-  double reconstructSeconds = 0, checkSeconds = 0;
+  double reconstructSeconds = 0, checkSeconds = 0;  // wall; checkSeconds includes selfIntersectionSeconds
+  double selfIntersectionSeconds = 0;
   // {"vertices", "triangles", "tetrahedra", "steiner_points", "internal_points", ..., "guarantees": {...}}
   Json toJson() const;
 };

@@ -1,30 +1,168 @@
-// CGAL adapter for the self-intersection guarantee (see self_intersection.h).
-// Its own translation unit: Polygon_mesh_processing compiles slowly and only
-// this check needs it.
+// Self-intersection test of a triangle mesh (see self_intersection.h).
+//
+// Candidate pairs: triangles whose bounding boxes meet, by CGAL's box
+// intersection (Zomorodian & Edelsbrunner 2002, "Fast software for box
+// intersection", Int. J. Comput. Geom. Appl. 12).  Each candidate is decided
+// with CGAL's exact predicates by the rule of Polygon_mesh_processing::
+// does_self_intersect (internal::do_faces_intersect), restated on vertex
+// indices:
+//  - two triangles sharing an edge intersect only when they are coplanar and
+//    lie on the same side of it (they overlap);
+//  - sharing one vertex, when the edge of either opposite that vertex meets
+//    the other triangle;
+//  - otherwise when the triangles meet at all;
+//  - a degenerate (collinear) triangle is an intersection by itself.
+// Two triangles both containing vertices a and b contain the edge ab, so
+// counting shared indices is the same test as PMP's halfedge walk; and two
+// triangles whose boxes are apart cannot meet, so testing more candidates
+// than PMP does cannot change the answer.  PMP itself is not used because it
+// needs a halfedge Surface_mesh of the whole surface, whose construction cost
+// as much as the test.
+//
+// The candidates are split along the axis in which the triangles are thinnest
+// relative to the surface (for a surface built slab by slab: the section
+// normal) into parts of about 32K triangles, swept by one thread per core; a
+// triangle goes into every part its box reaches, so two boxes that meet share
+// a part.  Small parts keep the sweep in cache and balance the threads (on
+// Colin27's pial, 1 M triangles: 3.2 s CPU against 3.6 s for one part per core).
 #include "reconstruct/self_intersection.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
 
+#include <algorithm>
+#include <atomic>
+#include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "core/parallel.h"
+
 namespace bf {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+
+// A triangle's bounding box; its id (which box_intersection_d uses to order
+// and to skip a box against itself) is the triangle index.
+class TriangleBox : public CGAL::Box_intersection_d::Box_d<double, 3, CGAL::Box_intersection_d::ID_NONE> {
+ public:
+  using Base = CGAL::Box_intersection_d::Box_d<double, 3, CGAL::Box_intersection_d::ID_NONE>;
+  using ID = std::size_t;
+  TriangleBox() = default;
+  TriangleBox(const CGAL::Bbox_3& box, int triangle) : Base(box), triangle_(triangle) {}
+  std::size_t id() const { return static_cast<std::size_t>(triangle_); }
+  int triangle() const { return triangle_; }
+
+ private:
+  int triangle_ = -1;
+};
+
+struct Found {};  // thrown out of the box sweep at the first intersection
+
+// PMP's do_faces_intersect on indices (see the file comment).
+bool trianglesIntersect(const std::array<int, 3>& h, const std::array<int, 3>& g, const std::vector<Point>& p) {
+  // Shared edge: PMP walks h's edges starting at (h2, h0).
+  for (int i = 0; i < 3; ++i) {
+    const int a = h[(i + 2) % 3], b = h[i];
+    const bool hasA = a == g[0] || a == g[1] || a == g[2], hasB = b == g[0] || b == g[1] || b == g[2];
+    if (!hasA || !hasB) continue;
+    int d = -1;
+    for (int j = 0; j < 3; ++j)
+      if (g[j] != a && g[j] != b) d = g[j];
+    if (d < 0) d = h[(i + 1) % 3];  // the same triangle twice: its third vertex
+    const int c = h[(i + 1) % 3];
+    return CGAL::coplanar(p[b], p[c], p[a], p[d]) && CGAL::coplanar_orientation(p[a], p[b], p[c], p[d]) == CGAL::POSITIVE;
+  }
+  // Shared vertex.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (h[i] == g[j]) {
+        const K::Triangle_3 t1(p[h[0]], p[h[1]], p[h[2]]), t2(p[g[0]], p[g[1]], p[g[2]]);
+        const K::Segment_3 s1(p[h[(i + 1) % 3]], p[h[(i + 2) % 3]]), s2(p[g[(j + 1) % 3]], p[g[(j + 2) % 3]]);
+        return CGAL::do_intersect(t1, s2) || CGAL::do_intersect(t2, s1);
+      }
+  return CGAL::do_intersect(K::Triangle_3(p[h[0]], p[h[1]], p[h[2]]), K::Triangle_3(p[g[0]], p[g[1]], p[g[2]]));
+}
+
+}  // namespace
 
 Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Mesh = CGAL::Surface_mesh<K::Point_3>;
-  Mesh sm;
-  std::vector<Mesh::Vertex_index> v;
-  v.reserve(mesh.vertices.size());
-  for (const auto& p : mesh.vertices) v.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<Point> p;
+  p.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) p.emplace_back(v.x(), v.y(), v.z());
+  std::vector<TriangleBox> boxes;
+  boxes.reserve(mesh.triangles.size());
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
-    if (sm.add_face(v[tri[0]], v[tri[1]], v[tri[2]]) == Mesh::null_face())
-      return Result<bool>::fail("triangle " + std::to_string(t) + " cannot be added: the mesh is not a 2-manifold");
+    for (int c = 0; c < 3; ++c)
+      if (tri[c] < 0 || tri[c] >= nv)
+        return Result<bool>::fail("triangle " + std::to_string(t) + " has a vertex index out of range");
+    const Point &a = p[tri[0]], &b = p[tri[1]], &c = p[tri[2]];
+    if (CGAL::collinear(a, b, c)) return true;
+    boxes.emplace_back(a.bbox() + b.bbox() + c.bbox(), static_cast<int>(t));
   }
-  return CGAL::Polygon_mesh_processing::does_self_intersect(sm);
+  if (boxes.empty()) return false;
+
+  // The split axis: least mean box extent relative to the surface's extent.
+  CGAL::Bbox_3 all = boxes.front().bbox();
+  double mean[3] = {0, 0, 0};
+  for (const auto& b : boxes) {
+    all += b.bbox();
+    for (int d = 0; d < 3; ++d) mean[d] += b.max_coord(d) - b.min_coord(d);
+  }
+  int axis = 0;
+  double best = 1e300;
+  for (int d = 0; d < 3; ++d) {
+    const double extent = all.max(d) - all.min(d);
+    const double relative = extent > 0 ? mean[d] / extent : 1e300;
+    if (relative < best) best = relative, axis = d;
+  }
+  // Cuts at quantiles of the box centres; part i holds the boxes reaching
+  // [cut_i, cut_{i+1}] (closed), so boxes meeting at x both lie in the part
+  // whose interval contains x.
+  const unsigned cores = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  const int parts = static_cast<int>(std::clamp<size_t>(boxes.size() / 32768, 1, 1024));
+  std::vector<double> centre(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) centre[i] = 0.5 * (boxes[i].min_coord(axis) + boxes[i].max_coord(axis));
+  std::sort(centre.begin(), centre.end());
+  std::vector<double> cut = {-1e300};
+  for (int i = 1; i < parts; ++i) cut.push_back(centre[boxes.size() * i / parts]);
+  cut.push_back(1e300);
+  std::vector<std::vector<TriangleBox>> part(parts);
+  for (const auto& b : boxes) {
+    // The first part whose interval reaches up to the box, then on while they start below its top.
+    int i = static_cast<int>(std::lower_bound(cut.begin(), cut.end(), b.min_coord(axis)) - cut.begin()) - 1;
+    for (i = std::max(i, 0); i < parts && cut[i] <= b.max_coord(axis); ++i) part[i].push_back(b);
+  }
+  boxes.clear();
+  boxes.shrink_to_fit();
+
+  std::atomic<bool> found{false};
+  std::atomic<int> nextPart{0};
+  auto sweep = [&](int i) {
+    auto test = [&](const TriangleBox& a, const TriangleBox& b) {
+      if (found.load(std::memory_order_relaxed)) throw Found{};
+      if (trianglesIntersect(mesh.triangles[a.triangle()], mesh.triangles[b.triangle()], p)) {
+        found = true;
+        throw Found{};
+      }
+    };
+    try {
+      // Cutoff 2000 as PMP: below it the sweep scans instead of splitting.
+      CGAL::box_self_intersection_d<CGAL::Sequential_tag>(part[i].begin(), part[i].end(), test, std::ptrdiff_t{2000});
+    } catch (const Found&) {
+    }
+  };
+  std::vector<std::function<void()>> workers(std::min<unsigned>(cores, parts), [&] {
+    for (int i; (i = nextPart++) < parts;) sweep(i);
+  });
+  parallelInvoke(workers);
+  return found.load();
 }
 
 }  // namespace bf
