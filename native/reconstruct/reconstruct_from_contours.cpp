@@ -6,7 +6,9 @@
 // orthonormal and right-handed, so orientation and volume carry over to world.
 #include "reconstruct/reconstruct_from_contours.h"
 
+#include "core/parallel.h"
 #include "reconstruct/prism_slab.h"
+#include "reconstruct/slab_id_table.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -18,12 +20,15 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <set>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -298,8 +303,41 @@ class Reconstructor {
     ContourReconstruction result;
     std::vector<std::array<int, 3>> faces;
     std::vector<std::array<int, 4>> tets;
-    for (int k = 0; k + 1 < n; ++k) {
-      SlabOutput slab = reconstructSlab(k);
+    // The slabs are independent but for the ids of their mid-height points:
+    // each is built on whichever thread takes it next, numbering its own
+    // points (slab_id_table.h), and they are joined in slab order, with those
+    // ids moved to where a sequential run would have put them.
+    const int slabs = n - 1, sharedIds = static_cast<int>(position_.size());
+    std::vector<SlabOutput> outputs(slabs);
+    std::vector<std::vector<Eigen::Vector3d>> ownPosition(slabs);
+    std::vector<std::vector<int>> ownSection(slabs);
+    std::atomic<int> nextSlab{0}, built{0};
+    auto buildSlabs = [&](bool reports) {
+      for (int k; (k = nextSlab++) < slabs;) {
+        SlabIdTable<Eigen::Vector3d>::Binding positions(position_, ownPosition[k]);
+        SlabIdTable<int>::Binding sections(section_, ownSection[k]);
+        outputs[k] = reconstructSlab(k);
+        const int done = ++built;
+        if (reports) progress.report("slab tetrahedra", static_cast<double>(done) / slabs);  // one thread reports
+      }
+    };
+    std::vector<std::function<void()>> workers;
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    for (unsigned i = 0; i < threads; ++i) workers.push_back([&buildSlabs, i] { buildSlabs(i == 0); });
+    parallelInvoke(workers);
+    for (int k = 0; k < slabs; ++k) {
+      SlabOutput& slab = outputs[k];
+      const int shift = static_cast<int>(position_.size()) - sharedIds;
+      for (auto& f : slab.faces)
+        for (int& g : f)
+          if (g >= sharedIds) g += shift;
+      for (auto& t : slab.tets)
+        for (int& g : t)
+          if (g >= sharedIds) g += shift;
+      position_.shared().insert(position_.shared().end(), ownPosition[k].begin(), ownPosition[k].end());
+      section_.shared().insert(section_.shared().end(), ownSection[k].begin(), ownSection[k].end());
+      std::vector<Eigen::Vector3d>().swap(ownPosition[k]);
+      std::vector<int>().swap(ownSection[k]);
       faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
       tets.insert(tets.end(), slab.tets.begin(), slab.tets.end());
       result.internalPoints += slab.internal;
@@ -307,7 +345,7 @@ class Reconstructor {
       result.unresolvedConflicts += slab.conflicts;
       result.repairedCells += slab.repaired;
       result.prismSlabs += slab.prism ? 1 : 0;
-      progress.report("slab tetrahedra", (k + 1.0) / (n - 1));
+      slab = SlabOutput();
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
 
@@ -943,8 +981,8 @@ class Reconstructor {
   ReconstructionOptions options_;
   std::vector<SectionMesh> sections_;
   std::vector<int> base_;
-  std::vector<Eigen::Vector3d> position_;  // (u, v, offset) per global vertex id
-  std::vector<int> section_;               // section per global id, -1 for mid-height points
+  SlabIdTable<Eigen::Vector3d> position_;  // (u, v, offset) per global vertex id
+  SlabIdTable<int> section_;               // section per global id, -1 for mid-height points
 };
 
 }  // namespace
