@@ -176,23 +176,19 @@ double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Ei
   return (at - p).norm();
 }
 
-int findRoot(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
 
-// Channel strips for one slab from the plain refinement: between pieces of
-// the complement of M = A n B that border the same component of M and carry
-// labels with different roots, shortest first, each uniting the two roots.
-std::vector<Quad> chooseChannels(const PrismSection* const sections[2], Refinement& r, PrismChannels& ch) {
-  std::vector<Quad> quads;
+// Channel candidates for one slab from the plain refinement: between pieces
+// of the complement of M = A n B that border the same component of M and
+// carry different labels (one of them not the outside), per pair of pieces
+// the shortest segment between their boundaries across that component.
+std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[2], Refinement& r,
+                                             const ChannelRequest& request) {
   // Sub-edge (refinement indices) -> label outside the section edge it is part of.
   std::unordered_map<std::uint64_t, int> edgeLabel;
   for (int side = 0; side < 2; ++side) {
     const PrismSection& s = *sections[side];
-    const auto& labels = *ch.outsideLabel[side];
+    const auto& labels = *request.outsideLabel[side];
     for (size_t e = 0; e < s.contourEdges.size(); ++e) {
       const auto hs = r.chainHandles(s.base + s.contourEdges[e][0], s.base + s.contourEdges[e][1]);
       for (size_t j = 0; j + 1 < hs.size(); ++j) edgeLabel[edgeKey(r.idx(hs[j]), r.idx(hs[j + 1]))] = labels[e];
@@ -201,7 +197,6 @@ std::vector<Quad> chooseChannels(const PrismSection* const sections[2], Refineme
   std::unordered_map<CdtPlus::Face_handle, int> mLabel, gapLabel;
   faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
   const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
-  // Per gap piece: its label and its boundary segments, grouped by the M component across.
   std::vector<int> pieceLabel(gaps, -1);
   struct Side {
     int gap, m;
@@ -220,22 +215,14 @@ std::vector<Quad> chooseChannels(const PrismSection* const sections[2], Refineme
       boundary.push_back({gap, mLabel.at(f), toEigen(va->point()), toEigen(vb->point())});
     }
   }
-  std::vector<int>& parent = *ch.parent;
-  const int keep = findRoot(parent, ch.keepRoot);
-  struct Candidate {
-    double length;
-    int x, y;
-    Eigen::Vector2d p, q;
-  };
-  std::vector<Candidate> candidates;
-  // From every boundary segment of a piece still needing a channel, the
-  // nearest point of another piece across the same M component.
+  std::vector<ChannelCandidate> candidates;
   std::unordered_map<long long, size_t> best;  // (gap x, gap y) -> candidate
   for (const Side& s : boundary) {
-    if (pieceLabel[s.gap] < 0 || findRoot(parent, pieceLabel[s.gap]) == keep) continue;
-    const int rx = findRoot(parent, pieceLabel[s.gap]);
+    const int lx = pieceLabel[s.gap];
+    if (lx < 0 || lx == request.outside) continue;
     for (const Side& t : boundary) {
-      if (t.m != s.m || t.gap == s.gap || pieceLabel[t.gap] < 0 || findRoot(parent, pieceLabel[t.gap]) == rx) continue;
+      const int ly = pieceLabel[t.gap];
+      if (t.m != s.m || t.gap == s.gap || ly < 0 || ly == lx) continue;
       Eigen::Vector2d at, bt, p = s.a, q = t.a;
       double d = 1e300;
       const double d1 = pointSegment(s.a, t.a, t.b, at), d2 = pointSegment(s.b, t.a, t.b, bt);
@@ -244,30 +231,28 @@ std::vector<Quad> chooseChannels(const PrismSection* const sections[2], Refineme
       const double d3 = pointSegment(t.a, s.a, s.b, at), d4 = pointSegment(t.b, s.a, s.b, bt);
       if (d3 < d) d = d3, p = at, q = t.a;
       if (d4 < d) d = d4, p = bt, q = t.b;
-      if (!(d > 1e-4) || d > ch.maxLength) continue;
-      const long long key = static_cast<long long>(s.gap) * gaps + t.gap;
+      if (!(d > 1e-4) || d > request.maxLength) continue;
+      const long long key = static_cast<long long>(std::min(s.gap, t.gap)) * gaps + std::max(s.gap, t.gap);
       auto [it, fresh] = best.emplace(key, candidates.size());
       if (fresh)
-        candidates.push_back({d, s.gap, t.gap, p, q});
+        candidates.push_back({d, lx, ly, p, q});
       else if (d < candidates[it->second].length)
-        candidates[it->second] = {d, s.gap, t.gap, p, q};
+        candidates[it->second] = {d, lx, ly, p, q};
     }
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.length != b.length ? a.length < b.length : std::tie(a.x, a.y) < std::tie(b.x, b.y);
+  // In the order of the refinement, not of the hash map.
+  std::sort(candidates.begin(), candidates.end(), [](const ChannelCandidate& a, const ChannelCandidate& b) {
+    return std::tie(a.length, a.labelX, a.labelY) < std::tie(b.length, b.labelX, b.labelY);
   });
-  for (const Candidate& c : candidates) {
-    const int rx = findRoot(parent, pieceLabel[c.x]), ry = findRoot(parent, pieceLabel[c.y]);
-    if (rx == ry) continue;
-    parent[rx] = ry;
-    // The strip overlaps both pieces by its half-width, so it opens into them
-    // across their boundary instead of touching it.
-    const Eigen::Vector2d d = (c.q - c.p) / c.length, n(-d.y(), d.x());
-    const double w = ch.halfWidth;
-    const Eigen::Vector2d p = c.p - w * d, q = c.q + w * d;
-    quads.push_back({p - w * n, q - w * n, q + w * n, p + w * n});
-  }
-  return quads;
+  return candidates;
+}
+
+// The strip of a channel: it overlaps both pieces by its half-width, so it
+// opens into them across their boundary instead of touching it.
+Quad channelStrip(const ChannelCandidate& c, double w) {
+  const Eigen::Vector2d d = (c.q - c.p) / c.length, n(-d.y(), d.x());
+  const Eigen::Vector2d p = c.p - w * d, q = c.q + w * d;
+  return {p - w * n, q - w * n, q + w * n, p + w * n};
 }
 
 // A channel must join exactly two pieces of the gap and leave M in one piece
@@ -460,25 +445,32 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
 
 }  // namespace
 
-Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId, PrismChannels* channels) {
+std::vector<ChannelCandidate> channelCandidates(const PrismSection& A, const PrismSection& B,
+                                               const ChannelRequest& request) {
+  const PrismSection* const sections[2] = {&A, &B};
+  Refinement plain;
+  buildRefinement(sections, {}, plain);
+  if (plain.cdt.number_of_faces() == 0) return {};
+  return candidatesFrom(sections, plain, request);
+}
+
+Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId,
+                            const std::vector<ChannelCandidate>* channels, double halfWidth) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
   buildRefinement(sections, {}, plain);
   if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
-  if (channels && channels->parent && channels->outsideLabel[0] && channels->outsideLabel[1]) {
-    const std::vector<int> saved = *channels->parent;
-    const std::vector<Quad> quads = chooseChannels(sections, plain, *channels);
-    if (!quads.empty()) {
-      Refinement cut;
-      buildRefinement(sections, quads, cut);
-      if (channelsValid(plain, cut, quads.size())) {
-        auto slab = buildSlab(sections, cut, firstNewId, true);
-        if (slab) {
-          slab->channels = static_cast<int>(quads.size());
-          return slab;
-        }
+  if (channels && !channels->empty()) {
+    std::vector<Quad> quads;
+    for (const auto& c : *channels) quads.push_back(channelStrip(c, halfWidth));
+    Refinement cut;
+    buildRefinement(sections, quads, cut);
+    if (channelsValid(plain, cut, quads.size())) {
+      auto slab = buildSlab(sections, cut, firstNewId, true);
+      if (slab) {
+        slab->channels = static_cast<int>(quads.size());
+        return slab;
       }
-      *channels->parent = saved;  // nothing cut: the labels stay apart
     }
   }
   return buildSlab(sections, plain, firstNewId, false);

@@ -24,7 +24,7 @@
 // The price is geometric: the surface steps at mid-height, by half the
 // horizontal shift of the contours between the sections.
 //
-// Sulcal channels (PrismChannels): the overlap topology closes a thin
+// Sulcal channels (channelCandidates, then prismSlab with the chosen ones): the overlap topology closes a thin
 // oblique gap of the complement (a sulcus cut at an angle: its cross-sections
 // in the two sections do not overlap) into a cavity.  With channels the slab
 // gets three layers, A x [zA, z1], M x [z1, z2], B x [z2, zB] at the thirds,
@@ -33,7 +33,8 @@
 // so each channel merges two complement pieces (a cavity with the outside or
 // with another cavity) without splitting M or pinching it, which would add a
 // tunnel instead.  The caller labels the complement outside each contour edge
-// and owns the union-find that keeps the choice acyclic over the whole stack.
+// and chooses among the candidates over the whole stack, so that no channel
+// closes a loop.
 #pragma once
 
 #include <array>
@@ -60,25 +61,36 @@ struct PrismSlab {
   int channels = 0;                        // sulcal channels cut (three layers when > 0)
 };
 
-struct PrismChannels {
+// A channel through the overlap between two pieces of the complement, with
+// the labels of the regions they belong to (see ChannelRequest).
+struct ChannelCandidate {
+  double length = 0.0;      // mm, |q - p|
+  int labelX = 0, labelY = 0;
+  Eigen::Vector2d p, q;     // on the two pieces' boundaries
+};
+
+struct ChannelRequest {
   // Per section (a, b), per entry of its contourEdges: the label of the
   // complement region outside that edge.
   const std::vector<int>* outsideLabel[2] = {nullptr, nullptr};
-  // Union-find over labels (parent per label); channels are cut only between
-  // pieces whose labels have different roots, and their labels are united.
-  // Left unchanged when no channel is cut.
-  std::vector<int>* parent = nullptr;
-  // Labels whose root equals keepRoot's need no channel (the outside).
-  int keepRoot = 0;
-  double maxLength = 1.5;  // mm, longest channel (across the overlap)
-  double halfWidth = 0.05; // mm
+  int outside = 0;          // the label of the outside: two pieces of it need no channel
+  double maxLength = 2.1;   // mm, longest channel (across the overlap)
 };
 
+// The candidates of one slab: per pair of complement pieces with different
+// labels (not both the outside) bordering the same component of the overlap,
+// the shortest segment across it; shortest first.  The caller chooses among
+// them (over the whole stack, so that no channel closes a loop).
+std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const PrismSection& b,
+                                               const ChannelRequest& request);
+
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
-// for a degenerate section triangle or coincident planes.  With `channels`,
-// a slab where no channel is wanted, or where the channels would pinch or
-// split the overlap, is the plain two-layer slab (channels == 0).
+// for a degenerate section triangle or coincident planes.  With `channels`
+// (strips of `halfWidth` mm around the candidates' segments) the slab has
+// three layers; where the strips would pinch or split the overlap, or join
+// other than two complement pieces each, it is the plain two-layer slab
+// (channels == 0).
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
-                            PrismChannels* channels = nullptr);
+                            const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05);
 
 }  // namespace bf

@@ -472,43 +472,101 @@ class Reconstructor {
         const auto it = cavity.find(find(base_[k] + c.front()));
         edgeLabel[k].insert(edgeLabel[k].end(), c.size(), it == cavity.end() ? 0 : it->second);
       }
+    // 1. Candidates per slab at a cavity, on every core.  A Delaunay slab
+    // takes part only where the prisms have its topology: the same lateral
+    // pieces, joining the same contours.
+    constexpr int kLocal = 1 << 30;  // a slab's own new points, renumbered when it is joined
+    std::vector<int> wanted;
+    for (int k = 0; k + 1 < n; ++k) {
+      bool any = false;
+      for (int j : {k, k + 1})
+        for (int label : edgeLabel[j]) any = any || label != 0;
+      if (any) wanted.push_back(k);
+    }
+    std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
+    std::vector<char> convert(wanted.size(), 0);
+    std::atomic<size_t> next{0};
+    auto findCandidates = [&] {
+      for (size_t i; (i = next++) < wanted.size();) {
+        const int k = wanted[i];
+        ChannelRequest request;
+        request.outsideLabel[0] = &edgeLabel[k];
+        request.outsideLabel[1] = &edgeLabel[k + 1];
+        request.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
+        candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request);
+        if (candidates[i].empty() || slabs[k].prism) continue;
+        auto plain = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
+        if (plain && lateralSignature(plain->faces, k, kLocal) == lateralSignature(slabs[k].faces, k, kLocal))
+          convert[i] = 1;
+        else
+          candidates[i].clear();
+      }
+    };
+    std::vector<std::function<void()>> workers;
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    for (unsigned t = 0; t < threads; ++t) workers.push_back(findCandidates);
+    parallelInvoke(workers);
+    progress.report("sulcal channels", 0.3);
+
+    // 2. Shortest first over the whole stack (Kruskal): a channel between
+    // labels already joined would close a loop of the complement.
     std::vector<int> parent(cavity.size() + 1);
     for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
     auto labelRoot = [&](int x) {
-      while (parent[x] != x) x = parent[x];
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
       return x;
     };
-    int cut = 0;
-    for (int k = 0; k + 1 < n; ++k) {
-      bool wanted = false;
-      for (int j : {k, k + 1})
-        for (int label : edgeLabel[j]) wanted = wanted || labelRoot(label) != labelRoot(0);
-      if (!wanted) continue;
-      const int firstNew = static_cast<int>(position_.size());
-      if (!slabs[k].prism) {
-        // A Delaunay slab is rebuilt as prisms only where the prisms have its
-        // topology: the same lateral pieces, joining the same contours.
-        auto plain = prismSlab(prismSection(k), prismSection(k + 1), firstNew);
-        if (!plain || lateralSignature(plain->faces, k, firstNew) != lateralSignature(slabs[k].faces, k, firstNew))
-          continue;
-      }
-      PrismChannels channels;
-      channels.outsideLabel[0] = &edgeLabel[k];
-      channels.outsideLabel[1] = &edgeLabel[k + 1];
-      channels.parent = &parent;
-      channels.keepRoot = 0;
-      channels.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
-      auto prism = prismSlab(prismSection(k), prismSection(k + 1), firstNew, &channels);
-      if (prism && prism->channels > 0) {
-        for (const auto& p : prism->newPoints) addMidPoint(p.x(), p.y(), p.z());
-        slabs[k].faces = std::move(prism->faces);
-        slabs[k].tets = std::move(prism->tets);
-        if (!slabs[k].prism) ++converted_;
-        slabs[k].prism = true;
-        cut += prism->channels;
-      }
-      progress.report("sulcal channels", (k + 1.0) / (n - 1));
+    struct Pick {
+      double length;
+      size_t slab, index;
+    };
+    std::vector<Pick> order;
+    for (size_t i = 0; i < wanted.size(); ++i)
+      for (size_t j = 0; j < candidates[i].size(); ++j) order.push_back({candidates[i][j].length, i, j});
+    std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
+      return std::tie(a.length, a.slab, a.index) < std::tie(b.length, b.slab, b.index);
+    });
+    std::vector<std::vector<ChannelCandidate>> chosen(wanted.size());
+    for (const Pick& p : order) {
+      const ChannelCandidate& c = candidates[p.slab][p.index];
+      const int rx = labelRoot(c.labelX), ry = labelRoot(c.labelY);
+      if (rx == ry) continue;
+      parent[rx] = ry;
+      chosen[p.slab].push_back(c);
     }
+
+    // 3. The slabs with channels, rebuilt on every core, joined in slab order.
+    std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no channel"));
+    next = 0;
+    auto rebuild = [&] {
+      for (size_t i; (i = next++) < wanted.size();) {
+        if (chosen[i].empty()) continue;
+        const int k = wanted[i];
+        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i]);
+      }
+    };
+    workers.assign(threads, rebuild);
+    parallelInvoke(workers);
+    int cut = 0;
+    for (size_t i = 0; i < wanted.size(); ++i) {
+      if (!rebuilt[i] || rebuilt[i]->channels == 0) continue;  // the labels stay joined: a count, not a guarantee
+      const int k = wanted[i];
+      PrismSlab& prism = *rebuilt[i];
+      const int base = static_cast<int>(position_.size());
+      for (const auto& p : prism.newPoints) addMidPoint(p.x(), p.y(), p.z());
+      for (auto& f : prism.faces)
+        for (int& g : f)
+          if (g >= kLocal) g += base - kLocal;
+      for (auto& t : prism.tets)
+        for (int& g : t)
+          if (g >= kLocal) g += base - kLocal;
+      slabs[k].faces = std::move(prism.faces);
+      slabs[k].tets = std::move(prism.tets);
+      if (convert[i]) ++converted_;
+      slabs[k].prism = true;
+      cut += prism.channels;
+    }
+    progress.report("sulcal channels", 1.0);
     return cut;
   }
 
