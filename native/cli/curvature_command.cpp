@@ -28,7 +28,8 @@ namespace {
 const char* kCurvatureUsage =
     "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
     "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
-    "                             [--order 2|3|4] [--extremal-points POINTS.csv] [--quiet]\n"
+    "                             [--order 2|3|4] [--fit interpolate|approximate|auto]\n"
+    "                             [--extremal-points POINTS.csv] [--quiet]\n"
     "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
     "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
@@ -37,7 +38,10 @@ const char* kCurvatureUsage =
     "(default: the input file name without its extension).\n"
     "--order 3|4 adds cubic (and quartic) terms to the paraboloid (default 2): more accurate on smooth,\n"
     "noise-free meshes, where a vertex has >= 9 / 14 neighbours (others fall back to a lower order),\n"
-    "less accurate on noisy ones.\n";
+    "less accurate on noisy ones.\n"
+    "--fit interpolate (default) passes the fit through the vertex (Hamann); approximate adds a constant\n"
+    "term, the vertex one data point (order 2 only): more accurate with noise; auto chooses for the mesh\n"
+    "between order 4 interpolating and order 2 approximating from the fits' residuals (leave --order out).\n";
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -122,7 +126,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "extremal-points"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -176,6 +180,14 @@ int runCurvature(const Argv& argv) {
       return fail("curvature: --order must be 2, 3 or 4 (got '" + order + "')");
     options.curvature.fitOrder = order[0] - '0';
   }
+  const std::string fit = args->get("fit", "interpolate");
+  if (fit == "interpolate") options.curvature.fit = CurvatureFit::kInterpolate;
+  else if (fit == "approximate") options.curvature.fit = CurvatureFit::kApproximate;
+  else if (fit == "auto") options.curvature.fit = CurvatureFit::kAuto;
+  else return fail("curvature: --fit must be interpolate, approximate or auto (got '" + fit + "')");
+  if (options.curvature.fit != CurvatureFit::kInterpolate && options.curvature.fitOrder != 2)
+    return fail("curvature: --fit " + fit + " fits order 2 (auto: 2 or 4 itself); leave --order out (got --order " +
+                args->get("order") + ")");
 
   const auto start = std::chrono::steady_clock::now();
   auto mesh = io::readMesh(meshPath);
@@ -218,7 +230,11 @@ int runCurvature(const Argv& argv) {
       .set("crest_points", crests)
       .set("valley_points", static_cast<int>(features->extremalPoints.kind.size()) - crests)
       .set("grown_neighbourhoods", grown)
-      .set("fit_order", options.curvature.fitOrder)
+      .set("fit_order", features->curvatures.chosenFit == CurvatureFit::kApproximate ? 2
+                        : options.curvature.fit == CurvatureFit::kAuto         ? 4
+                                                                               : options.curvature.fitOrder)
+      .set("fit", features->curvatures.chosenFit == CurvatureFit::kApproximate ? "approximate" : "interpolate")
+      .set("noise_sigma_mm", features->curvatures.noiseSigma)
       .set("lower_order_fits", lowerOrder)
       .set("time_s", std::round(seconds * 1000) / 1000);
   std::printf("%s\n", summary.dump().c_str());

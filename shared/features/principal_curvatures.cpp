@@ -167,17 +167,24 @@ NormalEquations normalEquations(const LocalPoints& lp, size_t n) {
 // vertex normals of an irregular mesh are off by O(h), which put 1-3 % errors
 // into an otherwise 1e-4 % fit (they halve order 4's error with noise, but
 // order 2 stays the better choice there).
-template <int Order>
+//
+// Approximate (CurvatureFit::kApproximate, and the model test of kAuto): a
+// constant column last, (..., 1), and p itself as one more data point at
+// (0, 0, 0), which adds 1 to the constant's own moment only.  Unweighted:
+// with noise the residual variance is the same everywhere and equal weights
+// give the least variance (Gauss-Markov); the truncation weights above trade
+// that variance for bias, which is the wrong trade once noise dominates.
+template <int Order, bool Approximate = false>
 struct HighOrder {
-  static constexpr int kTerms = (Order + 1) * (Order + 2) / 2 - 1;  // 9 or 14
+  static constexpr int kTerms = (Order + 1) * (Order + 2) / 2 - 1 + (Approximate ? 1 : 0);  // 9 or 14 (+1)
   static constexpr int kMoments = 2 * Order + 1;
   double m[kTerms][kTerms];
   double rhs[kTerms];
 };
 
-template <int Order>
-HighOrder<Order> highOrderEquations(const LocalPoints& lp, size_t n) {
-  using E = HighOrder<Order>;
+template <int Order, bool Approximate = false>
+HighOrder<Order, Approximate> highOrderEquations(const LocalPoints& lp, size_t n) {
+  using E = HighOrder<Order, Approximate>;
   constexpr int T = E::kTerms, P = E::kMoments;
   int ei[T], ej[T];
   double factor[T];
@@ -188,23 +195,28 @@ HighOrder<Order> highOrderEquations(const LocalPoints& lp, size_t n) {
         ei[t] = i, ej[t] = k - i;
         factor[t] = k == 2 && i != 1 ? 0.5 : 1.0;
       }
+    if (Approximate) ei[t] = ej[t] = 0, factor[t] = 1.0;
   }
   double mom[P][P] = {}, dm[Order + 1][Order + 1] = {};
   const double inv = lp.invScale;
   for (size_t j = 0; j < n; ++j) {
     const double u = lp.u[j] * inv, v = lp.v[j] * inv, d = lp.d[j] * inv;
     double up[P], vp[P];
-    const double t = 1.0 / (1.0 + u * u + v * v);
-    double w = t;
-    for (int k = 0; k < Order; ++k) w *= t;  // (1 + r^2)^-(Order + 1)
+    double w = 1.0;
+    if (!Approximate) {
+      const double t = 1.0 / (1.0 + u * u + v * v);
+      w = t;
+      for (int k = 0; k < Order; ++k) w *= t;  // (1 + r^2)^-(Order + 1)
+    }
     up[0] = w;
     vp[0] = 1.0;
     for (int k = 1; k < P; ++k) up[k] = up[k - 1] * u, vp[k] = vp[k - 1] * v;
     for (int a = 0; a < P; ++a)
-      for (int b = std::max(0, 2 - a); a + b < P; ++b) mom[a][b] += up[a] * vp[b];
+      for (int b = Approximate ? 0 : std::max(0, 2 - a); a + b < P; ++b) mom[a][b] += up[a] * vp[b];
     for (int a = 0; a <= Order; ++a)
-      for (int b = a == 0 ? 1 : 0; a + b <= Order; ++b) dm[a][b] += d * up[a] * vp[b];
+      for (int b = a == 0 && !Approximate ? 1 : 0; a + b <= Order; ++b) dm[a][b] += d * up[a] * vp[b];
   }
+  if (Approximate) mom[0][0] += 1.0;  // p at (0, 0, 0): only the constant column is non-zero
   E e;
   for (int r = 0; r < T; ++r) {
     for (int c = 0; c <= r; ++c) e.m[r][c] = factor[r] * factor[c] * mom[ei[r] + ei[c]][ej[r] + ej[c]];
@@ -325,11 +337,16 @@ bool allFinite(const VertexCurvature& c) {
 // terms, kNone fits without them in the face-normal frame.  False (lp then
 // possibly in another frame) when the fit is rank deficient, steeper than
 // 45 degrees or not finite: the caller falls back to a lower order.
-template <int Order>
+//
+// Approximate: the same with the constant column last (the kRefit / kNone
+// solve of the trailing block then has it as its last unknown), the
+// curvatures those of the fitted graph at (0, 0): the constant only moves
+// the point the graph passes over p, not its shape there.
+template <int Order, bool Approximate = false>
 bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t count, Frame frame,
                   LocalPoints& lp, NormalRefinement refinement, VertexCurvature& out) {
-  constexpr int T = HighOrder<Order>::kTerms;
-  HighOrder<Order> eq = highOrderEquations<Order>(lp, count);
+  constexpr int T = HighOrder<Order, Approximate>::kTerms;
+  HighOrder<Order, Approximate> eq = highOrderEquations<Order, Approximate>(lp, count);
   bool deficient = false;
   if (refinement != NormalRefinement::kNone) {
     double x[T];
@@ -343,7 +360,7 @@ bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t co
     frame = frameFrom((frame.n - x[0] * frame.b1 - x[1] * frame.b2).normalized());
     toFrame(mesh, vertex, nb, count, frame, lp);
     if (!(lp.scale > 0.0)) return false;
-    eq = highOrderEquations<Order>(lp, count);
+    eq = highOrderEquations<Order, Approximate>(lp, count);
   }
   double x[T - 2];
   solveRidge<T - 2>(eq, 2, x, deficient);
@@ -351,6 +368,90 @@ bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t co
   const double c3[3] = {x[0], x[1], x[2]};
   out = fromQuadratic(c3, lp.invScale, frame);
   return allFinite(out);
+}
+
+// The mesh's choice for CurvatureFit::kAuto, a focused information criterion
+// (Claeskens & Hjort 2003) with the mean curvature as the focus.  At every
+// vertex with enough neighbours for order 4, two nested unweighted
+// approximating fits in the face-normal frame: A of order 2 (6 unknowns) and
+// C of order 4 (15).  With h = c20 + c02 (-2 H, in 1/mm) from each, under
+// noise of variance s2 along the normal the difference D = hA - hC has
+// E[D^2] = bias_A^2 + vC - vA (nested least squares: hA is uncorrelated with
+// D), v = s2 e'(X'X)^-1 e the variance of h (e picks c20 and c02), so the
+// estimated mean squared errors are MSE_A = mean D^2 - mean(vC - vA) +
+// mean vA and MSE_C = mean vC: order 4 wins iff mean D^2 > 2 mean(vC - vA),
+// i.e. iff A's squared bias exceeds C's extra variance.  The mean is taken
+// robustly: t = D^2 / (vC - vA) is chi-square with 1 degree of freedom and
+// non-centrality lambda = bias_A^2 / (vC - vA), whose median is about 1 at
+// lambda = 1, so order 4 wins iff the median of t over the mesh exceeds 1.
+// (The plain sums are ruled by the few nearly just-determined order-4 fits,
+// whose vC is huge: measured, they chose order 4 on the 5 % noisy torus,
+// where order 2 approximating is 10x more accurate.)
+// s2 is pooled over the mesh from C's residuals (RSS / (n + 1 - 15)).  On a
+// clean mesh the residuals are truncation only, s2 is tiny and A's bias shows
+// in D: order 4.  With noise D is mostly the variance difference: order 2
+// approximating.  C stands for the interpolating order 4 that kAuto then
+// fits (noise-free the two agree; with noise C is the better of them, so the
+// test leans to order 4 only where it is clearly right).
+struct AutoDecision {
+  bool order4 = false;
+  double sigma = 0.0;
+};
+
+AutoDecision autoDecision(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const CurvatureOptions& options,
+                          const VertexNormals& normals) {
+  const int nv = static_cast<int>(mesh.vertices.size());
+  NeighbourhoodCollector collector(mesh, adjacency, options.neighbourhood);
+  std::vector<int> collected;
+  LocalPoints lp;
+  double rss = 0.0, dof = 0.0;          // mm^2, 1
+  std::vector<double> diff2, dv;        // per vertex: D^2 (1/mm^2), (vC - vA) / s2 (1/mm^2 per mm^2)
+  for (int v = 0; v < nv; ++v) {
+    collector.collect(v, collected);
+    const size_t count = collected.size();
+    if (count < static_cast<size_t>(kMinNeighboursOrder4)) continue;
+    const Eigen::Vector3d n0(normals.normals[3 * v], normals.normals[3 * v + 1], normals.normals[3 * v + 2]);
+    toFrame(mesh, v, collected.data(), count, frameFrom(n0), lp);
+    if (!(lp.scale > 0.0)) continue;
+    HighOrder<2, true> a = highOrderEquations<2, true>(lp, count);
+    HighOrder<4, true> c = highOrderEquations<4, true>(lp, count);
+    double xa[6], xc[15];
+    bool badA = false, badC = false;
+    solveRidge<6>(a, 0, xa, badA);
+    solveRidge<15>(c, 0, xc, badC);
+    if (badA || badC) continue;
+    double dd = 0.0;  // sum of d^2, scaled units
+    for (size_t j = 0; j < count; ++j) dd += lp.d[j] * lp.d[j];
+    dd *= lp.invScale * lp.invScale;
+    double fitted = 0.0;
+    for (int k = 0; k < 15; ++k) fitted += xc[k] * c.rhs[k];
+    const double s2 = lp.scale * lp.scale, i2 = lp.invScale * lp.invScale;
+    rss += std::max(0.0, dd - fitted) * s2;
+    dof += static_cast<double>(count) + 1.0 - 15.0;
+    const double diff = (xa[2] + xa[4] - xc[2] - xc[4]) * lp.invScale;
+    // e'(X'X)^-1 e by one more solve with e as the right-hand side; in 1/mm^2
+    // per mm^2 of noise variance (h = c / scale, the noise / scale).
+    for (double& r : a.rhs) r = 0.0;
+    for (double& r : c.rhs) r = 0.0;
+    a.rhs[2] = a.rhs[4] = c.rhs[2] = c.rhs[4] = 1.0;
+    solveRidge<6>(a, 0, xa, badA);
+    solveRidge<15>(c, 0, xc, badC);
+    diff2.push_back(diff * diff);
+    dv.push_back(std::max(0.0, xc[2] + xc[4] - xa[2] - xa[4]) * i2 * i2);
+  }
+  AutoDecision out;
+  if (diff2.empty()) return out;  // no vertex can have order 4: approximate order 2
+  const double sigma2 = dof > 0.0 ? rss / dof : 0.0;
+  out.sigma = std::sqrt(sigma2);
+  if (!(sigma2 > 0.0)) {  // residuals exactly zero: the surface is a quartic, order 4 is exact
+    out.order4 = true;
+    return out;
+  }
+  std::vector<double> t(diff2.size());
+  for (size_t i = 0; i < t.size(); ++i) t[i] = dv[i] > 0.0 ? diff2[i] / (sigma2 * dv[i]) : INFINITY;
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  out.order4 = t[t.size() / 2] > 1.0;
+  return out;
 }
 
 }  // namespace
@@ -372,8 +473,22 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
   if (options.fitOrder < 2 || options.fitOrder > 4)
     return Result<PrincipalCurvatures>::fail("fitOrder must be 2, 3 or 4 (got " +
                                              std::to_string(options.fitOrder) + ")");
+  if (options.fit != CurvatureFit::kInterpolate && options.fitOrder != 2)
+    return Result<PrincipalCurvatures>::fail(
+        "fitOrder must be 2 with the approximating or automatic fit (got " + std::to_string(options.fitOrder) + ")");
+  if (options.fit == CurvatureFit::kAuto) {
+    const AutoDecision decision =
+        autoDecision(mesh, adjacency, options, vertexNormals(mesh, options.normalWeighting));
+    CurvatureOptions chosen = options;
+    chosen.fit = decision.order4 ? CurvatureFit::kInterpolate : CurvatureFit::kApproximate;
+    chosen.fitOrder = decision.order4 ? 4 : 2;
+    auto r = principalCurvatures(mesh, adjacency, chosen, progress);
+    if (r) r->noiseSigma = decision.sigma;
+    return r;
+  }
   const int nv = static_cast<int>(mesh.vertices.size());
   PrincipalCurvatures out;
+  out.chosenFit = options.fit;
   out.k1.resize(nv);
   out.k2.resize(nv);
   out.direction1.resize(3 * static_cast<size_t>(nv));
@@ -409,7 +524,17 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
     VertexCurvature c;
     toFrame(mesh, v, nb, count, frame, lp);
     bool fitted = false;
-    if (lp.scale > 0.0 && options.fitOrder > 2) {
+    if (lp.scale > 0.0 && options.fit == CurvatureFit::kApproximate) {
+      // 6 unknowns and count + 1 points; a failed fit (rank deficient, steeper
+      // than 45 degrees) falls back to the interpolating one below.
+      if (count >= 5 && fitHighOrder<2, true>(mesh, v, nb, count, frame, lp, options.normalRefinement, c)) {
+        fitted = true;
+        flags |= kCurvatureApproximated;
+      } else {
+        toFrame(mesh, v, nb, count, frame, lp);  // kRefit may have turned it
+      }
+    }
+    if (!fitted && lp.scale > 0.0 && options.fitOrder > 2) {
       const int order = count >= static_cast<size_t>(kMinNeighboursOrder4)   ? options.fitOrder
                         : count >= static_cast<size_t>(kMinNeighboursOrder3) ? 3
                                                                              : 2;

@@ -39,8 +39,35 @@
 // noise goes straight into the fit, and CGAL's degree-2 jet, which fits a
 // constant term, is then about 2x more accurate at 2 rings (noise 1-5 % of
 // the edge length; noise-free, ours is).  A constant term plus p as a data
-// point reproduces the jet's errors there (measured, not adopted: it costs
-// 35 % noise-free).
+// point reproduces the jet's errors there: CurvatureFit::kApproximate below
+// (it costs 35 % noise-free, so it is an option, and kAuto decides).
+//
+// Approximation (CurvatureOptions::fit = kApproximate, order 2): the fit gets
+// a constant term and p becomes one data point at (0, 0, 0) like the
+// neighbours, d = c0 + a u + b v + 1/2 (c20 u^2 + 2 c11 uv + c02 v^2), as in
+// Cazals & Pouget's jet (2005); the curvatures are those of the fitted graph
+// at (0, 0), so p's own noise is averaged like everyone else's instead of
+// being taken as exact.  Flagged kCurvatureApproximated.  Measured (2 rings,
+// noise 1 % of the edge length, H p95): 2x more accurate than interpolating,
+// and the same as CGAL's degree-2 jet on the same points (+-1 %): it is the
+// same least-squares estimator, and by Gauss-Markov no linear unbiased fit of
+// this model does better.  Tried and not kept (no gain or a loss, 1 and 5 %
+// noise, sphere and torus): Gaussian distance weights (scale 1 and 1.5 x the
+// RMS neighbour distance: +1-4 %), the truncation weights of the higher
+// orders (they trade variance for a bias that noise swamps), refitting in the
+// fitted normal's frame (kRefit: +0-4 %), no slope terms (kNone: 2-3x worse).
+// With 5 neighbours (the default minimum) it has as many points as unknowns
+// and interpolates them all: use 2 rings or more.
+//
+// kAuto chooses, per mesh, between the interpolating order-4 fit and the
+// approximating order-2 fit by a focused information criterion on the mean
+// curvature (Claeskens & Hjort 2003): the estimated mean squared error of H
+// of each, bias from the data and variance from the pooled noise estimate
+// (see the .cpp).  Per mesh, not per vertex: the noise is a property of the
+// acquisition, and a per-vertex test has 1-4 degrees of freedom (an order-4
+// fit on a 2-ring is nearly just determined), so its choices would be
+// mostly chance.  PrincipalCurvatures::chosenFit / noiseSigma say what it
+// found.
 //
 // Sign convention: curvatures are measured against the outward normal
 // (counter-clockwise triangles) with k > 0 where the surface bends away from
@@ -70,11 +97,18 @@ namespace bf {
 
 enum class NormalRefinement { kNone, kGraph, kRefit };
 
+// kInterpolate: the height function passes through p (Hamann, the thesis);
+// kApproximate: a constant term, p one data point (order 2 only);
+// kAuto: per mesh, interpolating order 4 or approximating order 2, whichever
+// the data say is more accurate (fitOrder must be left at 2).
+enum class CurvatureFit { kInterpolate, kApproximate, kAuto };
+
 struct CurvatureOptions {
   NeighbourhoodOptions neighbourhood;  // default 2 rings
   NormalWeighting normalWeighting = NormalWeighting::kAngle;
   NormalRefinement normalRefinement = NormalRefinement::kGraph;
   int fitOrder = 2;  // 2 (Hamann's paraboloid), 3 or 4: degree of the height function fitted
+  CurvatureFit fit = CurvatureFit::kInterpolate;
 };
 
 // Fewest neighbours for a fit of order 3 (9 unknowns) and 4 (14 unknowns).
@@ -94,6 +128,7 @@ constexpr std::uint8_t kCurvatureRankDeficient = 2;       // neighbours did not 
 constexpr std::uint8_t kCurvatureNoFit = 4;               // no usable neighbour: k1 = k2 = 0
 constexpr std::uint8_t kCurvatureNormalFallback = 8;      // no incident face with area: normal (0, 0, 1)
 constexpr std::uint8_t kCurvatureLowerOrder = 16;         // fitOrder > 2 not possible here: a lower order was fitted
+constexpr std::uint8_t kCurvatureApproximated = 32;       // approximating fit (constant term, p a data point)
 
 struct PrincipalCurvatures {
   std::vector<double> k1, k2;        // #V, 1/mm, k1 >= k2
@@ -102,10 +137,14 @@ struct PrincipalCurvatures {
   std::vector<double> normal;        // 3 #V, unit normal of the fit's frame (refined unless kNone)
   std::vector<int> neighbourCount;   // #V, neighbours used in the fit
   std::vector<std::uint8_t> flags;   // #V, kCurvature* bits
+  // What was fitted: options.fit, except that kAuto reports its choice
+  // (kInterpolate = order 4 interpolating, kApproximate = order 2 approximating).
+  CurvatureFit chosenFit = CurvatureFit::kInterpolate;
+  double noiseSigma = 0.0;  // kAuto only: pooled RMS residual of the order-4 approximation (mm), else 0
 };
 
 // Fails only on invalid options (rings outside 1..4, negative or non-finite
-// radius, minNeighbours < 3, fitOrder not 2, 3 or 4).  The mesh must be valid (validateTriangleMesh).
+// radius, minNeighbours < 3, fitOrder not 2, 3 or 4, or not 2 with kApproximate / kAuto).  The mesh must be valid (validateTriangleMesh).
 Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
                                                 const CurvatureOptions& options = {}, Progress progress = {});
 

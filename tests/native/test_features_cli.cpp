@@ -109,6 +109,39 @@ TEST(FeatureCli, OrderFourIsFarMoreAccurateOnTheSphere) {
   EXPECT_EQ(r1.out.find("\"lower_order_fits\":0"), std::string::npos) << r1.out;
 }
 
+// --fit: on a noisy sphere approximate beats the default (measured, H median
+// error 2x lower at 2 rings); auto chooses approximate there and order 4 on the
+// clean sphere, and says so in the summary.
+TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
+  const auto dir = scratchDir("feature_cli_fit");
+  test::TestSurface s = test::sphereSurface(10, 24);
+  ASSERT_TRUE(io::writeObjMesh((dir / "clean.obj").string(), s.mesh));
+  test::addNormalNoise(s, 0.02 * test::meanEdgeLength(s.mesh), 5);
+  ASSERT_TRUE(io::writeObjMesh((dir / "noisy.obj").string(), s.mesh));
+  auto medianError = [&](const std::string& csv) {
+    std::string header;
+    std::vector<double> e;
+    for (const auto& row : csvRows(test::slurp(dir / csv), header)) e.push_back(std::abs(row[5] - 0.1));
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  auto run = [&](const std::string& mesh, const std::string& fit, const std::string& csv) {
+    auto r = runCli("curvature --quiet --mesh " + q(dir / mesh) + fit + " --out " + q(dir / csv), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.out;
+  };
+  run("noisy.obj", "", "i.csv");
+  const std::string approx = run("noisy.obj", " --fit approximate", "a.csv");
+  EXPECT_NE(approx.find("\"fit\":\"approximate\""), std::string::npos) << approx;
+  EXPECT_LT(medianError("a.csv"), 0.7 * medianError("i.csv"));
+  const std::string noisy = run("noisy.obj", " --fit auto", "n.csv");
+  EXPECT_NE(noisy.find("\"fit\":\"approximate\""), std::string::npos) << noisy;
+  EXPECT_NE(noisy.find("\"fit_order\":2"), std::string::npos) << noisy;
+  const std::string clean = run("clean.obj", " --fit auto", "c.csv");
+  EXPECT_NE(clean.find("\"fit\":\"interpolate\""), std::string::npos) << clean;
+  EXPECT_NE(clean.find("\"fit_order\":4"), std::string::npos) << clean;
+}
+
 TEST(FeatureCli, PlyOutputCarriesVertexProperties) {
   const auto dir = scratchDir("feature_cli_ply");
   const test::TestSurface s = test::torusSurface(10, 3, 60, 20);
@@ -188,6 +221,12 @@ TEST(FeatureCli, BadInputsGiveOneClearLineAndExitOne) {
       {"curvature --mesh " + ok + " --out " + out + " --order 5", "--order must be 2, 3 or 4 (got '5')"},
       {"curvature --mesh " + ok + " --out " + out + " --order 1", "--order must be 2, 3 or 4 (got '1')"},
       {"curvature --mesh " + ok + " --out " + out + " --order 4.0", "--order must be 2, 3 or 4 (got '4.0')"},
+      {"curvature --mesh " + ok + " --out " + out + " --fit smooth",
+       "--fit must be interpolate, approximate or auto (got 'smooth')"},
+      {"curvature --mesh " + ok + " --out " + out + " --fit approximate --order 4",
+       "--fit approximate fits order 2 (auto: 2 or 4 itself); leave --order out (got --order 4)"},
+      {"curvature --mesh " + ok + " --out " + out + " --fit auto --order 3",
+       "--fit auto fits order 2 (auto: 2 or 4 itself); leave --order out (got --order 3)"},
       {"curvature --mesh " + ok + " --out " + out + " --ring 2", "unknown option --ring"},
       {"curvature --mesh " + ok + " --out " + q(dir / "no/such/dir/out.csv"), "out.csv: cannot write"},
   };

@@ -231,6 +231,124 @@ TEST(FeatureCurvature, OrderTwoIsMoreAccurateWithNoise) {
   }
 }
 
+PrincipalCurvatures fitted(const TestSurface& s, const MeshAdjacency& adj, int rings, CurvatureFit fit, int order = 2,
+                           int minNeighbours = 5) {
+  CurvatureOptions o;
+  o.neighbourhood.rings = rings;
+  o.neighbourhood.minNeighbours = minNeighbours;
+  o.fit = fit;
+  o.fitOrder = order;
+  auto pc = principalCurvatures(s.mesh, adj, o);
+  EXPECT_TRUE(pc) << pc.message();
+  return pc ? *pc : PrincipalCurvatures();
+}
+
+// The approximating fit (constant term, the vertex one data point) with
+// noise: p's own noise no longer goes straight into the curvature.  Measured
+// at 2 rings, noise 1 % of the edge length, H p95 (fractions): sphere 0.40 ->
+// 0.21, torus 0.14 -> 0.076, i.e. ~1.9x; the price noise-free, 1.4-1.7x of the
+// interpolating fit's (tiny) error.
+TEST(FeatureCurvature, ApproximationBeatsInterpolationWithNoise) {
+  for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+    const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+    const ErrorStats ci = curvatureErrors(s, adj, fitted(s, adj, 2, CurvatureFit::kInterpolate), 0);
+    const PrincipalCurvatures clean = fitted(s, adj, 2, CurvatureFit::kApproximate);
+    const ErrorStats ca = curvatureErrors(s, adj, clean, 0);
+    int approximated = 0;
+    for (std::uint8_t f : clean.flags) approximated += (f & kCurvatureApproximated) != 0;
+    // All but a vertex or so (rank test or 45-degree slope: the interpolating fit instead).
+    EXPECT_GE(approximated, static_cast<int>(s.mesh.vertices.size()) - static_cast<int>(s.mesh.vertices.size()) / 1000);
+    EXPECT_EQ(clean.chosenFit, CurvatureFit::kApproximate);
+    addNormalNoise(s, 0.01 * meanEdgeLength(s.mesh), 7);
+    const ErrorStats ni = curvatureErrors(s, adj, fitted(s, adj, 2, CurvatureFit::kInterpolate), 0);
+    const ErrorStats na = curvatureErrors(s, adj, fitted(s, adj, 2, CurvatureFit::kApproximate), 0);
+    std::printf("%zu vertices, H p95 interpolate / approximate: clean %.2e / %.2e, noise 1 %% %.2e / %.2e\n",
+                s.mesh.vertices.size(), ci.hp95, ca.hp95, ni.hp95, na.hp95);
+    EXPECT_LT(1.5 * na.hp95, ni.hp95);
+    EXPECT_LT(1.5 * na.kp95, ni.kp95);
+    EXPECT_LT(1.3 * na.hp50, ni.hp50);
+    EXPECT_LT(ca.hp95, 2.0 * ci.hp95);  // noise-free it costs, but boundedly
+    EXPECT_LT(ca.hp95, 0.02);           // and stays a fraction of a percent
+  }
+}
+
+// Independent peer: the approximating fit is the estimator of CGAL's degree-2
+// jet (Cazals & Pouget 2005: least squares of the same 6-term height function
+// to the vertex and its neighbours), in the face-normal frame with the graph's
+// exact curvatures instead of a PCA frame.  On exactly the same points it must
+// be as accurate with noise (measured H p95 ratios 0.99-1.01; the bound
+// allows 3 %): by Gauss-Markov no linear unbiased fit of this model does
+// better, so this is the tie the criterion of kAuto builds on.
+TEST(FeatureCurvature, ApproximationMatchesTheCgalJetOfDegreeTwo) {
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+  for (double noise : {0.01, 0.05})
+    for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+      addNormalNoise(s, noise * meanEdgeLength(s.mesh), 7);
+      const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+      const PrincipalCurvatures ours = fitted(s, adj, 2, CurvatureFit::kApproximate);
+      PrincipalCurvatures jet = ours;
+      NeighbourhoodCollector collector(s.mesh, adj, NeighbourhoodOptions{});
+      std::vector<int> nb;
+      std::vector<Kernel::Point_3> pts;
+      for (int v = 0; v < static_cast<int>(s.mesh.vertices.size()); ++v) {
+        collector.collect(v, nb);
+        ASSERT_EQ(static_cast<int>(nb.size()), ours.neighbourCount[v]);
+        nb.insert(nb.begin(), v);
+        pts.clear();
+        for (int w : nb) pts.emplace_back(s.mesh.vertices[w].x(), s.mesh.vertices[w].y(), s.mesh.vertices[w].z());
+        Fitting fit;
+        const Fitting::Monge_form m = fit(pts.begin(), pts.end(), 2, 2);
+        const Kernel::Vector_3 n = m.normal_direction();
+        const bool along = n.x() * ours.normal[3 * v] + n.y() * ours.normal[3 * v + 1] + n.z() * ours.normal[3 * v + 2] > 0;
+        double a = along ? -m.principal_curvatures(0) : m.principal_curvatures(0);
+        double b = along ? -m.principal_curvatures(1) : m.principal_curvatures(1);
+        if (a < b) std::swap(a, b);
+        jet.k1[v] = a, jet.k2[v] = b;
+      }
+      const ErrorStats e = curvatureErrors(s, adj, ours, 0), c = curvatureErrors(s, adj, jet, 0);
+      std::printf("approximate vs CGAL jet 2, %zu vertices, noise %g: H p95 %.3e vs %.3e, K p95 %.3e vs %.3e\n",
+                  s.mesh.vertices.size(), noise, e.hp95, c.hp95, e.kp95, c.kp95);
+      EXPECT_LT(e.hp95, 1.03 * c.hp95);
+      EXPECT_LT(e.kp95, 1.03 * c.kp95);
+      EXPECT_GT(e.hp95, 0.97 * c.hp95);  // a tie, not a different estimator
+    }
+}
+
+// kAuto on the bench's neighbourhood (2 rings grown to 14): order 4
+// interpolating on clean meshes, order 2 approximating on noisy ones, with the
+// result of the chosen fit exactly; so within a factor of the better of the
+// two on both (measured: equal), and far from the worse (10x with noise,
+// 100-700x noise-free).  Its noise estimate is the noise put in (measured
+// within 1 %).
+TEST(FeatureCurvature, AutoIsTheBetterOfOrderFourAndApproximation) {
+  for (double noise : {0.0, 0.01, 0.05})
+    for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+      const double sigma = noise * meanEdgeLength(s.mesh);
+      if (noise > 0) addNormalNoise(s, sigma, 7);
+      const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+      const PrincipalCurvatures autoFit = fitted(s, adj, 2, CurvatureFit::kAuto, 2, kMinNeighboursOrder4);
+      const ErrorStats ea = curvatureErrors(s, adj, autoFit, 0);
+      const ErrorStats e4 = curvatureErrors(s, adj, fitted(s, adj, 2, CurvatureFit::kInterpolate, 4, 14), 0);
+      const ErrorStats e2 = curvatureErrors(s, adj, fitted(s, adj, 2, CurvatureFit::kApproximate, 2, 14), 0);
+      std::printf("auto, %zu vertices, noise %g: chose %s, sigma %.2e (put in %.2e); H p95 %.2e, order 4 %.2e, "
+                  "approximate %.2e\n", s.mesh.vertices.size(), noise,
+                  autoFit.chosenFit == CurvatureFit::kApproximate ? "approximate" : "order 4", autoFit.noiseSigma,
+                  sigma, ea.hp95, e4.hp95, e2.hp95);
+      const double better = std::min(e4.hp95, e2.hp95), worse = std::max(e4.hp95, e2.hp95);
+      EXPECT_LE(ea.hp95, 1.05 * better);
+      EXPECT_LE(ea.kp95, 1.05 * std::min(e4.kp95, e2.kp95));
+      EXPECT_LT(ea.hp95, 0.2 * worse);
+      EXPECT_EQ(autoFit.chosenFit, noise > 0 ? CurvatureFit::kApproximate : CurvatureFit::kInterpolate);
+      if (noise > 0) {
+        EXPECT_GT(autoFit.noiseSigma, 0.9 * sigma);
+        EXPECT_LT(autoFit.noiseSigma, 1.1 * sigma);
+      } else {
+        EXPECT_LT(autoFit.noiseSigma, 1e-3 * meanEdgeLength(s.mesh));  // truncation only
+      }
+    }
+}
+
 // Too few neighbours for the order: the next lower order, flagged.  A 1-ring
 // (valence 4..9) never has the 14 neighbours of order 4, and has 9 for order
 // 3 only at valence 9; the result is then exactly order 2's (order 3's).
@@ -371,11 +489,12 @@ TEST(FeatureCurvature, DegenerateInputsNeverGiveNaN) {
   const MeshAdjacency adj = buildMeshAdjacency(m);
   for (auto refine : {NormalRefinement::kNone, NormalRefinement::kGraph, NormalRefinement::kRefit})
     for (int rings = 1; rings <= 4; ++rings)
-      for (int order = 2; order <= 4; ++order) {
+      for (int order = 2; order <= 6; ++order) {  // 5: approximate, 6: auto (order 2)
         CurvatureOptions o;
         o.neighbourhood.rings = rings;
         o.normalRefinement = refine;
-        o.fitOrder = order;
+        o.fitOrder = order <= 4 ? order : 2;
+        o.fit = order == 5 ? CurvatureFit::kApproximate : order == 6 ? CurvatureFit::kAuto : CurvatureFit::kInterpolate;
         auto pc = principalCurvatures(m, adj, o);
         ASSERT_TRUE(pc) << pc.message();
         for (size_t v = 0; v < m.vertices.size(); ++v) {
@@ -389,7 +508,7 @@ TEST(FeatureCurvature, DegenerateInputsNeverGiveNaN) {
         EXPECT_EQ(pc->k1[7], 0.0);
         EXPECT_TRUE(pc->flags[4] & kCurvatureNormalFallback);
         EXPECT_TRUE(pc->flags[0] & kCurvatureGrownNeighbourhood);  // 3 neighbours < 5
-        if (order > 2) EXPECT_TRUE(pc->flags[0] & kCurvatureLowerOrder);  // 3 neighbours, at any rings
+        if (order == 3 || order == 4) EXPECT_TRUE(pc->flags[0] & kCurvatureLowerOrder);  // 3 neighbours, any rings
       }
   auto features = surfaceFeatures(m);
   ASSERT_TRUE(features) << features.message();
@@ -415,6 +534,14 @@ TEST(FeatureCurvature, BadOptionsAndMeshesAreErrors) {
     r = principalCurvatures(s.mesh, adj, o);
     ASSERT_FALSE(r);
     EXPECT_NE(r.message().find("fitOrder must be 2, 3 or 4 (got " + std::to_string(order) + ")"), std::string::npos)
+        << r.message();
+  }
+  o.fitOrder = 4;
+  for (CurvatureFit fit : {CurvatureFit::kApproximate, CurvatureFit::kAuto}) {
+    o.fit = fit;
+    r = principalCurvatures(s.mesh, adj, o);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.message().find("fitOrder must be 2 with the approximating or automatic fit (got 4)"), std::string::npos)
         << r.message();
   }
   TriangleMesh bad = s.mesh;

@@ -1,9 +1,9 @@
 // CGAL peer for tools/bench/curvature.py (built by the script with g++ against
 // Debian's header-only libcgal-dev; not part of the product build):
-//   cgal_jet_curvature MESH.obj RINGS DEGREE RUNS OUT.bin
+//   cgal_jet_curvature MESH.obj RINGS DEGREE RUNS OUT.bin [MIN_POINTS]
 // Per vertex: CGAL::Monge_via_jet_fitting (Cazals & Pouget 2005) of degree
 // DEGREE (Monge degree 2) to the vertex and its RINGS-ring neighbours (grown
-// ring by ring until DEGREE's minimum, 6 points for 2 and 15 for 4, is reached).
+// ring by ring until DEGREE's minimum, 6 points for 2 and 15 for 4, or MIN_POINTS, is reached).
 // The jet's normal has no fixed orientation: it is turned to agree with the
 // area-weighted face normal, and the curvatures reported against the outward
 // normal with BrainForest's sign (convex positive).  Prints the median seconds
@@ -26,8 +26,8 @@ typedef K::Point_3 Point;
 typedef K::Vector_3 Vector;
 
 int main(int argc, char** argv) {
-  if (argc != 6) {
-    std::fprintf(stderr, "usage: cgal_jet_curvature MESH.obj RINGS DEGREE RUNS OUT.bin\n");
+  if (argc != 6 && argc != 7) {
+    std::fprintf(stderr, "usage: cgal_jet_curvature MESH.obj RINGS DEGREE RUNS OUT.bin [MIN_POINTS]\n");
     return 2;
   }
   const int rings = std::stoi(argv[2]), degree = std::stoi(argv[3]), runs = std::stoi(argv[4]);
@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
     std::sort(l.begin(), l.end());
     l.erase(std::unique(l.begin(), l.end()), l.end());
   }
-  const size_t minPoints = degree == 2 ? 6 : degree == 3 ? 10 : 15;
+  // MIN_POINTS (with the vertex) overrides the degree's own minimum: the bench
+  // gives degree 2 the 15 points of ours' automatic fit for an equal comparison.
+  const size_t minPoints = argc == 7 ? std::stoul(argv[6]) : degree == 2 ? 6 : degree == 3 ? 10 : 15;
   std::vector<double> out(5 * n, 0.0);
   std::vector<double> seconds;
   std::vector<int> stamp(n, -1), ring;

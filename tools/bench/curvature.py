@@ -6,8 +6,14 @@ Rows (error against analytic truth on irregular meshes, and time):
     order 2 is the default fit, orders 3 and 4 add the cubic (and quartic) terms (CurvatureOptions::fitOrder) and
     are run with the neighbourhood grown to the fit's minimum (9 / 14 neighbours, the vertex not counted), as CGAL's
     below: the same points as CGAL degree 4 (15 with the vertex) at every vertex;
+  * ours approximate (CurvatureOptions::fit kApproximate): order 2 with a constant term, the vertex one data point
+    (as CGAL's jet), neighbourhood grown to 5 neighbours (6 points, CGAL degree 2's minimum);
+  * ours auto (kAuto): per mesh, interpolating order 4 or approximating order 2 by a focused information criterion on
+    H (principal_curvatures.cpp), grown to 14 neighbours as order 4; the row says what it chose and the noise it
+    estimated.  It is the "ours" the goal is judged by: it must be the most accurate on clean and noisy meshes;
   * CGAL: Monge_via_jet_fitting, degree 2 and 4 (Monge degree 2), same k-ring neighbourhood grown to the
     fit's minimum (6 / 15 points), tools/bench/cgal_jet_curvature.cpp built here against Debian's libcgal-dev;
+    degree 2 also on 15 points ("on 15 points"), the neighbourhood of ours auto, for the equal comparison at 1 ring;
   * VTK: vtkCurvatures (mean and Gaussian only, 1-ring by construction), timed in this interpreter;
   * Workbench: `wb_command -surface-curvature` (mean and Gaussian only), timed as a process (includes GIFTI I/O).
 Ours and CGAL are timed in-process without file I/O and with the adjacency built once outside the timing.
@@ -22,8 +28,9 @@ there, so its rows show time and the correlation of H with ours.  Times are medi
 shared: compare ratios.  Errors: |dk| / max(|k1*|, |k2*|) in percent (H, K likewise, K over the scale squared),
 p50 / p95, in scientific notation so that close results stay apart; direction error of t1 in degrees where the
 truth is not umbilic.  A third table names, per mesh and neighbourhood, the most accurate row by each p95 (VTK and
-Workbench are 1-ring methods and compete at 1 ring), with the runner-up and how many times ours is faster than CGAL
-at the same degree.  Signs: all peers are brought to
+Workbench are 1-ring methods and compete at 1 ring), with the runner-up, ours auto against the best peer (H and K
+p95, peer / ours: > 1 means ours is the more accurate) and how many times ours is faster than CGAL at the same
+degree.  Signs: all peers are brought to
 ours (outward normal, convex positive) by their documented or measured convention (VTK and Workbench give +1/R on
 an outward sphere already; CGAL's jet normal is oriented and its sign flipped in the peer program).
 
@@ -307,6 +314,21 @@ def winners(name, rows):
     return out
 
 
+def versus(rows, rings):
+    """Ours auto against the most accurate peer (not ours) at these rings, by H and K p95: peer / ours."""
+    group = [r for r in rows if r[1] == rings]
+    auto = [r for r in group if r[0] == "ours auto"]
+    if not auto:
+        return "-"
+    cells = []
+    for key in ("H", "K"):
+        peers = sorted((r[4][key][1], r[0]) for r in group if not r[0].startswith("ours") and r[4].get(key))
+        if peers:
+            mine = auto[0][4][key][1]
+            cells.append(f"{key} {mine:.2e} vs {peers[0][1]} {peers[0][0]:.2e}: {peers[0][0] / mine:.2f}x")
+    return "; ".join(cells)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=5)
@@ -358,11 +380,23 @@ def main():
                 else:
                     fell = f", {r['lower_order']} fell back" if r["lower_order"] else ""
                     rows.append((f"ours order {order}{fell}", rings, est, r["median_s"]))
-            for degree in (2, 4):
+            for fit, least in (("approximate", MIN_NEIGHBOURS[2]), ("auto", MIN_NEIGHBOURS[4])):
+                out = os.path.join(tmp, "ours.bin")
+                r = json.loads(subprocess.run([ours, "run", obj, str(rings), str(max(1, args.runs // 2)), out, "2",
+                                               str(least), fit], check=True, capture_output=True, text=True).stdout)
+                est = np.fromfile(out).reshape(-1, 5)
+                if fit == "approximate":
+                    rows.append(("ours approximate (order 2, the vertex a data point)", rings, est, r["median_s"]))
+                else:
+                    chose = "order 4 interpolating" if r["chosen"] == "interpolate" else "order 2 approximating"
+                    rows.append((f"ours auto ({chose}, noise {r['noise_sigma']:.1e} mm)", rings, est, r["median_s"]))
+            for degree, points in ((2, None), (2, 15), (4, None)):
                 out = os.path.join(tmp, "cgal.bin")
-                r = json.loads(subprocess.run([cgal, obj, str(rings), str(degree), str(max(1, args.runs // 2)), out],
+                r = json.loads(subprocess.run([cgal, obj, str(rings), str(degree), str(max(1, args.runs // 2)), out] +
+                                              ([str(points)] if points else []),
                                               check=True, capture_output=True, text=True).stdout)
-                rows.append((f"CGAL jet degree {degree}", rings, np.fromfile(out).reshape(-1, 5), r["median_s"]))
+                label = f"CGAL jet degree {degree}" + (f" on {points} points" if points else "")
+                rows.append((label, rings, np.fromfile(out).reshape(-1, 5), r["median_s"]))
         vt, vtime = vtk_curvatures(obj, max(1, args.runs // 2))
         rows.append(("VTK vtkCurvatures", 1, hk_to_est(vt["mean"], vt["gauss"]), vtime))
         wb, wtime = wb_curvatures(obj, max(1, args.runs // 2), tmp)
@@ -373,8 +407,7 @@ def main():
             if truth is not None:
                 e = errors(est, truth)
                 cols = [fmt(e["k1"]), fmt(e["k2"]), fmt(e["H"]), fmt(e["K"]), fmt(e["dir"])]
-                scored.append((method.replace(" (process, GIFTI I/O)", "").split(",")[0].replace(" (Hamann + refinement)", ""),
-                               rings, est, seconds, e))
+                scored.append((method.split(" (")[0].split(",")[0], rings, est, seconds, e))
             else:
                 h, k = 0.5 * (est[:, 0] + est[:, 1]), est[:, 0] * est[:, 1]
                 ok = np.isfinite(h) & np.isfinite(ours_h[rings])
@@ -396,15 +429,15 @@ def main():
             for i, rings in enumerate(sorted({r[1] for r in scored})):
                 speed = [f"{times[(f'CGAL jet degree {d}', rings)] / times[(f'ours order {d}', rings)]:.0f}x at degree {d}"
                          for d in (2, 4) if (f"ours order {d}", rings) in times and (f"CGAL jet degree {d}", rings) in times]
-                summary.append(lines[i] + " " + ", ".join(speed) + " |")
+                summary.append(lines[i] + " " + versus(scored, rings) + " | " + ", ".join(speed) + " |")
         sys.stdout.flush()
     if summary:
         print()
         print("Most accurate at each neighbourhood, by p95 error (bold; in brackets the runner-up), and ours' speed-up")
         print("over CGAL at the same degree and rings:")
         print()
-        print("| mesh | rings | H p95 % | K p95 % | k1 p95 % | k2 p95 % | dir p95 deg | ours vs CGAL time |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| mesh | rings | H p95 % | K p95 % | k1 p95 % | k2 p95 % | dir p95 deg | ours auto vs best peer, p95 H; K | ours vs CGAL time |")
+        print("|---|---|---|---|---|---|---|---|---|")
         for line in summary:
             print(line)
     print()

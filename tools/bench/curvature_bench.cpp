@@ -5,15 +5,17 @@
 //       NOISE > 0 moves every vertex along the analytic normal by Gaussian
 //       noise of NOISE x the mean edge length (the truth stays that of the
 //       noise-free point);
-//   curvature_bench run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS]]
-//       bf::principalCurvatures with fitOrder ORDER (default 2) and
+//   curvature_bench run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS [FIT]]]
+//       bf::principalCurvatures with fitOrder ORDER (default 2), FIT
+//       interpolate (default), approximate or auto (CurvatureOptions::fit), and
 //       neighbourhoods grown to MIN_NEIGHBOURS (default 5), RUNS times on this
 //       thread, the vertices that fell back to a lower order counted (adjacency built
 //       once, outside the timing, as for the CGAL peer); prints the median and
 //       minimum wall seconds, the median CPU seconds of this thread (the time
 //       it had a core: on a shared machine the wall time also counts waiting
 //       for one) and the median throughputs in M vertices/s; writes
-//       k1 k2 d1x d1y d1z per vertex.
+//       k1 k2 d1x d1y d1z per vertex; with auto, which fit it chose and the
+//       noise it estimated (PrincipalCurvatures::chosenFit, noiseSigma).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -58,7 +60,7 @@ int main(int argc, char** argv) {
     std::printf("{\"vertices\": %zu}\n", s.mesh.vertices.size());
     return 0;
   }
-  if (argc >= 6 && argc <= 8 && std::string(argv[1]) == "run") {
+  if (argc >= 6 && argc <= 9 && std::string(argv[1]) == "run") {
     auto mesh = io::readObj(argv[2]);
     if (!mesh) {
       std::fprintf(stderr, "%s\n", mesh.message().c_str());
@@ -68,7 +70,9 @@ int main(int argc, char** argv) {
     CurvatureOptions o;
     o.neighbourhood.rings = std::stoi(argv[3]);
     o.fitOrder = argc >= 7 ? std::stoi(argv[6]) : 2;
-    if (argc == 8) o.neighbourhood.minNeighbours = std::stoi(argv[7]);
+    if (argc >= 8) o.neighbourhood.minNeighbours = std::stoi(argv[7]);
+    const std::string fit = argc == 9 ? argv[8] : "interpolate";
+    o.fit = fit == "approximate" ? CurvatureFit::kApproximate : fit == "auto" ? CurvatureFit::kAuto : CurvatureFit::kInterpolate;
     const int runs = std::max(1, std::stoi(argv[4]));
     std::vector<double> seconds, cpu;
     PrincipalCurvatures pc;
@@ -96,11 +100,12 @@ int main(int argc, char** argv) {
     const double nv = static_cast<double>(mesh->vertices.size());
     std::printf(
         "{\"median_s\": %.6f, \"min_s\": %.6f, \"cpu_median_s\": %.6f, \"runs\": %d, \"vertices\": %zu, "
-        "\"mvps\": %.3f, \"cpu_mvps\": %.3f, \"order\": %d, \"lower_order\": %d, \"no_fit\": %d}\n",
+        "\"mvps\": %.3f, \"cpu_mvps\": %.3f, \"order\": %d, \"lower_order\": %d, \"no_fit\": %d, \"chosen\": \"%s\", \"noise_sigma\": %.3e}\n",
         median, seconds.front(), cpuMedian, runs, mesh->vertices.size(), nv / median / 1e6, nv / cpuMedian / 1e6,
-        o.fitOrder, lowerOrder, noFit);
+        o.fitOrder, lowerOrder, noFit, pc.chosenFit == CurvatureFit::kApproximate ? "approximate" : "interpolate",
+        pc.noiseSigma);
     return 0;
   }
-  std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin [NOISE] | run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS]]\n");
+  std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin [NOISE] | run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS [FIT]]]\n");
   return 2;
 }
