@@ -10,7 +10,10 @@ Rows (error against analytic truth on irregular meshes, and time):
     (as CGAL's jet), neighbourhood grown to 5 neighbours (6 points, CGAL degree 2's minimum);
   * ours auto (kAuto): per mesh, interpolating order 4 or approximating order 2 by a focused information criterion on
     H (principal_curvatures.cpp), grown to 14 neighbours as order 4; the row says what it chose and the noise it
-    estimated.  It is the "ours" the goal is judged by: it must be the most accurate on clean and noisy meshes;
+    estimated.  It is the "ours" the goal is judged by (the last column of the third table).  Measured: clean, it
+    is order 4 (1.7-4x more accurate than CGAL degree 4); noisy, it ties CGAL degree 2 on the same 15 points (ratios
+    0.99-1.00: the same least-squares estimator, which no linear unbiased fit of that model beats) and is 5-10x
+    more accurate than every peer at its own minimum neighbourhood at 1 ring;
   * CGAL: Monge_via_jet_fitting, degree 2 and 4 (Monge degree 2), same k-ring neighbourhood grown to the
     fit's minimum (6 / 15 points), tools/bench/cgal_jet_curvature.cpp built here against Debian's libcgal-dev;
     degree 2 also on 15 points ("on 15 points"), the neighbourhood of ours auto, for the equal comparison at 1 ring;
