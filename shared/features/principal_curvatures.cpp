@@ -398,14 +398,14 @@ struct AutoDecision {
   double sigma = 0.0;
 };
 
-AutoDecision autoDecision(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const CurvatureOptions& options,
-                          const VertexNormals& normals) {
+AutoDecision autoDecision(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
+                          const CurvatureOptions& options, const VertexNormals& normals) {
   const int nv = static_cast<int>(mesh.vertices.size());
   NeighbourhoodCollector collector(mesh, adjacency, options.neighbourhood);
   std::vector<int> collected;
   LocalPoints lp;
-  double rss = 0.0, dof = 0.0;          // mm^2, 1
-  std::vector<double> diff2, dv;        // per vertex: D^2 (1/mm^2), (vC - vA) / s2 (1/mm^2 per mm^2)
+  double rss = 0.0, dof = 0.0;    // mm^2, 1
+  std::vector<double> diff2, dv;  // per vertex: D^2 (1/mm^2), (vC - vA) / s2 (1/mm^2 per mm^2)
   for (int v = 0; v < nv; ++v) {
     collector.collect(v, collected);
     const size_t count = collected.size();
@@ -475,7 +475,8 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
                                              std::to_string(options.fitOrder) + ")");
   if (options.fit != CurvatureFit::kInterpolate && options.fitOrder != 2)
     return Result<PrincipalCurvatures>::fail(
-        "fitOrder must be 2 with the approximating or automatic fit (got " + std::to_string(options.fitOrder) + ")");
+        "fitOrder must be 2 with the approximating or automatic fit (got " +
+        std::to_string(options.fitOrder) + ")");
   if (options.fit == CurvatureFit::kAuto) {
     const AutoDecision decision =
         autoDecision(mesh, adjacency, options, vertexNormals(mesh, options.normalWeighting));

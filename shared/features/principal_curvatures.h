@@ -144,7 +144,8 @@ struct PrincipalCurvatures {
 };
 
 // Fails only on invalid options (rings outside 1..4, negative or non-finite
-// radius, minNeighbours < 3, fitOrder not 2, 3 or 4, or not 2 with kApproximate / kAuto).  The mesh must be valid (validateTriangleMesh).
+// radius, minNeighbours < 3, fitOrder not 2, 3 or 4, or not 2 with
+// kApproximate / kAuto).  The mesh must be valid (validateTriangleMesh).
 Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
                                                 const CurvatureOptions& options = {}, Progress progress = {});
 
