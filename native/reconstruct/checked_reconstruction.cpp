@@ -54,6 +54,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("sulcal_channels", r.sulcalChannels);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
+  j.set("cavities", guarantees.cavities);
   j.set("area_mm2", guarantees.area);
   j.set("volume_mm3", guarantees.enclosedVolume);
   j.set("reconstruct_s", reconstructSeconds);

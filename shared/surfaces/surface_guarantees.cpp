@@ -255,6 +255,7 @@ bool checkSurface(const TriangleMesh& mesh, SurfaceGuarantees& g) {
     g.componentGenus.push_back(static_cast<int>((2 - chi) / 2));
     g.genus += g.componentGenus.back();
     g.enclosedVolume += g.componentVolume[c];
+    if (g.componentVolume[c] < 0) ++g.cavities;
   }
   g.outward = g.oriented && g.enclosedVolume > 0;
   return evenChi;
@@ -371,6 +372,7 @@ Json SurfaceGuarantees::toJson() const {
   j.set("volume_matches", volumeMatches).set("enclosed_volume_mm3", enclosedVolume).set("solid_volume_mm3", solidVolume);
   j.set("area_mm2", area);
   j.set("topology_consistent", topologyConsistent).set("components", components).set("genus", genus);
+  j.set("cavities", cavities);
   j.set("euler_characteristic", eulerCharacteristic).set("solid_euler_characteristic", solidEulerCharacteristic);
   j.set("component_genus", Json::numbers(componentGenus.begin(), componentGenus.end()));
   return j;

@@ -50,6 +50,7 @@ struct SurfaceGuarantees {
   int components = 0, genus = 0, eulerCharacteristic = 0, solidEulerCharacteristic = 0;
   std::vector<int> componentGenus;
   std::vector<double> componentVolume;  // signed: holes' shells are negative
+  int cavities = 0;                     // components enclosing negative volume (the solid's cavities)
   // Filled by the native caller (CGAL Polygon_mesh_processing::does_self_intersect).
   bool selfIntersectionChecked = false, selfIntersectionFree = false;
 

@@ -27,6 +27,7 @@ struct AnalyticSolid {
   Eigen::Vector3d lo, hi;
   int components = 1;
   int genus = 0;  // total over components
+  int cavities = 0;  // components bounding a hole of the solid
 };
 
 inline double sphereSdf(const Eigen::Vector3d& p, const Eigen::Vector3d& c, double r) { return (p - c).norm() - r; }

@@ -61,6 +61,7 @@ void expectReconstruction(const AnalyticSolid& solid, const char* name, bool pri
   EXPECT_TRUE(g.selfIntersectionChecked && g.selfIntersectionFree);
   EXPECT_EQ(g.components, solid.components);
   EXPECT_EQ(g.genus, solid.genus);
+  EXPECT_EQ(g.cavities, solid.cavities);
   if (prismsOnly) {
     // Every slab by prisms: the guarantees and the topology above are the
     // test; the staircase is not held to the Delaunay bound.
@@ -105,7 +106,7 @@ TEST(ReconstructShapes, DoubleTorus) {
 TEST(ReconstructShapes, HollowShell) {
   // Two nested surfaces: the inner one bounds a cavity (holes appear mid-stack).
   AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
-                  V(7.5, 7.5, 7.5), 2, 0};
+                  V(7.5, 7.5, 7.5), 2, 0, 1};
   expectReconstruction(s, "hollow-shell");
 }
 
@@ -162,6 +163,7 @@ TEST(ReconstructShapes, ObliqueSlotClosesIntoCavitiesWithoutChannels) {
   std::printf("[oblique slot, no channels] components %d, genus %d\n", r->guarantees.components, r->guarantees.genus);
   // The overlap rule cannot see the slot: the test below is not vacuous.
   EXPECT_GT(r->guarantees.components, 3);
+  EXPECT_EQ(r->guarantees.cavities, r->guarantees.components - 1);  // each hole closed off
   EXPECT_EQ(r->reconstruction.sulcalChannels, 0);
 }
 
@@ -173,7 +175,7 @@ TEST(ReconstructShapes, ObliqueSlotReopenedBySulcalChannels) {
 // 3 x 0.7 mm) is left as it is, even with openCavities.
 TEST(ReconstructShapes, ThickWalledCavityIsNotOpened) {
   AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
-                  V(7.5, 7.5, 7.5), 2, 0};
+                  V(7.5, 7.5, 7.5), 2, 0, 1};
   expectReconstruction(s, "hollow-shell, open cavities", false, true);
 }
 
@@ -185,7 +187,7 @@ TEST(ReconstructShapes, PrismsOnlyKeepEveryGuarantee) {
       {[](const V& p) { return test::torusSdf(p, V(0, 0, 0), V(1, 0, 0), 5.0, 2.0); }, V(-2.5, -7.5, -7.5),
        V(2.5, 7.5, 7.5), 1, 1},
       {[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5), V(7.5, 7.5, 7.5),
-       2, 0},
+       2, 0, 1},
       {[](const V& p) {
          return std::min({test::capsuleSdf(p, V(0, 0, -8), V(0, 0, 0), 2.0),
                           test::capsuleSdf(p, V(0, 0, 0), V(-5, 0, 7), 2.0),

@@ -65,7 +65,9 @@ def run_ours(brainforest, stacks, work, sequential):
         for path in (ply, report):
             if os.path.exists(path):
                 os.remove(path)
-        cmds[name] = ([brainforest, "reconstruct", "--quiet", "--contours", stack, "--out", ply, "--report", report],
+        # --open-cavities as build runs it (its segmented solids are balls).
+        cmds[name] = ([brainforest, "reconstruct", "--quiet", "--open-cavities", "--contours", stack, "--out", ply,
+                       "--report", report],
                       os.path.join(work, name + ".time"), ply, report)
     rows = {}
     t0 = time.perf_counter()
@@ -87,6 +89,7 @@ def run_ours(brainforest, stacks, work, sequential):
                      "self_intersection_s": rep.get("self_intersection_s"),
                      "vertices": rep.get("vertices"), "triangles": rep.get("triangles"), "genus": rep.get("genus"),
                      "components": rep.get("components"), "prism_slabs": rep.get("prism_slabs"),
+                     "cavities": rep.get("cavities"), "sulcal_channels": rep.get("sulcal_channels"),
                      "guarantees": rep.get("guarantees", {}).get("first_failure"), "ply": ply}
     return out, total
 
@@ -254,7 +257,7 @@ def main():
     print("\n%s, median of %d; wall and CPU (user + sys) in s, peak resident MiB" % (result["mode"], args.repeat),
           file=sys.stderr)
     print("| surface | ours V / T | thesis V / T | wall | CPU | reconstruct | check (self-int.) | peak | "
-          "VTK s | ratio | ours p50/p95/max | VTK p50/p95/max | genus |", file=sys.stderr)
+          "VTK s | ratio | ours p50/p95/max | VTK p50/p95/max | components / cavities / genus |", file=sys.stderr)
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|", file=sys.stderr)
     for name, row in rows.items():
         o, v = row["ours"], row["vtk"]
@@ -262,7 +265,7 @@ def main():
             name, o["vertices"], o["triangles"], row["thesis"]["vertices"], row["thesis"]["triangles"],
             num(o["time_s"]), num(o["cpu_s"]), num(o["reconstruct_s"]), num(o["check_s"]),
             num(o["self_intersection_s"]), num(o["peak_mib"], "%.0f"), v["time_s"], row["time_ratio_ours_over_vtk"],
-            fmt(o), fmt(v), o["genus"] if o["ok"] else "failed: " + str(o["guarantees"] or o["message"])),
+            fmt(o), fmt(v), f'{o["components"]} / {o["cavities"]} / {o["genus"]}' if o["ok"] else "failed: " + str(o["guarantees"] or o["message"])),
             file=sys.stderr)
     print("| both | | | %.1f | %.1f | | | %.0f | %.1f | %.2f (CPU: %.2f) | | | |" % (
         total, cpu, peak, vtk_total, result["total_ratio_ours_over_vtk"], result["cpu_ratio_ours_over_vtk"]),
