@@ -28,7 +28,8 @@ const char* kReconstructUsage =
     "otherwise names the first failed guarantee and exits 1.  PLY is binary little-endian;\n"
     "--structure sets GIFTI's AnatomicalStructurePrimary (e.g. CortexRight).\n"
     "--open-cavities: the object has no cavity (a segmented ball, as `build` guarantees): where the\n"
-    "slabs close one off (a thin oblique gap cut apart by the sections), sulcal channels reopen it.\n"
+    "slabs close one off (a thin oblique gap cut apart by the sections), sulcal channels reopen it,\n"
+    "and bridges join the islands cut off the same way (thin oblique blades) to the rest.\n"
     "Prints a JSON summary on stdout; --report writes it with the guarantee details.\n";
 
 bool endsWith(const std::string& s, const std::string& e) {

@@ -52,6 +52,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("repaired_cells", r.repairedCells);
   j.set("prism_slabs", r.prismSlabs);
   j.set("sulcal_channels", r.sulcalChannels);
+  j.set("bridges", r.bridges);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("cavities", guarantees.cavities);

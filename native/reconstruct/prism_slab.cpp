@@ -51,7 +51,7 @@ struct Refinement {
   std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain
   std::unordered_map<CdtPlus::Vertex_handle, int> index;
   std::unordered_map<CdtPlus::Face_handle, int> owner[2];
-  std::unordered_set<CdtPlus::Face_handle> channel;
+  std::unordered_set<CdtPlus::Face_handle> channel, bridge;
 
   int idx(CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; }
   std::vector<CdtPlus::Vertex_handle> chainHandles(int p, int q) const {
@@ -62,12 +62,15 @@ struct Refinement {
   }
   bool inA(CdtPlus::Face_handle f) const { return owner[0].count(f) > 0; }
   bool inB(CdtPlus::Face_handle f) const { return owner[1].count(f) > 0; }
-  bool inM(CdtPlus::Face_handle f) const { return inA(f) && inB(f) && !channel.count(f); }
+  bool inM(CdtPlus::Face_handle f) const {
+    return (inA(f) && inB(f) && !channel.count(f)) || bridge.count(f) > 0;
+  }
 };
 
 using Quad = std::array<Eigen::Vector2d, 4>;  // counter-clockwise
 
-void buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads, Refinement& r) {
+void buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
+                     const std::vector<Quad>& bridges, Refinement& r) {
   for (int side = 0; side < 2; ++side) {
     const PrismSection* s = sections[side];
     for (const auto& t : s->triangles)
@@ -81,9 +84,10 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
         r.chains.emplace(edgeKey(ga, gb), Refinement::Chain{id, ga});
       }
   }
-  for (const Quad& q : quads)
-    for (int i = 0; i < 4; ++i)
-      r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
+  for (const auto* set : {&quads, &bridges})
+    for (const Quad& q : *set)
+      for (int i = 0; i < 4; ++i)
+        r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
   if (r.cdt.number_of_faces() == 0) return;
   // Which section triangle each refinement face lies in, combinatorially:
   // from the faces just inside each triangle's edges, flood across the
@@ -125,19 +129,26 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
   }
   // Faces inside a strip: its edges are constraints, so a face lies wholly
   // inside or outside, and its exact centroid decides.
-  if (quads.empty()) return;
+  if (quads.empty() && bridges.empty()) return;
+  auto inside = [](const Quad& q, const K::Point_2& g) {
+    for (int i = 0; i < 4; ++i)
+      if (CGAL::orientation(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()), g) !=
+          CGAL::LEFT_TURN)
+        return false;
+    return true;
+  };
   for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) {
     const K::Point_2 g = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-    for (const Quad& q : quads) {
-      bool in = true;
-      for (int i = 0; i < 4 && in; ++i)
-        in = CGAL::orientation(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()),
-                               g) == CGAL::LEFT_TURN;
-      if (in) {
+    for (const Quad& q : quads)
+      if (inside(q, g)) {
         r.channel.insert(f);
         break;
       }
-    }
+    for (const Quad& q : bridges)
+      if (inside(q, g)) {
+        r.bridge.insert(f);
+        break;
+      }
   }
 }
 
@@ -177,6 +188,82 @@ double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Ei
 }
 
 Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
+
+// Bridge candidates: per pair of section regions (of either section) with
+// different solid labels, one of them not the main solid, the shortest
+// segment between their contours in projection.
+void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, const ChannelRequest& request,
+                      std::vector<ChannelCandidate>& out) {
+  struct Segment {
+    int region;
+    Eigen::Vector2d a, b;
+  };
+  std::vector<Segment> segments;
+  std::vector<int> regionLabel;
+  for (int side = 0; side < 2; ++side) {
+    const PrismSection& s = *sections[side];
+    // Regions: the section's triangles joined across their non-contour edges.
+    std::unordered_map<std::uint64_t, std::vector<int>> byEdge;
+    for (size_t t = 0; t < s.triangles.size(); ++t)
+      for (int i = 0; i < 3; ++i) byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])].push_back(static_cast<int>(t));
+    std::vector<int> region(s.triangles.size(), -1);
+    const int first = static_cast<int>(regionLabel.size());
+    for (size_t t0 = 0; t0 < s.triangles.size(); ++t0) {
+      if (region[t0] >= 0) continue;
+      const int id = static_cast<int>(regionLabel.size());
+      regionLabel.push_back(-1);
+      std::vector<int> stack{static_cast<int>(t0)};
+      region[t0] = id;
+      while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        for (int i = 0; i < 3; ++i)
+          for (int u : byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])])
+            if (region[u] < 0) {
+              region[u] = id;
+              stack.push_back(u);
+            }
+      }
+    }
+    (void)first;
+    const auto& labels = *request.insideLabel[side];
+    const auto& P = *s.points;
+    for (size_t e = 0; e < s.contourEdges.size(); ++e) {
+      const auto& tris = byEdge[edgeKey(s.contourEdges[e][0], s.contourEdges[e][1])];
+      if (tris.empty()) continue;
+      const int id = region[tris.front()];
+      regionLabel[id] = labels[e];
+      segments.push_back({id, P[s.contourEdges[e][0]], P[s.contourEdges[e][1]]});
+    }
+  }
+  std::unordered_map<long long, size_t> best;
+  const long long regions = static_cast<long long>(regionLabel.size());
+  for (const Segment& s : segments) {
+    const int lx = regionLabel[s.region];
+    if (lx < 0 || lx == request.mainSolid) continue;
+    for (const Segment& t : segments) {
+      const int ly = regionLabel[t.region];
+      if (t.region == s.region || ly < 0 || ly == lx) continue;
+      Eigen::Vector2d at, bt, p = s.a, q = t.a;
+      double d = 1e300;
+      const double d1 = pointSegment(s.a, t.a, t.b, at), d2 = pointSegment(s.b, t.a, t.b, bt);
+      if (d1 < d) d = d1, p = s.a, q = at;
+      if (d2 < d) d = d2, p = s.b, q = bt;
+      const double d3 = pointSegment(t.a, s.a, s.b, at), d4 = pointSegment(t.b, s.a, s.b, bt);
+      if (d3 < d) d = d3, p = at, q = t.a;
+      if (d4 < d) d = d4, p = bt, q = t.b;
+      if (!(d > 1e-4) || d > request.maxLength) continue;
+      const long long key = std::min(s.region, t.region) * regions + std::max(s.region, t.region);
+      ChannelCandidate c{d, lx, ly, p, q, true};
+      auto [it, fresh] = best.emplace(key, out.size());
+      if (fresh)
+        out.push_back(c);
+      else if (d < out[it->second].length)
+        out[it->second] = c;
+    }
+  }
+  (void)r;
+}
 
 // Channel candidates for one slab from the plain refinement: between pieces
 // of the complement of M = A n B that border the same component of M and
@@ -240,9 +327,10 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
         candidates[it->second] = {d, lx, ly, p, q};
     }
   }
+  if (request.insideLabel[0] && request.insideLabel[1]) bridgeCandidates(sections, r, request, candidates);
   // In the order of the refinement, not of the hash map.
   std::sort(candidates.begin(), candidates.end(), [](const ChannelCandidate& a, const ChannelCandidate& b) {
-    return std::tie(a.length, a.labelX, a.labelY) < std::tie(b.length, b.labelX, b.labelY);
+    return std::tie(a.length, a.bridge, a.labelX, a.labelY) < std::tie(b.length, b.bridge, b.labelX, b.labelY);
   });
   return candidates;
 }
@@ -255,29 +343,101 @@ Quad channelStrip(const ChannelCandidate& c, double w) {
   return {p - w * n, q - w * n, q + w * n, p + w * n};
 }
 
-// A channel must join exactly two pieces of the gap and leave M in one piece
-// per component, each vertex seeing M in at most one fan (no pinch).
-bool channelsValid(const Refinement& plain, const Refinement& cut, size_t channels) {
-  std::unordered_map<CdtPlus::Face_handle, int> label;
-  auto m = [](const Refinement& r) {
-    return [&r](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); };
+// Topology of the three-layer slab A x [zA, z1] u M x [z1, z2] u B x [z2, zB]
+// from the refinement: its pieces (section regions glued through M) and its
+// Euler characteristic chi(A) + chi(B) + chi(M) - chi(A n M) - chi(B n M),
+// each a set of refinement faces.
+std::pair<int, long long> slabTopology(Refinement& r) {
+  std::vector<CdtPlus::Face_handle> faces;
+  for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) faces.push_back(f);
+  auto chi = [&](auto member) {
+    std::unordered_set<std::uint64_t> edges;
+    std::unordered_set<int> vertices;
+    long long c = 0;
+    for (auto f : faces) {
+      if (!member(f)) continue;
+      ++c;
+      for (int i = 0; i < 3; ++i) {
+        const int a = r.idx(f->vertex(i)), b = r.idx(f->vertex((i + 1) % 3));
+        if (vertices.insert(a).second) ++c;
+        if (edges.insert(edgeKey(a, b)).second) --c;
+      }
+    }
+    return c;
   };
+  auto inA = [&](CdtPlus::Face_handle f) { return r.inA(f); };
+  auto inB = [&](CdtPlus::Face_handle f) { return r.inB(f); };
+  auto inM = [&](CdtPlus::Face_handle f) { return r.inM(f); };
+  const long long x = chi(inA) + chi(inB) + chi(inM) - chi([&](CdtPlus::Face_handle f) { return r.inA(f) && r.inM(f); }) -
+                      chi([&](CdtPlus::Face_handle f) { return r.inB(f) && r.inM(f); });
+  // Pieces: components of A, B and M faces, joined where M shares a face with A or B.
+  std::unordered_map<CdtPlus::Face_handle, int> la, lb, lm;
+  const int na = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inA(f); }, la);
+  const int nb = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inB(f); }, lb);
+  const int nm = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inM(f); }, lm);
+  std::vector<int> parent(na + nb + nm);
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  int pieces = na + nb + nm;
+  auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[a] = b, --pieces;
+  };
+  for (auto f : faces) {
+    if (!inM(f)) continue;
+    const int m = na + nb + lm.at(f);
+    if (inA(f)) join(la.at(f), m);
+    if (inB(f)) join(na + lb.at(f), m);
+  }
+  return {pieces, x};
+}
+
+// The cut refinement is used when each channel merges two complement pieces
+// and each bridge two solid pieces, nothing else changes (the Euler
+// characteristic falls by one per strip), and the surface stays a manifold:
+// M in at most one fan at each vertex and, where M and a section's solid
+// both meet a vertex, sharing a face there (otherwise the two layers touch
+// in a point), and no edge with the section's solid on one side only and M
+// on the other only (four faces at the edge).
+bool cutValid(Refinement& plain, Refinement& cut, int channels, int bridges) {
+  std::unordered_map<CdtPlus::Face_handle, int> label;
   auto gap = [](const Refinement& r) {
     return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
   };
-  if (faceComponents(cut, m(cut), label) != faceComponents(plain, m(plain), label)) return false;
-  if (faceComponents(cut, gap(cut), label) + static_cast<int>(channels) != faceComponents(plain, gap(plain), label))
-    return false;
+  if (faceComponents(cut, gap(cut), label) + channels != faceComponents(plain, gap(plain), label)) return false;
+  const auto before = slabTopology(plain), after = slabTopology(cut);
+  if (after.first + bridges != before.first || after.second + channels + bridges != before.second) return false;
+  auto m = [&](CdtPlus::Face_handle f) { return !cut.cdt.is_infinite(f) && cut.inM(f); };
   for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {
     auto f = cut.cdt.incident_faces(v), done = f;
     int changes = 0;
+    bool anyM = false, anyA = false, anyB = false, sharedA = false, sharedB = false;
     do {
       auto g = f;
       ++g;
-      const bool a = !cut.cdt.is_infinite(f) && cut.inM(f), b = !cut.cdt.is_infinite(g) && cut.inM(g);
-      changes += a != b;
+      changes += m(f) != m(g);
+      const bool finite = !cut.cdt.is_infinite(f);
+      const bool a = finite && cut.inA(f), b = finite && cut.inB(f);
+      anyM = anyM || m(f);
+      anyA = anyA || a;
+      anyB = anyB || b;
+      sharedA = sharedA || (a && m(f));
+      sharedB = sharedB || (b && m(f));
     } while (++f != done);
     if (changes > 2) return false;
+    if (anyM && ((anyA && !sharedA) || (anyB && !sharedB))) return false;
+  }
+  for (auto e = cut.cdt.finite_edges_begin(); e != cut.cdt.finite_edges_end(); ++e) {
+    auto f = e->first, g = f->neighbor(e->second);
+    for (int side = 0; side < 2; ++side) {
+      auto in = [&](CdtPlus::Face_handle h) {
+        return !cut.cdt.is_infinite(h) && (side == 0 ? cut.inA(h) : cut.inB(h));
+      };
+      if ((in(f) && !m(f) && !in(g) && m(g)) || (in(g) && !m(g) && !in(f) && m(f))) return false;
+    }
   }
   return true;
 }
@@ -361,8 +521,8 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
     const auto ia = r.owner[0].find(f), ib = r.owner[1].find(f);
     const int ta = ia == r.owner[0].end() ? -1 : ia->second;
     const int tb = ib == r.owner[1].end() ? -1 : ib->second;
-    if (ta < 0 && tb < 0) continue;
     const bool covered = threeLayers ? r.inM(f) : (ta >= 0 && tb >= 0);
+    if (ta < 0 && tb < 0 && !covered) continue;
     auto up = [&](int side) {  // ccw: facing +w
       return std::array<int, 3>{midId(f->vertex(0), side), midId(f->vertex(1), side), midId(f->vertex(2), side)};
     };
@@ -375,7 +535,14 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
     // The middle layer over f: a triangular prism between z1 and z2, its
     // sides split by the diagonal from the lower-index vertex's bottom (the
     // same split from the prism across the edge), coned from its centre.
-    std::vector<std::array<int, 3>> boundary{{upA[0], upA[2], upA[1]}, upB};
+    // A bridge's middle is surface where no section's solid lies under (over) it.
+    const std::array<int, 3> downM = ta >= 0 ? std::array<int, 3>{upA[0], upA[2], upA[1]}
+                                             : std::array<int, 3>{midId(f->vertex(0), 0), midId(f->vertex(2), 0),
+                                                                  midId(f->vertex(1), 0)};
+    const std::array<int, 3> upM = tb >= 0 ? upB : up(1);
+    if (ta < 0) out.faces.push_back(downM);
+    if (tb < 0) out.faces.push_back(upM);
+    std::vector<std::array<int, 3>> boundary{downM, upM};
     for (int i = 0; i < 3; ++i) {
       auto va = f->vertex(i), vb = f->vertex((i + 1) % 3);
       const int a1 = midId(va, 0), b1 = midId(vb, 0), a2 = midId(va, 1), b2 = midId(vb, 1);
@@ -449,7 +616,7 @@ std::vector<ChannelCandidate> channelCandidates(const PrismSection& A, const Pri
                                                const ChannelRequest& request) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
-  buildRefinement(sections, {}, plain);
+  buildRefinement(sections, {}, {}, plain);
   if (plain.cdt.number_of_faces() == 0) return {};
   return candidatesFrom(sections, plain, request);
 }
@@ -458,17 +625,18 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
                             const std::vector<ChannelCandidate>* channels, double halfWidth) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
-  buildRefinement(sections, {}, plain);
+  buildRefinement(sections, {}, {}, plain);
   if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
   if (channels && !channels->empty()) {
-    std::vector<Quad> quads;
-    for (const auto& c : *channels) quads.push_back(channelStrip(c, halfWidth));
+    std::vector<Quad> quads, bridges;
+    for (const auto& c : *channels) (c.bridge ? bridges : quads).push_back(channelStrip(c, halfWidth));
     Refinement cut;
-    buildRefinement(sections, quads, cut);
-    if (channelsValid(plain, cut, quads.size())) {
+    buildRefinement(sections, quads, bridges, cut);
+    if (cutValid(plain, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()))) {
       auto slab = buildSlab(sections, cut, firstNewId, true);
       if (slab) {
         slab->channels = static_cast<int>(quads.size());
+        slab->bridges = static_cast<int>(bridges.size());
         return slab;
       }
     }

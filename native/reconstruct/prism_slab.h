@@ -35,6 +35,12 @@
 // tunnel instead.  The caller labels the complement outside each contour edge
 // and chooses among the candidates over the whole stack, so that no channel
 // closes a loop.
+//
+// Bridges are the dual: a piece of the solid the overlap rule cut off (a thin
+// oblique blade whose cross-sections do not overlap: an island) is joined to
+// another piece by a strip added to M, across the gap between their contours
+// in projection; M is then no longer inside A n B, and where it is not over A
+// (under B) its bottom (top) is surface.
 #pragma once
 
 #include <array>
@@ -59,6 +65,7 @@ struct PrismSlab {
   std::vector<std::array<int, 3>> faces;   // outward; includes both sections' internal triangles
   std::vector<std::array<int, 4>> tets;    // positively oriented
   int channels = 0;                        // sulcal channels cut (three layers when > 0)
+  int bridges = 0;                         // bridges added (three layers when > 0)
 };
 
 // A channel through the overlap between two pieces of the complement, with
@@ -67,6 +74,7 @@ struct ChannelCandidate {
   double length = 0.0;      // mm, |q - p|
   int labelX = 0, labelY = 0;
   Eigen::Vector2d p, q;     // on the two pieces' boundaries
+  bool bridge = false;      // joins two solid pieces (labels of ChannelRequest::insideLabel)
 };
 
 struct ChannelRequest {
@@ -74,7 +82,11 @@ struct ChannelRequest {
   // complement region outside that edge.
   const std::vector<int>* outsideLabel[2] = {nullptr, nullptr};
   int outside = 0;          // the label of the outside: two pieces of it need no channel
-  double maxLength = 2.1;   // mm, longest channel (across the overlap)
+  double maxLength = 2.1;   // mm, longest channel (across the overlap) or bridge (across the gap)
+  // Bridges (optional): per section, per contour edge, the label of the solid
+  // piece inside it; regions of `mainSolid` need no bridge to each other.
+  const std::vector<int>* insideLabel[2] = {nullptr, nullptr};
+  int mainSolid = 0;
 };
 
 // The candidates of one slab: per pair of complement pieces with different
@@ -87,8 +99,10 @@ std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const Pri
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
 // for a degenerate section triangle or coincident planes.  With `channels`
 // (strips of `halfWidth` mm around the candidates' segments) the slab has
-// three layers; where the strips would pinch or split the overlap, or join
-// other than two complement pieces each, it is the plain two-layer slab
+// three layers; unless each channel joins exactly two complement pieces and
+// each bridge two solid pieces (counted, and the slab's Euler characteristic
+// falling by one per strip), with M pinched nowhere and meeting each
+// section's solid in one fan at every vertex, it is the plain two-layer slab
 // (channels == 0).
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
                             const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05);

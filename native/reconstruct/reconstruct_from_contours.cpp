@@ -343,7 +343,7 @@ class Reconstructor {
       result.prismSlabs += slab.prism ? 1 : 0;
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
-    if (options_.openCavities) result.sulcalChannels = cutSulcalChannels(outputs, progress);
+    if (options_.openCavities) cutSulcalChannels(outputs, progress, result.sulcalChannels, result.bridges);
     result.prismSlabs += converted_;
     std::vector<std::array<int, 3>> faces;
     std::vector<std::array<int, 4>> tets;
@@ -425,14 +425,18 @@ class Reconstructor {
     return drop;
   }
 
-  // Sulcal channels (prism_slab.h): the surface components enclosing
-  // negative volume are cavities, pieces of the complement the slabs cut off
+  // Sulcal channels and bridges (prism_slab.h): the surface components
+  // enclosing negative volume are cavities, those enclosing positive volume
+  // but the largest islands; channels reopen the first, bridges join the
+  // second.  Cavities are pieces of the complement the slabs cut off
   // (a thin oblique sulcus whose cross-sections do not overlap).  Each prism
   // slab where a contour bounds a cavity is rebuilt with channels through its
-  // overlap towards another piece of the complement; a union-find over the
-  // cavities (label 0 is the outside) keeps the channels from closing a
-  // loop, which would trade the cavity for a tunnel.  Returns the channels cut.
-  int cutSulcalChannels(std::vector<SlabOutput>& slabs, const Progress& progress) {
+  // overlap towards another piece of the complement, or bridges across the
+  // gap to another piece of the solid; union-finds over the cavities (label
+  // 0 is the outside) and the islands (0 is the main solid) keep either from
+  // closing a loop, which would trade the cavity or island for a tunnel.
+  void cutSulcalChannels(std::vector<SlabOutput>& slabs, const Progress& progress, int& channelsCut,
+                         int& bridgesAdded) {
     const int n = static_cast<int>(sections_.size());
     std::vector<std::array<int, 3>> faces;
     for (const auto& slab : slabs) faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
@@ -455,22 +459,31 @@ class Reconstructor {
       const auto& t = faces[f];
       volume[find(t[0])] += position_[t[0]].dot(position_[t[1]].cross(position_[t[2]])) / 6.0;
     }
-    std::unordered_map<int, int> cavity;  // component root -> label 1, 2, ...
+    // Cavities (negative volume) label the complement, islands (positive,
+    // all but the largest) the solid; label 0 is the outside, the main solid.
+    std::unordered_map<int, int> cavity, island;  // component root -> label 1, 2, ...
+    int mainRoot = -1;
     for (const auto& [r, v] : volume)
+      if (v > 0 && (mainRoot < 0 || v > volume.at(mainRoot) || (v == volume.at(mainRoot) && r < mainRoot))) mainRoot = r;
+    for (const auto& [r, v] : volume) {
       if (v < 0) cavity.emplace(r, 0);
-    if (cavity.empty()) return 0;
-    {
+      if (v > 0 && r != mainRoot) island.emplace(r, 0);
+    }
+    if (cavity.empty() && island.empty()) return;
+    for (auto* labels : {&cavity, &island}) {
       std::vector<int> roots;
-      for (const auto& [r, label] : cavity) roots.push_back(r);
+      for (const auto& [r, label] : *labels) roots.push_back(r);
       std::sort(roots.begin(), roots.end());
-      for (size_t i = 0; i < roots.size(); ++i) cavity[roots[i]] = static_cast<int>(i) + 1;
+      for (size_t i = 0; i < roots.size(); ++i) (*labels)[roots[i]] = static_cast<int>(i) + 1;
     }
     // The label outside each contour edge, in prismSection's edge order.
-    std::vector<std::vector<int>> edgeLabel(n);
+    std::vector<std::vector<int>> edgeLabel(n), solidLabel(n);
     for (int k = 0; k < n; ++k)
       for (const auto& c : sections_[k].contours) {
-        const auto it = cavity.find(find(base_[k] + c.front()));
+        const int r = find(base_[k] + c.front());
+        const auto it = cavity.find(r), is = island.find(r);
         edgeLabel[k].insert(edgeLabel[k].end(), c.size(), it == cavity.end() ? 0 : it->second);
+        solidLabel[k].insert(solidLabel[k].end(), c.size(), is == island.end() ? 0 : is->second);
       }
     // 1. Candidates per slab at a cavity, on every core.  A Delaunay slab
     // takes part only where the prisms have its topology: the same lateral
@@ -479,8 +492,10 @@ class Reconstructor {
     std::vector<int> wanted;
     for (int k = 0; k + 1 < n; ++k) {
       bool any = false;
-      for (int j : {k, k + 1})
+      for (int j : {k, k + 1}) {
         for (int label : edgeLabel[j]) any = any || label != 0;
+        for (int label : solidLabel[j]) any = any || label != 0;
+      }
       if (any) wanted.push_back(k);
     }
     std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
@@ -492,6 +507,8 @@ class Reconstructor {
         ChannelRequest request;
         request.outsideLabel[0] = &edgeLabel[k];
         request.outsideLabel[1] = &edgeLabel[k + 1];
+        request.insideLabel[0] = &solidLabel[k];
+        request.insideLabel[1] = &solidLabel[k + 1];
         request.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
         candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request);
         if (candidates[i].empty() || slabs[k].prism) continue;
@@ -510,10 +527,12 @@ class Reconstructor {
 
     // 2. Shortest first over the whole stack (Kruskal): a channel between
     // labels already joined would close a loop of the complement.
-    std::vector<int> parent(cavity.size() + 1);
+    // Bridges likewise over the solid's pieces, a loop of which is a tunnel.
+    std::vector<int> parent(cavity.size() + 1), solidParent(island.size() + 1);
     for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-    auto labelRoot = [&](int x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    for (size_t i = 0; i < solidParent.size(); ++i) solidParent[i] = static_cast<int>(i);
+    auto labelRoot = [](std::vector<int>& uf, int x) {
+      while (uf[x] != x) x = uf[x] = uf[uf[x]];
       return x;
     };
     struct Pick {
@@ -529,9 +548,10 @@ class Reconstructor {
     std::vector<std::vector<ChannelCandidate>> chosen(wanted.size());
     for (const Pick& p : order) {
       const ChannelCandidate& c = candidates[p.slab][p.index];
-      const int rx = labelRoot(c.labelX), ry = labelRoot(c.labelY);
+      std::vector<int>& uf = c.bridge ? solidParent : parent;
+      const int rx = labelRoot(uf, c.labelX), ry = labelRoot(uf, c.labelY);
       if (rx == ry) continue;
-      parent[rx] = ry;
+      uf[rx] = ry;
       chosen[p.slab].push_back(c);
     }
 
@@ -547,9 +567,8 @@ class Reconstructor {
     };
     workers.assign(threads, rebuild);
     parallelInvoke(workers);
-    int cut = 0;
     for (size_t i = 0; i < wanted.size(); ++i) {
-      if (!rebuilt[i] || rebuilt[i]->channels == 0) continue;  // the labels stay joined: a count, not a guarantee
+      if (!rebuilt[i] || rebuilt[i]->channels + rebuilt[i]->bridges == 0) continue;  // the labels stay joined: a count, not a guarantee
       const int k = wanted[i];
       PrismSlab& prism = *rebuilt[i];
       const int base = static_cast<int>(position_.size());
@@ -564,10 +583,10 @@ class Reconstructor {
       slabs[k].tets = std::move(prism.tets);
       if (convert[i]) ++converted_;
       slabs[k].prism = true;
-      cut += prism.channels;
+      channelsCut += prism.channels;
+      bridgesAdded += prism.bridges;
     }
     progress.report("sulcal channels", 1.0);
-    return cut;
   }
 
   // The slab's lateral surface (faces off the section planes) as pieces:

@@ -48,7 +48,9 @@
 //     lateral pieces and contour grouping the prisms reproduce) are rebuilt
 //     with sulcal channels (prism_slab.h) to another piece of the complement,
 //     shortest first, under a union-find over cavities so that no channel
-//     closes a loop (which would trade the cavity for a tunnel).
+//     closes a loop (which would trade the cavity for a tunnel).  Islands
+//     (components but the largest with positive volume) are joined back by
+//     bridges across the gap, under a union-find over the islands.
 //  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
 //     capped by their internal triangles).
@@ -84,14 +86,16 @@ struct ContourReconstruction {
   int repairedCells = 0;        // heuristic decisions flipped by the local manifold repair
   int prismSlabs = 0;           // slabs replaced by mid-height prisms (prism_slab.h)
   int sulcalChannels = 0;       // channels cut through prism slabs to open cavities (prism_slab.h)
+  int bridges = 0;              // bridges joining islands to the rest (prism_slab.h)
 };
 
 struct ReconstructionOptions {
   int branchingRounds = 8;  // rounds of mid-height point insertion
   bool prismsOnly = false;  // every slab by mid-height prisms (prism_slab.h): tests the fallback alone
-  // The object has no cavity (e.g. a segmented ball): a cavity the slabs
-  // closed is a thin oblique gap of the complement cut apart by the
-  // sections, and sulcal channels (prism_slab.h) reopen it.
+  // The object is one piece without cavity (e.g. a segmented ball): a cavity
+  // the slabs closed is a thin oblique gap of the complement cut apart by
+  // the sections, and sulcal channels (prism_slab.h) reopen it; an island is
+  // a thin oblique blade cut off, and bridges join it back.
   bool openCavities = false;
   double channelReach = 3.0;  // longest channel, in section spacings
 };

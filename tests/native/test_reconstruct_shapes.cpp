@@ -45,10 +45,10 @@ void expectReconstruction(const AnalyticSolid& solid, const char* name, bool pri
   const SurfaceGuarantees& g = r->guarantees;
   const auto& rec = r->reconstruction;
   std::printf("[%s] sections %zu, V %zu, T %zu, tets %zu, steiner %d, internal %d (skeleton %d), conflicts %d, "
-              "prism slabs %d, channels %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
+              "prism slabs %d, channels %d, bridges %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
               name, stack.sections.size(), rec.surface.vertices.size(), rec.surface.triangles.size(),
               rec.solid.tetrahedra.size(), rec.steinerPoints, rec.internalPoints, rec.skeletonPoints,
-              rec.unresolvedConflicts, rec.prismSlabs, rec.sulcalChannels, g.components, g.genus, g.enclosedVolume, g.solidVolume,
+              rec.unresolvedConflicts, rec.prismSlabs, rec.sulcalChannels, rec.bridges, g.components, g.genus, g.enclosedVolume, g.solidVolume,
               g.firstFailure().c_str(), g.containmentProblem.c_str());
   EXPECT_TRUE(g.closed) << g.boundaryEdges << " boundary edges";
   EXPECT_TRUE(g.manifold) << g.nonManifoldEdges << " non-manifold edges, " << g.nonManifoldVertices
@@ -169,6 +169,53 @@ TEST(ReconstructShapes, ObliqueSlotClosesIntoCavitiesWithoutChannels) {
 
 TEST(ReconstructShapes, ObliqueSlotReopenedBySulcalChannels) {
   expectReconstruction(obliqueSlot(), "oblique-slot", false, true);
+}
+
+// The dual: a ball with a thin blade (0.3 mm, 25 degrees to the sections)
+// reaching out of it, whose cross-sections outside the ball never overlap.
+// The Delaunay slabs join them (tetrahedra between near contours); the
+// prisms, which join by overlap only, leave each an island, and with
+// openCavities the bridges join them back: one component, genus 0, every
+// guarantee.
+AnalyticSolid obliqueBlade() {
+  return {[](const V& p) {
+            const double theta = 25.0 * M_PI / 180.0;
+            const V n(std::sin(theta), 0.0, std::cos(theta));
+            const V along(std::cos(theta), 0.0, -std::sin(theta));
+            const double blade = std::max({std::abs(p.dot(n)) - 0.15, std::abs(p.y()) - 3.0, -p.dot(along),
+                                           p.norm() - 9.0});
+            return std::min(p.norm() - 5.0, blade);
+          },
+          V(-9.5, -9.5, -9.5), V(9.5, 9.5, 9.5), 1, 0};
+}
+
+TEST(ReconstructShapes, ObliqueBladeFallsApartInPrismsWithoutBridges) {
+  const ContourStack stack = test::stackFromSolid(obliqueBlade(), kSpacing, kStep);
+  ReconstructionOptions prisms;
+  prisms.prismsOnly = true;
+  auto r = reconstructAndCheck(stack, prisms);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  std::printf("[oblique blade, no bridges] components %d, genus %d\n", r->guarantees.components, r->guarantees.genus);
+  EXPECT_GT(r->guarantees.components, 1);
+  EXPECT_EQ(r->guarantees.cavities, 0);
+}
+
+TEST(ReconstructShapes, ObliqueBladeJoinedByBridges) {
+  expectReconstruction(obliqueBlade(), "oblique-blade", false, true);
+  const ContourStack stack = test::stackFromSolid(obliqueBlade(), kSpacing, kStep);
+  ReconstructionOptions prisms;
+  prisms.prismsOnly = true;
+  prisms.openCavities = true;
+  auto r = reconstructAndCheck(stack, prisms);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[oblique blade, prisms + bridges] bridges %d, components %d, genus %d, first failure '%s'\n",
+              r->reconstruction.bridges, g.components, g.genus, g.firstFailure().c_str());
+  EXPECT_EQ(g.firstFailure(), "");
+  EXPECT_GT(r->reconstruction.bridges, 0);
+  EXPECT_EQ(g.components, 1);
+  EXPECT_EQ(g.genus, 0);
+  EXPECT_EQ(g.cavities, 0);
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against
