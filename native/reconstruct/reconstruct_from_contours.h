@@ -97,7 +97,10 @@ struct ReconstructionOptions {
   // the sections, and sulcal channels (prism_slab.h) reopen it; an island is
   // a thin oblique blade cut off, and bridges join it back.
   bool openCavities = false;
-  double channelReach = 3.0;  // longest channel, in section spacings
+  // Longest channel or bridge, in section spacings: a sulcus at 10 degrees to
+  // the sections moves 4 spacings between two (measured on Colin27's pial:
+  // reach 3 / 5 / 10 leaves 76 / 61 / 24 of its 190 cavities).
+  double channelReach = 10.0;
 };
 
 // Errors: a section whose contours cannot be made conforming (edges shorter

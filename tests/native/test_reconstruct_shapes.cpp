@@ -35,11 +35,12 @@ constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
 constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
 
 void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false,
-                          bool openCavities = false) {
+                          bool openCavities = false, double channelReach = 0) {
   const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
   ReconstructionOptions options;
   options.prismsOnly = prismsOnly;
   options.openCavities = openCavities;
+  if (channelReach > 0) options.channelReach = channelReach;
   auto r = reconstructAndCheck(stack, options);
   ASSERT_TRUE(r.isOk()) << r.message();
   const SurfaceGuarantees& g = r->guarantees;
@@ -219,11 +220,12 @@ TEST(ReconstructShapes, ObliqueBladeJoinedByBridges) {
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against
-// 3 x 0.7 mm) is left as it is, even with openCavities.
+// 3 x 0.7 mm) is left as it is, even with openCavities; with the default
+// reach (7 mm) it is opened, as the option says there is no cavity.
 TEST(ReconstructShapes, ThickWalledCavityIsNotOpened) {
   AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
                   V(7.5, 7.5, 7.5), 2, 0, 1};
-  expectReconstruction(s, "hollow-shell, open cavities", false, true);
+  expectReconstruction(s, "hollow-shell, open cavities, reach 3", false, true, 3.0);
 }
 
 // The fallback alone (mid-height prisms in every slab) on the branching
