@@ -21,7 +21,7 @@ namespace {
 const char* kReconstructUsage =
     "usage: brainforest reconstruct --contours STACK.json --out SURFACE.(ply|obj|surf.gii)\n"
     "                               [--solid SOLID.vtu] [--report REPORT.json] [--structure NAME]\n"
-    "                               [--open-cavities] [--quiet]\n"
+    "                               [--open-cavities] [--cut-tunnels] [--quiet]\n"
     "Reconstructs the closed surface bounded by the contours (Delaunay tetrahedra between adjacent\n"
     "sections, Boissonnat & Geiger), checks it (closed, manifold, outward-oriented, contour\n"
     "containment, volume, topology, no self-intersection) and writes it only if every check passes;\n"
@@ -30,6 +30,9 @@ const char* kReconstructUsage =
     "--open-cavities: the object has no cavity (a segmented ball, as `build` guarantees): where the\n"
     "slabs close one off (a thin oblique gap cut apart by the sections), sulcal channels reopen it,\n"
     "and bridges join the islands cut off the same way (thin oblique blades) to the rest.\n"
+    "--cut-tunnels: the object has genus 0 (as `build`'s segmented balls): where the slabs' joins\n"
+    "between the sections' regions close a cycle (a tunnel), the weakest join (smallest overlap)\n"
+    "of each is cut.\n"
     "Prints a JSON summary on stdout; --report writes it with the guarantee details.\n";
 
 bool endsWith(const std::string& s, const std::string& e) {
@@ -54,7 +57,7 @@ struct ProgressLines {
 }  // namespace
 
 int runReconstruct(const Argv& argv) {
-  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure"}, {"help", "quiet", "open-cavities"});
+  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure"}, {"help", "quiet", "open-cavities", "cut-tunnels"});
   if (!args) return fail("reconstruct: " + args.message() + "\n" + kReconstructUsage);
   if (args->has("help")) {
     std::fputs(kReconstructUsage, stdout);
@@ -84,6 +87,7 @@ int runReconstruct(const Argv& argv) {
   lines.quiet = args->has("quiet");
   ReconstructionOptions options;
   options.openCavities = args->has("open-cavities");
+  options.cutTunnels = args->has("cut-tunnels");
   auto checked = reconstructAndCheck(*stack, options, Progress{&ProgressLines::callback, &lines});
   if (!checked) return fail(stackPath + ": " + checked.message());
   const SurfaceGuarantees& g = checked->guarantees;

@@ -53,6 +53,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("prism_slabs", r.prismSlabs);
   j.set("sulcal_channels", r.sulcalChannels);
   j.set("bridges", r.bridges);
+  j.set("tunnel_cuts", r.tunnelCuts);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("cavities", guarantees.cavities);

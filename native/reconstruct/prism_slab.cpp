@@ -51,7 +51,7 @@ struct Refinement {
   std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain
   std::unordered_map<CdtPlus::Vertex_handle, int> index;
   std::unordered_map<CdtPlus::Face_handle, int> owner[2];
-  std::unordered_set<CdtPlus::Face_handle> channel, bridge;
+  std::unordered_set<CdtPlus::Face_handle> channel, bridge, dropped;
 
   int idx(CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; }
   std::vector<CdtPlus::Vertex_handle> chainHandles(int p, int q) const {
@@ -63,14 +63,16 @@ struct Refinement {
   bool inA(CdtPlus::Face_handle f) const { return owner[0].count(f) > 0; }
   bool inB(CdtPlus::Face_handle f) const { return owner[1].count(f) > 0; }
   bool inM(CdtPlus::Face_handle f) const {
-    return (inA(f) && inB(f) && !channel.count(f)) || bridge.count(f) > 0;
+    return (inA(f) && inB(f) && !channel.count(f) && !dropped.count(f)) || bridge.count(f) > 0;
   }
 };
 
 using Quad = std::array<Eigen::Vector2d, 4>;  // counter-clockwise
 
-void buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
-                     const std::vector<Quad>& bridges, Refinement& r) {
+// False when a drop point does not lie in A n B.
+bool buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
+                     const std::vector<Quad>& bridges, Refinement& r,
+                     const std::vector<Eigen::Vector2d>* drops = nullptr) {
   for (int side = 0; side < 2; ++side) {
     const PrismSection* s = sections[side];
     for (const auto& t : s->triangles)
@@ -88,7 +90,7 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
     for (const Quad& q : *set)
       for (int i = 0; i < 4; ++i)
         r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
-  if (r.cdt.number_of_faces() == 0) return;
+  if (r.cdt.number_of_faces() == 0) return true;
   // Which section triangle each refinement face lies in, combinatorially:
   // from the faces just inside each triangle's edges, flood across the
   // refinement's edges that are not pieces of that section's edges (a
@@ -127,9 +129,26 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
       }
     }
   }
+  // A dropped component: the faces of A n B connected to the one the point lies in.
+  if (drops)
+    for (const Eigen::Vector2d& p : *drops) {
+      auto f = r.cdt.locate(K::Point_2(p.x(), p.y()));
+      if (r.cdt.is_infinite(f) || !r.inA(f) || !r.inB(f)) return false;
+      if (!r.dropped.insert(f).second) continue;
+      std::vector<CdtPlus::Face_handle> stack{f};
+      while (!stack.empty()) {
+        auto g = stack.back();
+        stack.pop_back();
+        for (int e = 0; e < 3; ++e) {
+          auto h = g->neighbor(e);
+          if (r.cdt.is_infinite(h) || !r.inA(h) || !r.inB(h) || !r.dropped.insert(h).second) continue;
+          stack.push_back(h);
+        }
+      }
+    }
   // Faces inside a strip: its edges are constraints, so a face lies wholly
   // inside or outside, and its exact centroid decides.
-  if (quads.empty() && bridges.empty()) return;
+  if (quads.empty() && bridges.empty()) return true;
   auto inside = [](const Quad& q, const K::Point_2& g) {
     for (int i = 0; i < 4; ++i)
       if (CGAL::orientation(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()), g) !=
@@ -150,6 +169,7 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
         break;
       }
   }
+  return true;
 }
 
 // Connected components of the faces for which `member` holds, across
@@ -189,6 +209,35 @@ double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Ei
 
 Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
 
+// The regions of a section: its triangles joined across their non-contour
+// edges (a contour edge borders one internal triangle), numbered by first
+// triangle; `byEdge` lists the triangles at each edge.
+std::vector<int> triangleRegions(const PrismSection& s, std::unordered_map<std::uint64_t, std::vector<int>>& byEdge,
+                                 int& count) {
+  byEdge.clear();
+  for (size_t t = 0; t < s.triangles.size(); ++t)
+    for (int i = 0; i < 3; ++i) byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])].push_back(static_cast<int>(t));
+  std::vector<int> region(s.triangles.size(), -1);
+  count = 0;
+  for (size_t t0 = 0; t0 < s.triangles.size(); ++t0) {
+    if (region[t0] >= 0) continue;
+    const int id = count++;
+    std::vector<int> stack{static_cast<int>(t0)};
+    region[t0] = id;
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i)
+        for (int u : byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])])
+          if (region[u] < 0) {
+            region[u] = id;
+            stack.push_back(u);
+          }
+    }
+  }
+  return region;
+}
+
 // Bridge candidates: per pair of section regions (of either section) with
 // different solid labels, one of them not the main solid, the shortest
 // segment between their contours in projection.
@@ -202,30 +251,12 @@ void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, cons
   std::vector<int> regionLabel;
   for (int side = 0; side < 2; ++side) {
     const PrismSection& s = *sections[side];
-    // Regions: the section's triangles joined across their non-contour edges.
     std::unordered_map<std::uint64_t, std::vector<int>> byEdge;
-    for (size_t t = 0; t < s.triangles.size(); ++t)
-      for (int i = 0; i < 3; ++i) byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])].push_back(static_cast<int>(t));
-    std::vector<int> region(s.triangles.size(), -1);
+    int count = 0;
+    std::vector<int> region = triangleRegions(s, byEdge, count);
     const int first = static_cast<int>(regionLabel.size());
-    for (size_t t0 = 0; t0 < s.triangles.size(); ++t0) {
-      if (region[t0] >= 0) continue;
-      const int id = static_cast<int>(regionLabel.size());
-      regionLabel.push_back(-1);
-      std::vector<int> stack{static_cast<int>(t0)};
-      region[t0] = id;
-      while (!stack.empty()) {
-        const int t = stack.back();
-        stack.pop_back();
-        for (int i = 0; i < 3; ++i)
-          for (int u : byEdge[edgeKey(s.triangles[t][i], s.triangles[t][(i + 1) % 3])])
-            if (region[u] < 0) {
-              region[u] = id;
-              stack.push_back(u);
-            }
-      }
-    }
-    (void)first;
+    for (int& x : region) x += first;
+    regionLabel.resize(first + count, -1);
     const auto& labels = *request.insideLabel[side];
     const auto& P = *s.points;
     for (size_t e = 0; e < s.contourEdges.size(); ++e) {
@@ -402,14 +433,17 @@ std::pair<int, long long> slabTopology(Refinement& r) {
 // both meet a vertex, sharing a face there (otherwise the two layers touch
 // in a point), and no edge with the section's solid on one side only and M
 // on the other only (four faces at the edge).
-bool cutValid(Refinement& plain, Refinement& cut, int channels, int bridges) {
+bool cutValid(Refinement& plain, Refinement& cut, int channels, int bridges, int drops) {
   std::unordered_map<CdtPlus::Face_handle, int> label;
   auto gap = [](const Refinement& r) {
     return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
   };
   if (faceComponents(cut, gap(cut), label) + channels != faceComponents(plain, gap(plain), label)) return false;
   const auto before = slabTopology(plain), after = slabTopology(cut);
-  if (after.first + bridges != before.first || after.second + channels + bridges != before.second) return false;
+  // A drop splits at most one piece (its two regions joined elsewhere in the slab, or not).
+  if (after.first + bridges < before.first || after.first + bridges > before.first + drops ||
+      after.second + channels + bridges - drops != before.second)
+    return false;
   auto m = [&](CdtPlus::Face_handle f) { return !cut.cdt.is_infinite(f) && cut.inM(f); };
   for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {
     auto f = cut.cdt.incident_faces(v), done = f;
@@ -612,35 +646,173 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
 
 }  // namespace
 
+std::vector<int> sectionRegions(const PrismSection& s) {
+  std::unordered_map<std::uint64_t, std::vector<int>> byEdge;
+  int count = 0;
+  const std::vector<int> region = triangleRegions(s, byEdge, count);
+  std::vector<int> out;
+  out.reserve(s.contourEdges.size());
+  for (const auto& e : s.contourEdges) {
+    const auto it = byEdge.find(edgeKey(e[0], e[1]));
+    out.push_back(it == byEdge.end() || it->second.empty() ? -1 : region[it->second.front()]);
+  }
+  return out;
+}
+
+std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection& B, const std::vector<int>& regionA,
+                                      const std::vector<int>& regionB) {
+  if (A.contourEdges.empty() || B.contourEdges.empty()) return {};
+  const PrismSection* const sections[2] = {&A, &B};
+  const std::vector<int>* labels[2] = {&regionA, &regionB};
+  // The arrangement of both sections' contours, crossings exact.
+  CdtPlus cdt;
+  std::vector<CdtPlus::Constraint_id> ids[2];
+  for (int side = 0; side < 2; ++side)
+    for (const auto& e : sections[side]->contourEdges) {
+      const Eigen::Vector2d& p = (*sections[side]->points)[e[0]];
+      const Eigen::Vector2d& q = (*sections[side]->points)[e[1]];
+      ids[side].push_back(cdt.insert_constraint(K::Point_2(p.x(), p.y()), K::Point_2(q.x(), q.y())));
+    }
+  std::unordered_map<CdtPlus::Vertex_handle, int> index;
+  auto idx = [&](CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; };
+  std::unordered_map<std::uint64_t, int> subEdge[2];  // sub-edge -> contour edge of that side
+  for (int side = 0; side < 2; ++side)
+    for (size_t e = 0; e < ids[side].size(); ++e) {
+      std::vector<CdtPlus::Vertex_handle> hs(cdt.vertices_in_constraint_begin(ids[side][e]),
+                                             cdt.vertices_in_constraint_end(ids[side][e]));
+      for (size_t j = 0; j + 1 < hs.size(); ++j) subEdge[side].emplace(edgeKey(idx(hs[j]), idx(hs[j + 1])), static_cast<int>(e));
+    }
+  auto edgeOf = [&](CdtPlus::Face_handle f, int e) {
+    return edgeKey(idx(f->vertex(CdtPlus::cw(e))), idx(f->vertex(CdtPlus::ccw(e))));
+  };
+  // Inside each section: parity of its contour edges crossed from the outside.
+  std::unordered_map<CdtPlus::Face_handle, int> parity;  // bit 0: in A, bit 1: in B
+  std::vector<CdtPlus::Face_handle> queue;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+    if (cdt.is_infinite(f)) {
+      parity.emplace(f, 0);
+      queue.push_back(f);
+    }
+  while (!queue.empty()) {
+    auto f = queue.back();
+    queue.pop_back();
+    const int pf = parity.at(f);
+    for (int e = 0; e < 3; ++e) {
+      auto g = f->neighbor(e);
+      if (parity.count(g)) continue;
+      const std::uint64_t key = edgeOf(f, e);
+      parity.emplace(g, pf ^ (subEdge[0].count(key) ? 1 : 0) ^ (subEdge[1].count(key) ? 2 : 0));
+      queue.push_back(g);
+    }
+  }
+  // Per face inside a section, its region there: from the contour edges it borders, flooded across the others.
+  std::unordered_map<CdtPlus::Face_handle, int> region[2];
+  for (int side = 0; side < 2; ++side) {
+    const int bit = 1 << side;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (!(parity.at(f) & bit) || region[side].count(f)) continue;
+      int label = -1;
+      std::vector<CdtPlus::Face_handle> members{f}, stack{f};
+      region[side].emplace(f, -1);
+      while (!stack.empty()) {
+        auto g = stack.back();
+        stack.pop_back();
+        for (int e = 0; e < 3; ++e) {
+          const auto it = subEdge[side].find(edgeOf(g, e));
+          if (it != subEdge[side].end()) {
+            if (label < 0) label = (*labels[side])[it->second];
+            continue;
+          }
+          auto h = g->neighbor(e);
+          if (cdt.is_infinite(h) || !(parity.at(h) & bit) || region[side].count(h)) continue;
+          region[side].emplace(h, -1);
+          members.push_back(h);
+          stack.push_back(h);
+        }
+      }
+      for (auto g : members) region[side][g] = label;
+    }
+  }
+  // The components of A n B.
+  std::vector<OverlapLink> links;
+  std::unordered_set<CdtPlus::Face_handle> seen;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (parity.at(f) != 3 || seen.count(f)) continue;
+    OverlapLink link;
+    link.regionA = region[0].at(f);
+    link.regionB = region[1].at(f);
+    std::unordered_set<int> vertices;
+    std::unordered_set<std::uint64_t> edges;
+    long long chi = 0;
+    double largest = -1.0;
+    std::vector<CdtPlus::Face_handle> stack{f};
+    seen.insert(f);
+    while (!stack.empty()) {
+      auto g = stack.back();
+      stack.pop_back();
+      const Eigen::Vector2d p0 = toEigen(g->vertex(0)->point()), p1 = toEigen(g->vertex(1)->point()),
+                            p2 = toEigen(g->vertex(2)->point());
+      const double area = 0.5 * std::abs(orient2d(p0, p1, p2));
+      link.area += area;
+      if (area > largest) largest = area, link.inside = (p0 + p1 + p2) / 3.0;
+      ++chi;
+      for (int e = 0; e < 3; ++e) {
+        if (vertices.insert(idx(g->vertex(e))).second) ++chi;
+        if (edges.insert(edgeOf(g, e)).second) --chi;
+        auto h = g->neighbor(e);
+        if (cdt.is_infinite(h) || parity.at(h) != 3 || !seen.insert(h).second) continue;
+        stack.push_back(h);
+      }
+    }
+    link.disk = chi == 1;
+    if (link.regionA >= 0 && link.regionB >= 0) links.push_back(link);
+  }
+  return links;
+}
+
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& A, const PrismSection& B,
-                                               const ChannelRequest& request) {
+                                               const ChannelRequest& request,
+                                               const std::vector<Eigen::Vector2d>* drops) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
-  buildRefinement(sections, {}, {}, plain);
-  if (plain.cdt.number_of_faces() == 0) return {};
-  return candidatesFrom(sections, plain, request);
+  if (drops && !drops->empty() && buildRefinement(sections, {}, {}, plain, drops)) {
+    if (plain.cdt.number_of_faces() == 0) return {};
+    return candidatesFrom(sections, plain, request);
+  }
+  Refinement undropped;
+  buildRefinement(sections, {}, {}, undropped);
+  if (undropped.cdt.number_of_faces() == 0) return {};
+  return candidatesFrom(sections, undropped, request);
 }
 
 Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId,
-                            const std::vector<ChannelCandidate>* channels, double halfWidth) {
+                            const std::vector<ChannelCandidate>* channels, double halfWidth,
+                            const std::vector<Eigen::Vector2d>* drops) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
   buildRefinement(sections, {}, {}, plain);
   if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
-  if (channels && !channels->empty()) {
+  const int dropCount = drops ? static_cast<int>(drops->size()) : 0;
+  // The three-layer slab with these strips and all the drops, if it passes the checks.
+  auto attempt = [&](const std::vector<ChannelCandidate>* strips, PrismSlab& slab) {
     std::vector<Quad> quads, bridges;
-    for (const auto& c : *channels) (c.bridge ? bridges : quads).push_back(channelStrip(c, halfWidth));
+    if (strips)
+      for (const auto& c : *strips) (c.bridge ? bridges : quads).push_back(channelStrip(c, halfWidth));
+    if (quads.empty() && bridges.empty() && dropCount == 0) return false;
     Refinement cut;
-    buildRefinement(sections, quads, bridges, cut);
-    if (cutValid(plain, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()))) {
-      auto slab = buildSlab(sections, cut, firstNewId, true);
-      if (slab) {
-        slab->channels = static_cast<int>(quads.size());
-        slab->bridges = static_cast<int>(bridges.size());
-        return slab;
-      }
-    }
-  }
+    if (!buildRefinement(sections, quads, bridges, cut, drops)) return false;
+    if (!cutValid(plain, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()), dropCount)) return false;
+    auto built = buildSlab(sections, cut, firstNewId, true);
+    if (!built) return false;
+    slab = std::move(*built);
+    slab.channels = static_cast<int>(quads.size());
+    slab.bridges = static_cast<int>(bridges.size());
+    slab.cuts = dropCount;
+    return true;
+  };
+  PrismSlab slab;
+  if (channels && !channels->empty() && attempt(channels, slab)) return slab;
+  if (dropCount > 0 && attempt(nullptr, slab)) return slab;
   return buildSlab(sections, plain, firstNewId, false);
 }
 

@@ -66,6 +66,7 @@ struct PrismSlab {
   std::vector<std::array<int, 4>> tets;    // positively oriented
   int channels = 0;                        // sulcal channels cut (three layers when > 0)
   int bridges = 0;                         // bridges added (three layers when > 0)
+  int cuts = 0;                            // overlap components dropped from M (three layers when > 0)
 };
 
 // A channel through the overlap between two pieces of the complement, with
@@ -93,8 +94,39 @@ struct ChannelRequest {
 // labels (not both the outside) bordering the same component of the overlap,
 // the shortest segment across it; shortest first.  The caller chooses among
 // them (over the whole stack, so that no channel closes a loop).
+// `drops`: points inside overlap components already left out of M (tunnel cuts).
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const PrismSection& b,
-                                               const ChannelRequest& request);
+                                               const ChannelRequest& request,
+                                               const std::vector<Eigen::Vector2d>* drops = nullptr);
+
+// Tunnel cuts are the third kind of change to M: a whole component of the
+// overlap A n B left out of it, so that the region of A and the region of B
+// it joined are no longer joined through it (between them, at the thirds,
+// the surface runs as two horizontal faces).  Where the overlap graph of the
+// whole stack has a cycle (a tunnel, which a genus-0 object does not have:
+// one of its links is an oblique sulcus seen as overlap) the caller drops
+// the weakest link of each (reconstruct_from_contours.cpp).
+//
+// The section's regions (solid pieces of its plane, holes included): per
+// entry of contourEdges the index of the region inside it, numbered by first
+// triangle.
+std::vector<int> sectionRegions(const PrismSection& s);
+
+// One component of A n B: the regions it joins (labels per contour edge, as
+// sectionRegions numbers them, offset by the caller), its area, a point
+// strictly inside it, and whether it is a disk (one boundary cycle, Euler
+// characteristic 1): dropping a disk changes no piece of the complement, so
+// it removes exactly one tunnel or splits one piece of the slab.  From the
+// arrangement of the two sections' contours alone (their internal triangles
+// do not change the overlap), which is cheap.
+struct OverlapLink {
+  int regionA = 0, regionB = 0;
+  double area = 0.0;  // mm^2
+  Eigen::Vector2d inside = Eigen::Vector2d::Zero();
+  bool disk = false;
+};
+std::vector<OverlapLink> overlapLinks(const PrismSection& a, const PrismSection& b, const std::vector<int>& regionA,
+                                      const std::vector<int>& regionB);
 
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
 // for a degenerate section triangle or coincident planes.  With `channels`
@@ -103,8 +135,13 @@ std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const Pri
 // each bridge two solid pieces (counted, and the slab's Euler characteristic
 // falling by one per strip), with M pinched nowhere and meeting each
 // section's solid in one fan at every vertex, it is the plain two-layer slab
-// (channels == 0).
+// (channels == 0).  With `drops` (points inside disk components of A n B,
+// see OverlapLink) those components are left out of M as well; each must
+// change no complement piece, raise the Euler characteristic by one and
+// split at most one slab piece.  When channels and drops together fail
+// those checks, the drops alone are tried before the plain slab.
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
-                            const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05);
+                            const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05,
+                            const std::vector<Eigen::Vector2d>* drops = nullptr);
 
 }  // namespace bf

@@ -343,6 +343,8 @@ class Reconstructor {
       result.prismSlabs += slab.prism ? 1 : 0;
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
+    drops_.assign(slabs, {});
+    if (options_.cutTunnels) cutTunnels(outputs, progress, result.tunnelCuts);
     if (options_.openCavities) cutSulcalChannels(outputs, progress, result.sulcalChannels, result.bridges);
     result.prismSlabs += converted_;
     std::vector<std::array<int, 3>> faces;
@@ -510,7 +512,7 @@ class Reconstructor {
         request.insideLabel[0] = &solidLabel[k];
         request.insideLabel[1] = &solidLabel[k + 1];
         request.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
-        candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request);
+        candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request, &drops_[k]);
         if (candidates[i].empty() || slabs[k].prism) continue;
         auto plain = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
         if (plain && lateralSignature(plain->faces, k, kLocal) == lateralSignature(slabs[k].faces, k, kLocal))
@@ -562,7 +564,7 @@ class Reconstructor {
       for (size_t i; (i = next++) < wanted.size();) {
         if (chosen[i].empty()) continue;
         const int k = wanted[i];
-        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i]);
+        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i], 0.05, &drops_[k]);
       }
     };
     workers.assign(threads, rebuild);
@@ -571,22 +573,198 @@ class Reconstructor {
       if (!rebuilt[i] || rebuilt[i]->channels + rebuilt[i]->bridges == 0) continue;  // the labels stay joined: a count, not a guarantee
       const int k = wanted[i];
       PrismSlab& prism = *rebuilt[i];
-      const int base = static_cast<int>(position_.size());
-      for (const auto& p : prism.newPoints) addMidPoint(p.x(), p.y(), p.z());
-      for (auto& f : prism.faces)
-        for (int& g : f)
-          if (g >= kLocal) g += base - kLocal;
-      for (auto& t : prism.tets)
-        for (int& g : t)
-          if (g >= kLocal) g += base - kLocal;
-      slabs[k].faces = std::move(prism.faces);
-      slabs[k].tets = std::move(prism.tets);
+      install(slabs[k], prism, kLocal);
       if (convert[i]) ++converted_;
-      slabs[k].prism = true;
       channelsCut += prism.channels;
       bridgesAdded += prism.bridges;
     }
     progress.report("sulcal channels", 1.0);
+  }
+
+  // A prism slab built with its own new points numbered from `local` takes
+  // the place of slab k's output, its points appended to the global ids.
+  void install(SlabOutput& slab, PrismSlab& prism, int local) {
+    const int base = static_cast<int>(position_.size());
+    for (const auto& p : prism.newPoints) addMidPoint(p.x(), p.y(), p.z());
+    for (auto& f : prism.faces)
+      for (int& g : f)
+        if (g >= local) g += base - local;
+    for (auto& t : prism.tets)
+      for (int& g : t)
+        if (g >= local) g += base - local;
+    slab.faces = std::move(prism.faces);
+    slab.tets = std::move(prism.tets);
+    slab.prism = true;
+  }
+
+  // Tunnel cuts (prism_slab.h, OverlapLink).  With cutTunnels the object has
+  // genus 0, so a cycle of the graph whose nodes are the sections' regions
+  // and whose links are the slabs' connections between them is a tunnel, and
+  // one of its links is not in the object: a thin oblique sulcus that the
+  // sections see as overlap.  Links are kept strongest first (largest
+  // overlap area; a maximum spanning forest, Kruskal) and a link that would
+  // close a cycle is dropped from its slab's middle layer.  A Delaunay
+  // slab's connections are fixed unless the prisms join the same regions,
+  // and, where a drop is wanted there, reproduce its lateral pieces exactly;
+  // an overlap that is not a disk is fixed (dropping it would change the
+  // complement).  Each drop lowers the genus by one: the regions it joined
+  // stay joined through the forest.
+  void cutTunnels(std::vector<SlabOutput>& slabs, const Progress& progress, int& cuts) {
+    const int n = static_cast<int>(sections_.size());
+    // Global region ids, per section per contour edge (prismSection's order).
+    std::vector<std::vector<int>> edgeRegion(n);
+    std::vector<int> regionBase(n + 1, 0);
+    std::vector<std::vector<int>> firstEdge(n);  // per contour, its first edge
+    for (int k = 0; k < n; ++k) {
+      edgeRegion[k] = sectionRegions(prismSection(k));
+      int count = 0;
+      for (int& r : edgeRegion[k]) {
+        count = std::max(count, r + 1);
+        if (r >= 0) r += regionBase[k];
+      }
+      regionBase[k + 1] = regionBase[k] + count;
+      int e = 0;
+      for (const auto& c : sections_[k].contours) {
+        firstEdge[k].push_back(e);
+        e += static_cast<int>(c.size());
+      }
+    }
+    auto contourRegion = [&](int k, size_t c) { return edgeRegion[k][firstEdge[k][c]]; };
+    const int regions = regionBase[n];
+    auto find = [](std::vector<int>& uf, int x) {
+      while (uf[x] != x) x = uf[x] = uf[uf[x]];
+      return x;
+    };
+    // Per slab: its overlap links, and for a Delaunay slab the regions its
+    // solid pieces group (per region of the two sections, a representative).
+    std::vector<std::vector<OverlapLink>> links(n - 1);
+    std::vector<char> droppable(n - 1, 0);
+    std::vector<std::vector<int>> signatures(n - 1);
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int k; (k = next++) < n - 1;) {
+        links[k] = overlapLinks(prismSection(k), prismSection(k + 1), edgeRegion[k], edgeRegion[k + 1]);
+        if (slabs[k].prism) {
+          droppable[k] = 1;
+          continue;
+        }
+        // The Delaunay slab's grouping: regions joined through its lateral pieces.
+        signatures[k] = lateralSignature(slabs[k].faces, k, static_cast<int>(position_.size()));
+        const std::vector<int>& signature = signatures[k];
+        if (signature.size() == 1 && signature[0] == -1) continue;
+        const int lo = regionBase[k], count = regionBase[k + 2] - lo;
+        std::vector<int> delaunay(count), prism(count);
+        for (int i = 0; i < count; ++i) delaunay[i] = prism[i] = i;
+        std::vector<int> pieceRegion;
+        size_t c = 0;
+        for (int j : {k, k + 1})
+          for (size_t i = 0; i < sections_[j].contours.size(); ++i, ++c) {
+            const int piece = signature[c], r = contourRegion(j, i) - lo;
+            if (piece >= static_cast<int>(pieceRegion.size())) pieceRegion.resize(piece + 1, -1);
+            if (pieceRegion[piece] < 0)
+              pieceRegion[piece] = r;
+            else
+              delaunay[find(delaunay, r)] = find(delaunay, pieceRegion[piece]);
+          }
+        for (const auto& l : links[k]) prism[find(prism, l.regionA - lo)] = find(prism, l.regionB - lo);
+        bool same = true;
+        for (int a = 0; a < count && same; ++a)
+          for (int b = a + 1; b < count && same; ++b)
+            same = (find(delaunay, a) == find(delaunay, b)) == (find(prism, a) == find(prism, b));
+        droppable[k] = same ? 2 : 0;  // 2: a Delaunay slab the prisms may replace
+      }
+    };
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::vector<std::function<void()>> workers(threads, work);
+    parallelInvoke(workers);
+    progress.report("tunnel cuts", 0.3);
+
+    struct Link {
+      double area;
+      int slab, index;
+    };
+    std::vector<Link> order;
+    for (int k = 0; k + 1 < n; ++k)
+      for (size_t i = 0; i < links[k].size(); ++i) order.push_back({links[k][i].area, k, static_cast<int>(i)});
+    std::sort(order.begin(), order.end(), [](const Link& a, const Link& b) {
+      return std::tie(b.area, a.slab, a.index) < std::tie(a.area, b.slab, b.index);
+    });
+    // Kruskal, again whenever a Delaunay slab turns out not to be replaceable.
+    std::vector<std::vector<Eigen::Vector2d>> drops;
+    for (;;) {
+      std::vector<int> uf(regions);
+      for (int i = 0; i < regions; ++i) uf[i] = i;
+      auto join = [&](int a, int b) { uf[find(uf, a)] = find(uf, b); };
+      for (int k = 0; k + 1 < n; ++k) {
+        if (droppable[k]) {
+          for (const auto& l : links[k])
+            if (!l.disk) join(l.regionA, l.regionB);
+          continue;
+        }
+        // Fixed: the Delaunay slab's own grouping.
+        const std::vector<int>& signature = signatures[k];
+        std::vector<int> pieceRegion;
+        size_t c = 0;
+        for (int j : {k, k + 1})
+          for (size_t i = 0; i < sections_[j].contours.size() && signature.size() > 1; ++i, ++c) {
+            const int piece = signature[c], r = contourRegion(j, i);
+            if (piece >= static_cast<int>(pieceRegion.size())) pieceRegion.resize(piece + 1, -1);
+            if (pieceRegion[piece] < 0)
+              pieceRegion[piece] = r;
+            else
+              join(r, pieceRegion[piece]);
+          }
+      }
+      drops.assign(n - 1, {});
+      for (const Link& o : order) {
+        const OverlapLink& l = links[o.slab][o.index];
+        if (!droppable[o.slab] || !l.disk) continue;
+        if (find(uf, l.regionA) == find(uf, l.regionB))
+          drops[o.slab].push_back(l.inside);
+        else
+          join(l.regionA, l.regionB);
+      }
+      // A Delaunay slab with drops: the plain prisms must have its lateral pieces.
+      bool again = false;
+      for (int k = 0; k + 1 < n; ++k) {
+        if (droppable[k] != 2 || drops[k].empty()) continue;
+        constexpr int kLocal = 1 << 30;
+        auto plain = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
+        if (plain && lateralSignature(plain->faces, k, kLocal) == lateralSignature(slabs[k].faces, k, kLocal)) {
+          droppable[k] = 3;  // checked
+        } else {
+          droppable[k] = 0;
+          again = true;
+        }
+      }
+      if (!again) break;
+    }
+    progress.report("tunnel cuts", 0.6);
+
+    // The slabs with drops, rebuilt on every core, joined in slab order.
+    constexpr int kLocal = 1 << 30;
+    std::vector<int> wanted;
+    for (int k = 0; k + 1 < n; ++k)
+      if (!drops[k].empty()) wanted.push_back(k);
+    std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no cut"));
+    next = 0;
+    auto rebuild = [&] {
+      for (int i; (i = next++) < static_cast<int>(wanted.size());) {
+        const int k = wanted[i];
+        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, nullptr, 0.05, &drops[k]);
+      }
+    };
+    workers.assign(threads, rebuild);
+    parallelInvoke(workers);
+    for (size_t i = 0; i < wanted.size(); ++i) {
+      if (!rebuilt[i] || rebuilt[i]->cuts == 0) continue;  // the checks failed: the slab keeps its links
+      const int k = wanted[i];
+      if (!slabs[k].prism) ++converted_;
+      install(slabs[k], *rebuilt[i], kLocal);
+      drops_[k] = std::move(drops[k]);
+      cuts += rebuilt[i]->cuts;
+    }
+    progress.report("tunnel cuts", 1.0);
   }
 
   // The slab's lateral surface (faces off the section planes) as pieces:
@@ -1202,7 +1380,8 @@ class Reconstructor {
   std::vector<int> base_;
   SlabIdTable<Eigen::Vector3d> position_;  // (u, v, offset) per global vertex id
   SlabIdTable<int> section_;               // section per global id, -1 for mid-height points
-  int converted_ = 0;                      // Delaunay slabs rebuilt as prisms for channels
+  int converted_ = 0;                      // Delaunay slabs rebuilt as prisms for cuts or channels
+  std::vector<std::vector<Eigen::Vector2d>> drops_;  // per slab, the overlap components its cuts dropped
 };
 
 }  // namespace

@@ -41,6 +41,14 @@
 //     projection, and its lateral surface planar pieces (no tunnel or bubble
 //     inside one slab).  A slab that fails is replaced by mid-height prisms
 //     (prism_slab.h), valid by construction; `prismSlabs` counts them.
+//  5a. With cutTunnels (the object is known to have genus 0): the regions of
+//     all sections and the slabs' connections between them form a graph, a
+//     cycle of which is a tunnel.  The connections of prism slabs are the
+//     components of the overlap; they are kept largest first (a maximum
+//     spanning forest) and a disk component that would close a cycle is left
+//     out of the slab's middle layer (prism_slab.h), which then has three
+//     layers.  A Delaunay slab's connections are fixed unless the prisms
+//     reproduce its lateral pieces; then it may be rebuilt with such cuts.
 //  5b. With openCavities (the object is known to have none): a surface
 //     component enclosing negative volume is a cavity, a piece of the
 //     complement the slabs cut off where a thin oblique sulcus's sections do
@@ -51,6 +59,7 @@
 //     closes a loop (which would trade the cavity for a tunnel).  Islands
 //     (components but the largest with positive volume) are joined back by
 //     bridges across the gap, under a union-find over the islands.
+//     The slabs rebuilt with channels or bridges keep their tunnel cuts.
 //  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
 //     capped by their internal triangles).
@@ -87,6 +96,7 @@ struct ContourReconstruction {
   int prismSlabs = 0;           // slabs replaced by mid-height prisms (prism_slab.h)
   int sulcalChannels = 0;       // channels cut through prism slabs to open cavities (prism_slab.h)
   int bridges = 0;              // bridges joining islands to the rest (prism_slab.h)
+  int tunnelCuts = 0;           // overlap components dropped to open tunnels (prism_slab.h)
 };
 
 struct ReconstructionOptions {
@@ -101,6 +111,10 @@ struct ReconstructionOptions {
   // the sections moves 4 spacings between two (measured on Colin27's pial:
   // reach 3 / 5 / 10 leaves 76 / 61 / 24 of its 190 cavities).
   double channelReach = 10.0;
+  // The object has genus 0 (a segmented ball): a cycle of the slabs'
+  // connections between the sections' regions is a thin oblique sulcus the
+  // sections see as overlap, and the weakest link of each is cut (step 5a).
+  bool cutTunnels = false;
 };
 
 // Errors: a section whose contours cannot be made conforming (edges shorter

@@ -35,21 +35,22 @@ constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
 constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
 
 void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false,
-                          bool openCavities = false, double channelReach = 0) {
+                          bool openCavities = false, double channelReach = 0, bool cutTunnels = false) {
   const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
   ReconstructionOptions options;
   options.prismsOnly = prismsOnly;
   options.openCavities = openCavities;
+  options.cutTunnels = cutTunnels;
   if (channelReach > 0) options.channelReach = channelReach;
   auto r = reconstructAndCheck(stack, options);
   ASSERT_TRUE(r.isOk()) << r.message();
   const SurfaceGuarantees& g = r->guarantees;
   const auto& rec = r->reconstruction;
   std::printf("[%s] sections %zu, V %zu, T %zu, tets %zu, steiner %d, internal %d (skeleton %d), conflicts %d, "
-              "prism slabs %d, channels %d, bridges %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
+              "prism slabs %d, channels %d, bridges %d, cuts %d, components %d, genus %d, volume %.3f / %.3f, first failure '%s' %s\n",
               name, stack.sections.size(), rec.surface.vertices.size(), rec.surface.triangles.size(),
               rec.solid.tetrahedra.size(), rec.steinerPoints, rec.internalPoints, rec.skeletonPoints,
-              rec.unresolvedConflicts, rec.prismSlabs, rec.sulcalChannels, rec.bridges, g.components, g.genus, g.enclosedVolume, g.solidVolume,
+              rec.unresolvedConflicts, rec.prismSlabs, rec.sulcalChannels, rec.bridges, rec.tunnelCuts, g.components, g.genus, g.enclosedVolume, g.solidVolume,
               g.firstFailure().c_str(), g.containmentProblem.c_str());
   EXPECT_TRUE(g.closed) << g.boundaryEdges << " boundary edges";
   EXPECT_TRUE(g.manifold) << g.nonManifoldEdges << " non-manifold edges, " << g.nonManifoldVertices
@@ -217,6 +218,41 @@ TEST(ReconstructShapes, ObliqueBladeJoinedByBridges) {
   EXPECT_EQ(g.components, 1);
   EXPECT_EQ(g.genus, 0);
   EXPECT_EQ(g.cavities, 0);
+}
+
+// A ball split by a thin slot (0.3 mm, 25 degrees to the sections) from one
+// side to the other and from its top down to 4 mm below the centre: one
+// piece, genus 0.  Where the slot crosses a section, the section has two
+// regions, and as the slot moves 1.5 mm from section to section the region
+// on one side overlaps the other side's region in the next section: the
+// overlap joins the two sides in every slab, which with their join below
+// the slot closes cycles, i.e. tunnels.  Cutting the weakest link of each
+// cycle leaves the slot open: genus 0.
+AnalyticSolid obliqueCleft() {
+  return {[](const V& p) {
+            const double theta = 25.0 * M_PI / 180.0;
+            const V n(std::sin(theta), 0.0, std::cos(theta));
+            const V along(std::cos(theta), 0.0, -std::sin(theta));
+            const double slot = std::max(std::abs(p.dot(n)) - 0.15, -4.0 - p.dot(along));
+            return std::max(p.norm() - 8.0, -slot);
+          },
+          V(-8.5, -8.5, -8.5), V(8.5, 8.5, 8.5), 1, 0};
+}
+
+TEST(ReconstructShapes, ObliqueCleftHasTunnelsWithoutCuts) {
+  const ContourStack stack = test::stackFromSolid(obliqueCleft(), kSpacing, kStep);
+  ReconstructionOptions options;
+  options.openCavities = true;
+  auto r = reconstructAndCheck(stack, options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  std::printf("[oblique cleft, no cuts] components %d, genus %d, cavities %d\n", r->guarantees.components,
+              r->guarantees.genus, r->guarantees.cavities);
+  EXPECT_GT(r->guarantees.genus, 0);  // the test below is not vacuous
+  EXPECT_EQ(r->reconstruction.tunnelCuts, 0);
+}
+
+TEST(ReconstructShapes, ObliqueCleftOpenedByTunnelCuts) {
+  expectReconstruction(obliqueCleft(), "oblique-cleft", false, true, 0, true);
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against

@@ -65,8 +65,9 @@ def run_ours(brainforest, stacks, work, sequential):
         for path in (ply, report):
             if os.path.exists(path):
                 os.remove(path)
-        # --open-cavities as build runs it (its segmented solids are balls).
-        cmds[name] = ([brainforest, "reconstruct", "--quiet", "--open-cavities", "--contours", stack, "--out", ply,
+        # --open-cavities --cut-tunnels as build runs it (its segmented solids are balls).
+        cmds[name] = ([brainforest, "reconstruct", "--quiet", "--open-cavities", "--cut-tunnels", "--contours", stack,
+                       "--out", ply,
                        "--report", report],
                       os.path.join(work, name + ".time"), ply, report)
     rows = {}
