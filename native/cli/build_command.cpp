@@ -141,10 +141,12 @@ int runBuild(const Argv& argv) {
     std::vector<std::function<void()>> surfaceTasks;
     for (SurfaceJob& job : surfaceJobs)
       surfaceTasks.push_back([&job] {
-        // The segmentation guarantees balls (segment_step.cpp): a cavity is
-        // the sections' doing, and sulcal channels reopen it.
+        // The segmentation guarantees balls (segment_step.cpp): a tunnel or
+        // a cavity is the sections' doing; tunnel cuts and sulcal channels
+        // undo them.
         ReconstructionOptions options;
         options.openCavities = true;
+        options.cutTunnels = true;
         job.result = reconstructAndCheck(*job.stack->stack, options, job.printer.progress());
       });
     parallelInvoke(surfaceTasks);
