@@ -60,21 +60,56 @@ function vector3(x, what) {
 export function featuresApi(raw, unwrap) {
   return {
     // Principal curvatures and the feature stage of shared/features/surface_features.h, the same
-    // as `brainforest curvature --rings K`: options {rings: 1..4, default 2}.  Returns
-    // {k1, k2, mean, gauss, curvedness, shapeIndex, eMax, eMin: Float64Array (#V, 1/mm, 1/mm^2 for
-    // gauss and e*), region: Int32Array (#V, vertex region type as the CLI's `region` column),
-    // regionId: Int32Array (#V), d1, d2, normal: Float32Array (3 #V, unit), crest, valley:
-    // Uint32Array (one vertex index per crest / valley point, thesis III-D: the vertices the CLI's
-    // --extremal-points lists as `crest` / `valley`, in its order, and a glb's crest_points /
-    // valley_points before Draco's renumbering)}.
+    // as `brainforest curvature [--rings K | --radius R] [--order N] [--fit F]`: options {rings:
+    // 1..4 (default 2) | radius: mm > 0 (the vertices within R, connected through such vertices;
+    // not both), order: 2 | 3 | 4 (default 2: degree of the height function fitted), fit:
+    // 'interpolate' (default) | 'approximate' | 'auto' (the last two with order 2 only; auto
+    // chooses order 4 interpolating or order 2 approximating for the mesh)}; a number is taken as
+    // {rings}.  Returns {k1, k2, mean, gauss, curvedness, shapeIndex, eMax, eMin: Float64Array
+    // (#V, 1/mm, 1/mm^2 for gauss and e*), region: Int32Array (#V, vertex region type as the
+    // CLI's `region` column), regionId: Int32Array (#V), d1, d2, normal: Float32Array (3 #V,
+    // unit), crest, valley: Uint32Array (one vertex index per crest / valley point, thesis III-D:
+    // the vertices the CLI's --extremal-points lists as `crest` / `valley`, in its order, and a
+    // glb's crest_points / valley_points before Draco's renumbering), fit: 'interpolate' |
+    // 'approximate' and fitOrder: 2 | 3 | 4 (what was fitted, auto's choice included), noiseSigma
+    // (mm: auto's pooled noise estimate, else 0), lowerOrderFits, grownNeighbourhoods (vertex
+    // counts)}: the last five are the CLI summary's fit, fit_order, noise_sigma_mm,
+    // lower_order_fits and grown_neighbourhoods.
     computeCurvature(positions, indices, opts) {
       const what = 'computeCurvature';
       checkMesh(positions, indices, what);
-      const o = options(opts, what, ['rings']);
-      const rings = o.rings === undefined ? 2 : o.rings;
-      if (!Number.isInteger(rings) || rings < 1 || rings > 4)
-        throw new BrainForestError(`${what}: option rings must be an integer in 1..4, got ${rings}`);
-      const r = unwrap(raw.computeCurvature(positions, indices, rings));
+      const o =
+        typeof opts === 'number' ? { rings: opts } : options(opts, what, ['rings', 'radius', 'order', 'fit']);
+      if (o.rings !== undefined && o.radius !== undefined)
+        throw new BrainForestError(`${what}: give option rings or radius, not both`);
+      const given = {};
+      if (o.radius !== undefined) {
+        if (typeof o.radius !== 'number' || !Number.isFinite(o.radius) || !(o.radius > 0))
+          throw new BrainForestError(
+            `${what}: option radius must be a finite number > 0 (mm), got ${o.radius}`,
+          );
+        given.radius = o.radius;
+      } else {
+        const rings = o.rings === undefined ? 2 : o.rings;
+        if (!Number.isInteger(rings) || rings < 1 || rings > 4)
+          throw new BrainForestError(`${what}: option rings must be an integer in 1..4, got ${rings}`);
+        given.rings = rings;
+      }
+      const order = o.order === undefined ? 2 : o.order;
+      if (![2, 3, 4].includes(order))
+        throw new BrainForestError(`${what}: option order must be 2, 3 or 4, got ${JSON.stringify(order)}`);
+      const fit = o.fit === undefined ? 'interpolate' : o.fit;
+      if (!['interpolate', 'approximate', 'auto'].includes(fit))
+        throw new BrainForestError(
+          `${what}: option fit must be 'interpolate', 'approximate' or 'auto', got ${JSON.stringify(fit)}`,
+        );
+      if (fit !== 'interpolate' && order !== 2)
+        throw new BrainForestError(
+          `${what}: option fit '${fit}' fits order 2 (auto: 2 or 4 itself); leave order out (got order ${order})`,
+        );
+      given.order = order;
+      given.fit = fit;
+      const r = unwrap(raw.computeCurvature(positions, indices, given));
       return {
         k1: r.k1,
         k2: r.k2,
@@ -91,6 +126,11 @@ export function featuresApi(raw, unwrap) {
         normal: r.normal,
         crest: r.crest,
         valley: r.valley,
+        fit: r.fit,
+        fitOrder: r.fitOrder,
+        noiseSigma: r.noiseSigma,
+        lowerOrderFits: r.lowerOrderFits,
+        grownNeighbourhoods: r.grownNeighbourhoods,
       };
     },
 

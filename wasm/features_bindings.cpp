@@ -73,19 +73,84 @@ bf::Result<bf::TriangleMesh> meshFromVal(const val& jpositions, const val& jindi
   return mesh;
 }
 
-// computeCurvature(positions, indices, rings) -> {ok, error, k1, k2, mean, gauss, curvedness,
-//   shapeIndex, eMax, eMin: Float64Array (#V); region: Int32Array (#V, RegionType of the vertex,
-//   as the CLI's `region` column); regionId: Int32Array (#V, index of its topological region);
-//   d1, d2: Float32Array (3 #V, unit principal directions); normal: Float32Array (3 #V);
+// The options of computeCurvature: a number (rings, the original 3-argument call) or an object
+// {rings: 1..4 | radius: mm > 0, order: 2 | 3 | 4, fit: 'interpolate' | 'approximate' | 'auto'},
+// every key optional (default 2 rings, order 2, interpolate), the same choices and the same rules
+// as `brainforest curvature --rings K | --radius R --order N --fit F`.  Fails naming the parameter.
+bf::Result<bf::CurvatureOptions> curvatureOptionsFromVal(const val& jopts) {
+  using R = bf::Result<bf::CurvatureOptions>;
+  const std::string w = "computeCurvature: ";
+  bf::CurvatureOptions o;
+  // A whole number in [lo, hi] from a JS number.
+  auto wholeIn = [](const val& x, int lo, int hi, int& out) {
+    if (!x.isNumber()) return false;
+    const double d = x.as<double>();
+    if (!(d >= lo && d <= hi && d == std::floor(d))) return false;
+    out = static_cast<int>(d);
+    return true;
+  };
+  // A value as the message shows it: strings quoted, everything else as String(x) says.
+  auto shown = [](const val& x) {
+    const std::string text = val::global("String")(x).as<std::string>();
+    return x.isString() ? "'" + text + "'" : text;
+  };
+  const std::string type = jopts.typeOf().as<std::string>();
+  if (type == "number") {
+    if (!wholeIn(jopts, 1, 4, o.neighbourhood.rings))
+      return R::fail(w + "rings must be 1, 2, 3 or 4 (got " + shown(jopts) + ")");
+    return o;
+  }
+  if (type != "object" || jopts.isNull() || jopts.isArray())
+    return R::fail(w + "options must be a number (rings) or an object {rings | radius, order, fit}, got " +
+                   (jopts.isNull() ? std::string("null") : jopts.isArray() ? std::string("an array") : type));
+  const std::vector<std::string> keys =
+      emscripten::vecFromJSArray<std::string>(val::global("Object").call<val>("keys", jopts));
+  for (const std::string& k : keys)
+    if (k != "rings" && k != "radius" && k != "order" && k != "fit")
+      return R::fail(w + "unknown option \"" + k + "\" (known: rings, radius, order, fit)");
+  const val rings = jopts["rings"], radius = jopts["radius"], order = jopts["order"], fit = jopts["fit"];
+  if (!rings.isUndefined() && !radius.isUndefined()) return R::fail(w + "give rings or radius, not both");
+  if (!rings.isUndefined() && !wholeIn(rings, 1, 4, o.neighbourhood.rings))
+    return R::fail(w + "rings must be 1, 2, 3 or 4 (got " + shown(rings) + ")");
+  if (!radius.isUndefined()) {
+    const double r = radius.isNumber() ? radius.as<double>() : NAN;
+    if (!(r > 0 && std::isfinite(r))) return R::fail(w + "radius must be a finite number > 0 (mm) (got " + shown(radius) + ")");
+    o.neighbourhood.radius = r;
+  }
+  if (!order.isUndefined() && !wholeIn(order, 2, 4, o.fitOrder))
+    return R::fail(w + "order must be 2, 3 or 4 (got " + shown(order) + ")");
+  std::string fitName = "interpolate";
+  if (!fit.isUndefined()) {
+    fitName = fit.isString() ? fit.as<std::string>() : std::string();
+    if (fitName == "interpolate") o.fit = bf::CurvatureFit::kInterpolate;
+    else if (fitName == "approximate") o.fit = bf::CurvatureFit::kApproximate;
+    else if (fitName == "auto") o.fit = bf::CurvatureFit::kAuto;
+    else return R::fail(w + "fit must be 'interpolate', 'approximate' or 'auto' (got " + shown(fit) + ")");
+  }
+  if (o.fit != bf::CurvatureFit::kInterpolate && o.fitOrder != 2)
+    return R::fail(w + "fit '" + fitName + "' fits order 2 (auto: 2 or 4 itself); leave order out (got order " +
+                   std::to_string(o.fitOrder) + ")");
+  return o;
+}
+
+// computeCurvature(positions, indices, options) with options a number (rings) or an object
+//   {rings | radius, order, fit} (curvatureOptionsFromVal) -> {ok, error, k1, k2, mean, gauss,
+//   curvedness, shapeIndex, eMax, eMin: Float64Array (#V); region: Int32Array (#V, RegionType of
+//   the vertex, as the CLI's `region` column); regionId: Int32Array (#V, index of its topological
+//   region); d1, d2: Float32Array (3 #V, unit principal directions); normal: Float32Array (3 #V);
 //   crest, valley: Uint32Array (#crest, #valley points: the vertex that found each extremal point
 //   of that kind, in the order of SurfaceFeatures::extremalPoints, which is the order of the CLI's
-//   --extremal-points rows and of a glb's crest_points / valley_points)}
-val computeCurvature(const val& jpositions, const val& jindices, int rings) {
+//   --extremal-points rows and of a glb's crest_points / valley_points);
+//   fit: 'interpolate' | 'approximate' and fitOrder: 2 | 3 | 4 (what was fitted: auto's choice),
+//   noiseSigma (mm, auto only, else 0), lowerOrderFits, grownNeighbourhoods (vertex counts): the
+//   CLI summary's fit, fit_order, noise_sigma_mm, lower_order_fits, grown_neighbourhoods}
+val computeCurvature(const val& jpositions, const val& jindices, const val& jopts) {
   auto mesh = meshFromVal(jpositions, jindices, "computeCurvature");
   if (!mesh) return failure(mesh.message());
-  if (rings < 1 || rings > 4) return failure("computeCurvature: rings must be 1, 2, 3 or 4");
+  auto curvature = curvatureOptionsFromVal(jopts);
+  if (!curvature) return failure(curvature.message());
   bf::SurfaceFeatureOptions options;
-  options.curvature.neighbourhood.rings = rings;
+  options.curvature = *curvature;
   auto f = bf::surfaceFeatures(*mesh, options);
   if (!f) return failure("computeCurvature: " + f.message());
   val r = success();
@@ -113,6 +178,18 @@ val computeCurvature(const val& jpositions, const val& jindices, int rings) {
         .push_back(static_cast<std::uint32_t>(e.vertex[i]));
   r.set("crest", typedArrayCopy("Uint32Array", crest));
   r.set("valley", typedArrayCopy("Uint32Array", valley));
+  const bf::PrincipalCurvatures& pc = f->curvatures;
+  const bool approximated = pc.chosenFit == bf::CurvatureFit::kApproximate;
+  r.set("fit", std::string(approximated ? "approximate" : "interpolate"));
+  r.set("fitOrder", approximated ? 2 : options.curvature.fit == bf::CurvatureFit::kAuto ? 4 : options.curvature.fitOrder);
+  r.set("noiseSigma", pc.noiseSigma);
+  int grown = 0, lowerOrder = 0;
+  for (std::uint8_t fl : pc.flags) {
+    grown += (fl & bf::kCurvatureGrownNeighbourhood) != 0;
+    lowerOrder += (fl & bf::kCurvatureLowerOrder) != 0;
+  }
+  r.set("lowerOrderFits", lowerOrder);
+  r.set("grownNeighbourhoods", grown);
   return r;
 }
 

@@ -8,6 +8,7 @@
 //   CLI's extremal points of the decoded mesh), readable errors for corrupt and missing glbs, the
 //   default out/pial.glb + out/white.glb, and timings on a 240,000-vertex surface.
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -17,12 +18,14 @@ import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
 import { countNonBackground, decodePng } from '../support/png.mjs';
 import {
   bumpyTorus,
+  cliPath,
   dentedSphere,
   icosphere,
   kDent,
   makeSurfaceGlb,
   nativeCurvatureCsv,
   nativeExtremalPoints,
+  runCli,
   writePly,
   writeSurfaceGlb,
 } from '../support/surface_fixtures.mjs';
@@ -324,6 +327,181 @@ describe('viewer: surfaces', () => {
     );
     assert.match(bad, /rings must be an integer in 1\.\.4, got 7/);
     assert.match(await page.textContent('#error'), /rings/);
+    await page.close();
+  });
+
+  // recompute(rings, {order, fit}) passes the fit through the worker to the core: the values equal
+  // `brainforest curvature --rings 2 --order N --fit F` on the decoded mesh; the panel's order and
+  // fit controls do the same; a combination the CLI refuses is refused with the core's words.
+  test('recompute(2, {order, fit}) and the order / fit controls give the native CLI values', async (t) => {
+    const { page } = await openViewer(browser.context, server.url);
+    await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));
+    const mesh = await readMesh(page, 'dented');
+    const ply = path.join(dir, 'dented-decoded-fit.ply');
+    writePly(ply, { positions: Float32Array.from(mesh.positions), indices: Uint32Array.from(mesh.indices) });
+    const listed = (worst) =>
+      Object.entries(worst)
+        .map(([k, x]) => `${k} ${x.toExponential(2)}`)
+        .join(', ');
+    // -> {key: worst relative difference} (over values above 1e-6 of the column's largest).
+    const compare = (values, native, what) => {
+      const worst = {};
+      for (const [key, column] of Object.entries({
+        k1: 'k1',
+        k2: 'k2',
+        mean: 'mean',
+        gauss: 'gauss',
+        shapeIndex: 'shape_index',
+        curvedness: 'curvedness',
+        eMax: 'e_max',
+        eMin: 'e_min',
+      })) {
+        const w = values[key];
+        const n = native[column];
+        assert.equal(w.length, n.length, `${what} ${key}`);
+        const scale = Math.max(...n.map(Math.abs));
+        worst[key] = 0;
+        for (let v = 0; v < n.length; ++v) {
+          const err = Math.abs(w[v] - n[v]);
+          // The CSV holds 17 significant digits (the exact double): 1e-9 relative as the WASM
+          // layer's test, with a floor for values near zero.
+          assert.ok(
+            err <= 1e-9 * Math.abs(n[v]) + 1e-12 * scale,
+            `${what} ${key}[${v}]: page ${w[v]}, native ${n[v]}`,
+          );
+          if (Math.abs(n[v]) > 1e-6 * scale) worst[key] = Math.max(worst[key], err / Math.abs(n[v]));
+        }
+      }
+      assert.deepEqual(values.region, Array.from(native.region), `${what}: region`);
+      return worst;
+    };
+    // Typed arrays do not survive page.evaluate: plain arrays made in the page.
+    const recompute = (options) =>
+      page.evaluate(
+        (o) =>
+          window.brainforest.recompute(2, o).then((r) => ({
+            rings: r.rings,
+            order: r.order,
+            fit: r.fit,
+            surfaces: r.surfaces.map((x) => ({ fit: x.fit, fitOrder: x.fitOrder, noiseSigma: x.noiseSigma })),
+            values: Object.fromEntries(
+              Object.entries(r.values).map(([k, v]) => [k, ArrayBuffer.isView(v) ? Array.from(v) : v]),
+            ),
+          })),
+        options,
+      );
+    for (const [options, flags] of [
+      [{ order: 4 }, ['--order', '4']],
+      [{ fit: 'approximate' }, ['--fit', 'approximate']],
+    ]) {
+      const native = nativeCurvatureCsv(ply, path.join(dir, `dented-decoded-${flags[1]}.csv`), 2, flags);
+      const r = await recompute(options);
+      const worst = compare(r.values, native, JSON.stringify(options));
+      assert.deepEqual([r.rings, r.order, r.fit], [2, options.order ?? 2, options.fit ?? 'interpolate']);
+      assert.deepEqual(r.surfaces[0], {
+        fit: options.fit ?? 'interpolate',
+        fitOrder: options.order ?? 2,
+        noiseSigma: 0,
+      });
+      const label = flags[1] === '4' ? 'rings 2, order 4' : 'rings 2, approximate';
+      assert.match(
+        await page.textContent('#recompute-status'),
+        new RegExp(`done in [\\d.]+ s \\(${label}\\)`),
+      );
+      assert.match(await page.textContent('#glyph-label'), new RegExp(`recomputed, ${label}`));
+      t.diagnostic(
+        `recompute(2, ${JSON.stringify(options)}): worst relative difference to the CLI: ${listed(worst)}`,
+      );
+    }
+
+    // {order: 4, fit: 'approximate'}: the CLI refuses --order 4 --fit approximate (the
+    // approximating fit is order 2), and so does the page, saying which option.
+    const cli = spawnSync(
+      cliPath(),
+      [
+        'curvature',
+        '--mesh',
+        ply,
+        '--order',
+        '4',
+        '--fit',
+        'approximate',
+        '--out',
+        path.join(dir, 'refused.csv'),
+        '--quiet',
+      ],
+      { encoding: 'utf8' },
+    );
+    assert.notEqual(cli.status, 0);
+    assert.match(cli.stderr, /--fit approximate fits order 2/);
+    for (const [options, message] of [
+      [{ order: 4, fit: 'approximate' }, /recompute: fit 'approximate' fits order 2 .*got order 4/],
+      [{ order: 5 }, /recompute: order must be 2, 3 or 4, got 5/],
+      [{ fit: 'jet' }, /recompute: fit must be 'interpolate', 'approximate' or 'auto', got "jet"/],
+      [{ rings: 3 }, /recompute: unknown option "rings" \(known: order, fit\)/],
+    ]) {
+      const bad = await page.evaluate(
+        (o) =>
+          window.brainforest.recompute(2, o).then(
+            () => null,
+            (e) => e.message,
+          ),
+        options,
+      );
+      assert.match(bad ?? 'no error', message, JSON.stringify(options));
+      assert.match(await page.textContent('#error'), /recompute: /);
+    }
+
+    // The panel: fit auto (the order select goes to 2 and is disabled), rings 3, Recompute.
+    await page.selectOption('#order-select', '3');
+    await page.selectOption('#fit-select', 'auto');
+    assert.equal(await page.inputValue('#order-select'), '2');
+    assert.equal(await page.isDisabled('#order-select'), true);
+    await page.selectOption('#rings-select', '3');
+    await page.click('#recompute-button');
+    await page.waitForFunction(() => /done in/.test(document.getElementById('recompute-status').textContent));
+    const status = await page.textContent('#recompute-status');
+    const summary = JSON.parse(
+      runCli([
+        'curvature',
+        '--mesh',
+        ply,
+        '--rings',
+        '3',
+        '--fit',
+        'auto',
+        '--out',
+        path.join(dir, 'dented-auto.csv'),
+        '--quiet',
+      ]),
+    );
+    const native = nativeCurvatureCsv(ply, path.join(dir, 'dented-auto.csv'), 3, ['--fit', 'auto']);
+    const chosen =
+      summary.fit === 'approximate' ? 'order 2 approximating' : `order ${summary.fit_order} interpolating`;
+    assert.match(
+      status,
+      new RegExp(`\\(rings 3, auto; auto chose ${chosen}, noise [\\d.e+-]+ mm \\(dented\\)\\)`),
+    );
+    const shown = await page.evaluate(() => {
+      const d = window.brainforest.meshData('dented');
+      return Object.fromEntries(
+        Object.entries(d.values).map(([k, v]) => [k, ArrayBuffer.isView(v) ? Array.from(v) : v]),
+      );
+    });
+    const worst = compare(shown, native, 'panel rings 3 auto');
+    assert.deepEqual([shown.fit, shown.fitOrder], [summary.fit, summary.fit_order]);
+    assert.ok(
+      Math.abs(shown.noiseSigma - summary.noise_sigma_mm) <= 1e-9 * summary.noise_sigma_mm,
+      `noise sigma: page ${shown.noiseSigma}, native ${summary.noise_sigma_mm}`,
+    );
+    const s = await page.evaluate(() => window.brainforest.stats());
+    assert.deepEqual(
+      [s.surfaces[0].rings, s.surfaces[0].fit, s.surfaces[0].fitOrder],
+      [3, summary.fit, summary.fit_order],
+    );
+    t.diagnostic(
+      `panel rings 3, fit auto: ${status}; worst relative difference to the CLI: ${listed(worst)}`,
+    );
     await page.close();
   });
 

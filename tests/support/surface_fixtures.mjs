@@ -119,9 +119,10 @@ export function runCli(args) {
   return r.stdout;
 }
 
-// `brainforest curvature --out X.csv`: {column: Float64Array} (the CLI prints %.9g).
-export function nativeCurvatureCsv(plyFile, csvFile, rings = 2) {
-  runCli(['curvature', '--mesh', plyFile, '--rings', String(rings), '--out', csvFile, '--quiet']);
+// `brainforest curvature --out X.csv`: {column: Float64Array} (the CLI prints %.9g).  `flags`:
+// more of its options, e.g. ['--order', '4'] or ['--fit', 'approximate'].
+export function nativeCurvatureCsv(plyFile, csvFile, rings = 2, flags = []) {
+  runCli(['curvature', '--mesh', plyFile, '--rings', String(rings), ...flags, '--out', csvFile, '--quiet']);
   const [header, ...rows] = fs.readFileSync(csvFile, 'utf8').trim().split('\n');
   const columns = header.split(',');
   const table = Object.fromEntries(columns.map((c) => [c, new Float64Array(rows.length)]));

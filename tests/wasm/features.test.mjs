@@ -104,11 +104,18 @@ function writePly(file, { positions, indices }) {
 }
 
 // The CLI's CSV as {column: [text]}; with `points` also its --extremal-points CSV, as
-// {crest, valley}: the `vertex` column of the rows of each kind, in file order.
-function nativeCurvature(mesh, rings, name, { points = false } = {}) {
+// {crest, valley}: the `vertex` column of the rows of each kind, in file order.  `rings` is a
+// number (--rings K) or computeCurvature's options {rings | radius, order, fit}, given to the CLI
+// as the same flags; with `summary` the CLI's JSON summary (stdout) is returned as well.
+function nativeCurvature(mesh, rings, name, { points = false, summary = false } = {}) {
   const ply = path.join(tmp, `${name}.ply`), csv = path.join(tmp, `${name}.csv`), pts = path.join(tmp, `${name}-points.csv`);
   writePly(ply, mesh);
-  const args = ['curvature', '--mesh', ply, '--rings', String(rings), '--out', csv, '--quiet'];
+  const o = typeof rings === 'number' ? { rings } : rings;
+  const args = ['curvature', '--mesh', ply, '--out', csv, '--quiet'];
+  if (o.rings !== undefined) args.push('--rings', String(o.rings));
+  if (o.radius !== undefined) args.push('--radius', String(o.radius));
+  if (o.order !== undefined) args.push('--order', String(o.order));
+  if (o.fit !== undefined) args.push('--fit', o.fit);
   if (points) args.push('--extremal-points', pts);
   const run = spawnSync(cli, args, { encoding: 'utf8' });
   assert.equal(run.status, 0, `native curvature failed: ${run.stderr}`);
@@ -116,6 +123,7 @@ function nativeCurvature(mesh, rings, name, { points = false } = {}) {
   const columns = header.split(',');
   const table = Object.fromEntries(columns.map((c) => [c, []]));
   for (const row of rows) row.split(',').forEach((x, c) => table[columns[c]].push(x));
+  if (summary) return { table, summary: JSON.parse(run.stdout) };
   if (!points) return table;
   const [pointHeader, ...pointRows] = fs.readFileSync(pts, 'utf8').trim().split('\n');
   const col = pointHeader.split(',');
@@ -168,12 +176,21 @@ function compareColumn(wasm, text, name) {
   return { same, count: wasm.length, worst };
 }
 
+// The bumpy torus with deterministic noise along every coordinate, `amplitude` mm (about 3 % of
+// its edge length at 0.015): the kind of mesh where fit 'auto' should choose the approximating fit.
+function noisyTorus(amplitude) {
+  const mesh = bumpyTorus(10, 3, 80, 40);
+  const positions = Float32Array.from(mesh.positions, (x, k) => x + amplitude * wobble(Math.floor(k / 3), k % 3, 5));
+  return { positions, indices: mesh.indices };
+}
+
 describe('computeCurvature', () => {
-  for (const [name, mesh, rings] of [
+  const kFixtures = [
     ['bumpy-torus-r2', bumpyTorus(10, 3, 80, 40), 2],
     ['bumpy-torus-r1', bumpyTorus(10, 3, 60, 30, 0.4), 1],
     ['icosphere-r3', icosphere(5, 4), 3],
-  ])
+  ];
+  for (const [name, mesh, rings] of kFixtures)
     test(`agrees with the native CLI: ${name}`, (t) => {
       const table = nativeCurvature(mesh, rings, name);
       const w = bf.computeCurvature(mesh.positions, mesh.indices, { rings });
@@ -186,6 +203,129 @@ describe('computeCurvature', () => {
       assert.deepEqual(Array.from(w.region), table.region.map(Number), `${name}: region`);
       t.diagnostic(`${name} (${mesh.positions.length / 3} vertices, ${rings} rings): ${report.join('; ')}`);
     });
+
+  // The fit options against `brainforest curvature` run with the same flags, on the same fixtures
+  // (and a noisy torus, where auto picks the other fit): the metrics to 1e-9 relative as above, the
+  // region types exactly, and what the core reports it fitted (fit, fit_order, lower_order_fits,
+  // grown_neighbourhoods of the CLI's summary exactly; noise_sigma_mm to 1e-7 relative).
+  // Two measured limits of the core's conditioning, not of the binding: (1) the noise estimate of
+  // auto pools the residuals of order-4 approximations, many of them (nearly) just determined, so
+  // the two builds' rounding shows there at 1.3e-8 relative (bumpy-torus-r1, rings 1 and 2) while
+  // the curvatures agree to 1e-11; (2) with a radius neighbourhood that leaves many vertices near
+  // the 14 neighbours order 4 needs (radius 1.2 mm here: 2127 fall back; 1.5 mm: 179), order 4 is
+  // ill-conditioned at a few vertices and the builds differ by up to 3e-9 (1.2 mm) and 6e-7
+  // (1.5 mm, one vertex) relative; at 2 mm (no fallback) by 5e-12.  So order 4 and auto are
+  // compared with radius 2, orders 2 with radius 1.2.
+  const kFitOptions = [{ order: 3 }, { order: 4 }, { fit: 'approximate' }, { fit: 'auto' }];
+  const label = (o) => Object.entries(o).map(([k, v]) => `${k} ${v}`).join(', ');
+  const fitCases = [
+    ...kFixtures.flatMap(([name, mesh, rings]) => kFitOptions.map((o) => [name, mesh, { rings, ...o }])),
+    ['noisy-torus-r2', noisyTorus(0.015), { rings: 2, fit: 'auto' }],
+    ['noisy-torus-r2', noisyTorus(0.015), { rings: 2, fit: 'approximate' }],
+    ['bumpy-torus-radius', bumpyTorus(10, 3, 80, 40), { radius: 1.2 }],
+    ['bumpy-torus-radius', bumpyTorus(10, 3, 80, 40), { radius: 1.2, fit: 'approximate' }],
+    ['bumpy-torus-radius', bumpyTorus(10, 3, 80, 40), { radius: 2, order: 4 }],
+    ['bumpy-torus-radius', bumpyTorus(10, 3, 80, 40), { radius: 2, fit: 'auto' }],
+  ];
+  for (const [name, mesh, options] of fitCases)
+    test(`agrees with the native CLI with ${label(options)}: ${name}`, (t) => {
+      const file = `${name}-${label(options).replace(/[^a-z0-9.]+/gi, '-')}`;
+      const { table, summary } = nativeCurvature(mesh, options, file, { summary: true });
+      const w = bf.computeCurvature(mesh.positions, mesh.indices, options);
+      let worst = 0;
+      const report = [];
+      for (const [key, column] of [['k1', 'k1'], ['k2', 'k2'], ['mean', 'mean'], ['gauss', 'gauss'],
+        ['curvedness', 'curvedness'], ['shapeIndex', 'shape_index']]) {
+        const r = compareColumn(w[key], table[column], `${name} ${label(options)} ${key}`);
+        worst = Math.max(worst, r.worst);
+        if (['k1', 'k2', 'mean'].includes(key)) report.push(`${key} ${r.same}/${r.count} identical, worst rel ${r.worst.toExponential(2)}`);
+      }
+      assert.deepEqual(Array.from(w.region), table.region.map(Number), `${name}: region`);
+      assert.equal(w.fit, summary.fit, 'fit');
+      assert.equal(w.fitOrder, summary.fit_order, 'fit order');
+      assert.equal(w.lowerOrderFits, summary.lower_order_fits, 'lower order fits');
+      assert.equal(w.grownNeighbourhoods, summary.grown_neighbourhoods, 'grown neighbourhoods');
+      if (options.fit === 'auto') {
+        assert.ok(w.noiseSigma > 0, `auto reports a noise estimate, got ${w.noiseSigma}`);
+        assert.ok(Math.abs(w.noiseSigma - summary.noise_sigma_mm) <= 1e-7 * summary.noise_sigma_mm,
+          `noise sigma: WASM ${w.noiseSigma}, native ${summary.noise_sigma_mm}`);
+      } else assert.equal(w.noiseSigma, 0, 'noise sigma without auto');
+      if (options.fit === undefined) assert.equal(w.fitOrder, options.order ?? 2);
+      if (options.fit === 'approximate') assert.equal(w.fit, 'approximate');
+      const sigmaRel = summary.noise_sigma_mm > 0 ? Math.abs(w.noiseSigma - summary.noise_sigma_mm) / summary.noise_sigma_mm : 0;
+      t.diagnostic(`${name} ${label(options)}: max rel difference over 6 metrics ${worst.toExponential(2)}; ` +
+        `${report.join('; ')}; fitted ${w.fit} order ${w.fitOrder}` +
+        (options.fit === 'auto' ? `, noise sigma ${w.noiseSigma.toExponential(3)} mm (rel difference ${sigmaRel.toExponential(2)})` : '') +
+        `, lower-order fits ${w.lowerOrderFits}`);
+    });
+
+  test('auto chooses order 4 interpolating on the smooth torus and order 2 approximating on the noisy one', () => {
+    const smooth = bf.computeCurvature(bumpyTorus(10, 3, 80, 40).positions, bumpyTorus(10, 3, 80, 40).indices, { fit: 'auto' });
+    const noisy = noisyTorus(0.015);
+    const rough = bf.computeCurvature(noisy.positions, noisy.indices, { fit: 'auto' });
+    assert.deepEqual([smooth.fit, smooth.fitOrder], ['interpolate', 4]);
+    assert.deepEqual([rough.fit, rough.fitOrder], ['approximate', 2]);
+    assert.ok(rough.noiseSigma > smooth.noiseSigma, `noise ${rough.noiseSigma} vs ${smooth.noiseSigma}`);
+  });
+
+  test('the raw binding keeps its 3-argument call with a ring count, and takes an options object', () => {
+    const { positions, indices } = bumpyTorus(10, 3, 60, 30, 0.4);
+    const byNumber = bf.raw.computeCurvature(positions, indices, 3);
+    const byObject = bf.raw.computeCurvature(positions, indices, { rings: 3, order: 2, fit: 'interpolate' });
+    const api = bf.computeCurvature(positions, indices, { rings: 3 });
+    assert.equal(byNumber.ok, true, byNumber.error);
+    assert.equal(byObject.ok, true, byObject.error);
+    for (const key of ['k1', 'k2', 'mean', 'shapeIndex', 'region', 'crest', 'valley']) {
+      assert.deepEqual(Array.from(byNumber[key]), Array.from(byObject[key]), key);
+      assert.deepEqual(Array.from(byNumber[key]), Array.from(api[key]), key);
+    }
+    assert.deepEqual([byNumber.fit, byNumber.fitOrder, byNumber.noiseSigma], ['interpolate', 2, 0]);
+    const order4 = bf.raw.computeCurvature(positions, indices, { order: 4 });
+    assert.equal(order4.ok, true, order4.error);
+    assert.equal(order4.fitOrder, 4);
+    assert.notDeepEqual(Array.from(order4.k1), Array.from(bf.raw.computeCurvature(positions, indices, 2).k1));
+  });
+
+  test('bad fit options: the raw binding fails naming the parameter, the JS layer throws BrainForestError', () => {
+    const { positions, indices } = icosphere(1, 1);
+    const raw = [
+      [7, /computeCurvature: rings must be 1, 2, 3 or 4 \(got 7\)/],
+      [{ rings: 0 }, /rings must be 1, 2, 3 or 4 \(got 0\)/],
+      [{ order: 5 }, /computeCurvature: order must be 2, 3 or 4 \(got 5\)/],
+      [{ order: 2.5 }, /order must be 2, 3 or 4 \(got 2.5\)/],
+      [{ order: '3' }, /order must be 2, 3 or 4 \(got '3'\)/],
+      [{ fit: 'exact' }, /computeCurvature: fit must be 'interpolate', 'approximate' or 'auto' \(got 'exact'\)/],
+      [{ fit: 2 }, /fit must be .* \(got 2\)/],
+      [{ fit: 'approximate', order: 4 }, /fit 'approximate' fits order 2 .*got order 4/],
+      [{ fit: 'auto', order: 3 }, /fit 'auto' fits order 2 .*got order 3/],
+      [{ radius: -1 }, /radius must be a finite number > 0 \(mm\) \(got -1\)/],
+      [{ radius: Infinity }, /radius must be a finite number > 0/],
+      [{ rings: 2, radius: 1 }, /give rings or radius, not both/],
+      [{ order: 3, smoothing: 1 }, /unknown option "smoothing"/],
+      [null, /options must be a number \(rings\) or an object .* got null/],
+      ['auto', /options must be .* got string/],
+    ];
+    for (const [opts, message] of raw) {
+      const r = bf.raw.computeCurvature(positions, indices, opts);
+      assert.equal(r.ok, false, `raw ${JSON.stringify(opts)} should fail`);
+      assert.match(r.error, message, `raw ${JSON.stringify(opts)}`);
+    }
+    const api = [
+      [{ order: 5 }, /computeCurvature: option order must be 2, 3 or 4, got 5/],
+      [{ order: '4' }, /option order must be 2, 3 or 4, got "4"/],
+      [{ fit: 'jet' }, /option fit must be 'interpolate', 'approximate' or 'auto', got "jet"/],
+      [{ fit: 'approximate', order: 4 }, /option fit 'approximate' fits order 2 .*got order 4/],
+      [{ fit: 'auto', order: 4 }, /option fit 'auto' fits order 2/],
+      [{ radius: 0 }, /option radius must be a finite number > 0 \(mm\), got 0/],
+      [{ radius: NaN }, /option radius/],
+      [{ rings: 2, radius: 1.5 }, /give option rings or radius, not both/],
+      [{ Order: 3 }, /unknown option "Order" \(known: rings, radius, order, fit\)/],
+      [5, /option rings must be an integer in 1..4, got 5/],
+    ];
+    for (const [opts, message] of api)
+      assert.throws(() => bf.computeCurvature(positions, indices, opts),
+        (e) => e instanceof BrainForestError && message.test(e.message), JSON.stringify(opts));
+  });
 
   // Extremal points are decided per vertex by |delta| <= h/2 on values that agree to ~1e-13
   // relative, so the two builds pick the same vertices unless one sits on the threshold: the

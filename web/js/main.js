@@ -10,9 +10,12 @@
 //   loadModel(url | [urls], {append}) -> {surfaces: [{name, vertices, triangles}]}   (glb)
 //   setColorMap('shape_index' | 'curvedness' | 'mean' | 'gauss' | 'region', {range: 'full' |
 //     'robust' | [lo, hi]}) -> legend {map, label, units, range, rangeMode, counts}
-//   recompute(rings) -> {ms, rings, crestPoints, valleyPoints, values: {k1, k2, mean, gauss,
-//     shapeIndex, curvedness, ..., crest, valley}, surfaces: [{name, values, crestPoints, ...}]}
-//     (the glyphs are redrawn from the recomputed crest/valley points)
+//   recompute(rings, {order, fit}) -> {ms, rings, order, fit, crestPoints, valleyPoints, values: {k1,
+//     k2, mean, gauss, shapeIndex, curvedness, ..., crest, valley, fit, fitOrder, noiseSigma},
+//     surfaces: [{name, values, crestPoints, fit, fitOrder, noiseSigma, ...}]}  (order 2|3|4,
+//     default 2; fit 'interpolate' (default) | 'approximate' | 'auto', the last two order 2 only;
+//     recompute(rings) is {order: 2, fit: 'interpolate'}; the glyphs are redrawn from the
+//     recomputed crest/valley points)
 //   slice(axis, offset) | slice({normal, offset | point}) -> {plane, polylines: [{surface, closed,
 //     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
 //   setGlyphs(visible), view([dx, dy, dz]), project([x, y, z]) -> client {x, y}, meshData(name)
@@ -263,7 +266,7 @@ function wireSurfaces(surfaceLayer) {
     }
   });
   panel.onGlyphs((visible) => surfaceLayer?.setGlyphsVisible(visible));
-  panel.onRecompute((rings) => surfaces.recompute(rings).catch(() => {}));
+  panel.onRecompute((rings, fit) => surfaces.recompute(rings, fit).catch(() => {}));
   // Dragging the slider asks for many cuts; only the latest one waiting is made.
   let wanted = null;
   let cutting = false;
@@ -344,7 +347,7 @@ window.brainforest = {
   patchVertex,
   loadModel: (sources, options) => surfaces.loadModel(sources, options),
   setColorMap: (map, options) => surfaces.setColorMap(map, options),
-  recompute: (rings) => surfaces.recompute(rings),
+  recompute: (rings, options) => surfaces.recompute(rings, options),
   slice: (axisOrPlane, offset) => surfaces.slice(axisOrPlane, offset),
   pick: (x, y) => surfaces.pick(x, y),
   setGlyphs: (visible) => surfaces.layer?.setGlyphsVisible(visible),

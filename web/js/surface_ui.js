@@ -22,6 +22,14 @@ export class SurfacePanel {
     this.glyphLabel = $('glyph-label');
     this.robust = $('robust-toggle');
     this.rings = $('rings-select');
+    this.order = $('order-select');
+    this.fit = $('fit-select');
+    // Approximate and auto fit order 2 (auto picks 2 or 4 itself): the order is fixed at 2 then.
+    this.fit.addEventListener('change', () => {
+      const interpolate = this.fit.value === 'interpolate';
+      if (!interpolate) this.order.value = '2';
+      this.order.disabled = !interpolate;
+    });
     this.recomputeButton = $('recompute-button');
     this.progress = $('recompute-progress');
     this.recomputeStatus = $('recompute-status');
@@ -119,10 +127,11 @@ export class SurfacePanel {
     }
   }
 
-  // Where the crest/valley glyphs come from: the file (rings null) or the last recompute (its rings).
-  setGlyphSource(rings) {
+  // Where the crest/valley glyphs come from: the file (null) or the last recompute (its
+  // neighbourhood and fit, e.g. "rings 2, order 4").
+  setGlyphSource(description) {
     this.glyphLabel.textContent =
-      rings === null ? ' crest/valley points' : ` crest/valley points (recomputed, rings ${rings})`;
+      description === null ? ' crest/valley points' : ` crest/valley points (recomputed, ${description})`;
   }
 
   setHover(text) {
@@ -166,8 +175,11 @@ export class SurfacePanel {
   onGlyphs(callback) {
     this.glyphToggle.addEventListener('change', () => callback(this.glyphToggle.checked));
   }
+  // callback(rings, {order, fit})
   onRecompute(callback) {
-    this.recomputeButton.addEventListener('click', () => callback(Number(this.rings.value)));
+    this.recomputeButton.addEventListener('click', () =>
+      callback(Number(this.rings.value), { order: Number(this.order.value), fit: this.fit.value }),
+    );
   }
   // callback(offset) for the slider and the ±2 mm buttons.
   onSlice(callback) {

@@ -5,7 +5,8 @@
 // mesh crosses to the worker once and later requests name it by key.
 //
 // Messages in:  {id, op: 'setMesh', key, positions: Float32Array, indices: Uint32Array}
-//               {id, op: 'curvature', key, rings}
+//               {id, op: 'curvature', key, rings, order, fit}   (order 2|3|4, fit 'interpolate' |
+//                 'approximate' | 'auto'; either may be left out: the core's defaults)
 //               {id, op: 'slice', key, point: [3], normal: [3]}
 //               {id, op: 'forget', keep: [keys]}   (drops every other mesh)
 // Messages out: {id, progress: {stage, ...}} while working, then {id, ok: true, result} or
@@ -38,9 +39,12 @@ async function handle({ id, op, key, ...args }) {
   progress('loading the WASM core');
   const bf = await core();
   if (op === 'curvature') {
-    progress('computing curvature', { vertices: mesh.positions.length / 3, rings: args.rings });
+    const options = { rings: args.rings };
+    if (args.order !== undefined) options.order = args.order;
+    if (args.fit !== undefined) options.fit = args.fit;
+    progress('computing curvature', { vertices: mesh.positions.length / 3, ...options });
     const t0 = performance.now();
-    const values = bf.computeCurvature(mesh.positions, mesh.indices, { rings: args.rings });
+    const values = bf.computeCurvature(mesh.positions, mesh.indices, options);
     return { values, ms: performance.now() - t0 };
   }
   if (op === 'slice') {

@@ -80,6 +80,52 @@ function regionAreas(model, regionId) {
   return area;
 }
 
+// recompute's {order, fit}, checked on the page so that a wrong value is refused at once, with the
+// words of the core's own check (wasm/features_api.mjs).
+function checkFitOptions(given) {
+  if (given === undefined || given === null) given = {};
+  if (typeof given !== 'object' || Array.isArray(given))
+    throw new Error(
+      `recompute: the second argument must be an object {order, fit}, got ${JSON.stringify(given)}`,
+    );
+  for (const key of Object.keys(given))
+    if (key !== 'order' && key !== 'fit')
+      throw new Error(`recompute: unknown option "${key}" (known: order, fit)`);
+  const order = given.order ?? 2;
+  const fit = given.fit ?? 'interpolate';
+  if (![2, 3, 4].includes(order))
+    throw new Error(`recompute: order must be 2, 3 or 4, got ${JSON.stringify(given.order)}`);
+  if (!['interpolate', 'approximate', 'auto'].includes(fit))
+    throw new Error(
+      `recompute: fit must be 'interpolate', 'approximate' or 'auto', got ${JSON.stringify(given.fit)}`,
+    );
+  if (fit !== 'interpolate' && order !== 2)
+    throw new Error(
+      `recompute: fit '${fit}' fits order 2 (auto: 2 or 4 itself); leave order out (got order ${order})`,
+    );
+  return { order, fit };
+}
+
+// "rings 2", "rings 2, order 4", "rings 3, approximate": the defaults (order 2, interpolate) unsaid.
+function describeFit(rings, order, fit) {
+  return [
+    `rings ${rings}`,
+    ...(order !== 2 ? [`order ${order}`] : []),
+    ...(fit !== 'interpolate' ? [fit] : []),
+  ].join(', ');
+}
+
+// What fit 'auto' chose on each surface, with its noise estimate: "order 4 interpolating, noise
+// 0.00031 mm (pial); order 2 approximating, noise 0.0060 mm (white)".
+function autoChoice(surfaces) {
+  return surfaces
+    .map((s) => {
+      const kind = s.fit === 'approximate' ? 'order 2 approximating' : `order ${s.fitOrder} interpolating`;
+      return `${kind}, noise ${s.noiseSigma.toPrecision(2)} mm (${s.name})`;
+    })
+    .join('; ');
+}
+
 export class SurfaceController {
   constructor({ layer, panel, ui, runQueued, timings, sectionView }) {
     this.layer = layer; // SurfaceLayer or null (no WebGL)
@@ -224,14 +270,18 @@ export class SurfaceController {
     }
   }
 
-  // Curvature of every surface again, in the worker, with `rings` (1..4); recolours and redraws the
-  // crest/valley glyphs from the new extremal points.  All or nothing: if a surface fails, every
-  // surface keeps what it showed.
-  recompute(rings = 2) {
+  // Curvature of every surface again, in the worker, with `rings` (1..4) and the fit {order: 2 | 3
+  // | 4 (default 2), fit: 'interpolate' (default) | 'approximate' | 'auto'} (the core's
+  // computeCurvature options, as `brainforest curvature --rings K --order N --fit F`; approximate
+  // and auto fit order 2); recolours and redraws the crest/valley glyphs from the new extremal
+  // points.  All or nothing: if a surface fails, every surface keeps what it showed.
+  recompute(rings = 2, fitOptions = {}) {
     return this.runQueued(async () => {
       if (!this.models.length) throw new Error('recompute: no surface loaded (loadModel first)');
       if (!Number.isInteger(rings) || rings < 1 || rings > 4)
         throw new Error(`recompute: rings must be an integer in 1..4, got ${rings}`);
+      const { order, fit } = checkFitOptions(fitOptions);
+      const described = describeFit(rings, order, fit);
       const worker = this.ensureWorker();
       const t0 = performance.now();
       let stage = 'starting the worker';
@@ -240,9 +290,9 @@ export class SurfaceController {
       const surfaces = [];
       try {
         for (const m of this.models) {
-          current = `${m.name} (${m.vertexCount.toLocaleString('en-US')} vertices, ${rings} rings)`;
+          current = `${m.name} (${m.vertexCount.toLocaleString('en-US')} vertices, ${described})`;
           const r = await worker.request(
-            { op: 'curvature', key: m.name, rings },
+            { op: 'curvature', key: m.name, rings, order, fit },
             { onProgress: (p) => (stage = p.stage) },
           );
           surfaces.push({
@@ -251,6 +301,9 @@ export class SurfaceController {
             values: r.values,
             crestPoints: r.values.crest.length,
             valleyPoints: r.values.valley.length,
+            fit: r.values.fit,
+            fitOrder: r.values.fitOrder,
+            noiseSigma: r.values.noiseSigma,
           });
         }
       } catch (e) {
@@ -261,6 +314,8 @@ export class SurfaceController {
       this.models.forEach((m, i) => {
         m.values = surfaces[i].values;
         m.rings = rings;
+        m.fit = surfaces[i].fit; // what the core fitted (auto's choice), and its order
+        m.fitOrder = surfaces[i].fitOrder;
         this.areas.set(m.name, regionAreas(m, m.values.regionId));
       });
       this.lastPick = null;
@@ -268,15 +323,18 @@ export class SurfaceController {
       this.applyColorMap(this.map);
       this.layer.rebuildGlyphs();
       this.panel.setSurfaces(this.models);
-      this.panel.setGlyphSource(rings);
+      this.panel.setGlyphSource(described);
       const end = performance.now();
       const ms = end - t0;
       this.timings.lastRecomputeMs = ms;
-      this.panel.stopProgress(`done in ${(ms / 1000).toFixed(2)} s (rings ${rings})`);
+      const chosen = fit === 'auto' ? `; auto chose ${autoChoice(surfaces)}` : '';
+      this.panel.stopProgress(`done in ${(ms / 1000).toFixed(2)} s (${described}${chosen})`);
       // ms: the whole call; computeMs: inside WASM (sum over surfaces); recolorMs: recolouring and
       // drawing afterwards on the page's thread; startedAt/computedAt: performance.now() stamps.
       // crestPoints/valleyPoints: extremal points over every surface (the glyphs now drawn);
       // values.crest/valley and surfaces[i].values.crest/valley: their vertex indices.
+      // order, fit: as asked; surfaces[i].fit / fitOrder / noiseSigma: what the core fitted there
+      // (auto's choice per surface, and its noise estimate in mm).
       const computeMs = surfaces.reduce((a, x) => a + x.ms, 0);
       return {
         ms,
@@ -285,6 +343,8 @@ export class SurfaceController {
         startedAt: t0,
         computedAt,
         rings,
+        order,
+        fit,
         crestPoints: surfaces.reduce((n, x) => n + x.crestPoints, 0),
         valleyPoints: surfaces.reduce((n, x) => n + x.valleyPoints, 0),
         values: surfaces[0].values,
@@ -468,6 +528,8 @@ export class SurfaceController {
         vertices: m.vertexCount,
         triangles: m.triangleCount,
         rings: m.rings,
+        fit: m.fit ?? null, // null until a recompute: the file's own fit is in extras
+        fitOrder: m.fitOrder ?? null,
         recomputed: Boolean(m.values),
       })),
       colorMap: this.models.length ? { map: this.map, range: [...this.layer.range] } : null,
