@@ -6,6 +6,8 @@
 //   out/surfaces/{pial,white}.ply, .surf.gii (Delaunay reconstruction, when every guarantee holds)
 //   out/{pial,white}.glb               (each written surface with its features, for the viewer)
 //   out/report.json                    (the whole run, stage by stage)
+// A surface that fails a guarantee has none of its .ply, .surf.gii, .glb: an earlier run's are
+// removed (the report's surfaces.NAME.removed_stale lists them), so that nothing stale looks current.
 // Later stages (surfaces, features, patches, elements, web model) extend it.
 #include <chrono>
 #include <cmath>
@@ -169,6 +171,16 @@ int runBuild(const Argv& argv) {
         allMet = false;
         std::fprintf(stderr, "brainforest: build: %s surface not written: guarantee not met: %s\n", name.c_str(),
                      failed.c_str());
+        // This surface's outputs of an earlier run would pass for this run's: remove them.
+        auto removed = io::removeIfPresent({out + "/surfaces/" + name + ".ply", out + "/surfaces/" + name + ".surf.gii",
+                                            out + "/" + name + ".glb"});
+        if (!removed) return fail("build: stale output of an earlier run: " + removed.message());
+        Json stale = Json::array();
+        for (const std::string& path : *removed) {
+          std::fprintf(stderr, "brainforest: build: removed %s of an earlier run\n", path.c_str());
+          stale.push(path);
+        }
+        j.set("removed_stale", stale);
       }
       j.set("written", failed.empty());
       enclosed[i] = job.result->guarantees.enclosedVolume;

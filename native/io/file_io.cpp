@@ -75,4 +75,18 @@ Status makeDirectories(const std::string& path) {
   return Status::ok();
 }
 
+Result<std::vector<std::string>> removeIfPresent(const std::vector<std::string>& paths) {
+  std::vector<std::string> removed;
+  for (const std::string& path : paths) {
+    std::error_code ec;
+    const auto status = std::filesystem::symlink_status(path, ec);
+    if (ec || !std::filesystem::exists(status)) continue;
+    if (!std::filesystem::remove(path, ec) || ec)
+      return Result<std::vector<std::string>>::fail(
+          path + ": cannot remove: " + (ec ? ec.message() : std::string("not removed")));
+    removed.push_back(path);
+  }
+  return removed;
+}
+
 }  // namespace bf::io

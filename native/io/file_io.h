@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 
@@ -20,5 +21,11 @@ void discardTempFile(const std::string& temp);
 
 // Create a directory and its parents; fine if it exists.
 Status makeDirectories(const std::string& path);
+
+// Remove those of `paths` that exist (files, or empty directories); returns the ones removed, in
+// order.  For outputs a run did not produce this time, so that a file of an earlier run does not
+// pass for current.  Fails, naming the path, if one exists and cannot be removed (the ones before
+// it are removed then).
+Result<std::vector<std::string>> removeIfPresent(const std::vector<std::string>& paths);
 
 }  // namespace bf::io
