@@ -811,7 +811,19 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     return true;
   };
   PrismSlab slab;
-  if (channels && !channels->empty() && attempt(channels, slab)) return slab;
+  if (channels && !channels->empty()) {
+    if (attempt(channels, slab)) return slab;
+    // One strip that fails the checks (a long one crossing more than one
+    // complement piece) must not cost the others: without the longest
+    // strips, a few times.
+    std::vector<ChannelCandidate> fewer = *channels;
+    std::stable_sort(fewer.begin(), fewer.end(),
+                     [](const ChannelCandidate& a, const ChannelCandidate& b) { return a.length < b.length; });
+    for (int retry = 0; retry < 3 && fewer.size() > 1; ++retry) {
+      fewer.pop_back();
+      if (attempt(&fewer, slab)) return slab;
+    }
+  }
   if (dropCount > 0 && attempt(nullptr, slab)) return slab;
   return buildSlab(sections, plain, firstNewId, false);
 }

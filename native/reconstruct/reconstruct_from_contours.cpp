@@ -606,6 +606,7 @@ class Reconstructor {
   // close a cycle is dropped from its slab's middle layer.  A Delaunay
   // slab's connections are fixed unless the prisms join the same regions,
   // and, where a drop is wanted there, reproduce its lateral pieces exactly;
+  // a Delaunay slab whose fixed connections close a cycle becomes prisms;
   // an overlap that is not a disk is fixed (dropping it would change the
   // complement).  Each drop lowers the genus by one: the regions it joined
   // stay joined through the forest.
@@ -691,7 +692,11 @@ class Reconstructor {
     });
     // Kruskal, again whenever a Delaunay slab turns out not to be replaceable.
     std::vector<std::vector<Eigen::Vector2d>> drops;
+    std::vector<char> forced(n - 1, 0);  // Delaunay slabs replaced by prisms: their joins closed a cycle
     for (;;) {
+      bool again = false;
+      for (int k = 0; k + 1 < n; ++k)
+        if (forced[k]) droppable[k] = 4;
       std::vector<int> uf(regions);
       for (int i = 0; i < regions; ++i) uf[i] = i;
       auto join = [&](int a, int b) { uf[find(uf, a)] = find(uf, b); };
@@ -711,8 +716,14 @@ class Reconstructor {
             if (piece >= static_cast<int>(pieceRegion.size())) pieceRegion.resize(piece + 1, -1);
             if (pieceRegion[piece] < 0)
               pieceRegion[piece] = r;
-            else
+            else if (r != pieceRegion[piece]) {
+              // A cycle of fixed joins: this slab becomes prisms, whose joins may be cut.
+              if (find(uf, r) == find(uf, pieceRegion[piece]) && !forced[k]) {
+                forced[k] = 1;
+                again = true;
+              }
               join(r, pieceRegion[piece]);
+            }
           }
       }
       drops.assign(n - 1, {});
@@ -724,8 +735,8 @@ class Reconstructor {
         else
           join(l.regionA, l.regionB);
       }
+      if (again) continue;
       // A Delaunay slab with drops: the plain prisms must have its lateral pieces.
-      bool again = false;
       for (int k = 0; k + 1 < n; ++k) {
         if (droppable[k] != 2 || drops[k].empty()) continue;
         constexpr int kLocal = 1 << 30;
@@ -745,7 +756,7 @@ class Reconstructor {
     constexpr int kLocal = 1 << 30;
     std::vector<int> wanted;
     for (int k = 0; k + 1 < n; ++k)
-      if (!drops[k].empty()) wanted.push_back(k);
+      if (!drops[k].empty() || forced[k]) wanted.push_back(k);
     std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no cut"));
     next = 0;
     auto rebuild = [&] {
@@ -757,8 +768,8 @@ class Reconstructor {
     workers.assign(threads, rebuild);
     parallelInvoke(workers);
     for (size_t i = 0; i < wanted.size(); ++i) {
-      if (!rebuilt[i] || rebuilt[i]->cuts == 0) continue;  // the checks failed: the slab keeps its links
       const int k = wanted[i];
+      if (!rebuilt[i] || (rebuilt[i]->cuts == 0 && !forced[k])) continue;  // the checks failed: the slab keeps its links
       if (!slabs[k].prism) ++converted_;
       install(slabs[k], *rebuilt[i], kLocal);
       drops_[k] = std::move(drops[k]);

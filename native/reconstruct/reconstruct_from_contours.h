@@ -49,6 +49,7 @@
 //     out of the slab's middle layer (prism_slab.h), which then has three
 //     layers.  A Delaunay slab's connections are fixed unless the prisms
 //     reproduce its lateral pieces; then it may be rebuilt with such cuts.
+//     A Delaunay slab whose fixed connections close a cycle becomes prisms.
 //  5b. With openCavities (the object is known to have none): a surface
 //     component enclosing negative volume is a cavity, a piece of the
 //     complement the slabs cut off where a thin oblique sulcus's sections do
@@ -109,8 +110,9 @@ struct ReconstructionOptions {
   bool openCavities = false;
   // Longest channel or bridge, in section spacings: a sulcus at 10 degrees to
   // the sections moves 4 spacings between two (measured on Colin27's pial:
-  // reach 3 / 5 / 10 leaves 76 / 61 / 24 of its 190 cavities).
-  double channelReach = 10.0;
+  // reach 3 / 5 / 10 / 30 leaves 76 / 61 / 24 / 0 of its 190 cavities).
+  // Shortest first, so a long one is used only where no short one joins.
+  double channelReach = 30.0;
   // The object has genus 0 (a segmented ball): a cycle of the slabs'
   // connections between the sections' regions is a thin oblique sulcus the
   // sections see as overlap, and the weakest link of each is cut (step 5a).
