@@ -10,10 +10,13 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -25,8 +28,13 @@ namespace bf {
 namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_2<K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
+// Per vertex and face: a dense id (buildRefinement numbers them all once the
+// triangulation is built) for HandleMap; per vertex its Refinement::idx.
+struct Ids {
+  int id = -1, index = -1;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<Ids, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_intersections_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
@@ -40,6 +48,48 @@ double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen:
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
+// The part of std::unordered_map that the refinement's
+// face and vertex maps use, as vectors indexed by the handles' dense ids.
+template <class Handle, class T>
+class HandleMap {
+ public:
+  using Slot = std::pair<Handle, T>;
+  size_t count(Handle h) const {
+    const size_t i = static_cast<size_t>(h->info().id);
+    return i < has_.size() && has_[i];
+  }
+  std::pair<Slot*, bool> emplace(Handle h, T t) {
+    const size_t i = slot(h);
+    if (has_[i]) return {&slots_[i], false};
+    has_[i] = 1;
+    slots_[i] = {h, t};
+    return {&slots_[i], true};
+  }
+  T& operator[](Handle h) { return emplace(h, T()).first->second; }
+  const T& at(Handle h) const {
+    if (!count(h)) throw std::out_of_range("HandleMap::at");
+    return slots_[static_cast<size_t>(h->info().id)].second;
+  }
+  const Slot* find(Handle h) const { return count(h) ? &slots_[static_cast<size_t>(h->info().id)] : nullptr; }
+  const Slot* end() const { return nullptr; }
+  void clear() { std::fill(has_.begin(), has_.end(), 0); }
+
+ private:
+  size_t slot(Handle h) {
+    const int id = h->info().id;
+    if (id < 0) throw std::out_of_range("HandleMap: a handle without an id");
+    const size_t i = static_cast<size_t>(id);
+    if (i >= has_.size()) {
+      has_.resize(i + 1, 0);
+      slots_.resize(i + 1);
+    }
+    return i;
+  }
+  std::vector<char> has_;
+  std::vector<Slot> slots_;
+};
+using FaceMap = HandleMap<CdtPlus::Face_handle, int>;
+
 // The common refinement of both sections' triangulations (and of the
 // channel strips) with, per face, the section triangle it lies in.
 struct Refinement {
@@ -49,11 +99,14 @@ struct Refinement {
   };
   CdtPlus cdt;
   std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain
-  std::unordered_map<CdtPlus::Vertex_handle, int> index;
-  std::unordered_map<CdtPlus::Face_handle, int> owner[2];
+  int indexed = 0;  // vertices numbered by idx
+  FaceMap owner[2];
   std::unordered_set<CdtPlus::Face_handle> channel, bridge;
 
-  int idx(CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; }
+  int idx(CdtPlus::Vertex_handle v) {
+    if (v->info().index < 0) v->info().index = indexed++;
+    return v->info().index;
+  }
   std::vector<CdtPlus::Vertex_handle> chainHandles(int p, int q) const {
     const Chain& c = chains.at(edgeKey(p, q));
     std::vector<CdtPlus::Vertex_handle> hs(cdt.vertices_in_constraint_begin(c.id), cdt.vertices_in_constraint_end(c.id));
@@ -88,6 +141,10 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
     for (const Quad& q : *set)
       for (int i = 0; i < 4; ++i)
         r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
+  int id = 0;
+  for (auto v = r.cdt.all_vertices_begin(); v != r.cdt.all_vertices_end(); ++v) v->info().id = id++;
+  id = 0;
+  for (auto f = r.cdt.all_faces_begin(); f != r.cdt.all_faces_end(); ++f) f->info().id = id++;
   if (r.cdt.number_of_faces() == 0) return;
   // Which section triangle each refinement face lies in, combinatorially:
   // from the faces just inside each triangle's edges, flood across the
@@ -155,8 +212,8 @@ void buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
 // Connected components of the faces for which `member` holds, across
 // refinement edges; infinite faces join the unbounded component when
 // `member` holds for them.  Returns the count; label -1 for non-members.
-template <class Member>
-int faceComponents(const Refinement& r, Member member, std::unordered_map<CdtPlus::Face_handle, int>& label) {
+template <class Member, class Label>
+int faceComponents(const Refinement& r, Member member, Label& label) {
   label.clear();
   int count = 0;
   std::vector<CdtPlus::Face_handle> stack;
@@ -281,7 +338,7 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
       for (size_t j = 0; j + 1 < hs.size(); ++j) edgeLabel[edgeKey(r.idx(hs[j]), r.idx(hs[j + 1]))] = labels[e];
     }
   }
-  std::unordered_map<CdtPlus::Face_handle, int> mLabel, gapLabel;
+  FaceMap mLabel, gapLabel;
   faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
   const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
   std::vector<int> pieceLabel(gaps, -1);
@@ -351,16 +408,19 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   std::vector<CdtPlus::Face_handle> faces;
   for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) faces.push_back(f);
   auto chi = [&](auto member) {
-    std::unordered_set<std::uint64_t> edges;
-    std::unordered_set<int> vertices;
+    std::vector<char> vertices(r.indexed, 0);
     long long c = 0;
     for (auto f : faces) {
       if (!member(f)) continue;
       ++c;
       for (int i = 0; i < 3; ++i) {
-        const int a = r.idx(f->vertex(i)), b = r.idx(f->vertex((i + 1) % 3));
-        if (vertices.insert(a).second) ++c;
-        if (edges.insert(edgeKey(a, b)).second) --c;
+        const int a = r.idx(f->vertex(i));
+        r.idx(f->vertex((i + 1) % 3));  // numbered in the same order as ever (buildSlab's diagonals follow it)
+        if (static_cast<size_t>(a) >= vertices.size()) vertices.resize(a + 1, 0);
+        if (!vertices[a]) vertices[a] = 1, ++c;
+        // The edge (i, i + 1), once: from the member face of lower id across it.
+        const auto g = f->neighbor((i + 2) % 3);
+        if (!member(g) || f->info().id < g->info().id) --c;
       }
     }
     return c;
@@ -371,7 +431,7 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   const long long x = chi(inA) + chi(inB) + chi(inM) - chi([&](CdtPlus::Face_handle f) { return r.inA(f) && r.inM(f); }) -
                       chi([&](CdtPlus::Face_handle f) { return r.inB(f) && r.inM(f); });
   // Pieces: components of A, B and M faces, joined where M shares a face with A or B.
-  std::unordered_map<CdtPlus::Face_handle, int> la, lb, lm;
+  FaceMap la, lb, lm;
   const int na = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inA(f); }, la);
   const int nb = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inB(f); }, lb);
   const int nm = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inM(f); }, lm);
@@ -402,14 +462,23 @@ std::pair<int, long long> slabTopology(Refinement& r) {
 // both meet a vertex, sharing a face there (otherwise the two layers touch
 // in a point), and no edge with the section's solid on one side only and M
 // on the other only (four faces at the edge).
-bool cutValid(Refinement& plain, Refinement& cut, int channels, int bridges) {
-  std::unordered_map<CdtPlus::Face_handle, int> label;
+PlainRefinementCounts plainCounts(Refinement& plain) {
+  FaceMap label;
+  PlainRefinementCounts c;
+  c.known = true;
+  c.gaps = faceComponents(plain, [&plain](CdtPlus::Face_handle f) { return plain.cdt.is_infinite(f) || !plain.inM(f); }, label);
+  std::tie(c.pieces, c.euler) = slabTopology(plain);
+  return c;
+}
+
+bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges) {
+  FaceMap label;
   auto gap = [](const Refinement& r) {
     return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
   };
-  if (faceComponents(cut, gap(cut), label) + channels != faceComponents(plain, gap(plain), label)) return false;
-  const auto before = slabTopology(plain), after = slabTopology(cut);
-  if (after.first + bridges != before.first || after.second + channels + bridges != before.second) return false;
+  if (faceComponents(cut, gap(cut), label) + channels != plain.gaps) return false;
+  const auto after = slabTopology(cut);
+  if (after.first + bridges != plain.pieces || after.second + channels + bridges != plain.euler) return false;
   auto m = [&](CdtPlus::Face_handle f) { return !cut.cdt.is_infinite(f) && cut.inM(f); };
   for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {
     auto f = cut.cdt.incident_faces(v), done = f;
@@ -453,7 +522,7 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
   const double zTop[2] = {threeLayers ? zA + (zB - zA) / 3.0 : zm, threeLayers ? zA + 2.0 * (zB - zA) / 3.0 : zm};
   CdtPlus& cdt = r.cdt;
 
-  std::unordered_map<CdtPlus::Vertex_handle, int> mid[2];
+  HandleMap<CdtPlus::Vertex_handle, int> mid[2];
   // The copy of a refinement vertex at layer `side`'s height (one copy when
   // the layers meet at mid-height).
   auto midId = [&](CdtPlus::Vertex_handle v, int side) {
@@ -613,26 +682,38 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
 }  // namespace
 
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& A, const PrismSection& B,
-                                               const ChannelRequest& request) {
+                                               const ChannelRequest& request, PlainRefinementCounts* counts,
+                                               Result<PrismSlab>* plainSlab, int firstNewId) {
   const PrismSection* const sections[2] = {&A, &B};
   Refinement plain;
   buildRefinement(sections, {}, {}, plain);
   if (plain.cdt.number_of_faces() == 0) return {};
-  return candidatesFrom(sections, plain, request);
+  auto candidates = candidatesFrom(sections, plain, request);
+  if (candidates.empty()) return candidates;
+  // The refinement has every vertex numbered (all lie on section edges), so
+  // reading it leaves it as prismSlab would build it.
+  if (plainSlab) *plainSlab = buildSlab(sections, plain, firstNewId, false);
+  if (counts) *counts = plainCounts(plain);
+  return candidates;
 }
 
 Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId,
-                            const std::vector<ChannelCandidate>* channels, double halfWidth) {
+                            const std::vector<ChannelCandidate>* channels, double halfWidth,
+                            const PlainRefinementCounts* known) {
   const PrismSection* const sections[2] = {&A, &B};
+  const bool cutting = channels && !channels->empty();
   Refinement plain;
-  buildRefinement(sections, {}, {}, plain);
-  if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
-  if (channels && !channels->empty()) {
+  if (!cutting || !known || !known->known) {
+    buildRefinement(sections, {}, {}, plain);
+    if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
+  }
+  if (cutting) {
     std::vector<Quad> quads, bridges;
     for (const auto& c : *channels) (c.bridge ? bridges : quads).push_back(channelStrip(c, halfWidth));
     Refinement cut;
     buildRefinement(sections, quads, bridges, cut);
-    if (cutValid(plain, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()))) {
+    const PlainRefinementCounts counts = known && known->known ? *known : plainCounts(plain);
+    if (cutValid(counts, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()))) {
       auto slab = buildSlab(sections, cut, firstNewId, true);
       if (slab) {
         slab->channels = static_cast<int>(quads.size());
@@ -640,6 +721,7 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
         return slab;
       }
     }
+    if (known && known->known) return Result<PrismSlab>::fail("mid-height prisms: the channels were rejected");
   }
   return buildSlab(sections, plain, firstNewId, false);
 }

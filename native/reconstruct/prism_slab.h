@@ -89,12 +89,25 @@ struct ChannelRequest {
   int mainSolid = 0;
 };
 
+// What prismSlab with channels compares the cut slab with: counts of the
+// plain refinement (the same for every choice of channels), so that the
+// caller can keep them from channelCandidates instead of it being rebuilt.
+struct PlainRefinementCounts {
+  bool known = false;
+  int gaps = 0;         // components of the complement of A n B at mid-height
+  int pieces = 0;       // pieces of the plain slab
+  long long euler = 0;  // its Euler characteristic
+};
+
 // The candidates of one slab: per pair of complement pieces with different
 // labels (not both the outside) bordering the same component of the overlap,
 // the shortest segment across it; shortest first.  The caller chooses among
-// them (over the whole stack, so that no channel closes a loop).
+// them (over the whole stack, so that no channel closes a loop).  When there
+// are candidates, from the same refinement: `counts` for prismSlab, and
+// `plainSlab` = prismSlab(a, b, firstNewId), the slab without channels.
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const PrismSection& b,
-                                               const ChannelRequest& request);
+                                               const ChannelRequest& request, PlainRefinementCounts* counts = nullptr,
+                                               Result<PrismSlab>* plainSlab = nullptr, int firstNewId = 0);
 
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
 // for a degenerate section triangle or coincident planes.  With `channels`
@@ -103,8 +116,11 @@ std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const Pri
 // each bridge two solid pieces (counted, and the slab's Euler characteristic
 // falling by one per strip), with M pinched nowhere and meeting each
 // section's solid in one fan at every vertex, it is the plain two-layer slab
-// (channels == 0).
+// (channels == 0).  With known `plain` counts (from channelCandidates) the
+// plain refinement is not built, and where the channels are rejected the
+// result is an error instead of the plain slab.
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
-                            const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05);
+                            const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05,
+                            const PlainRefinementCounts* plain = nullptr);
 
 }  // namespace bf

@@ -499,10 +499,21 @@ class Reconstructor {
       if (any) wanted.push_back(k);
     }
     std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
+    std::vector<PlainRefinementCounts> plainCounts(wanted.size());
     std::vector<char> convert(wanted.size(), 0);
+    // The largest slabs first (the refinement's crossings grow with the
+    // product of the sections' sizes), so that the threads finish together.
+    std::vector<size_t> largestFirst(wanted.size());
+    for (size_t i = 0; i < wanted.size(); ++i) largestFirst[i] = i;
+    auto slabSize = [&](size_t i) {
+      return static_cast<double>(sections_[wanted[i]].points.size()) * sections_[wanted[i] + 1].points.size();
+    };
+    std::stable_sort(largestFirst.begin(), largestFirst.end(),
+                     [&](size_t a, size_t b) { return slabSize(a) > slabSize(b); });
     std::atomic<size_t> next{0};
     auto findCandidates = [&] {
-      for (size_t i; (i = next++) < wanted.size();) {
+      for (size_t j; (j = next++) < wanted.size();) {
+        const size_t i = largestFirst[j];
         const int k = wanted[i];
         ChannelRequest request;
         request.outsideLabel[0] = &edgeLabel[k];
@@ -510,9 +521,11 @@ class Reconstructor {
         request.insideLabel[0] = &solidLabel[k];
         request.insideLabel[1] = &solidLabel[k + 1];
         request.maxLength = options_.channelReach * std::abs(sections_[k + 1].offset - sections_[k].offset);
-        candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request);
+        // The plain prisms (for a Delaunay slab) from the refinement the candidates came from.
+        auto plain = Result<PrismSlab>::fail("a prism slab already");
+        candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request, &plainCounts[i],
+                                          slabs[k].prism ? nullptr : &plain, kLocal);
         if (candidates[i].empty() || slabs[k].prism) continue;
-        auto plain = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
         if (plain && lateralSignature(plain->faces, k, kLocal) == lateralSignature(slabs[k].faces, k, kLocal))
           convert[i] = 1;
         else
@@ -559,10 +572,11 @@ class Reconstructor {
     std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no channel"));
     next = 0;
     auto rebuild = [&] {
-      for (size_t i; (i = next++) < wanted.size();) {
+      for (size_t j; (j = next++) < wanted.size();) {
+        const size_t i = largestFirst[j];
         if (chosen[i].empty()) continue;
         const int k = wanted[i];
-        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i]);
+        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i], 0.05, &plainCounts[i]);
       }
     };
     workers.assign(threads, rebuild);
