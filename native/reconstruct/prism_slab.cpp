@@ -28,15 +28,54 @@ namespace bf {
 namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
+// The triangulation's traits: K, but a point compared with itself is equal
+// at once.  The constraint hierarchy keeps the sub-constraints in a map
+// ordered by their vertices' points, so its lookups compare crossings with
+// themselves, which K decides exactly (a constructed point's intervals
+// overlap themselves) and then again and again from the exact values,
+// under interval rounding each time.  The exact value is still computed
+// where K would have computed it (an interval that is not a point): it
+// tightens the point's interval, which the coordinates rounded on output
+// come from, so they stay the same.
+struct Traits : K {
+  template <class Base, int axis>
+  struct SameIsEqual : Base {
+    SameIsEqual(const Base& base) : Base(base) {}
+    using Base::operator();
+    CGAL::Comparison_result operator()(const K::Point_2& p, const K::Point_2& q) const {
+      if (!CGAL::identical(p, q)) return Base::operator()(p, q);
+      if (!CGAL::approx(p).cartesian(axis).is_point()) CGAL::exact(p);
+      return CGAL::EQUAL;
+    }
+  };
+  using Compare_x_2 = SameIsEqual<K::Compare_x_2, 0>;
+  using Compare_y_2 = SameIsEqual<K::Compare_y_2, 1>;
+  Compare_x_2 compare_x_2_object() const { return Compare_x_2(K::compare_x_2_object()); }
+  Compare_y_2 compare_y_2_object() const { return Compare_y_2(K::compare_y_2_object()); }
+};
+
+}  // namespace
+}  // namespace bf
+
+// Point location as with K: a walk with inexact orientations first (the
+// located face, hence the triangulation's history, depends on it).
+template <>
+struct CGAL::Triangulation_structural_filtering_traits<bf::Traits> {
+  typedef CGAL::Triangulation_structural_filtering_traits<bf::K>::Use_structural_filtering_tag Use_structural_filtering_tag;
+};
+
+namespace bf {
+namespace {
+
 // Per vertex and face: a dense id (buildRefinement numbers them all once the
 // triangulation is built) for HandleMap; per vertex its Refinement::idx.
 struct Ids {
   int id = -1, index = -1;
 };
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<Ids, K>>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, Traits>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<Traits, CGAL::Triangulation_face_base_with_info_2<Ids, Traits>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_intersections_tag>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Traits, Tds, CGAL::Exact_intersections_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
 
 inline std::uint64_t edgeKey(int a, int b) {
