@@ -28,24 +28,30 @@ namespace bf {
 namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
-// The triangulation's traits: K, but a point compared with itself is equal
-// at once.  The constraint hierarchy keeps the sub-constraints in a map
-// ordered by their vertices' points, so its lookups compare crossings with
-// themselves, which K decides exactly (a constructed point's intervals
-// overlap themselves) and then again and again from the exact values,
-// under interval rounding each time.  The exact value is still computed
-// where K would have computed it (an interval that is not a point): it
-// tightens the point's interval, which the coordinates rounded on output
-// come from, so they stay the same.
+// The triangulation's traits: K, but x and y compared from the intervals
+// where they decide (without K's switch of the rounding mode), and a point
+// compared with itself equal at once.  The constraint hierarchy keeps the
+// sub-constraints in a map ordered by their vertices' points, so its lookups
+// compare crossings with themselves, which K decides exactly each time (a
+// constructed point's interval overlaps itself).  The exact value is still
+// computed where K would have computed it (an interval that is not a
+// point): it tightens the point's interval, which the coordinates rounded
+// on output come from, so they stay the same.
 struct Traits : K {
   template <class Base, int axis>
   struct SameIsEqual : Base {
     SameIsEqual(const Base& base) : Base(base) {}
     using Base::operator();
     CGAL::Comparison_result operator()(const K::Point_2& p, const K::Point_2& q) const {
-      if (!CGAL::identical(p, q)) return Base::operator()(p, q);
-      if (!CGAL::approx(p).cartesian(axis).is_point()) CGAL::exact(p);
-      return CGAL::EQUAL;
+      const CGAL::Interval_nt<false> a = CGAL::approx(p).cartesian(axis), b = CGAL::approx(q).cartesian(axis);
+      if (CGAL::identical(p, q)) {
+        if (!a.is_point()) CGAL::exact(p);
+        return CGAL::EQUAL;
+      }
+      // What K's interval filter decides, without switching the rounding mode.
+      if (a.sup() < b.inf()) return CGAL::SMALLER;
+      if (a.inf() > b.sup()) return CGAL::LARGER;
+      return Base::operator()(p, q);
     }
   };
   using Compare_x_2 = SameIsEqual<K::Compare_x_2, 0>;
