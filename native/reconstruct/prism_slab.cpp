@@ -10,10 +10,14 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -25,10 +29,60 @@ namespace bf {
 namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_2<K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
+// The triangulation's traits: K, but x and y compared from the intervals
+// where they decide (without K's switch of the rounding mode), and a point
+// compared with itself equal at once.  The constraint hierarchy keeps the
+// sub-constraints in a map ordered by their vertices' points, so its lookups
+// compare crossings with themselves, which K decides exactly each time (a
+// constructed point's interval overlaps itself).  The exact value is still
+// computed where K would have computed it (an interval that is not a
+// point): it tightens the point's interval, which the coordinates rounded
+// on output come from, so they stay the same.
+struct Traits : K {
+  template <class Base, int axis>
+  struct SameIsEqual : Base {
+    SameIsEqual(const Base& base) : Base(base) {}
+    using Base::operator();
+    CGAL::Comparison_result operator()(const K::Point_2& p, const K::Point_2& q) const {
+      const CGAL::Interval_nt<false> a = CGAL::approx(p).cartesian(axis), b = CGAL::approx(q).cartesian(axis);
+      if (CGAL::identical(p, q)) {
+        if (!a.is_point()) CGAL::exact(p);
+        return CGAL::EQUAL;
+      }
+      // What K's interval filter decides, without switching the rounding mode.
+      if (a.sup() < b.inf()) return CGAL::SMALLER;
+      if (a.inf() > b.sup()) return CGAL::LARGER;
+      return Base::operator()(p, q);
+    }
+  };
+  using Compare_x_2 = SameIsEqual<K::Compare_x_2, 0>;
+  using Compare_y_2 = SameIsEqual<K::Compare_y_2, 1>;
+  Compare_x_2 compare_x_2_object() const { return Compare_x_2(K::compare_x_2_object()); }
+  Compare_y_2 compare_y_2_object() const { return Compare_y_2(K::compare_y_2_object()); }
+};
+
+}  // namespace
+}  // namespace bf
+
+// Point location as with K: a walk with inexact orientations first (the
+// located face, hence the triangulation's history, depends on it).
+template <>
+struct CGAL::Triangulation_structural_filtering_traits<bf::Traits> {
+  typedef CGAL::Triangulation_structural_filtering_traits<bf::K>::Use_structural_filtering_tag Use_structural_filtering_tag;
+};
+
+namespace bf {
+namespace {
+
+// Per vertex and face: a dense id (buildRefinement numbers them all once the
+// triangulation is built) for HandleMap; per vertex its Refinement::idx.
+struct Ids {
+  int id = -1, index = -1;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, Traits>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<Traits, CGAL::Triangulation_face_base_with_info_2<Ids, Traits>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_intersections_tag>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Traits, Tds, CGAL::Exact_intersections_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
 
 inline std::uint64_t edgeKey(int a, int b) {
@@ -40,6 +94,48 @@ double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen:
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
+// The part of std::unordered_map that the refinement's
+// face and vertex maps use, as vectors indexed by the handles' dense ids.
+template <class Handle, class T>
+class HandleMap {
+ public:
+  using Slot = std::pair<Handle, T>;
+  size_t count(Handle h) const {
+    const size_t i = static_cast<size_t>(h->info().id);
+    return i < has_.size() && has_[i];
+  }
+  std::pair<Slot*, bool> emplace(Handle h, T t) {
+    const size_t i = slot(h);
+    if (has_[i]) return {&slots_[i], false};
+    has_[i] = 1;
+    slots_[i] = {h, t};
+    return {&slots_[i], true};
+  }
+  T& operator[](Handle h) { return emplace(h, T()).first->second; }
+  const T& at(Handle h) const {
+    if (!count(h)) throw std::out_of_range("HandleMap::at");
+    return slots_[static_cast<size_t>(h->info().id)].second;
+  }
+  const Slot* find(Handle h) const { return count(h) ? &slots_[static_cast<size_t>(h->info().id)] : nullptr; }
+  const Slot* end() const { return nullptr; }
+  void clear() { std::fill(has_.begin(), has_.end(), 0); }
+
+ private:
+  size_t slot(Handle h) {
+    const int id = h->info().id;
+    if (id < 0) throw std::out_of_range("HandleMap: a handle without an id");
+    const size_t i = static_cast<size_t>(id);
+    if (i >= has_.size()) {
+      has_.resize(i + 1, 0);
+      slots_.resize(i + 1);
+    }
+    return i;
+  }
+  std::vector<char> has_;
+  std::vector<Slot> slots_;
+};
+using FaceMap = HandleMap<CdtPlus::Face_handle, int>;
+
 // The common refinement of both sections' triangulations (and of the
 // channel strips) with, per face, the section triangle it lies in.
 struct Refinement {
@@ -49,11 +145,14 @@ struct Refinement {
   };
   CdtPlus cdt;
   std::unordered_map<std::uint64_t, Chain> chains;  // section edge (global ids) -> its chain
-  std::unordered_map<CdtPlus::Vertex_handle, int> index;
-  std::unordered_map<CdtPlus::Face_handle, int> owner[2];
+  int indexed = 0;  // vertices numbered by idx
+  FaceMap owner[2];
   std::unordered_set<CdtPlus::Face_handle> channel, bridge, dropped;
 
-  int idx(CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; }
+  int idx(CdtPlus::Vertex_handle v) {
+    if (v->info().index < 0) v->info().index = indexed++;
+    return v->info().index;
+  }
   std::vector<CdtPlus::Vertex_handle> chainHandles(int p, int q) const {
     const Chain& c = chains.at(edgeKey(p, q));
     std::vector<CdtPlus::Vertex_handle> hs(cdt.vertices_in_constraint_begin(c.id), cdt.vertices_in_constraint_end(c.id));
@@ -90,6 +189,10 @@ bool buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
     for (const Quad& q : *set)
       for (int i = 0; i < 4; ++i)
         r.cdt.insert_constraint(K::Point_2(q[i].x(), q[i].y()), K::Point_2(q[(i + 1) % 4].x(), q[(i + 1) % 4].y()));
+  int id = 0;
+  for (auto v = r.cdt.all_vertices_begin(); v != r.cdt.all_vertices_end(); ++v) v->info().id = id++;
+  id = 0;
+  for (auto f = r.cdt.all_faces_begin(); f != r.cdt.all_faces_end(); ++f) f->info().id = id++;
   if (r.cdt.number_of_faces() == 0) return true;
   // Which section triangle each refinement face lies in, combinatorially:
   // from the faces just inside each triangle's edges, flood across the
@@ -175,8 +278,8 @@ bool buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
 // Connected components of the faces for which `member` holds, across
 // refinement edges; infinite faces join the unbounded component when
 // `member` holds for them.  Returns the count; label -1 for non-members.
-template <class Member>
-int faceComponents(const Refinement& r, Member member, std::unordered_map<CdtPlus::Face_handle, int>& label) {
+template <class Member, class Label>
+int faceComponents(const Refinement& r, Member member, Label& label) {
   label.clear();
   int count = 0;
   std::vector<CdtPlus::Face_handle> stack;
@@ -312,7 +415,7 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
       for (size_t j = 0; j + 1 < hs.size(); ++j) edgeLabel[edgeKey(r.idx(hs[j]), r.idx(hs[j + 1]))] = labels[e];
     }
   }
-  std::unordered_map<CdtPlus::Face_handle, int> mLabel, gapLabel;
+  FaceMap mLabel, gapLabel;
   faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
   const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
   std::vector<int> pieceLabel(gaps, -1);
@@ -382,16 +485,19 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   std::vector<CdtPlus::Face_handle> faces;
   for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) faces.push_back(f);
   auto chi = [&](auto member) {
-    std::unordered_set<std::uint64_t> edges;
-    std::unordered_set<int> vertices;
+    std::vector<char> vertices(r.indexed, 0);
     long long c = 0;
     for (auto f : faces) {
       if (!member(f)) continue;
       ++c;
       for (int i = 0; i < 3; ++i) {
-        const int a = r.idx(f->vertex(i)), b = r.idx(f->vertex((i + 1) % 3));
-        if (vertices.insert(a).second) ++c;
-        if (edges.insert(edgeKey(a, b)).second) --c;
+        const int a = r.idx(f->vertex(i));
+        r.idx(f->vertex((i + 1) % 3));  // numbered in the same order as ever (buildSlab's diagonals follow it)
+        if (static_cast<size_t>(a) >= vertices.size()) vertices.resize(a + 1, 0);
+        if (!vertices[a]) vertices[a] = 1, ++c;
+        // The edge (i, i + 1), once: from the member face of lower id across it.
+        const auto g = f->neighbor((i + 2) % 3);
+        if (!member(g) || f->info().id < g->info().id) --c;
       }
     }
     return c;
@@ -402,7 +508,7 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   const long long x = chi(inA) + chi(inB) + chi(inM) - chi([&](CdtPlus::Face_handle f) { return r.inA(f) && r.inM(f); }) -
                       chi([&](CdtPlus::Face_handle f) { return r.inB(f) && r.inM(f); });
   // Pieces: components of A, B and M faces, joined where M shares a face with A or B.
-  std::unordered_map<CdtPlus::Face_handle, int> la, lb, lm;
+  FaceMap la, lb, lm;
   const int na = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inA(f); }, la);
   const int nb = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inB(f); }, lb);
   const int nm = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inM(f); }, lm);
@@ -433,16 +539,26 @@ std::pair<int, long long> slabTopology(Refinement& r) {
 // both meet a vertex, sharing a face there (otherwise the two layers touch
 // in a point), and no edge with the section's solid on one side only and M
 // on the other only (four faces at the edge).
-bool cutValid(Refinement& plain, Refinement& cut, int channels, int bridges, int drops) {
-  std::unordered_map<CdtPlus::Face_handle, int> label;
+PlainRefinementCounts plainCounts(Refinement& plain) {
+  FaceMap label;
+  PlainRefinementCounts c;
+  c.known = true;
+  c.gaps = faceComponents(plain, [&plain](CdtPlus::Face_handle f) { return plain.cdt.is_infinite(f) || !plain.inM(f); }, label);
+  std::tie(c.pieces, c.euler) = slabTopology(plain);
+  return c;
+}
+
+// `drops`: overlap components left out of the cut that `plain` has.
+bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges, int drops) {
+  FaceMap label;
   auto gap = [](const Refinement& r) {
     return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
   };
-  if (faceComponents(cut, gap(cut), label) + channels != faceComponents(plain, gap(plain), label)) return false;
-  const auto before = slabTopology(plain), after = slabTopology(cut);
+  if (faceComponents(cut, gap(cut), label) + channels != plain.gaps) return false;
+  const auto after = slabTopology(cut);
   // A drop splits at most one piece (its two regions joined elsewhere in the slab, or not).
-  if (after.first + bridges < before.first || after.first + bridges > before.first + drops ||
-      after.second + channels + bridges - drops != before.second)
+  if (after.first + bridges < plain.pieces || after.first + bridges > plain.pieces + drops ||
+      after.second + channels + bridges - drops != plain.euler)
     return false;
   auto m = [&](CdtPlus::Face_handle f) { return !cut.cdt.is_infinite(f) && cut.inM(f); };
   for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {
@@ -487,7 +603,7 @@ Result<PrismSlab> buildSlab(const PrismSection* const sections[2], Refinement& r
   const double zTop[2] = {threeLayers ? zA + (zB - zA) / 3.0 : zm, threeLayers ? zA + 2.0 * (zB - zA) / 3.0 : zm};
   CdtPlus& cdt = r.cdt;
 
-  std::unordered_map<CdtPlus::Vertex_handle, int> mid[2];
+  HandleMap<CdtPlus::Vertex_handle, int> mid[2];
   // The copy of a refinement vertex at layer `side`'s height (one copy when
   // the layers meet at mid-height).
   auto midId = [&](CdtPlus::Vertex_handle v, int side) {
@@ -772,27 +888,43 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
 
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& A, const PrismSection& B,
                                                const ChannelRequest& request,
-                                               const std::vector<Eigen::Vector2d>* drops) {
+                                               const std::vector<Eigen::Vector2d>* drops,
+                                               PlainRefinementCounts* counts, Result<PrismSlab>* plainSlab,
+                                               int firstNewId) {
   const PrismSection* const sections[2] = {&A, &B};
-  Refinement plain;
-  if (drops && !drops->empty() && buildRefinement(sections, {}, {}, plain, drops)) {
-    if (plain.cdt.number_of_faces() == 0) return {};
-    return candidatesFrom(sections, plain, request);
+  auto refinement = std::make_unique<Refinement>();
+  bool dropped = drops && !drops->empty();
+  if (dropped && !buildRefinement(sections, {}, {}, *refinement, drops)) {
+    refinement = std::make_unique<Refinement>();  // a drop not in A n B: the candidates of the plain slab
+    dropped = false;
   }
-  Refinement undropped;
-  buildRefinement(sections, {}, {}, undropped);
-  if (undropped.cdt.number_of_faces() == 0) return {};
-  return candidatesFrom(sections, undropped, request);
+  if (!dropped) buildRefinement(sections, {}, {}, *refinement);
+  Refinement& base = *refinement;
+  if (base.cdt.number_of_faces() == 0) return {};
+  auto candidates = candidatesFrom(sections, base, request);
+  if (candidates.empty()) return candidates;
+  // The refinement has every vertex numbered (all lie on section edges), so
+  // reading it leaves it as prismSlab would build it.
+  if (plainSlab && !dropped) *plainSlab = buildSlab(sections, base, firstNewId, false);
+  if (counts) *counts = plainCounts(base);
+  return candidates;
 }
 
 Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int firstNewId,
                             const std::vector<ChannelCandidate>* channels, double halfWidth,
-                            const std::vector<Eigen::Vector2d>* drops) {
+                            const std::vector<Eigen::Vector2d>* drops, const PlainRefinementCounts* known) {
   const PrismSection* const sections[2] = {&A, &B};
-  Refinement plain;
-  buildRefinement(sections, {}, {}, plain);
-  if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
+  const bool cutting = channels && !channels->empty();
   const int dropCount = drops ? static_cast<int>(drops->size()) : 0;
+  // Known counts are those of the refinement with the drops: the cut is compared with them.
+  const bool useKnown = cutting && known && known->known;
+  Refinement plain;
+  PlainRefinementCounts base;
+  if (!useKnown) {
+    buildRefinement(sections, {}, {}, plain);
+    if (plain.cdt.number_of_faces() == 0) return PrismSlab{};
+    if (cutting || dropCount > 0) base = plainCounts(plain);
+  }
   // The three-layer slab with these strips and all the drops, if it passes the checks.
   auto attempt = [&](const std::vector<ChannelCandidate>* strips, PrismSlab& slab) {
     std::vector<Quad> quads, bridges;
@@ -801,7 +933,9 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     if (quads.empty() && bridges.empty() && dropCount == 0) return false;
     Refinement cut;
     if (!buildRefinement(sections, quads, bridges, cut, drops)) return false;
-    if (!cutValid(plain, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()), dropCount)) return false;
+    if (!cutValid(useKnown ? *known : base, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()),
+                  useKnown ? 0 : dropCount))
+      return false;
     auto built = buildSlab(sections, cut, firstNewId, true);
     if (!built) return false;
     slab = std::move(*built);
@@ -811,7 +945,7 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     return true;
   };
   PrismSlab slab;
-  if (channels && !channels->empty()) {
+  if (cutting) {
     if (attempt(channels, slab)) return slab;
     // One strip that fails the checks (a long one crossing more than one
     // complement piece) must not cost the others: without the longest
@@ -823,6 +957,7 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
       fewer.pop_back();
       if (attempt(&fewer, slab)) return slab;
     }
+    if (useKnown) return Result<PrismSlab>::fail("mid-height prisms: the channels were rejected");
   }
   if (dropCount > 0 && attempt(nullptr, slab)) return slab;
   return buildSlab(sections, plain, firstNewId, false);

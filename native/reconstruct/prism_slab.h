@@ -90,14 +90,29 @@ struct ChannelRequest {
   int mainSolid = 0;
 };
 
+// What prismSlab with channels compares the cut slab with: counts of the
+// plain refinement (the same for every choice of channels), so that the
+// caller can keep them from channelCandidates instead of it being rebuilt.
+struct PlainRefinementCounts {
+  bool known = false;
+  int gaps = 0;         // components of the complement of A n B at mid-height
+  int pieces = 0;       // pieces of the plain slab
+  long long euler = 0;  // its Euler characteristic
+};
+
 // The candidates of one slab: per pair of complement pieces with different
 // labels (not both the outside) bordering the same component of the overlap,
 // the shortest segment across it; shortest first.  The caller chooses among
-// them (over the whole stack, so that no channel closes a loop).
-// `drops`: points inside overlap components already left out of M (tunnel cuts).
+// them (over the whole stack, so that no channel closes a loop).  `drops`:
+// points inside overlap components already left out of M (tunnel cuts).
+// When there are candidates, from the same refinement (with the drops):
+// `counts` for prismSlab, and, without drops, `plainSlab` =
+// prismSlab(a, b, firstNewId), the slab without channels.
 std::vector<ChannelCandidate> channelCandidates(const PrismSection& a, const PrismSection& b,
                                                const ChannelRequest& request,
-                                               const std::vector<Eigen::Vector2d>* drops = nullptr);
+                                               const std::vector<Eigen::Vector2d>* drops = nullptr,
+                                               PlainRefinementCounts* counts = nullptr,
+                                               Result<PrismSlab>* plainSlab = nullptr, int firstNewId = 0);
 
 // Tunnel cuts are the third kind of change to M: a whole component of the
 // overlap A n B left out of it, so that the region of A and the region of B
@@ -139,9 +154,14 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& a, const PrismSection&
 // see OverlapLink) those components are left out of M as well; each must
 // change no complement piece, raise the Euler characteristic by one and
 // split at most one slab piece.  When channels and drops together fail
-// those checks, the drops alone are tried before the plain slab.
+// those checks, a few of the longest strips are left out, then the drops
+// alone are tried before the plain slab.  With known `plain` counts (from
+// channelCandidates, of the refinement with the drops) the plain refinement
+// is not built, and where the channels are rejected the result is an error
+// instead (the caller's slab already has the drops).
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
                             const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05,
-                            const std::vector<Eigen::Vector2d>* drops = nullptr);
+                            const std::vector<Eigen::Vector2d>* drops = nullptr,
+                            const PlainRefinementCounts* plain = nullptr);
 
 }  // namespace bf
