@@ -54,6 +54,8 @@ Json CheckedReconstruction::toJson() const {
   j.set("sulcal_channels", r.sulcalChannels);
   j.set("bridges", r.bridges);
   j.set("tunnel_cuts", r.tunnelCuts);
+  j.set("complement_loop_slabs", r.complementLoopSlabs);
+  j.set("island_slabs", r.islandSlabs);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("cavities", guarantees.cavities);

@@ -344,7 +344,10 @@ class Reconstructor {
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
     drops_.assign(slabs, {});
-    if (options_.cutTunnels) cutTunnels(outputs, progress, result.tunnelCuts);
+    if (options_.cutTunnels) {
+      cutTunnels(outputs, progress, result.tunnelCuts);
+      closeComplementLoops(outputs, progress, result.complementLoopSlabs, result.islandSlabs);
+    }
     if (options_.openCavities) cutSulcalChannels(outputs, progress, result.sulcalChannels, result.bridges);
     result.prismSlabs += converted_;
     std::vector<std::array<int, 3>> faces;
@@ -791,6 +794,207 @@ class Reconstructor {
       cuts += rebuilt[i]->cuts;
     }
     progress.report("tunnel cuts", 1.0);
+  }
+
+  // Loops of the complement (the dual of the tunnel cuts).  A closed surface
+  // has as many tunnels through its inside as around it, so a genus-0 object
+  // also leaves the graph of the complement's pieces acyclic: nodes are the
+  // complement's regions of each section (the unbounded one and each hole),
+  // and each slab's complement pieces join the regions they touch.  A
+  // Delaunay slab can join a section's hole to a neighbouring gap the next
+  // section does not have there (a hole that ends as a pit, whose column the
+  // tetrahedra open sideways into a nearby sulcus); when that closes a cycle
+  // with the other slabs' joins, the slab becomes prisms, which join holes
+  // only through their overlap, provided the prisms group the solid's regions
+  // the same way (the tunnel cuts' forest stands) and the cycle rank of the
+  // complement graph falls without a component more (no new cavity).
+  void closeComplementLoops(std::vector<SlabOutput>& slabs, const Progress& progress, int& replaced,
+                            int& islandsJoined) {
+    const int n = static_cast<int>(sections_.size());
+    // Per section, per contour: the plane region (face component) inside and outside it.
+    std::vector<int> regionBase(n + 1, 0);
+    std::vector<std::vector<int>> insideOf(n), outsideOf(n);
+    for (int k = 0; k < n; ++k) {
+      const SectionMesh& S = sections_[k];
+      regionBase[k + 1] = regionBase[k] + static_cast<int>(S.componentInside.size());
+      if (S.empty()) continue;
+      std::unordered_map<std::uint64_t, std::pair<int, int>> side;  // contour edge -> (inside, outside)
+      for (auto f = S.dt->all_faces_begin(); f != S.dt->all_faces_end(); ++f)
+        for (int i = 0; i < 3; ++i) {
+          auto va = f->vertex(Dt2::cw(i)), vb = f->vertex(Dt2::ccw(i));
+          if (S.dt->is_infinite(va) || S.dt->is_infinite(vb)) continue;
+          const std::uint64_t e = edgeKey(va->info(), vb->info());
+          if (!S.contourEdges.count(e)) continue;
+          const int comp = S.dt->is_infinite(f) ? 0 : f->info();
+          auto& s = side.emplace(e, std::make_pair(-1, -1)).first->second;
+          (S.componentInside[comp] ? s.first : s.second) = regionBase[k] + comp;
+        }
+      for (const auto& c : S.contours) {
+        const auto& s = side.at(edgeKey(c[0], c[1]));
+        insideOf[k].push_back(s.first);
+        outsideOf[k].push_back(s.second);
+      }
+    }
+    const int below = regionBase[n], above = below + 1, nodes = above + 1;
+    auto find = [](std::vector<int>& uf, int x) {
+      while (uf[x] != x) x = uf[x] = uf[uf[x]];
+      return x;
+    };
+    // A slab's joins, from its lateral pieces: per piece, the regions on
+    // either side of the contours it bounds.  Empty for a slab with a closed
+    // piece (its checks failed; the guarantees will say so).
+    struct Joins {
+      std::vector<std::pair<int, int>> solid, complement;
+    };
+    auto joinsOf = [&](const std::vector<std::array<int, 3>>& faces, int k, int firstNew) {
+      Joins j;
+      const std::vector<int> signature = lateralSignature(faces, k, firstNew);
+      if (signature.size() == 1 && signature[0] == -1) return j;
+      std::vector<int> solidOf, complementOf;
+      size_t c = 0;
+      for (int s : {k, k + 1})
+        for (size_t i = 0; i < sections_[s].contours.size(); ++i, ++c) {
+          const int piece = signature[c];
+          if (piece >= static_cast<int>(solidOf.size())) {
+            solidOf.resize(piece + 1, -1);
+            complementOf.resize(piece + 1, -1);
+          }
+          // The end sections' complement regions open onto the half-spaces beyond.
+          const int out = s == 0 ? below : s == n - 1 ? above : outsideOf[s][i];
+          if (solidOf[piece] < 0) {
+            solidOf[piece] = insideOf[s][i];
+            complementOf[piece] = out;
+            continue;
+          }
+          if (insideOf[s][i] != solidOf[piece]) j.solid.emplace_back(insideOf[s][i], solidOf[piece]);
+          if (out != complementOf[piece]) j.complement.emplace_back(out, complementOf[piece]);
+        }
+      return j;
+    };
+    std::vector<Joins> joins(n - 1);
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int k; (k = next++) < n - 1;) joins[k] = joinsOf(slabs[k].faces, k, static_cast<int>(position_.size()));
+    };
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::vector<std::function<void()>> workers(threads, work);
+    parallelInvoke(workers);
+    // Components and cycle rank of the complement's (or the solid's) graph.
+    auto graph = [&](const std::vector<Joins>& all, bool solid = false) {
+      std::vector<int> uf(nodes);
+      for (int i = 0; i < nodes; ++i) uf[i] = i;
+      long long rank = 0;
+      int components = nodes;
+      for (const auto& j : all)
+        for (const auto& [a, b] : solid ? j.solid : j.complement) {
+          const int ra = find(uf, a), rb = find(uf, b);
+          if (ra == rb) {
+            ++rank;
+          } else {
+            uf[ra] = rb;
+            --components;
+          }
+        }
+      return std::make_pair(components, rank);
+    };
+    auto [components, rank] = graph(joins);
+    // Same partition of the two sections' solid regions?
+    auto sameSolid = [&](int k, const Joins& x, const Joins& y) {
+      const int lo = regionBase[k], count = regionBase[k + 2] - lo;
+      std::vector<int> ux(count), uy(count);
+      for (int i = 0; i < count; ++i) ux[i] = uy[i] = i;
+      for (const auto& [a, b] : x.solid) ux[find(ux, a - lo)] = find(ux, b - lo);
+      for (const auto& [a, b] : y.solid) uy[find(uy, a - lo)] = find(uy, b - lo);
+      std::vector<int> toY(count, -1), toX(count, -1);  // a bijection between the classes
+      for (int i = 0; i < count; ++i) {
+        const int rx = find(ux, i), ry = find(uy, i);
+        if (toY[rx] < 0 && toX[ry] < 0) {
+          toY[rx] = ry;
+          toX[ry] = rx;
+        } else if (toY[rx] != ry || toX[ry] != rx) {
+          return false;
+        }
+      }
+      return true;
+    };
+    // The Delaunay slabs whose joins close a cycle after every prism slab's
+    // and the Delaunay slabs' before them.
+    std::vector<int> uf(nodes);
+    for (int i = 0; i < nodes; ++i) uf[i] = i;
+    std::vector<int> suspects;
+    for (int pass : {0, 1})
+      for (int k = 0; k + 1 < n; ++k) {
+        if (slabs[k].prism != (pass == 0)) continue;
+        bool closes = false;
+        for (const auto& [a, b] : joins[k].complement) {
+          const int ra = find(uf, a), rb = find(uf, b);
+          closes = closes || ra == rb;
+          uf[ra] = rb;
+        }
+        if (closes && pass == 1) suspects.push_back(k);
+      }
+    constexpr int kLocal = 1 << 30;
+    for (size_t i = 0; i < suspects.size(); ++i) {
+      const int k = suspects[i];
+      auto prism = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
+      if (!prism) continue;
+      Joins candidate = joinsOf(prism->faces, k, kLocal);
+      if (!sameSolid(k, joins[k], candidate)) continue;
+      std::swap(joins[k], candidate);
+      const auto [c, r] = graph(joins);
+      if (r < rank && c <= components) {
+        install(slabs[k], *prism, kLocal);
+        ++converted_;
+        ++replaced;
+        rank = r;
+        components = c;
+      } else {
+        std::swap(joins[k], candidate);
+      }
+      progress.report("complement loops", (i + 1.0) / suspects.size());
+    }
+
+    // Islands: a piece of the solid the Delaunay slabs capped on both sides
+    // (a blob in one section whose neighbours overlap it only slightly).
+    // A Delaunay slab at a region outside the solid graph's largest
+    // component becomes prisms where they join it through the overlap: the
+    // solid's components fall, neither graph gains a cycle and the
+    // complement's components stay.
+    auto [solidComponents, solidRank] = graph(joins, true);
+    std::vector<int> suf(nodes);
+    for (int i = 0; i < nodes; ++i) suf[i] = i;
+    for (const auto& j : joins)
+      for (const auto& [a, b] : j.solid) suf[find(suf, a)] = find(suf, b);
+    std::vector<int> size(nodes, 0);
+    for (int k = 0; k < n; ++k)
+      for (int r : insideOf[k]) ++size[find(suf, r)];
+    const int main = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::vector<int> islandSlabs;
+    for (int k = 0; k + 1 < n; ++k) {
+      if (slabs[k].prism) continue;
+      bool island = false;
+      for (int s : {k, k + 1})
+        for (int r : insideOf[s]) island = island || find(suf, r) != main;
+      if (island) islandSlabs.push_back(k);
+    }
+    for (const int k : islandSlabs) {
+      auto prism = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
+      if (!prism) continue;
+      Joins candidate = joinsOf(prism->faces, k, kLocal);
+      std::swap(joins[k], candidate);
+      const auto [c, r] = graph(joins);
+      const auto [sc, sr] = graph(joins, true);
+      if (sc < solidComponents && sr <= solidRank && c == components && r <= rank) {
+        install(slabs[k], *prism, kLocal);
+        ++converted_;
+        ++islandsJoined;
+        solidComponents = sc;
+        solidRank = sr;
+        rank = r;
+      } else {
+        std::swap(joins[k], candidate);
+      }
+    }
   }
 
   // The slab's lateral surface (faces off the section planes) as pieces:

@@ -50,6 +50,11 @@
 //     layers.  A Delaunay slab's connections are fixed unless the prisms
 //     reproduce its lateral pieces; then it may be rebuilt with such cuts.
 //     A Delaunay slab whose fixed connections close a cycle becomes prisms.
+//     Dually, the complement's regions (each section's holes and unbounded
+//     region) and the slabs' complement pieces form a graph that must be a
+//     tree too: a Delaunay slab whose complement joins close a cycle (a hole
+//     ending as a pit, opened sideways into its neighbour) becomes prisms,
+//     and so does one at an island the prisms join through the overlap.
 //  5b. With openCavities (the object is known to have none): a surface
 //     component enclosing negative volume is a cavity, a piece of the
 //     complement the slabs cut off where a thin oblique sulcus's sections do
@@ -98,6 +103,8 @@ struct ContourReconstruction {
   int sulcalChannels = 0;       // channels cut through prism slabs to open cavities (prism_slab.h)
   int bridges = 0;              // bridges joining islands to the rest (prism_slab.h)
   int tunnelCuts = 0;           // overlap components dropped to open tunnels (prism_slab.h)
+  int complementLoopSlabs = 0;  // Delaunay slabs replaced by prisms to close a loop of the complement (step 5a)
+  int islandSlabs = 0;          // Delaunay slabs replaced by prisms that join an island through the overlap (5a)
 };
 
 struct ReconstructionOptions {

@@ -23,6 +23,7 @@
 #include <cstdio>
 
 #include "analytic_stacks.h"
+#include "contours/contour_nesting.h"
 #include "reconstruct/checked_reconstruction.h"
 
 namespace bf {
@@ -253,6 +254,148 @@ TEST(ReconstructShapes, ObliqueCleftHasTunnelsWithoutCuts) {
 
 TEST(ReconstructShapes, ObliqueCleftOpenedByTunnelCuts) {
   expectReconstruction(obliqueCleft(), "oblique-cleft", false, true, 0, true);
+}
+
+// A cylinder (radius 12 mm) with a blind bore from its bottom cap that
+// forks in its last sections: genus 0, one piece, no cavity.  The bore's
+// cross-sections are Colin27's pial contours 182/7 (the whole bore, up to
+// section 1), 183/9, 183/10 and 183/11 (section 2: one leg ends here, one
+// small branch) and 184/7 (section 3: the last of the main branch), moved
+// to the origin.  The Delaunay slab between sections 2 and 3 opens the
+// ending leg sideways into the main branch across the thin bar between
+// them, which with their join in the slab below is a loop of the
+// complement: a tunnel.  With cutTunnels that slab becomes prisms, which
+// close the leg as a pit (step 5a, complement loops).
+const std::vector<Eigen::Vector2d> kWhole = {{1.346, -3.369}, {1.646, -2.975}, {1.793, -2.504}, {2.034, -2.119},
+    {2.535, -2.14}, {3.036, -2.17}, {3.499, -1.994}, {3.517, -1.627}, {3.015, -1.638}, {2.513, -1.673},
+    {2.013, -1.626}, {1.541, -1.458}, {1.107, -1.204}, {0.677, -0.943}, {0.221, -0.731}, {-0.247, -0.548},
+    {-0.698, -0.327}, {-1.064, 0.012}, {-1.2, 0.49}, {-1.193, 0.993}, {-1.219, 1.494}, {-1.542, 1.851},
+    {-2.035, 1.934}, {-2.538, 1.918}, {-3.039, 1.888}, {-3.522, 1.998}, {-3.761, 2.428}, {-3.958, 2.884},
+    {-4.438, 2.966}, {-4.935, 2.883}, {-5.433, 2.89}, {-5.74, 3.265}, {-5.78, 3.763}, {-5.645, 4.245},
+    {-5.297, 4.591}, {-4.822, 4.503}, {-4.613, 4.075}, {-4.762, 3.595}, {-4.363, 3.454}, {-3.865, 3.519},
+    {-3.384, 3.424}, {-3.135, 2.991}, {-2.726, 2.747}, {-2.224, 2.709}, {-1.73, 2.616}, {-1.24, 2.505},
+    {-0.794, 2.29}, {-0.683, 1.812}, {-0.724, 1.31}, {-0.724, 0.809}, {-0.43, 0.429}, {0.052, 0.29},
+    {0.535, 0.152}, {0.968, -0.101}, {1.36, -0.417}, {1.757, -0.725}, {2.207, -0.945}, {2.703, -1.014},
+    {3.198, -0.932}, {3.676, -0.778}, {4.168, -0.727}, {4.431, -1.131}, {4.484, -1.63}, {4.493, -2.133},
+    {4.456, -2.634}, {4.224, -3.062}, {3.775, -2.938}, {3.411, -2.596}, {2.928, -2.472}, {2.471, -2.64},
+    {2.301, -3.107}, {2.17, -3.59}, {1.712, -3.675}};
+const std::vector<Eigen::Vector2d> kLeg = {{1.353, -3.365}, {1.629, -2.967}, {1.83, -2.522}, {2.017, -2.082},
+    {2.507, -2.041}, {2.988, -2.162}, {3.088, -2.429}, {2.616, -2.585}, {2.353, -2.981}, {2.165, -3.433},
+    {1.723, -3.635}};
+const std::vector<Eigen::Vector2d> kMain = {{1.29, -1.369}, {0.865, -1.102}, {0.397, -0.916}, {-0.052, -0.688},
+    {-0.502, -0.462}, {-0.916, -0.178}, {-1.201, 0.231}, {-1.285, 0.725}, {-1.238, 1.226}, {-1.094, 1.707},
+    {-0.795, 1.588}, {-0.686, 1.097}, {-0.619, 0.599}, {-0.329, 0.202}, {0.115, -0.034}, {0.577, -0.235},
+    {1.021, -0.471}, {1.489, -0.655}, {1.885, -0.965}, {2.365, -1.089}, {2.869, -1.1}, {3.167, -1.407},
+    {2.748, -1.637}, {2.245, -1.642}, {1.747, -1.573}};
+const std::vector<Eigen::Vector2d> kSide = {{-3.676, 2.627}, {-3.478, 2.803}, {-3.219, 2.887}, {-2.949, 2.876},
+    {-2.765, 2.689}, {-2.923, 2.502}, {-3.192, 2.463}, {-3.464, 2.487}};
+const std::vector<Eigen::Vector2d> kTop = {{0.473, -0.824}, {0.001, -0.633}, {-0.434, -0.369}, {-0.854, -0.081},
+    {-1.073, 0.363}, {-0.834, 0.62}, {-0.496, 0.239}, {-0.085, -0.057}, {0.382, -0.259}, {0.813, -0.53},
+    {0.976, -0.882}};
+
+ContourStack forkedBore() {
+  ContourStack stack;
+  stack.name = "forked-bore";
+  for (int j = 0; j <= 6; ++j) {
+    Section s;
+    s.offset = j * kSpacing;
+    Contour outer;
+    for (int i = 0; i < 160; ++i) outer.emplace_back(12.0 * std::cos(i * M_PI / 80), 12.0 * std::sin(i * M_PI / 80));
+    s.contours.push_back(outer);
+    if (j < 2) s.contours.push_back(kWhole);
+    if (j == 2) s.contours.insert(s.contours.end(), {kLeg, kMain, kSide});
+    if (j == 3) s.contours.push_back(kTop);
+    normalizeSection(s);
+    stack.sections.push_back(std::move(s));
+  }
+  return stack;
+}
+
+TEST(ReconstructShapes, ForkedBoreHasAComplementLoopWithoutCuts) {
+  auto r = reconstructAndCheck(forkedBore(), ReconstructionOptions{});
+  ASSERT_TRUE(r.isOk()) << r.message();
+  std::printf("[forked bore, no cuts] components %d, genus %d, cavities %d\n", r->guarantees.components,
+              r->guarantees.genus, r->guarantees.cavities);
+  EXPECT_EQ(r->guarantees.genus, 1);  // the test below is not vacuous
+  EXPECT_EQ(r->reconstruction.complementLoopSlabs, 0);
+}
+
+TEST(ReconstructShapes, ForkedBorePitClosedByComplementLoops) {
+  ReconstructionOptions options;
+  options.cutTunnels = true;
+  options.openCavities = true;
+  auto r = reconstructAndCheck(forkedBore(), options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[forked bore] prism slabs %d, complement loop slabs %d, components %d, genus %d, cavities %d\n",
+              r->reconstruction.prismSlabs, r->reconstruction.complementLoopSlabs, g.components, g.genus,
+              g.cavities);
+  EXPECT_EQ(g.firstFailure(), "");
+  EXPECT_EQ(r->reconstruction.complementLoopSlabs, 1);
+  EXPECT_EQ(g.components, 1);
+  EXPECT_EQ(g.genus, 0);
+  EXPECT_EQ(g.cavities, 0);
+}
+
+// A ball (radius 6 mm) with a blob (radius 0.3 mm) beside its section 2,
+// 0.3 mm off the next section's circle, which a thin spike (0.2 mm wide)
+// from that circle reaches 0.1 mm into: one piece.  The Delaunay slabs cap
+// the blob on both sides (an island); with cutTunnels the slab whose prisms
+// join it through the spike's overlap becomes prisms (step 5a, islands).
+ContourStack spikeTouchedIsland() {
+  ContourStack stack;
+  stack.name = "spike-touched-island";
+  const double R = 6.0, gap = 0.3, blob = 0.3, reach = 0.1, halfWidth = 0.1;
+  auto circle = [](double r, double cx, double step, double skip) {
+    Contour c;
+    const int n = std::max(8, static_cast<int>(std::ceil(2 * M_PI * r / step)));
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * M_PI * i / n;
+      if (std::min(t, 2 * M_PI - t) > skip) c.emplace_back(cx + r * std::cos(t), r * std::sin(t));
+    }
+    return c;
+  };
+  auto radius = [&](int j) {
+    const double z = -R + (j + 0.5) * kSpacing;
+    return std::sqrt(R * R - z * z);
+  };
+  for (int j = 0; -R + (j + 0.5) * kSpacing < R; ++j) {
+    Section s;
+    s.offset = -R + (j + 0.5) * kSpacing;
+    if (j == 3) {
+      Contour c = circle(radius(j), 0.0, kStep, halfWidth / radius(j));
+      c.emplace_back(radius(j) + gap + reach, 0.0);  // the spike, between the last point and the first
+      s.contours.push_back(c);
+    } else {
+      s.contours.push_back(circle(radius(j), 0.0, kStep, -1.0));
+    }
+    if (j == 2) s.contours.push_back(circle(blob, radius(3) + gap + blob, 0.15, -1.0));
+    normalizeSection(s);
+    stack.sections.push_back(std::move(s));
+  }
+  return stack;
+}
+
+TEST(ReconstructShapes, SpikeTouchedIslandCappedWithoutCuts) {
+  auto r = reconstructAndCheck(spikeTouchedIsland(), ReconstructionOptions{});
+  ASSERT_TRUE(r.isOk()) << r.message();
+  EXPECT_EQ(r->guarantees.components, 2);  // the test below is not vacuous
+  EXPECT_EQ(r->reconstruction.islandSlabs, 0);
+}
+
+TEST(ReconstructShapes, SpikeTouchedIslandJoinedByPrisms) {
+  ReconstructionOptions options;
+  options.cutTunnels = true;
+  auto r = reconstructAndCheck(spikeTouchedIsland(), options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[spike-touched island] island slabs %d, components %d, genus %d, cavities %d\n",
+              r->reconstruction.islandSlabs, g.components, g.genus, g.cavities);
+  EXPECT_EQ(g.firstFailure(), "");
+  EXPECT_EQ(r->reconstruction.islandSlabs, 1);
+  EXPECT_EQ(g.components, 1);
+  EXPECT_EQ(g.genus, 0);
+  EXPECT_EQ(g.cavities, 0);
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against
