@@ -172,16 +172,29 @@ using Quad = std::array<Eigen::Vector2d, 4>;  // counter-clockwise
 bool buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
                      const std::vector<Quad>& bridges, Refinement& r,
                      const std::vector<Eigen::Vector2d>* drops = nullptr) {
+  // The sections' points first, each located from the one before (contour
+  // order is spatially coherent), then their edges by vertex handles: no
+  // point location per constraint.  The constrained Delaunay triangulation
+  // does not depend on the order.
   for (int side = 0; side < 2; ++side) {
     const PrismSection* s = sections[side];
+    const auto& P = *s->points;
+    std::vector<CdtPlus::Vertex_handle> handle(P.size());
+    std::vector<char> used(P.size(), 0);
+    for (const auto& t : s->triangles)
+      for (int a : t) used[a] = 1;
+    CdtPlus::Face_handle hint;
+    for (size_t a = 0; a < P.size(); ++a) {
+      if (!used[a]) continue;
+      handle[a] = r.cdt.insert(K::Point_2(P[a].x(), P[a].y()), hint);
+      hint = handle[a]->face();
+    }
     for (const auto& t : s->triangles)
       for (int i = 0; i < 3; ++i) {
         const int a = t[i], b = t[(i + 1) % 3];
         const int ga = s->base + a, gb = s->base + b;
         if (r.chains.count(edgeKey(ga, gb))) continue;
-        const Eigen::Vector2d& pa = (*s->points)[a];
-        const Eigen::Vector2d& pb = (*s->points)[b];
-        auto id = r.cdt.insert_constraint(K::Point_2(pa.x(), pa.y()), K::Point_2(pb.x(), pb.y()));
+        auto id = r.cdt.insert_constraint(handle[a], handle[b]);
         r.chains.emplace(edgeKey(ga, gb), Refinement::Chain{id, ga});
       }
   }
@@ -783,12 +796,19 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
   // The arrangement of both sections' contours, crossings exact.
   CdtPlus cdt;
   std::vector<CdtPlus::Constraint_id> ids[2];
-  for (int side = 0; side < 2; ++side)
-    for (const auto& e : sections[side]->contourEdges) {
-      const Eigen::Vector2d& p = (*sections[side]->points)[e[0]];
-      const Eigen::Vector2d& q = (*sections[side]->points)[e[1]];
-      ids[side].push_back(cdt.insert_constraint(K::Point_2(p.x(), p.y()), K::Point_2(q.x(), q.y())));
-    }
+  for (int side = 0; side < 2; ++side) {
+    // Points first, each located from the one before along its contour (as in buildRefinement).
+    const auto& P = *sections[side]->points;
+    std::vector<CdtPlus::Vertex_handle> handle(P.size());
+    CdtPlus::Face_handle hint;
+    for (const auto& e : sections[side]->contourEdges)
+      for (int a : e) {
+        if (handle[a] != CdtPlus::Vertex_handle()) continue;
+        handle[a] = cdt.insert(K::Point_2(P[a].x(), P[a].y()), hint);
+        hint = handle[a]->face();
+      }
+    for (const auto& e : sections[side]->contourEdges) ids[side].push_back(cdt.insert_constraint(handle[e[0]], handle[e[1]]));
+  }
   std::unordered_map<CdtPlus::Vertex_handle, int> index;
   auto idx = [&](CdtPlus::Vertex_handle v) { return index.emplace(v, static_cast<int>(index.size())).first->second; };
   std::unordered_map<std::uint64_t, int> subEdge[2];  // sub-edge -> contour edge of that side
