@@ -830,9 +830,11 @@ class Reconstructor {
           (S.componentInside[comp] ? s.first : s.second) = regionBase[k] + comp;
         }
       for (const auto& c : S.contours) {
-        const auto& s = side.at(edgeKey(c[0], c[1]));
-        insideOf[k].push_back(s.first);
-        outsideOf[k].push_back(s.second);
+        const auto it = side.find(edgeKey(c[0], c[1]));
+        // Contour edges are edges of the conforming triangulation (buildSection): never otherwise.
+        if (it == side.end() || it->second.first < 0 || it->second.second < 0) return;
+        insideOf[k].push_back(it->second.first);
+        outsideOf[k].push_back(it->second.second);
       }
     }
     const int below = regionBase[n], above = below + 1, nodes = above + 1;
