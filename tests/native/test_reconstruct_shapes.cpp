@@ -35,6 +35,14 @@ using V = Eigen::Vector3d;
 constexpr double kSpacing = 0.7;  // section spacing h, mm (the thesis's 0.7 mm)
 constexpr double kStep = 0.2;     // in-plane sampling of the contours, mm
 
+// Every guarantee met, and the topology of a ball: one piece, genus 0, no cavity.
+void expectOneBall(const SurfaceGuarantees& g) {
+  EXPECT_EQ(g.firstFailure(), "");
+  EXPECT_EQ(g.components, 1);
+  EXPECT_EQ(g.genus, 0);
+  EXPECT_EQ(g.cavities, 0);
+}
+
 void expectReconstruction(const AnalyticSolid& solid, const char* name, bool prismsOnly = false,
                           bool openCavities = false, double channelReach = 0, bool cutTunnels = false) {
   const ContourStack stack = test::stackFromSolid(solid, kSpacing, kStep);
@@ -214,11 +222,8 @@ TEST(ReconstructShapes, ObliqueBladeJoinedByBridges) {
   const SurfaceGuarantees& g = r->guarantees;
   std::printf("[oblique blade, prisms + bridges] bridges %d, components %d, genus %d, first failure '%s'\n",
               r->reconstruction.bridges, g.components, g.genus, g.firstFailure().c_str());
-  EXPECT_EQ(g.firstFailure(), "");
   EXPECT_GT(r->reconstruction.bridges, 0);
-  EXPECT_EQ(g.components, 1);
-  EXPECT_EQ(g.genus, 0);
-  EXPECT_EQ(g.cavities, 0);
+  expectOneBall(g);
 }
 
 // A ball split by a thin slot (0.3 mm, 25 degrees to the sections) from one
@@ -330,11 +335,8 @@ TEST(ReconstructShapes, ForkedBorePitClosedByComplementLoops) {
   std::printf("[forked bore] prism slabs %d, complement loop slabs %d, components %d, genus %d, cavities %d\n",
               r->reconstruction.prismSlabs, r->reconstruction.complementLoopSlabs, g.components, g.genus,
               g.cavities);
-  EXPECT_EQ(g.firstFailure(), "");
   EXPECT_EQ(r->reconstruction.complementLoopSlabs, 1);
-  EXPECT_EQ(g.components, 1);
-  EXPECT_EQ(g.genus, 0);
-  EXPECT_EQ(g.cavities, 0);
+  expectOneBall(g);
 }
 
 // A ball (radius 6 mm) with a blob (radius 0.3 mm) beside its section 2,
@@ -391,11 +393,8 @@ TEST(ReconstructShapes, SpikeTouchedIslandJoinedByPrisms) {
   const SurfaceGuarantees& g = r->guarantees;
   std::printf("[spike-touched island] island slabs %d, components %d, genus %d, cavities %d\n",
               r->reconstruction.islandSlabs, g.components, g.genus, g.cavities);
-  EXPECT_EQ(g.firstFailure(), "");
   EXPECT_EQ(r->reconstruction.islandSlabs, 1);
-  EXPECT_EQ(g.components, 1);
-  EXPECT_EQ(g.genus, 0);
-  EXPECT_EQ(g.cavities, 0);
+  expectOneBall(g);
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against
