@@ -852,6 +852,15 @@ class Reconstructor {
       Joins j;
       const std::vector<int> signature = lateralSignature(faces, k, firstNew);
       if (signature.size() == 1 && signature[0] == -1) return j;
+      // The slab's pieces on each side join the regions their lateral pieces
+      // meet (several lateral pieces can bound one slab piece: its outline
+      // and the walls of its holes); a local union-find keeps one join per
+      // region a piece adds, so that only cycles between slabs are counted.
+      const int lo = regionBase[k], count = regionBase[k + 2] - lo;
+      auto local = [&](int region) { return region == below ? count : region == above ? count + 1 : region - lo; };
+      auto global = [&](int i) { return i == count ? below : i == count + 1 ? above : lo + i; };
+      std::vector<int> ufSolid(count + 2), ufComplement(count + 2);
+      for (int i = 0; i < count + 2; ++i) ufSolid[i] = ufComplement[i] = i;
       std::vector<int> solidOf, complementOf;
       size_t c = 0;
       for (int s : {k, k + 1})
@@ -862,14 +871,22 @@ class Reconstructor {
             complementOf.resize(piece + 1, -1);
           }
           // The end sections' complement regions open onto the half-spaces beyond.
-          const int out = s == 0 ? below : s == n - 1 ? above : outsideOf[s][i];
+          const int in = local(insideOf[s][i]), out = local(s == 0 ? below : s == n - 1 ? above : outsideOf[s][i]);
           if (solidOf[piece] < 0) {
-            solidOf[piece] = insideOf[s][i];
+            solidOf[piece] = in;
             complementOf[piece] = out;
             continue;
           }
-          if (insideOf[s][i] != solidOf[piece]) j.solid.emplace_back(insideOf[s][i], solidOf[piece]);
-          if (out != complementOf[piece]) j.complement.emplace_back(out, complementOf[piece]);
+          const int rs = find(ufSolid, in), ps = find(ufSolid, solidOf[piece]);
+          if (rs != ps) {
+            ufSolid[rs] = ps;
+            j.solid.emplace_back(global(in), global(solidOf[piece]));
+          }
+          const int rc = find(ufComplement, out), pc = find(ufComplement, complementOf[piece]);
+          if (rc != pc) {
+            ufComplement[rc] = pc;
+            j.complement.emplace_back(global(out), global(complementOf[piece]));
+          }
         }
       return j;
     };
@@ -972,12 +989,25 @@ class Reconstructor {
       for (int r : insideOf[k]) ++size[find(suf, r)];
     const int main = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
     std::vector<int> islandSlabs;
+    // Per contour edge, the region inside it (overlapLinks' labels).
+    auto edgeRegions = [&](int s) {
+      std::vector<int> labels;
+      for (size_t i = 0; i < sections_[s].contours.size(); ++i)
+        labels.insert(labels.end(), sections_[s].contours[i].size(), insideOf[s][i]);
+      return labels;
+    };
     for (int k = 0; k + 1 < n; ++k) {
       if (slabs[k].prism) continue;
       bool island = false;
       for (int s : {k, k + 1})
         for (int r : insideOf[s]) island = island || find(suf, r) != main;
-      if (island) islandSlabs.push_back(k);
+      if (!island) continue;
+      // Only where the prisms would join two of the solid's components (the
+      // overlap, from the contours' arrangement alone, is cheap).
+      bool joins = false;
+      for (const auto& l : overlapLinks(prismSection(k), prismSection(k + 1), edgeRegions(k), edgeRegions(k + 1)))
+        joins = joins || find(suf, l.regionA) != find(suf, l.regionB);
+      if (joins) islandSlabs.push_back(k);
     }
     for (const int k : islandSlabs) {
       auto prism = prismSlab(prismSection(k), prismSection(k + 1), kLocal);
