@@ -64,6 +64,9 @@ Json CheckedReconstruction::toJson() const {
   j.set("reconstruct_s", reconstructSeconds);
   j.set("check_s", checkSeconds);
   j.set("self_intersection_s", selfIntersectionSeconds);
+  Json phases = Json::object();
+  for (const auto& [phase, seconds] : r.phaseSeconds) phases.set(phase, seconds);
+  j.set("phase_s", std::move(phases));
   j.set("guarantees", guarantees.toJson());
   return j;
 }

@@ -1,15 +1,12 @@
 // Mid-height prisms for one slab (see prism_slab.h).  The refinement at
-// mid-height is CGAL's constrained triangulation with intersecting
-// constraints in exact arithmetic (Epeck, Exact_intersections_tag: crossing
-// points lie exactly on both edges, so each section triangle is exactly a
-// union of refinement faces), wrapped in Constrained_triangulation_plus_2,
-// which keeps for each inserted edge the chain of vertices that subdivide
-// it.  Coordinates are rounded to double only on output.
+// mid-height is CGAL's constrained Delaunay triangulation with intersecting
+// constraints, wrapped in Constrained_triangulation_plus_2, which keeps for
+// each inserted edge the chain of vertices that subdivide it.
 #include "reconstruct/prism_slab.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -28,61 +25,28 @@
 namespace bf {
 namespace {
 
-using K = CGAL::Exact_predicates_exact_constructions_kernel;
-// The triangulation's traits: K, but x and y compared from the intervals
-// where they decide (without K's switch of the rounding mode), and a point
-// compared with itself equal at once.  The constraint hierarchy keeps the
-// sub-constraints in a map ordered by their vertices' points, so its lookups
-// compare crossings with themselves, which K decides exactly each time (a
-// constructed point's interval overlaps itself).  The exact value is still
-// computed where K would have computed it (an interval that is not a
-// point): it tightens the point's interval, which the coordinates rounded
-// on output come from, so they stay the same.
-struct Traits : K {
-  template <class Base, int axis>
-  struct SameIsEqual : Base {
-    SameIsEqual(const Base& base) : Base(base) {}
-    using Base::operator();
-    CGAL::Comparison_result operator()(const K::Point_2& p, const K::Point_2& q) const {
-      const CGAL::Interval_nt<false> a = CGAL::approx(p).cartesian(axis), b = CGAL::approx(q).cartesian(axis);
-      if (CGAL::identical(p, q)) {
-        if (!a.is_point()) CGAL::exact(p);
-        return CGAL::EQUAL;
-      }
-      // What K's interval filter decides, without switching the rounding mode.
-      if (a.sup() < b.inf()) return CGAL::SMALLER;
-      if (a.inf() > b.sup()) return CGAL::LARGER;
-      return Base::operator()(p, q);
-    }
-  };
-  using Compare_x_2 = SameIsEqual<K::Compare_x_2, 0>;
-  using Compare_y_2 = SameIsEqual<K::Compare_y_2, 1>;
-  Compare_x_2 compare_x_2_object() const { return Compare_x_2(K::compare_x_2_object()); }
-  Compare_y_2 compare_y_2_object() const { return Compare_y_2(K::compare_y_2_object()); }
-};
-
-}  // namespace
-}  // namespace bf
-
-// Point location as with K: a walk with inexact orientations first (the
-// located face, hence the triangulation's history, depends on it).
-template <>
-struct CGAL::Triangulation_structural_filtering_traits<bf::Traits> {
-  typedef CGAL::Triangulation_structural_filtering_traits<bf::K>::Use_structural_filtering_tag Use_structural_filtering_tag;
-};
-
-namespace bf {
-namespace {
+// Exact predicates on double coordinates (Exact_predicates_tag): a crossing
+// of two constraints is their exact intersection rounded to double (CGAL
+// snaps it to an end of the crossed edge in the rare case that the rounded
+// point leaves the edge's two faces), so the refinement is a valid
+// triangulation within rounding of the exact overlay.  Exact constructions
+// (Epeck, Exact_intersections_tag) placed crossings exactly on both edges,
+// but took five times as long (Colin27's pial: 512 refinements, 62 s
+// against 11 s) and were rounded on output all the same.  Which section
+// triangle a face lies in is decided combinatorially, from the chains
+// (buildRefinement), so it does not depend on where a crossing was rounded;
+// the tetrahedra's orientations are exact on the rounded points.
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 // Per vertex and face: a dense id (buildRefinement numbers them all once the
 // triangulation is built) for HandleMap; per vertex its Refinement::idx.
 struct Ids {
   int id = -1, index = -1;
 };
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, Traits>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<Traits, CGAL::Triangulation_face_base_with_info_2<Ids, Traits>>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Ids, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<Ids, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Traits, Tds, CGAL::Exact_intersections_tag>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
 
 inline std::uint64_t edgeKey(int a, int b) {

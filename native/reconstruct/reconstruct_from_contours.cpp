@@ -21,10 +21,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <set>
 #include <string>
@@ -69,22 +71,30 @@ struct SectionMesh {
   std::vector<std::array<int, 3>> inner;  // internal triangles, local ids
   int steiner = 0;
 
+  std::vector<Dt2::Vertex_handle> handle;  // per local id
   bool empty() const { return points.empty(); }
-  Dt2::Face_handle locate(double u, double v) const { return dt->locate(Point2(u, v)); }
-  int componentAt(double u, double v) const {
+  // `near`: a local id near (u, v) whose face starts the walk, or -1; a
+  // walk from an arbitrary face crosses O(sqrt n) faces.
+  Dt2::Face_handle locate(double u, double v, int near = -1) const {
+    return near < 0 ? dt->locate(Point2(u, v)) : dt->locate(Point2(u, v), handle[near]->face());
+  }
+  int componentAt(double u, double v, int near = -1) const {
     if (empty()) return 0;
-    auto f = locate(u, v);
+    auto f = locate(u, v, near);
     return dt->is_infinite(f) ? 0 : f->info();
   }
-  bool inside(double u, double v) const { return componentInside[componentAt(u, v)] != 0; }
+  bool inside(double u, double v, int near = -1) const {
+    return componentInside[componentAt(u, v, near)] != 0;
+  }
   // Distance to the contours, negative inside.  The nearest contour vertex's
   // two edges carry the nearest point unless the contours are far sparser
   // than their separation, which section spacing excludes; a heuristic only
   // decides tetrahedra that touch both planes in at most a vertex.
-  double signedDistance(double u, double v) const {
+  double signedDistance(double u, double v, int near = -1) const {
     if (empty()) return 1e30;
     const Eigen::Vector2d p(u, v);
-    const int i = dt->nearest_vertex(Point2(u, v))->info();
+    const int i = near < 0 ? dt->nearest_vertex(Point2(u, v))->info()
+                           : dt->nearest_vertex(Point2(u, v), handle[near]->face())->info();
     auto segment = [&](int a, int b) {
       const Eigen::Vector2d d = points[b] - points[a];
       const double len2 = d.squaredNorm();
@@ -92,7 +102,7 @@ struct SectionMesh {
       return (points[a] + t * d - p).norm();
     };
     const double dist = std::min(segment(prevPoint[i], i), segment(i, nextPoint[i]));
-    return inside(u, v) ? -dist : dist;
+    return inside(u, v, i) ? -dist : dist;
   }
 };
 
@@ -161,6 +171,7 @@ Status buildSection(const Section& section, int index, SectionMesh& out) {
     if (!split) break;
     if (pass > 200) return Status::fail(where + ": contour edges do not become Delaunay after 200 splitting passes");
   }
+  out.handle = std::move(handle);
   out.prevPoint.assign(out.points.size(), 0);
   out.nextPoint.assign(out.points.size(), 0);
   for (const auto& c : out.contours)
@@ -288,6 +299,12 @@ class Reconstructor {
 
   Result<ContourReconstruction> run(const Progress& progress) {
     const int n = static_cast<int>(stack_.sections.size());
+    ContourReconstruction result;
+    auto lap = [&result, t = std::chrono::steady_clock::now()](const char* phase) mutable {
+      const auto now = std::chrono::steady_clock::now();
+      result.phaseSeconds.emplace_back(phase, std::chrono::duration<double>(now - t).count());
+      t = now;
+    };
     if (n < 2) return Result<ContourReconstruction>::fail("the stack has fewer than 2 sections: nothing to reconstruct");
     sections_.resize(n);
     base_.resize(n);
@@ -300,7 +317,7 @@ class Reconstructor {
       }
       progress.report("section triangulations", (k + 1.0) / n);
     }
-    ContourReconstruction result;
+    lap("sections");
     // The slabs are independent but for the ids of their mid-height points:
     // each is built on whichever thread takes it next, numbering its own
     // points (slab_id_table.h), and they are joined in slab order, with those
@@ -343,19 +360,26 @@ class Reconstructor {
       result.prismSlabs += slab.prism ? 1 : 0;
     }
     for (const auto& s : sections_) result.steinerPoints += s.steiner;
+    lap("slabs");
     drops_.assign(slabs, {});
     if (options_.cutTunnels) {
       cutTunnels(outputs, progress, result.tunnelCuts);
+      lap("tunnel_cuts");
       closeComplementLoops(outputs, progress, result.complementLoopSlabs, result.islandSlabs);
+      lap("complement_loops");
     }
-    if (options_.openCavities) cutSulcalChannels(outputs, progress, result.sulcalChannels, result.bridges);
+    if (options_.openCavities) {
+      cutSulcalChannels(outputs, progress, result.sulcalChannels, result.bridges);
+      lap("sulcal_channels");
+    }
     result.prismSlabs += converted_;
     std::vector<std::array<int, 3>> faces;
-    std::vector<std::array<int, 4>> tets;
+    size_t faceCount = 0, tetCount = 0;
+    for (const auto& slab : outputs) faceCount += slab.faces.size(), tetCount += slab.tets.size();
+    faces.reserve(faceCount);
     for (auto& slab : outputs) {
       faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
-      tets.insert(tets.end(), slab.tets.begin(), slab.tets.end());
-      slab = SlabOutput{};
+      std::vector<std::array<int, 3>>().swap(slab.faces);
     }
     const std::vector<char> drop = cancelledFaces(faces);
 
@@ -379,17 +403,23 @@ class Reconstructor {
       }
       result.surface.triangles.push_back(tri);
     }
-    for (const auto& t : tets) {
-      std::array<int, 4> q;
-      for (int c = 0; c < 4; ++c) {
-        const int g = t[c];
-        if (solidIndex[g] < 0) {
-          solidIndex[g] = static_cast<int>(result.solid.vertices.size());
-          result.solid.vertices.push_back(world(g));
+    // Slab by slab, each freed once copied: the tetrahedra are the largest
+    // arrays here (17 M on Colin27's pial).
+    result.solid.tetrahedra.reserve(tetCount);
+    for (auto& slab : outputs) {
+      for (const auto& t : slab.tets) {
+        std::array<int, 4> q;
+        for (int c = 0; c < 4; ++c) {
+          const int g = t[c];
+          if (solidIndex[g] < 0) {
+            solidIndex[g] = static_cast<int>(result.solid.vertices.size());
+            result.solid.vertices.push_back(world(g));
+          }
+          q[c] = solidIndex[g];
         }
-        q[c] = solidIndex[g];
+        result.solid.tetrahedra.push_back(q);
       }
-      result.solid.tetrahedra.push_back(q);
+      slab = SlabOutput{};
     }
     result.contourVertices.resize(n);
     result.contourInputPoint.resize(n);
@@ -401,6 +431,7 @@ class Reconstructor {
         result.contourInputPoint[k].push_back(sections_[k].inputPoint[c]);
       }
     }
+    lap("assembly");
     return result;
   }
 
@@ -1088,10 +1119,10 @@ class Reconstructor {
     if (count == 2) {
       if (s.contourEdges.count(edgeKey(ids[0] - base_[k], ids[1] - base_[k]))) return Part::Contour;
       const Eigen::Vector3d m = 0.5 * (position_[ids[0]] + position_[ids[1]]);
-      return s.inside(m.x(), m.y()) ? Part::Internal : Part::External;
+      return s.inside(m.x(), m.y(), ids[0] - base_[k]) ? Part::Internal : Part::External;
     }
     const Eigen::Vector3d c = (position_[ids[0]] + position_[ids[1]] + position_[ids[2]]) / 3.0;
-    return s.inside(c.x(), c.y()) ? Part::Internal : Part::External;
+    return s.inside(c.x(), c.y(), ids[0] - base_[k]) ? Part::Internal : Part::External;
   }
 
   // Regions of `self` meeting no region of the same kind in `other` (a
@@ -1139,8 +1170,14 @@ class Reconstructor {
     dt.finite_incident_cells(v, std::back_inserter(cells));
     const int gv = v->info();
     const int sv = section_[gv];
-    std::unordered_map<int, int> edgeFaces;  // other vertex -> faces
-    std::unordered_map<int, int> next;       // link: a -> b for face (v, a, b)
+    // Small flat arrays, sorted, instead of hash maps: a vertex's star has a
+    // few dozen faces, and this runs for every vertex of every slab.
+    thread_local std::vector<std::pair<int, int>> edgeFaces;  // (other vertex, faces)
+    thread_local std::vector<std::pair<int, int>> next;       // link: a -> b for face (v, a, b)
+    thread_local std::vector<int> ends;
+    edgeFaces.clear();
+    next.clear();
+    ends.clear();
     int defects = 0;
     for (auto c : cells) {
       if (!(c->info() & kKept)) continue;
@@ -1149,27 +1186,35 @@ class Reconstructor {
         if (i == iv) continue;
         auto nb = c->neighbor(i);
         if (!dt.is_infinite(nb) && (nb->info() & kKept)) continue;
-        int f[3], m = 0;
-        for (int j = 0; j < 4; ++j)
-          if (j != i) f[m++] = j;
-        if (CGAL::orientation(c->vertex(f[0])->point(), c->vertex(f[1])->point(), c->vertex(f[2])->point(),
-                              c->vertex(i)->point()) == CGAL::POSITIVE)
-          std::swap(f[1], f[2]);
-        int g[3];
-        for (int j = 0; j < 3; ++j) g[j] = c->vertex(f[j])->info();
+        // The facet facing away from vertex i: finite cells are positively
+        // oriented, and vertex_triple_index(i, .) sees vertex i on its positive side.
+        int g[3] = {c->vertex(Dt3::vertex_triple_index(i, 0))->info(),
+                    c->vertex(Dt3::vertex_triple_index(i, 2))->info(),
+                    c->vertex(Dt3::vertex_triple_index(i, 1))->info()};
         if (section_[g[0]] >= 0 && section_[g[0]] == section_[g[1]] && section_[g[1]] == section_[g[2]]) continue;
         // Rotate so that v comes first: the link edge is (g[1], g[2]).
         while (g[0] != gv) std::rotate(g, g + 1, g + 3);
-        ++edgeFaces[g[1]];
-        ++edgeFaces[g[2]];
-        if (!next.emplace(g[1], g[2]).second) ++defects;
+        ends.push_back(g[1]);
+        ends.push_back(g[2]);
+        next.emplace_back(g[1], g[2]);
       }
     }
     const SectionMesh* plane = sv == k ? &sections_[k] : sv == k + 1 ? &sections_[k + 1] : nullptr;
+    std::sort(ends.begin(), ends.end());
+    for (size_t i = 0; i < ends.size();) {
+      size_t j = i;
+      while (j < ends.size() && ends[j] == ends[i]) ++j;
+      edgeFaces.emplace_back(ends[i], static_cast<int>(j - i));
+      i = j;
+    }
     // Contour edges at v must each carry one face even when no face touches v.
     if (plane) {
       const int local = gv - base_[sv];
-      for (int w : {plane->prevPoint[local], plane->nextPoint[local]}) edgeFaces.emplace(base_[sv] + w, 0);
+      for (int w : {plane->prevPoint[local], plane->nextPoint[local]}) {
+        const int gw = base_[sv] + w;
+        auto at = std::lower_bound(edgeFaces.begin(), edgeFaces.end(), std::make_pair(gw, 0));
+        if (at == edgeFaces.end() || at->first != gw) edgeFaces.insert(at, {gw, 0});
+      }
     }
     for (const auto& [w, count] : edgeFaces) {
       const bool inPlane = plane && section_[w] == sv;
@@ -1181,18 +1226,32 @@ class Reconstructor {
       }
     }
     if (next.empty()) return defects;
+    // A link vertex with two outgoing edges is a defect (the first one kept).
+    std::stable_sort(next.begin(), next.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    size_t kept = 0;
+    for (size_t i = 0; i < next.size(); ++i) {
+      if (kept > 0 && next[kept - 1].first == next[i].first) {
+        ++defects;
+        continue;
+      }
+      next[kept++] = next[i];
+    }
+    next.resize(kept);
     // One path or one cycle.
-    std::unordered_set<int> targets;
-    for (const auto& [a, b] : next) targets.insert(b);
+    ends.clear();
+    for (const auto& [a, b] : next) ends.push_back(b);
+    std::sort(ends.begin(), ends.end());
     int start = -1, starts = 0;
     for (const auto& [a, b] : next)
-      if (!targets.count(a)) start = a, ++starts;
+      if (!std::binary_search(ends.begin(), ends.end(), a)) start = a, ++starts;
     if (plane ? starts != 1 : starts != 0) return defects + 1;
-    if (start < 0) start = next.begin()->first;
+    if (start < 0) start = next.front().first;
     size_t steps = 0;
     for (int cur = start; steps <= next.size();) {
-      auto it = next.find(cur);
-      if (it == next.end()) break;
+      auto it =
+          std::lower_bound(next.begin(), next.end(), std::make_pair(cur, std::numeric_limits<int>::min()));
+      if (it == next.end() || it->first != cur) break;
       cur = it->second;
       ++steps;
       if (cur == start) break;
@@ -1437,6 +1496,8 @@ class Reconstructor {
           if (r == 1) onB[nb++] = g;
         }
         const Part sA = partStatus(A, k, onA, na), sB = partStatus(B, k + 1, onB, nb);
+        // A vertex of the cell in each plane starts the point locations there.
+        const int nearA = na > 0 ? onA[0] - base_[k] : -1, nearB = nb > 0 ? onB[0] - base_[k + 1] : -1;
         bool keep, soft = false;
         if (sA == Part::External || sB == Part::External) {
           keep = false;
@@ -1458,14 +1519,16 @@ class Reconstructor {
           // belongs to the solid when it lies over the region of the plane it
           // is nearer to, so the mid-height points end up on the surface with
           // the solid on the side of the section that covers them.
-          keep = centroid.z() < zm ? A.inside(centroid.x(), centroid.y()) : B.inside(centroid.x(), centroid.y());
+          keep = centroid.z() < zm ? A.inside(centroid.x(), centroid.y(), nearA)
+                                   : B.inside(centroid.x(), centroid.y(), nearB);
         } else if (A.empty() || B.empty()) {
-          keep = (A.empty() ? B : A).inside(centroid.x(), centroid.y());
+          keep = A.empty() ? B.inside(centroid.x(), centroid.y(), nearB)
+                           : A.inside(centroid.x(), centroid.y(), nearA);
         } else {
           // Exactly at mid-height (one vertex on each plane, two in between):
           // the section-interpolated signed distance decides.
-          const double phi = 0.5 * A.signedDistance(centroid.x(), centroid.y()) +
-                             0.5 * B.signedDistance(centroid.x(), centroid.y());
+          const double phi = 0.5 * A.signedDistance(centroid.x(), centroid.y(), nearA) +
+                             0.5 * B.signedDistance(centroid.x(), centroid.y(), nearB);
           keep = phi < 0;
         }
         c->info() = (keep ? kKept : 0) | (soft ? kSoft : 0);

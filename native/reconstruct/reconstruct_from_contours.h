@@ -73,6 +73,8 @@
 #pragma once
 
 #include <array>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -105,6 +107,8 @@ struct ContourReconstruction {
   int tunnelCuts = 0;           // overlap components dropped to open tunnels (prism_slab.h)
   int complementLoopSlabs = 0;  // Delaunay slabs replaced by prisms to close a loop of the complement (step 5a)
   int islandSlabs = 0;          // Delaunay slabs replaced by prisms that join an island through the overlap (5a)
+  // Wall-clock seconds of each step, in run order (the report's "phase_s").
+  std::vector<std::pair<std::string, double>> phaseSeconds;
 };
 
 struct ReconstructionOptions {

@@ -12,6 +12,11 @@
 //    the other triangle;
 //  - otherwise when the triangles meet at all;
 //  - a degenerate (collinear) triangle is an intersection by itself.
+// Before it, an exact necessary condition in 2D: the pair's projections onto
+// the coordinate plane across which the first triangle is widest must meet
+// (pairs of nearly coplanar faces, which are most of a surface of walls and
+// horizontal faces, defeat the 3D predicates' floating-point filters; their
+// projections are decided by the 2D orientation's static filter).
 // Two triangles both containing vertices a and b contain the edge ab, so
 // counting shared indices is the same test as PMP's halfedge walk; and two
 // triangles whose boxes are apart cannot meet, so testing more candidates
@@ -33,6 +38,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <thread>
@@ -63,8 +69,56 @@ class TriangleBox : public CGAL::Box_intersection_d::Box_d<double, 3, CGAL::Box_
 
 struct Found {};  // thrown out of the box sweep at the first intersection
 
-// PMP's do_faces_intersect on indices (see the file comment).
+// The projection of a point onto the coordinate plane across axis `drop`.
+K::Point_2 project(const Point& p, int drop) {
+  return drop == 0   ? K::Point_2(p.y(), p.z())
+         : drop == 1 ? K::Point_2(p.z(), p.x())
+                     : K::Point_2(p.x(), p.y());
+}
+
+// The axis along which h's normal is largest: across it h projects widest.
+int dropAxis(const Point& a, const Point& b, const Point& c) {
+  const K::Vector_3 n = CGAL::cross_product(b - a, c - a);
+  const double m[3] = {std::abs(n.x()), std::abs(n.y()), std::abs(n.z())};
+  return m[0] >= m[1] && m[0] >= m[2] ? 0 : m[1] >= m[2] ? 1 : 2;
+}
+
+// Separation in the plane by orientation predicates alone (statically
+// filtered; CGAL's 2D do_intersect of triangles falls back to rationals far
+// more often): some edge of a proper triangle with all the other points
+// strictly on its far side.  Sufficient, and for two triangles also
+// necessary (disjoint convex polygons are separated parallel to an edge).
+bool outsideAnEdge(const K::Point_2 (&t)[3], const K::Point_2* points, int count) {
+  for (int e = 0; e < 3; ++e) {
+    const K::Point_2 &a = t[e], &b = t[(e + 1) % 3];
+    const int inner = static_cast<int>(CGAL::orientation(a, b, t[(e + 2) % 3]));
+    bool all = true;
+    for (int i = 0; i < count && all; ++i)
+      all = static_cast<int>(CGAL::orientation(a, b, points[i])) == -inner;
+    if (all) return true;
+  }
+  return false;
+}
+bool trianglesApart(const K::Point_2 (&t)[3], const K::Point_2 (&u)[3]) {
+  return outsideAnEdge(t, u, 3) || outsideAnEdge(u, t, 3);
+}
+bool triangleSegmentApart(const K::Point_2 (&t)[3], const K::Point_2& s0, const K::Point_2& s1) {
+  const K::Point_2 s[2] = {s0, s1};
+  if (outsideAnEdge(t, s, 2)) return true;
+  const auto o = CGAL::orientation(s0, s1, t[0]);
+  return o != CGAL::COLLINEAR && CGAL::orientation(s0, s1, t[1]) == o && CGAL::orientation(s0, s1, t[2]) == o;
+}
+
+// PMP's do_faces_intersect on indices (see the file comment), after an exact
+// necessary condition that is cheap where PMP's predicates are not: on a
+// surface of horizontal faces and vertical walls most neighbouring pairs are
+// (nearly) coplanar, which no floating-point filter decides, so each would
+// be computed in exact arithmetic.  Two sets that meet have projections that
+// meet, so projections apart (decided in 2D, where the static filters
+// decide) mean no intersection; otherwise the full test runs.
 bool trianglesIntersect(const std::array<int, 3>& h, const std::array<int, 3>& g, const std::vector<Point>& p) {
+  const int drop = dropAxis(p[h[0]], p[h[1]], p[h[2]]);
+  auto q = [&](int i) { return project(p[i], drop); };
   // Shared edge: PMP walks h's edges starting at (h2, h0).
   for (int i = 0; i < 3; ++i) {
     const int a = h[(i + 2) % 3], b = h[i];
@@ -75,16 +129,29 @@ bool trianglesIntersect(const std::array<int, 3>& h, const std::array<int, 3>& g
       if (g[j] != a && g[j] != b) d = g[j];
     if (d < 0) d = h[(i + 1) % 3];  // the same triangle twice: its third vertex
     const int c = h[(i + 1) % 3];
+    // They meet only if coplanar, in h's plane, which projects one to one
+    // where h's projection is a proper triangle: c and d strictly on either
+    // side of ab there are on either side in the plane too.
+    const auto oc = CGAL::orientation(q(a), q(b), q(c)), od = CGAL::orientation(q(a), q(b), q(d));
+    if (oc != CGAL::COLLINEAR && od != CGAL::COLLINEAR && oc != od) return false;
     return CGAL::coplanar(p[b], p[c], p[a], p[d]) && CGAL::coplanar_orientation(p[a], p[b], p[c], p[d]) == CGAL::POSITIVE;
   }
+  const K::Point_2 h2[3] = {q(h[0]), q(h[1]), q(h[2])}, g2[3] = {q(g[0]), q(g[1]), q(g[2])};
+  const bool hProper = CGAL::orientation(h2[0], h2[1], h2[2]) != CGAL::COLLINEAR;
+  const bool gProper = CGAL::orientation(g2[0], g2[1], g2[2]) != CGAL::COLLINEAR;
   // Shared vertex.
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (h[i] == g[j]) {
+        const int s1a = h[(i + 1) % 3], s1b = h[(i + 2) % 3], s2a = g[(j + 1) % 3], s2b = g[(j + 2) % 3];
+        // Each half apart in projection (against a proper triangle) is apart in space.
+        const bool apart1 = hProper && triangleSegmentApart(h2, q(s2a), q(s2b));
+        const bool apart2 = gProper && triangleSegmentApart(g2, q(s1a), q(s1b));
         const K::Triangle_3 t1(p[h[0]], p[h[1]], p[h[2]]), t2(p[g[0]], p[g[1]], p[g[2]]);
-        const K::Segment_3 s1(p[h[(i + 1) % 3]], p[h[(i + 2) % 3]]), s2(p[g[(j + 1) % 3]], p[g[(j + 2) % 3]]);
-        return CGAL::do_intersect(t1, s2) || CGAL::do_intersect(t2, s1);
+        const K::Segment_3 s1(p[s1a], p[s1b]), s2(p[s2a], p[s2b]);
+        return (!apart1 && CGAL::do_intersect(t1, s2)) || (!apart2 && CGAL::do_intersect(t2, s1));
       }
+  if (hProper && gProper && trianglesApart(h2, g2)) return false;
   return CGAL::do_intersect(K::Triangle_3(p[h[0]], p[h[1]], p[h[2]]), K::Triangle_3(p[g[0]], p[g[1]], p[g[2]]));
 }
 

@@ -1,15 +1,20 @@
 // meshSelfIntersects (native/reconstruct/self_intersection.h) against its
 // peer, CGAL Polygon_mesh_processing::does_self_intersect on a Surface_mesh
-// of the same triangles: hand-made cases of each kind of contact, and
-// jittered spheres, coarse enough that some jitters fold the surface.
+// of the same triangles: hand-made cases of each kind of contact, jittered
+// spheres, coarse enough that some jitters fold the surface, and boxes of
+// coplanar faces jittered within their planes (the reconstructions' walls and
+// mid-height faces, where the projection shortcut decides most pairs).
 #include <gtest/gtest.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
+
+#include <Eigen/Geometry>
 
 #include "reconstruct/self_intersection.h"
 
@@ -78,6 +83,31 @@ TEST(SelfIntersection, FoldAcrossASharedEdge) {
   EXPECT_EQ(ours(m), peerSelfIntersects(m));
 }
 
+TEST(SelfIntersection, CoplanarFoldAcrossASharedEdge) {
+  // Vertex 2 moved into the plane of (3, 0, 4) (x - y + z = 1, exactly) and
+  // inside it: (0, 2, 4) lies flat on (3, 0, 4), across their shared edge 0-4.
+  TriangleMesh m = sphere(0);
+  m.vertices[2] = {0.5, -0.25, 0.25};
+  EXPECT_TRUE(peerSelfIntersects(m));
+  EXPECT_TRUE(ours(m));
+  // The same point on the far side of the edge, in the same plane: flat, not folded.
+  m.vertices[2] = {0.75, 0.25, 0.5};
+  EXPECT_EQ(ours(m), peerSelfIntersects(m));
+}
+
+TEST(SelfIntersection, CoplanarPairAcrossTheirEdge) {
+  // Two triangles sharing edge 0-1 in the plane z = 0.5: d on c's side of
+  // the edge (folded flat onto it) or on the far side (a flat strip).
+  for (double dy : {0.5, -1.0}) {
+    TriangleMesh m;
+    m.vertices = {{0, 0, 0.5}, {1, 0, 0.5}, {0.5, 1, 0.5}, {0.25, dy, 0.5}};
+    m.triangles = {{0, 1, 2}, {1, 0, 3}};
+    const bool peer = peerSelfIntersects(m);
+    EXPECT_EQ(peer, dy > 0);
+    EXPECT_EQ(ours(m), peer) << "dy " << dy;
+  }
+}
+
 TEST(SelfIntersection, DegenerateTriangleCounts) {
   TriangleMesh m = sphere(1);
   // Move a vertex onto the segment between two of its neighbours' positions.
@@ -118,6 +148,89 @@ TEST(SelfIntersection, AgreesWithPmpWhenSplitIntoParts) {
     if (trial == 2)
       for (auto& p : two.vertices) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     EXPECT_EQ(ours(two), peerSelfIntersects(two)) << "trial " << trial;
+  }
+}
+
+// A box [0,1]^3 with each face an n x n grid of squares split into two
+// triangles, outward; vertices on its faces' interiors listed in `inner`
+// with the axis they may not move along (the face's normal).
+TriangleMesh gridBox(int n, std::vector<std::pair<int, int>>& inner) {
+  TriangleMesh m;
+  std::map<std::array<int, 3>, int> id;  // lattice point (units of 1/n) -> vertex
+  auto vertex = [&](std::array<int, 3> q) {
+    auto [it, fresh] = id.emplace(q, static_cast<int>(m.vertices.size()));
+    if (fresh) m.vertices.emplace_back(q[0] / double(n), q[1] / double(n), q[2] / double(n));
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          int c[4];
+          const int di[4] = {0, 1, 1, 0}, dj[4] = {0, 0, 1, 1};
+          for (int k = 0; k < 4; ++k) {
+            std::array<int, 3> q{};
+            q[axis] = side * n;
+            q[u] = i + di[k];
+            q[v] = j + dj[k];
+            c[k] = vertex(q);
+            if (i + di[k] > 0 && i + di[k] < n && j + dj[k] > 0 && j + dj[k] < n)
+              inner.emplace_back(c[k], axis);
+          }
+          // (u, v, axis) is right-handed: ccw in (u, v) faces +axis.
+          if (side == 1) {
+            m.triangles.push_back({c[0], c[1], c[2]});
+            m.triangles.push_back({c[0], c[2], c[3]});
+          } else {
+            m.triangles.push_back({c[0], c[2], c[1]});
+            m.triangles.push_back({c[0], c[3], c[2]});
+          }
+        }
+    }
+  std::sort(inner.begin(), inner.end());
+  inner.erase(std::unique(inner.begin(), inner.end()), inner.end());
+  return m;
+}
+
+TEST(SelfIntersection, AgreesWithPmpOnCoplanarFacesJitteredInTheirPlanes) {
+  std::mt19937 rng(5);
+  int intersecting = 0, trials = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<std::pair<int, int>> inner;
+    TriangleMesh m = gridBox(6, inner);
+    // Within the face's plane only, so neighbours stay exactly coplanar;
+    // large enough now and then to fold a fan over its neighbours.
+    std::normal_distribution<double> noise(0.0, 0.01 + 0.002 * trial);
+    for (const auto& [v, axis] : inner)
+      for (int d = 0; d < 3; ++d)
+        if (d != axis) m.vertices[v][d] += noise(rng);
+    if (trial % 3 == 2) {  // rotated: coplanar only up to rounding
+      const Eigen::Matrix3d r =
+          (Eigen::AngleAxisd(0.3 + trial, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+      for (auto& p : m.vertices) p = r * p;
+    }
+    const bool peer = peerSelfIntersects(m);
+    intersecting += peer;
+    ++trials;
+    EXPECT_EQ(ours(m), peer) << "trial " << trial;
+  }
+  EXPECT_GT(intersecting, 5);
+  EXPECT_LT(intersecting, trials - 5);
+}
+
+TEST(SelfIntersection, AgreesWithPmpOnCoplanarBoxesOverlapping) {
+  // Two grid boxes whose faces lie in the same planes: apart, touching
+  // across a face plane, and overlapping in it.
+  for (double shift : {1.5, 1.0, 0.75, 0.5}) {
+    std::vector<std::pair<int, int>> inner;
+    TriangleMesh m = gridBox(4, inner), other = gridBox(4, inner);
+    const int n = static_cast<int>(m.vertices.size());
+    for (auto p : other.vertices) m.vertices.push_back(p + Eigen::Vector3d(shift, 0.25, 0));
+    for (auto t : other.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+    const bool peer = peerSelfIntersects(m);
+    EXPECT_EQ(peer, shift <= 1.0) << "shift " << shift;  // the fixture has both kinds
+    EXPECT_EQ(ours(m), peer) << "shift " << shift;
   }
 }
 
