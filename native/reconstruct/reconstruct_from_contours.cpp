@@ -1066,43 +1066,64 @@ class Reconstructor {
   // firstNew on are the slab's own new points.
   std::vector<int> lateralSignature(const std::vector<std::array<int, 3>>& faces, int k, int firstNew) const {
     auto sectionOf = [&](int g) { return g < firstNew ? section_[g] : -1; };
-    std::unordered_map<int, int> root;
-    auto find = [&](int x) {
-      auto it = root.emplace(x, x).first;
-      while (it->second != x) {
-        x = it->second;
-        it = root.find(x);
-      }
-      return x;
-    };
+    // Dense local numbering by sorting, not hashing: this runs on every
+    // slab that the tunnel cuts and channels compare with its prisms.
     std::vector<std::array<int, 3>> lateral;
     for (const auto& t : faces) {
       const int s = sectionOf(t[0]);
       if (s >= 0 && s == sectionOf(t[1]) && s == sectionOf(t[2])) continue;
       lateral.push_back(t);
-      const int a = find(t[0]);
-      root[find(t[1])] = a;
-      root[find(t[2])] = a;
     }
-    std::unordered_map<int, int> piece;
-    std::vector<int> signature;
+    std::vector<int> ids;
+    ids.reserve(3 * lateral.size());
+    for (const auto& t : lateral) ids.insert(ids.end(), t.begin(), t.end());
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    auto local = [&](int g) {
+      return static_cast<int>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
+    };
+    std::vector<int> root(ids.size());
+    for (size_t i = 0; i < root.size(); ++i) root[i] = static_cast<int>(i);
+    auto find = [&](int x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    std::vector<std::array<int, 3>> dense(lateral.size());
+    for (size_t f = 0; f < lateral.size(); ++f) {
+      for (int i = 0; i < 3; ++i) dense[f][i] = local(lateral[f][i]);
+      const int r = find(dense[f][0]);
+      root[find(dense[f][1])] = r;
+      root[find(dense[f][2])] = r;
+    }
+    // Pieces numbered by the first contour (in section order) they bound.
+    std::vector<int> piece(ids.size(), -1), signature;
+    int pieces = 0;
     for (int j : {k, k + 1})
       for (const auto& c : sections_[j].contours) {
-        const int r = find(base_[j] + c.front());
-        signature.push_back(piece.emplace(r, static_cast<int>(piece.size())).first->second);
+        const int g = base_[j] + c.front();
+        const auto at = std::lower_bound(ids.begin(), ids.end(), g);
+        if (at == ids.end() || *at != g) {
+          signature.push_back(pieces++);  // a contour with no lateral face: a piece of its own, without faces
+          continue;
+        }
+        int& p = piece[find(static_cast<int>(at - ids.begin()))];
+        if (p < 0) p = pieces++;
+        signature.push_back(p);
       }
-    std::vector<long long> chi(piece.size(), 0);
-    std::unordered_set<std::uint64_t> edges;
-    std::unordered_set<int> vertices;
-    for (const auto& t : lateral) {
-      const auto it = piece.find(find(t[0]));
-      if (it == piece.end()) return {-1};  // a closed piece bounding no contour: never the same topology
-      chi[it->second] += 1;
-      for (int i = 0; i < 3; ++i) {
-        if (vertices.insert(t[i]).second) chi[it->second] += 1;
-        if (edges.insert(edgeKey(t[i], t[(i + 1) % 3])).second) chi[it->second] -= 1;
-      }
+    // Euler characteristic per piece: V - E + F.
+    std::vector<long long> chi(pieces, 0);
+    std::vector<std::uint64_t> edges;
+    edges.reserve(3 * dense.size());
+    for (const auto& t : dense) {
+      const int p = piece[find(t[0])];
+      if (p < 0) return {-1};  // a closed piece bounding no contour: never the same topology
+      chi[p] += 1;
+      for (int i = 0; i < 3; ++i) edges.push_back(edgeKey(t[i], t[(i + 1) % 3]));
     }
+    for (size_t v = 0; v < ids.size(); ++v) chi[piece[find(static_cast<int>(v))]] += 1;
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (std::uint64_t e : edges) chi[piece[find(static_cast<int>(e >> 32))]] -= 1;
     for (long long c : chi) signature.push_back(static_cast<int>(c));
     return signature;
   }
@@ -1602,12 +1623,18 @@ class Reconstructor {
     // oblique surface lies outside both by less).
     bool locallyValid = defective.empty();
     const double reach = std::abs(zB - zA);
+    int nearA = -1, nearB = -1;  // the walks start from the last cell's vertices in each plane
     auto far = [&](const Eigen::Vector3d& p) {
-      return std::min(A.signedDistance(p.x(), p.y()), B.signedDistance(p.x(), p.y())) > reach;
+      return std::min(A.signedDistance(p.x(), p.y(), nearA), B.signedDistance(p.x(), p.y(), nearB)) > reach;
     };
     for (auto c = dt.finite_cells_begin(); locallyValid && c != dt.finite_cells_end(); ++c) {
       if (!(c->info() & kKept)) continue;
       Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      for (int i = 0; i < 4; ++i) {
+        const int v = c->vertex(i)->info();
+        if (role(v) == 0) nearA = v - base_[k];
+        if (role(v) == 1) nearB = v - base_[k + 1];
+      }
       for (int i = 0; i < 4; ++i) {
         const int v = c->vertex(i)->info();
         g += 0.25 * position_[v];
@@ -1627,10 +1654,10 @@ class Reconstructor {
         int f[3], m = 0;
         for (int j = 0; j < 4; ++j)
           if (j != i) f[m++] = j;
-        // Outward: the opposite vertex must lie on the negative side.
-        if (CGAL::orientation(c->vertex(f[0])->point(), c->vertex(f[1])->point(), c->vertex(f[2])->point(),
-                              c->vertex(i)->point()) == CGAL::POSITIVE)
-          std::swap(f[1], f[2]);
+        // Outward: the opposite vertex must lie on the negative side.  Finite
+        // cells are positively oriented, so the ascending triple has vertex i
+        // on its positive side exactly when i is odd (no predicate needed).
+        if (i % 2 == 1) std::swap(f[1], f[2]);
         out.faces.push_back({c->vertex(f[0])->info(), c->vertex(f[1])->info(), c->vertex(f[2])->info()});
       }
     }

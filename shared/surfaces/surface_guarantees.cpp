@@ -296,21 +296,17 @@ void checkSolid(const TetrahedralSolid& solid, SurfaceGuarantees& g, bool& posit
     ++used;
     opposite.clear();
     for (int i = offset[v]; i < offset[v + 1]; ++i) {
-      const auto& t = solid.tetrahedra[star[i]];
-      for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b) {
-          const int lo = std::min(t[a], t[b]), hi = std::max(t[a], t[b]);
-          if (lo == v && mark[hi] != v) {
-            mark[hi] = v;
-            ++edges;
-          }
+      // The tetrahedron's vertices above v: its edges and faces lowest at v.
+      std::array<int, 4> t = solid.tetrahedra[star[i]];
+      std::sort(t.begin(), t.end());
+      int p = 0;
+      while (t[p] != v) ++p;
+      for (int q = p + 1; q < 4; ++q) {
+        if (mark[t[q]] != v) {
+          mark[t[q]] = v;
+          ++edges;
         }
-      for (int skip = 0; skip < 4; ++skip) {
-        std::array<int, 3> tri;
-        for (int j = 0, m = 0; j < 4; ++j)
-          if (j != skip) tri[m++] = t[j];
-        std::sort(tri.begin(), tri.end());
-        if (tri[0] == v) opposite.push_back(key2(tri[1], tri[2]));
+        for (int r = q + 1; r < 4; ++r) opposite.push_back(key2(t[q], t[r]));
       }
     }
     sortUnique(opposite);
