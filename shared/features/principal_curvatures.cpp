@@ -17,6 +17,7 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace bf {
@@ -67,6 +68,30 @@ void symmetricEigen2(double p, double q, double r, double& e1, double& e2, doubl
 // Steps 4-6: neighbours in the frame, and the scale (their RMS tangential
 // distance) by which they are divided so that the normal equations are well
 // conditioned at any mesh size.  The buffers are reused from vertex to vertex.
+// The normal of the neighbourhood's least-squares plane: the least
+// eigenvector of the covariance of p and its neighbours about their centroid,
+// turned to n0's side.  n0 itself where the points do not fix a plane (on a
+// line, or the two least eigenvalues too close to tell their vectors apart).
+Eigen::Vector3d planeNormal(const TriangleMesh& mesh, int vertex, const int* nb, size_t n,
+                            const Eigen::Vector3d& n0) {
+  const Eigen::Vector3d& p = mesh.vertices[vertex];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (size_t j = 0; j < n; ++j) {  // about p (p itself adds 0 to both)
+    const Eigen::Vector3d x = mesh.vertices[nb[j]] - p;
+    sum += x;
+    second += x * x.transpose();
+  }
+  const double points = static_cast<double>(n + 1);
+  const Eigen::Matrix3d cov = second - sum * sum.transpose() / points;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Eigen::Vector3d ev = es.eigenvalues();  // increasing
+  Eigen::Vector3d normal = es.eigenvectors().col(0);
+  if (!(ev[1] - ev[0] > 1e-9 * ev[2]) || !normal.allFinite() || !(normal.squaredNorm() > 0.5)) return n0;
+  return normal.dot(n0) < 0.0 ? Eigen::Vector3d(-normal) : normal;
+}
+
 struct LocalPoints {
   std::vector<double> u, v, d;  // unscaled, mm
   double scale = 0.0, invScale = 0.0;
@@ -351,6 +376,17 @@ bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t co
   if (refinement != NormalRefinement::kNone) {
     double x[T];
     solveRidge<T>(eq, 0, x, deficient);
+    if (!deficient && !(x[0] * x[0] + x[1] * x[1] < 1.0) && std::isfinite(x[0]) && std::isfinite(x[1])) {
+      // Steeper than 45 degrees: the face-normal frame is that far off (a cap
+      // triangle, its angle near 180 degrees at p and its normal in the
+      // tangent plane, outweighs the others in the angle-weighted normal).
+      // The fit itself still sees the surface: once more in its normal's frame.
+      frame = frameFrom((frame.n - x[0] * frame.b1 - x[1] * frame.b2).normalized());
+      toFrame(mesh, vertex, nb, count, frame, lp);
+      if (!(lp.scale > 0.0)) return false;
+      eq = highOrderEquations<Order, Approximate>(lp, count);
+      solveRidge<T>(eq, 0, x, deficient);
+    }
     if (deficient || !(x[0] * x[0] + x[1] * x[1] < 1.0)) return false;
     if (refinement == NormalRefinement::kGraph) {
       const double c5[5] = {x[0], x[1], x[2], x[3], x[4]};
@@ -523,18 +559,20 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
     const Eigen::Vector3d n0(normals.normals[3 * v], normals.normals[3 * v + 1], normals.normals[3 * v + 2]);
     Frame frame = frameFrom(n0);
     VertexCurvature c;
-    toFrame(mesh, v, nb, count, frame, lp);
     bool fitted = false;
-    if (lp.scale > 0.0 && options.fit == CurvatureFit::kApproximate) {
-      // 6 unknowns and count + 1 points; a failed fit (rank deficient, steeper
-      // than 45 degrees) falls back to the interpolating one below.
-      if (count >= 5 && fitHighOrder<2, true>(mesh, v, nb, count, frame, lp, options.normalRefinement, c)) {
+    if (options.fit == CurvatureFit::kApproximate && count >= 5) {
+      // 6 unknowns and count + 1 points, in the plane fit's frame (see the
+      // header); a failed fit (rank deficient, steeper than 45 degrees) falls
+      // back to the interpolating one below, in the face-normal frame.
+      const Frame plane = frameFrom(planeNormal(mesh, v, nb, count, n0));
+      toFrame(mesh, v, nb, count, plane, lp);
+      if (lp.scale > 0.0 &&
+          fitHighOrder<2, true>(mesh, v, nb, count, plane, lp, options.normalRefinement, c)) {
         fitted = true;
         flags |= kCurvatureApproximated;
-      } else {
-        toFrame(mesh, v, nb, count, frame, lp);  // kRefit may have turned it
       }
     }
+    if (!fitted) toFrame(mesh, v, nb, count, frame, lp);
     if (!fitted && lp.scale > 0.0 && options.fitOrder > 2) {
       const int order = count >= static_cast<size_t>(kMinNeighboursOrder4)   ? options.fitOrder
                         : count >= static_cast<size_t>(kMinNeighboursOrder3) ? 3
@@ -556,8 +594,25 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
         double c5[5];
         bool deficient = false;
         solveRidge<5>(eq, 0, c5, deficient);
-        // A slope beyond 45 degrees means the face normal and the fit disagree
-        // so much that the neighbourhood is not a graph over P: keep the face frame.
+        if (!deficient && !(c5[0] * c5[0] + c5[1] * c5[1] < 1.0) && std::isfinite(c5[0]) &&
+            std::isfinite(c5[1])) {
+          // Steeper than 45 degrees (a cap triangle, as in fitHighOrder): once
+          // more in the fitted graph's normal frame.
+          frame = frameFrom((frame.n - c5[0] * frame.b1 - c5[1] * frame.b2).normalized());
+          toFrame(mesh, v, nb, count, frame, lp);
+          if (lp.scale > 0.0) {
+            eq = normalEquations(lp, count);
+            solveRidge<5>(eq, 0, c5, deficient);
+          }
+          if (!(lp.scale > 0.0) || deficient || !(c5[0] * c5[0] + c5[1] * c5[1] < 1.0)) {
+            frame = frameFrom(n0);
+            toFrame(mesh, v, nb, count, frame, lp);
+            eq = normalEquations(lp, count);
+            deficient = true;  // no graph fit here: the pure quadratic below
+          }
+        }
+        // Still beyond 45 degrees: the face normal and the fit disagree so
+        // much that the neighbourhood is not a graph over P: keep the face frame.
         if (!deficient && c5[0] * c5[0] + c5[1] * c5[1] < 1.0) {
           if (options.normalRefinement == NormalRefinement::kGraph) {
             c = fromGraph(c5, lp.invScale, frame);

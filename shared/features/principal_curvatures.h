@@ -40,18 +40,24 @@
 // constant term, is then about 2x more accurate at 2 rings (noise 1-5 % of
 // the edge length; noise-free, ours is).  A constant term plus p as a data
 // point reproduces the jet's errors there: CurvatureFit::kApproximate below
-// (it costs 35 % noise-free, so it is an option, and kAuto decides).
+// (it costs 20-60 % noise-free, so it is an option, and kAuto decides).
 //
 // Approximation (CurvatureOptions::fit = kApproximate, order 2): the fit gets
 // a constant term and p becomes one data point at (0, 0, 0) like the
 // neighbours, d = c0 + a u + b v + 1/2 (c20 u^2 + 2 c11 uv + c02 v^2), as in
 // Cazals & Pouget's jet (2005); the curvatures are those of the fitted graph
 // at (0, 0), so p's own noise is averaged like everyone else's instead of
-// being taken as exact.  Flagged kCurvatureApproximated.  Measured (2 rings,
-// noise 1 % of the edge length, H p95): 2x more accurate than interpolating,
-// and the same as CGAL's degree-2 jet on the same points (+-1 %): it is the
-// same least-squares estimator, and by Gauss-Markov no linear unbiased fit of
-// this model does better.  Tried and not kept (no gain or a loss, 1 and 5 %
+// being taken as exact.  Flagged kCurvatureApproximated.  Its frame is that
+// of the neighbourhood's least-squares plane (p and the neighbours), as the
+// jet's, not the face normal's: the quadratic's truncation bias is smaller
+// there (noise-free, 2 rings, H p95: sphere 3.5e-3 -> 3.2e-3 %, torus 1.39 ->
+// 1.34 %), and on the same points the fit is then CGAL's degree-2 jet at every
+// vertex (within 5e-8 of the curvature scale).  Measured (2 rings, noise 1 %
+// of the edge length, H p95): 2x more accurate than interpolating.  With
+// noise it attains the Cramér-Rao bound of its neighbourhood
+// (tests/native/curvature_bound.h; mean squared error of H 0.99-1.02 of the
+// bound, noise 1 and 5 %, sphere and torus): no unbiased estimator from the
+// same points does better, linear or not.  Tried and not kept (no gain or a loss, 1 and 5 %
 // noise, sphere and torus): Gaussian distance weights (scale 1 and 1.5 x the
 // RMS neighbour distance: +1-4 %), the truncation weights of the higher
 // orders (they trade variance for a bias that noise swamps), refitting in the
@@ -77,7 +83,12 @@
 // thesis kappa = -k.  FreeSurfer's ?h.curv (positive in sulci) has the sign of
 // -(k1 + k2) / 2; Connectome Workbench's HCP convention has our sign.
 //
-// Robustness: neighbourhoods smaller than 5 vertices grow (vertex_neighbourhood.h);
+// Robustness: a fit steeper than 45 degrees in the face-normal frame (a cap
+// triangle, nearly 180 degrees at p and standing on edge, outweighs the others
+// in the angle-weighted normal) is made once more in the fitted graph's normal
+// frame, and only given up if still that steep (the noisy test meshes had
+// 1-7 such vertices, with errors of 7-155 bound standard deviations);
+// neighbourhoods smaller than 5 vertices grow (vertex_neighbourhood.h);
 // the normal equations carry a tiny ridge, so collinear or coincident
 // neighbours give 0 curvature in the unobserved direction instead of a
 // singular solve; a vertex with no usable neighbour gets k1 = k2 = 0 and the

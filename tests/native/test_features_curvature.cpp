@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "curvature_bound.h"
 #include "feature_error_stats.h"
 #include "feature_meshes.h"
 #include "features/angle_deficit.h"
@@ -246,7 +247,7 @@ PrincipalCurvatures fitted(const TestSurface& s, const MeshAdjacency& adj, int r
 // The approximating fit (constant term, the vertex one data point) with
 // noise: p's own noise no longer goes straight into the curvature.  Measured
 // at 2 rings, noise 1 % of the edge length, H p95 (fractions): sphere 0.40 ->
-// 0.21, torus 0.14 -> 0.076, i.e. ~1.9x; the price noise-free, 1.4-1.7x of the
+// 0.21, torus 0.14 -> 0.076, i.e. ~1.9x; the price noise-free, 1.2-1.6x of the
 // interpolating fit's (tiny) error.
 TEST(FeatureCurvature, ApproximationBeatsInterpolationWithNoise) {
   for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
@@ -274,11 +275,13 @@ TEST(FeatureCurvature, ApproximationBeatsInterpolationWithNoise) {
 
 // Independent peer: the approximating fit is the estimator of CGAL's degree-2
 // jet (Cazals & Pouget 2005: least squares of the same 6-term height function
-// to the vertex and its neighbours), in the face-normal frame with the graph's
-// exact curvatures instead of a PCA frame.  On exactly the same points it must
-// be as accurate with noise (measured H p95 ratios 0.99-1.01; the bound
-// allows 3 %): by Gauss-Markov no linear unbiased fit of this model does
-// better, so this is the tie the criterion of kAuto builds on.
+// to the vertex and its neighbours, in the frame of their least-squares
+// plane), with the fitted graph's exact curvatures for CGAL's Monge change of
+// frame.  So on exactly the same points both give the same curvatures at every
+// vertex (measured: within 5e-8 of the curvature scale, the solvers'
+// rounding), and the same p95 errors.  A change of frame or of weights in
+// ours would show at once: in the face-normal frame (before) the p95 errors
+// differed from the jet's by 0.1-0.5 %.
 TEST(FeatureCurvature, ApproximationMatchesTheCgalJetOfDegreeTwo) {
   using Kernel = CGAL::Simple_cartesian<double>;
   using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
@@ -306,12 +309,77 @@ TEST(FeatureCurvature, ApproximationMatchesTheCgalJetOfDegreeTwo) {
         if (a < b) std::swap(a, b);
         jet.k1[v] = a, jet.k2[v] = b;
       }
+      double largest = 0.0;
+      for (int v = 0; v < static_cast<int>(s.mesh.vertices.size()); ++v) {
+        const SurfaceTruth t = s.truth(v);
+        const double scale = std::max(std::abs(t.k1), std::abs(t.k2));
+        largest = std::max(
+            {largest, std::abs(ours.k1[v] - jet.k1[v]) / scale, std::abs(ours.k2[v] - jet.k2[v]) / scale});
+      }
       const ErrorStats e = curvatureErrors(s, adj, ours, 0), c = curvatureErrors(s, adj, jet, 0);
-      std::printf("approximate vs CGAL jet 2, %zu vertices, noise %g: H p95 %.3e vs %.3e, K p95 %.3e vs %.3e\n",
-                  s.mesh.vertices.size(), noise, e.hp95, c.hp95, e.kp95, c.kp95);
-      EXPECT_LT(e.hp95, 1.03 * c.hp95);
-      EXPECT_LT(e.kp95, 1.03 * c.kp95);
-      EXPECT_GT(e.hp95, 0.97 * c.hp95);  // a tie, not a different estimator
+      std::printf(
+          "approximate vs CGAL jet 2, %zu vertices, noise %g: H p95 %.4e vs %.4e, K p95 %.4e vs %.4e; "
+          "largest difference %.1e of the scale\n",
+          s.mesh.vertices.size(), noise, e.hp95, c.hp95, e.kp95, c.kp95, largest);
+      EXPECT_LT(largest, 1e-6);
+      EXPECT_NEAR(e.hp95, c.hp95, 1e-4 * c.hp95);
+      EXPECT_NEAR(e.kp95, c.kp95, 1e-4 * c.kp95);
+    }
+}
+
+// Efficiency at equal neighbourhood: with noise, the approximating fit's
+// mean squared error of H is the Cramér–Rao bound of its neighbourhood
+// (curvature_bound.h: no unbiased estimator from the same heights does
+// better), and its p95 is the bound's p95 (the 95th percentile of the
+// vertices' N(0, sd^2) mixture, relative to the truth's scale).  Measured at
+// 2 rings, noise 1 % and 5 % of the edge length, sphere 10K and torus 17K:
+// MSE / bound 0.99-1.03, p95 / bound's p95 0.98-1.01, the largest error 4.3
+// bound standard deviations (as for 10-17K Gaussian draws; 36-155 before
+// steep frames were refitted, at the cap triangles of these meshes); the interpolating
+// fit (p's own noise taken as exact) is 3.6-3.7x the bound.  This is why no peer
+// can be more accurate than ours on noisy meshes at equal neighbourhood: ours
+// is at the bound, and the best a peer can do is reach it too.
+TEST(FeatureCurvature, ApproximationAttainsTheCramerRaoBound) {
+  for (double noise : {0.01, 0.05})
+    for (TestSurface s : {sphereSurface(10, 41), torusSurface(10, 3, 240, 72)}) {
+      const double sigma = noise * meanEdgeLength(s.mesh);
+      addNormalNoise(s, sigma, 7);
+      const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+      const std::vector<double> bound = meanCurvatureBound(s, adj, NeighbourhoodOptions{}, sigma);
+      const PrincipalCurvatures approx = fitted(s, adj, 2, CurvatureFit::kApproximate);
+      const PrincipalCurvatures interp = fitted(s, adj, 2, CurvatureFit::kInterpolate);
+      const int n = static_cast<int>(s.mesh.vertices.size());
+      double boundMse = 0, approxMse = 0, interpMse = 0, largestZ = 0;
+      std::vector<double> rel(n), relSd(n);
+      for (int v = 0; v < n; ++v) {
+        const SurfaceTruth t = s.truth(v);
+        const double h = 0.5 * (t.k1 + t.k2), scale = std::max(std::abs(t.k1), std::abs(t.k2));
+        const double ea = 0.5 * (approx.k1[v] + approx.k2[v]) - h,
+                     ei = 0.5 * (interp.k1[v] + interp.k2[v]) - h;
+        boundMse += bound[v] * bound[v] / n, approxMse += ea * ea / n, interpMse += ei * ei / n;
+        rel[v] = std::abs(ea) / scale, relSd[v] = bound[v] / scale;
+        largestZ = std::max(largestZ, std::abs(ea) / bound[v]);
+      }
+      // The bound's p95: q with mean_v P(|N(0, relSd_v^2)| <= q) = 0.95, by bisection.
+      double lo = 0, hi = 10 * *std::max_element(relSd.begin(), relSd.end());
+      for (int it = 0; it < 100; ++it) {
+        const double q = 0.5 * (lo + hi);
+        double p = 0;
+        for (double sd : relSd) p += std::erf(q / (sd * std::sqrt(2.0))) / n;
+        (p < 0.95 ? lo : hi) = q;
+      }
+      const double measuredP95 = percentile(rel, 0.95), boundP95 = 0.5 * (lo + hi);
+      std::printf(
+          "%d vertices, noise %g: H MSE / bound: approximate %.4f, interpolate %.3f; H p95 %.4e, bound's "
+          "%.4e (%.4f); "
+          "largest error %.2f sd\n",
+          n, noise, approxMse / boundMse, interpMse / boundMse, measuredP95, boundP95, measuredP95 / boundP95,
+          largestZ);
+      EXPECT_GT(approxMse, 0.95 * boundMse);  // a bound: nothing unbiased gets far below it
+      EXPECT_LT(approxMse, 1.07 * boundMse);  // and ours attains it
+      EXPECT_LT(measuredP95, 1.04 * boundP95);
+      EXPECT_LT(largestZ, 6.0);              // no vertex off the model (a steep frame refitted, not given up)
+      EXPECT_GT(interpMse, 2.0 * boundMse);  // the measure tells a worse estimator apart
     }
 }
 

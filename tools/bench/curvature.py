@@ -11,9 +11,10 @@ Rows (error against analytic truth on irregular meshes, and time):
   * ours auto (kAuto): per mesh, interpolating order 4 or approximating order 2 by a focused information criterion on
     H (principal_curvatures.cpp), grown to 14 neighbours as order 4; the row says what it chose and the noise it
     estimated.  It is the "ours" the goal is judged by (the last column of the third table).  Measured: clean, it
-    is order 4 (1.7-4x more accurate than CGAL degree 4); noisy, it ties CGAL degree 2 on the same 15 points (ratios
-    0.99-1.00: the same least-squares estimator, which no linear unbiased fit of that model beats) and is 5-10x
-    more accurate than every peer at its own minimum neighbourhood at 1 ring;
+    is order 4 (1.7-4x more accurate than CGAL degree 4); noisy, it is CGAL degree 2's estimator on the same 15
+    points (the same least squares in the same plane-fit frame: equal per vertex to rounding), both at the
+    Cramér-Rao bound of those points (the fourth table), and 5-10x more accurate than every peer at its own
+    minimum neighbourhood at 1 ring;
   * CGAL: Monge_via_jet_fitting, degree 2 and 4 (Monge degree 2), same k-ring neighbourhood grown to the
     fit's minimum (6 / 15 points), tools/bench/cgal_jet_curvature.cpp built here against Debian's libcgal-dev;
     degree 2 also on 15 points ("on 15 points"), the neighbourhood of ours auto, for the equal comparison at 1 ring;
@@ -33,7 +34,10 @@ p50 / p95, in scientific notation so that close results stay apart; direction er
 truth is not umbilic.  A third table names, per mesh and neighbourhood, the most accurate row by each p95 (VTK and
 Workbench are 1-ring methods and compete at 1 ring), with the runner-up, ours auto against the best peer (H and K
 p95, peer / ours: > 1 means ours is the more accurate) and how many times ours is faster than CGAL at the same
-degree.  Signs: all peers are brought to
+degree.  A fourth table, on the noisy meshes, sets ours auto and CGAL degree 2 on 15 points against the Cramér-Rao
+bound of H for that neighbourhood (tests/native/curvature_bound.h via `curvature_bench bound`): the least mean
+squared error any unbiased estimator can have from those points' heights, its p95 and each method's measured p95
+and mean squared error over it (1 = efficient: no method at equal neighbourhood can do better).  Signs: all peers are brought to
 ours (outward normal, convex positive) by their documented or measured convention (VTK and Workbench give +1/R on
 an outward sphere already; CGAL's jet normal is oriented and its sign flipped in the peer program).
 
@@ -47,6 +51,7 @@ usage: tools/bench/curvature.py [--runs N] [--build-dir DIR] [--no-brain] [--no-
 import argparse
 import base64
 import json
+import math
 import os
 import re
 import shutil
@@ -332,6 +337,40 @@ def versus(rows, rings):
     return "; ".join(cells)
 
 
+def mixture_p95(sd):
+    """q with mean_i P(|N(0, sd_i^2)| <= q) = 0.95, by bisection."""
+    erf = np.vectorize(math.erf)
+    lo, hi = 0.0, 10.0 * float(np.max(sd))
+    for _ in range(60):
+        q = 0.5 * (lo + hi)
+        lo, hi = (q, hi) if np.mean(erf(q / (sd * math.sqrt(2.0)))) < 0.95 else (lo, q)
+    return 0.5 * (lo + hi)
+
+
+def bound_rows(ours, name, spec, rows, truth, tmp):
+    """Markdown rows: ours auto and CGAL degree 2 on 15 points against the Cramér-Rao bound of H at each rings."""
+    kind, n, noise = spec
+    scale = np.maximum(np.abs(truth[:, 0]), np.abs(truth[:, 1]))
+    h_true = 0.5 * (truth[:, 0] + truth[:, 1])
+    out = []
+    for rings in sorted({r[1] for r in rows if r[0].startswith("ours auto")}):
+        path = os.path.join(tmp, "bound.bin")
+        r = json.loads(subprocess.run([ours, "bound", kind, str(n), str(noise), str(rings), str(MIN_NEIGHBOURS[4]), path],
+                                      check=True, capture_output=True, text=True).stdout)
+        sd = np.fromfile(path)
+        bound = mixture_p95(sd / scale)
+        cells = []
+        for prefix in ("ours auto", "CGAL jet degree 2 on 15 points"):
+            est = next(e for label, rr, e, _ in rows if rr == rings and label.startswith(prefix))
+            err = 0.5 * (est[:, 0] + est[:, 1]) - h_true
+            p95 = np.percentile(np.abs(err) / scale, 95)
+            cells.append((p95, np.mean(err ** 2) / np.mean(sd ** 2), np.max(np.abs(err) / sd)))
+        (po, mo, zo), (pc, mc, zc) = cells
+        out.append(f"| {name} | {rings} | {r['sigma']:.2e} | {100 * bound:.3e} | {100 * po:.3e} ({po / bound:.3f}) | "
+                   f"{100 * pc:.3e} ({pc / bound:.3f}) | {mo:.3f}, {mc:.3f} | {zo:.1f}, {zc:.1f} |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=5)
@@ -343,7 +382,7 @@ def main():
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="bf_curvature_bench_")
     ours, cgal = build(os.path.join(args.build_dir, "bench"), args.build_dir)
-    meshes = []
+    meshes, specs = [], {}
     synthetic = (("sphere", 41, 0), ("torus", 72, 0), ("sphere", 130, 0), ("sphere", 41, 0.01), ("sphere", 41, 0.05),
                  ("torus", 72, 0.01), ("torus", 72, 0.05))
     for kind, n, noise in () if args.no_synthetic else synthetic:
@@ -351,6 +390,7 @@ def main():
         subprocess.run([ours, "generate", kind, str(n), obj, truth, str(noise)], check=True, capture_output=True)
         label = f"{kind} {len(np.fromfile(truth)) // 5}" + (f" noise {100 * noise:g}%h" if noise else "")
         meshes.append((label, obj, np.fromfile(truth).reshape(-1, 5)))
+        specs[label] = (kind, n, noise)
     if not args.no_brain:
         obj = os.path.join(tmp, "brain.obj")
         if brain_mesh(obj):
@@ -361,7 +401,7 @@ def main():
         write_obj(obj, v, f)
         meshes.append((f"{os.path.splitext(os.path.basename(path))[0]} {len(v)}", obj, None))
 
-    throughput, summary = [], []
+    throughput, summary, efficiency = [], [], []
     print("| mesh | method | rings | k1 p50/p95 % | k2 p50/p95 % | H p50/p95 % | K p50/p95 % | dir p50/p95 deg | time s | vertices/s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, obj, truth in meshes:
@@ -426,6 +466,8 @@ def main():
                     cols = ["-", "-", f"r(H, ours) = {corr:.3f}, rank {sh:.3f}",
                             f"r(K, ours) = {rk:.3f}, rank {sk:.3f}", "-"]
             print(f"| {name} | {method} | {rings} | " + " | ".join(cols) + f" | {seconds:.4f} | {n / seconds:,.0f} |")
+        if name in specs and specs[name][2] > 0:
+            efficiency += bound_rows(ours, name, specs[name], rows, truth, tmp)
         if scored:
             times = {(r[0], r[1]): r[3] for r in scored}
             lines = winners(name, scored)
@@ -442,6 +484,18 @@ def main():
         print("| mesh | rings | H p95 % | K p95 % | k1 p95 % | k2 p95 % | dir p95 deg | ours auto vs best peer, p95 H; K | ours vs CGAL time |")
         print("|---|---|---|---|---|---|---|---|---|")
         for line in summary:
+            print(line)
+    if efficiency:
+        print()
+        print("Cramér-Rao bound of H on the noisy meshes (tests/native/curvature_bound.h): the least error any unbiased")
+        print("estimator can have from the heights of the same points, here the neighbourhood of ours auto and of CGAL degree 2")
+        print("on 15 points (k rings grown to 14 neighbours); p95 of the vertices' N(0, sd^2) mixture relative to the truth's")
+        print("scale, measured p95 over it, mean squared error over the bound's, and the largest error in bound standard")
+        print("deviations (a Gaussian sample of this size reaches about 4):")
+        print()
+        print("| mesh | rings | noise sigma mm | bound H p95 % | ours auto H p95 % (/ bound) | CGAL degree 2 on 15 points H p95 % (/ bound) | H MSE / bound: ours, CGAL | largest error, sd: ours, CGAL |")
+        print("|---|---|---|---|---|---|---|---|")
+        for line in efficiency:
             print(line)
     print()
     print(f"ours, bf::principalCurvatures on one thread (median of {max(5, args.runs)} runs; goal >= 1 M vertices/s at 1 ring):")

@@ -15,7 +15,12 @@
 //       it had a core: on a shared machine the wall time also counts waiting
 //       for one) and the median throughputs in M vertices/s; writes
 //       k1 k2 d1x d1y d1z per vertex; with auto, which fit it chose and the
-//       noise it estimated (PrincipalCurvatures::chosenFit, noiseSigma).
+//       noise it estimated (PrincipalCurvatures::chosenFit, noiseSigma);
+//   curvature_bench bound KIND N NOISE RINGS MIN_NEIGHBOURS OUT.bin
+//       the Cramér-Rao bound of H at every vertex of the mesh `generate` makes
+//       with NOISE, for the neighbourhood of RINGS rings grown to
+//       MIN_NEIGHBOURS (tests/native/curvature_bound.h): its standard
+//       deviation in 1/mm, float64 per vertex.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "curvature_bound.h"
 #include "feature_meshes.h"
 #include "features/principal_curvatures.h"
 #include "io/obj_io.h"
@@ -40,14 +46,28 @@ static void writeDoubles(const std::string& path, const std::vector<double>& v) 
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
 }
 
+static test::TestSurface surface(const std::string& kind, int n) {
+  return kind == "sphere"      ? test::sphereSurface(10, n)
+         : kind == "torus"     ? test::torusSurface(10, 3, 10 * n / 3, n)
+         : kind == "ellipsoid" ? test::ellipsoidSurface(10, 7, 5, n)
+                               : test::TestSurface();
+}
+
 int main(int argc, char** argv) {
+  if (argc == 8 && std::string(argv[1]) == "bound") {
+    test::TestSurface s = surface(argv[2], std::stoi(argv[3]));
+    if (s.mesh.vertices.empty()) return 2;
+    const double sigma = std::stod(argv[4]) * test::meanEdgeLength(s.mesh);
+    test::addNormalNoise(s, sigma, 7);
+    NeighbourhoodOptions o;
+    o.rings = std::stoi(argv[5]);
+    o.minNeighbours = std::stoi(argv[6]);
+    writeDoubles(argv[7], test::meanCurvatureBound(s, buildMeshAdjacency(s.mesh), o, sigma));
+    std::printf("{\"vertices\": %zu, \"sigma\": %.6e}\n", s.mesh.vertices.size(), sigma);
+    return 0;
+  }
   if ((argc == 6 || argc == 7) && std::string(argv[1]) == "generate") {
-    const std::string kind = argv[2];
-    const int n = std::stoi(argv[3]);
-    test::TestSurface s = kind == "sphere"      ? test::sphereSurface(10, n)
-                          : kind == "torus"     ? test::torusSurface(10, 3, 10 * n / 3, n)
-                          : kind == "ellipsoid" ? test::ellipsoidSurface(10, 7, 5, n)
-                                                : test::TestSurface();
+    test::TestSurface s = surface(argv[2], std::stoi(argv[3]));
     if (s.mesh.vertices.empty()) return 2;
     if (argc == 7 && std::stod(argv[6]) > 0) test::addNormalNoise(s, std::stod(argv[6]) * test::meanEdgeLength(s.mesh), 7);
     if (!io::writeObjMesh(argv[4], s.mesh)) return 1;
@@ -106,6 +126,9 @@ int main(int argc, char** argv) {
         pc.noiseSigma);
     return 0;
   }
-  std::fprintf(stderr, "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin [NOISE] | run MESH.obj RINGS RUNS OUT.bin [ORDER [MIN_NEIGHBOURS [FIT]]]\n");
+  std::fprintf(
+      stderr,
+      "usage: curvature_bench generate KIND N OUT.obj TRUTH.bin [NOISE] | run MESH.obj RINGS RUNS OUT.bin "
+      "[ORDER [MIN_NEIGHBOURS [FIT]]] | bound KIND N NOISE RINGS MIN_NEIGHBOURS OUT.bin\n");
   return 2;
 }
