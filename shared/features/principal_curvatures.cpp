@@ -65,9 +65,6 @@ void symmetricEigen2(double p, double q, double r, double& e1, double& e2, doubl
   }
 }
 
-// Steps 4-6: neighbours in the frame, and the scale (their RMS tangential
-// distance) by which they are divided so that the normal equations are well
-// conditioned at any mesh size.  The buffers are reused from vertex to vertex.
 // The normal of the neighbourhood's least-squares plane: the least
 // eigenvector of the covariance of p and its neighbours about their centroid,
 // turned to n0's side.  n0 itself where the points do not fix a plane (on a
@@ -92,6 +89,9 @@ Eigen::Vector3d planeNormal(const TriangleMesh& mesh, int vertex, const int* nb,
   return normal.dot(n0) < 0.0 ? Eigen::Vector3d(-normal) : normal;
 }
 
+// Steps 4-6: neighbours in the frame, and the scale (their RMS tangential
+// distance) by which they are divided so that the normal equations are well
+// conditioned at any mesh size.  The buffers are reused from vertex to vertex.
 struct LocalPoints {
   std::vector<double> u, v, d;  // unscaled, mm
   double scale = 0.0, invScale = 0.0;
