@@ -62,9 +62,8 @@
 // 1 and 1.5 x the RMS neighbour distance: +1-4 %), the truncation weights of
 // the higher orders (they trade variance for a bias that noise swamps),
 // refitting in the fitted normal's frame (kRefit: +0-4 %; and a second pass
-// in it with the slope terms kept: +0.1-0.2 % in H's mean squared
-// error), no slope terms (kNone: 2-3x
-// worse).
+// in it with the slope terms kept: +0.1-0.2 % in H's mean squared error),
+// no slope terms (kNone: 2-3x worse).
 // With 5 neighbours (the default minimum) it has as many points as unknowns
 // and interpolates them all: use 2 rings or more.
 //
