@@ -18,6 +18,7 @@ int runFitSurface(const Argv& args);  // grid -> smoothing tensor spline (fit_co
 int runFitCurve(const Argv& args);    // points -> smoothing spline curve (fit_command.cpp)
 int runReconstruct(const Argv& args);  // contour stack -> closed surface (reconstruct_command.cpp)
 int runCurvature(const Argv& args);   // mesh -> curvatures, regions, extremal points (curvature_command.cpp)
+int runAnatomy(const Argv& args);     // surfaces + atlas -> lobes, gyri, lines, columns (anatomy_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

@@ -338,6 +338,12 @@ SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& mesh, const Tetrahe
   return g;
 }
 
+SurfaceGuarantees checkClosedSurface(const TriangleMesh& mesh) {
+  SurfaceGuarantees g;
+  checkSurface(mesh, g);
+  return g;
+}
+
 std::string SurfaceGuarantees::firstFailure() const {
   if (!closed) return "closed";
   if (!manifold) return "manifold";

@@ -63,4 +63,8 @@ struct SurfaceGuarantees {
 SurfaceGuarantees checkSurfaceGuarantees(const TriangleMesh& surface, const TetrahedralSolid& solid,
                                          const ContourStack& stack, const ContourEmbedding& embedding);
 
+// The checks of a closed surface alone (closed, manifold, oriented, outward, components, genus, cavities,
+// area), for a surface read from a file: the contour and solid checks are left false.
+SurfaceGuarantees checkClosedSurface(const TriangleMesh& surface);
+
 }  // namespace bf

@@ -1,0 +1,57 @@
+// The anatomy stage (thesis V-B/C/D, VI-A/B, automated): both cortical
+// surfaces of a hemisphere divided into lobes and gyri bounded by sulcal
+// fundi, the medial wall left out, with each gyrus's line of symmetry and
+// ribs and the columns joining the white surface to the pial one.  Shared by
+// `brainforest anatomy` and `brainforest build`; writes the files of
+// docs/formats.md "Gyral anatomy".  The steps:
+//   inputs checked (closed surfaces, atlas overlap, table, side), smoothed
+//   copies (surfaces/taubin_smoothing), sulcal depth below the convex hull
+//   (convex_hull + anatomy/sulcal_depth), nearest atlas labels
+//   (anatomy/surface_atlas_labels), nesting (surface_nesting), columns
+//   (anatomy/cortical_columns), gyri on the white surface
+//   (anatomy/gyral_labelling), carried to the pial surface along the columns,
+//   lines of symmetry and ribs (anatomy/gyral_line_of_symmetry, gyral_ribs),
+//   the hierarchy and the borders of both surfaces.
+#pragma once
+
+#include <string>
+
+#include "anatomy/gyral_anatomy.h"
+#include "core/json.h"
+#include "core/result.h"
+#include "surfaces/triangle_mesh.h"
+#include "volume/label_table.h"
+#include "volume/volume.h"
+
+namespace bf {
+
+struct AnatomyInputs {
+  TriangleMesh pial, white;
+  LabelVolume atlas;
+  LabelTable table;
+  Eigen::Vector3d atlasShift = Eigen::Vector3d::Zero();
+  bool rightHemisphere = true;
+  // For messages and the report.
+  std::string pialPath, whitePath, atlasPath, tablePath;
+};
+
+struct AnatomyOptions {
+  int smoothingIterations = 20;  // Taubin λ|μ pairs for the copies depth and borders are measured on
+  double labelRadiusMm = 3.0;    // a vertex with no cortical atlas voxel this near is non-neocortex
+  double seedErosionMm = 3.0;
+};
+
+struct AnatomyResult {
+  GyralAnatomy anatomy;
+  Json report;  // steps, times, counts, checks (anatomy.json "report")
+  Json nesting;  // anatomy.json "nesting"
+};
+
+Result<AnatomyResult> computeAnatomy(const AnatomyInputs& inputs, const AnatomyOptions& options = {},
+                                     const Progress& progress = {});
+
+// DIR/{pial,white}.surf.gii, {pial,white}.gyri.label.gii, white.columns.func.gii, anatomy.json: each written to a
+// temporary folder inside DIR first and renamed into DIR when all are written, so a failure leaves none of them.
+Status writeAnatomy(const std::string& dir, const AnatomyInputs& inputs, const AnatomyResult& result);
+
+}  // namespace bf

@@ -1,0 +1,171 @@
+// Gyri made disks by merging fragments and filling holes; see gyral_disk_cleaning.h.
+#include "anatomy/gyral_disk_cleaning.h"
+
+#include <algorithm>
+#include <map>
+
+namespace bf {
+namespace {
+
+// Connected components of the vertex graph restricted to equal labels (`same`) or to a predicate.
+struct Components {
+  std::vector<int> of;  // per vertex, component id (-1 where not included)
+  std::vector<int> label;
+  std::vector<double> area;
+};
+
+template <class Include, class Joined>
+Components components(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea, const std::vector<int>& labels,
+                      Include include, Joined joined) {
+  const int n = static_cast<int>(labels.size());
+  Components c;
+  c.of.assign(n, -1);
+  std::vector<int> stack;
+  for (int s = 0; s < n; ++s) {
+    if (c.of[s] >= 0 || !include(s)) continue;
+    const int id = static_cast<int>(c.label.size());
+    c.label.push_back(labels[s]);
+    c.area.push_back(0);
+    c.of[s] = id;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      c.area[id] += vertexArea[v];
+      for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u)
+        if (c.of[*u] < 0 && include(*u) && joined(v, *u)) {
+          c.of[*u] = id;
+          stack.push_back(*u);
+        }
+    }
+  }
+  return c;
+}
+
+Components labelComponents(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
+                           const std::vector<int>& labels) {
+  return components(
+      adjacency, vertexArea, labels, [](int) { return true; },
+      [&](int a, int b) { return labels[a] == labels[b]; });
+}
+
+// Merge every fragment into the label it shares the most edges with.  Returns the number merged.
+int mergeFragments(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea, std::vector<int>& labels,
+                   double minExcludedAreaMm2, int& relabelled) {
+  const Components c = labelComponents(adjacency, vertexArea, labels);
+  std::map<int, int> largest;  // label -> its largest component
+  for (int id = 0; id < static_cast<int>(c.label.size()); ++id) {
+    auto it = largest.find(c.label[id]);
+    if (it == largest.end() || c.area[id] > c.area[it->second]) largest[c.label[id]] = id;
+  }
+  std::vector<char> fragment(c.label.size(), 0);
+  for (int id = 0; id < static_cast<int>(c.label.size()); ++id) {
+    if (c.label[id] > 0) fragment[id] = largest[c.label[id]] != id;
+    else fragment[id] = c.area[id] < minExcludedAreaMm2;
+  }
+  // Votes per fragment: the labels across its boundary edges (from the labels before this pass).
+  std::vector<std::map<int, int>> votes(c.label.size());
+  const int n = static_cast<int>(labels.size());
+  for (int v = 0; v < n; ++v) {
+    const int id = c.of[v];
+    if (!fragment[id]) continue;
+    for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u)
+      if (labels[*u] != labels[v]) ++votes[id][labels[*u]];
+  }
+  std::vector<int> target(c.label.size(), -1);
+  int merged = 0;
+  for (size_t id = 0; id < c.label.size(); ++id) {
+    if (!fragment[id] || votes[id].empty()) continue;  // a label alone on a whole component stays
+    int best = -1, bestVotes = -1;
+    for (const auto& [label, count] : votes[id])
+      if (count > bestVotes) best = label, bestVotes = count;
+    target[id] = best;
+    ++merged;
+  }
+  for (int v = 0; v < n; ++v)
+    if (target[c.of[v]] >= 0) {
+      labels[v] = target[c.of[v]];
+      ++relabelled;
+    }
+  return merged;
+}
+
+// Fill the holes of each gyrus in turn: complement components but the largest become the gyrus.
+int fillHoles(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea, std::vector<int>& labels,
+              int& relabelled) {
+  int filled = 0;
+  const int maxLabel = *std::max_element(labels.begin(), labels.end());
+  std::vector<char> present(maxLabel + 1, 0);
+  for (int l : labels)
+    if (l > 0) present[l] = 1;
+  for (int g = 1; g <= maxLabel; ++g) {
+    if (!present[g]) continue;
+    const Components c = components(
+        adjacency, vertexArea, labels, [&](int v) { return labels[v] != g; }, [](int, int) { return true; });
+    if (c.label.size() <= 1) continue;
+    const int keep = static_cast<int>(std::max_element(c.area.begin(), c.area.end()) - c.area.begin());
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (c.of[v] >= 0 && c.of[v] != keep) {
+        labels[v] = g;
+        ++relabelled;
+      }
+    filled += static_cast<int>(c.label.size()) - 1;
+  }
+  return filled;
+}
+
+}  // namespace
+
+bool gyriAreDisks(const MeshAdjacency& adjacency, const std::vector<int>& labels) {
+  if (labels.empty()) return true;
+  std::vector<double> unit(labels.size(), 1.0);
+  const Components c = labelComponents(adjacency, unit, labels);
+  std::map<int, int> count;
+  for (int l : c.label)
+    if (l > 0 && ++count[l] > 1) return false;
+  for (const auto& [g, k] : count) {
+    const Components rest = components(
+        adjacency, unit, labels, [&](int v) { return labels[v] != g; }, [](int, int) { return true; });
+    if (rest.label.size() > 1) return false;
+  }
+  return true;
+}
+
+DiskCleaning makeGyriDisks(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
+                           std::vector<int>& labels, double minExcludedAreaMm2) {
+  DiskCleaning report;
+  if (labels.empty()) {
+    report.disks = true;
+    return report;
+  }
+  const int maxLabel = *std::max_element(labels.begin(), labels.end());
+  std::vector<char> before(std::max(maxLabel, 0) + 1, 0);
+  for (int l : labels)
+    if (l > 0) before[l] = 1;
+  const std::vector<int> original = labels;
+  for (report.rounds = 1; report.rounds <= 20; ++report.rounds) {
+    const int merged = mergeFragments(adjacency, vertexArea, labels, minExcludedAreaMm2, report.verticesRelabelled);
+    const int filled = fillHoles(adjacency, vertexArea, labels, report.verticesRelabelled);
+    report.fragmentsMerged += merged;
+    report.holesFilled += filled;
+    if (merged == 0 && filled == 0) break;
+  }
+  // Labels that vanished, each with the label that now holds most of its vertices.
+  std::vector<char> after(before.size(), 0);
+  for (int l : labels)
+    if (l > 0) after[l] = 1;
+  for (size_t l = 1; l < before.size(); ++l) {
+    if (!before[l] || after[l]) continue;
+    std::map<int, int> into;
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (original[v] == static_cast<int>(l)) ++into[labels[v]];
+    int best = 0, bestCount = -1;
+    for (const auto& [label, count] : into)
+      if (count > bestCount) best = label, bestCount = count;
+    report.swallowed.push_back({static_cast<int>(l), best});
+  }
+  report.disks = gyriAreDisks(adjacency, labels);
+  return report;
+}
+
+}  // namespace bf
