@@ -2,7 +2,11 @@
 #include "anatomy/gyral_disk_cleaning.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
+#include <unordered_map>
+
+#include "core/union_find.h"
 
 namespace bf {
 namespace {
@@ -90,16 +94,53 @@ int mergeFragments(const MeshAdjacency& adjacency, const std::vector<double>& ve
   return merged;
 }
 
+// The number of closed curves separating the region of label g from the rest: each triangle with vertices in
+// and out of g has exactly two edges crossing, and links them; the curves are the components of those links.
+// On a genus-0 surface a connected region has as many complement components as curves.  O(its perimeter).
+int separatingCurves(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& labels, int g,
+                     const std::vector<int>& members) {
+  std::unordered_map<std::uint64_t, int> node;
+  auto nodeOf = [&](int a, int b) {
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+    return node.emplace(key, static_cast<int>(node.size())).first->second;
+  };
+  std::vector<std::pair<int, int>> links;
+  for (int v : members) {
+    if (labels[v] != g) continue;
+    for (int i = adjacency.triangleOffsets[v]; i < adjacency.triangleOffsets[v + 1]; ++i) {
+      const auto& t = mesh.triangles[adjacency.vertexTriangles[i]];
+      bool mixed = false, first = true;
+      for (int c = 0; c < 3; ++c) {
+        if (labels[t[c]] != g) mixed = true;
+        else if (t[c] < v) first = false;
+      }
+      if (!mixed || !first) continue;  // each mixed triangle once, at its lowest vertex in g
+      int ends[2], k = 0;
+      for (int c = 0; c < 3 && k < 2; ++c) {
+        const int a = t[c], b = t[(c + 1) % 3];
+        if ((labels[a] == g) != (labels[b] == g)) ends[k++] = nodeOf(a, b);
+      }
+      if (k == 2) links.push_back({ends[0], ends[1]});
+    }
+  }
+  UnionFind curves(static_cast<int>(node.size()));
+  int count = static_cast<int>(node.size());
+  for (const auto& [a, b] : links)
+    if (curves.unite(a, b)) --count;
+  return count;
+}
+
 // Fill the holes of each gyrus in turn: complement components but the largest become the gyrus.
-int fillHoles(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea, std::vector<int>& labels,
-              int& relabelled) {
+int fillHoles(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
+              std::vector<int>& labels, int& relabelled) {
   int filled = 0;
   const int maxLabel = *std::max_element(labels.begin(), labels.end());
-  std::vector<char> present(maxLabel + 1, 0);
-  for (int l : labels)
-    if (l > 0) present[l] = 1;
+  std::vector<std::vector<int>> members(std::max(maxLabel, 0) + 1);
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) members[labels[v]].push_back(static_cast<int>(v));
   for (int g = 1; g <= maxLabel; ++g) {
-    if (!present[g]) continue;
+    if (members[g].empty() || separatingCurves(mesh, adjacency, labels, g, members[g]) <= 1) continue;
     const Components c = components(
         adjacency, vertexArea, labels, [&](int v) { return labels[v] != g; }, [](int, int) { return true; });
     if (c.label.size() <= 1) continue;
@@ -116,22 +157,22 @@ int fillHoles(const MeshAdjacency& adjacency, const std::vector<double>& vertexA
 
 }  // namespace
 
-bool gyriAreDisks(const MeshAdjacency& adjacency, const std::vector<int>& labels) {
+bool gyriAreDisks(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& labels) {
   if (labels.empty()) return true;
   std::vector<double> unit(labels.size(), 1.0);
   const Components c = labelComponents(adjacency, unit, labels);
   std::map<int, int> count;
   for (int l : c.label)
     if (l > 0 && ++count[l] > 1) return false;
-  for (const auto& [g, k] : count) {
-    const Components rest = components(
-        adjacency, unit, labels, [&](int v) { return labels[v] != g; }, [](int, int) { return true; });
-    if (rest.label.size() > 1) return false;
-  }
+  std::vector<std::vector<int>> members(count.empty() ? 1 : count.rbegin()->first + 1);
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (labels[v] > 0) members[labels[v]].push_back(static_cast<int>(v));
+  for (const auto& [g, k] : count)
+    if (separatingCurves(mesh, adjacency, labels, g, members[g]) > 1) return false;
   return true;
 }
 
-DiskCleaning makeGyriDisks(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
+DiskCleaning makeGyriDisks(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
                            std::vector<int>& labels, double minExcludedAreaMm2) {
   DiskCleaning report;
   if (labels.empty()) {
@@ -145,7 +186,7 @@ DiskCleaning makeGyriDisks(const MeshAdjacency& adjacency, const std::vector<dou
   const std::vector<int> original = labels;
   for (report.rounds = 1; report.rounds <= 20; ++report.rounds) {
     const int merged = mergeFragments(adjacency, vertexArea, labels, minExcludedAreaMm2, report.verticesRelabelled);
-    const int filled = fillHoles(adjacency, vertexArea, labels, report.verticesRelabelled);
+    const int filled = fillHoles(mesh, adjacency, vertexArea, labels, report.verticesRelabelled);
     report.fragmentsMerged += merged;
     report.holesFilled += filled;
     if (merged == 0 && filled == 0) break;
@@ -164,7 +205,7 @@ DiskCleaning makeGyriDisks(const MeshAdjacency& adjacency, const std::vector<dou
       if (count > bestCount) best = label, bestCount = count;
     report.swallowed.push_back({static_cast<int>(l), best});
   }
-  report.disks = gyriAreDisks(adjacency, labels);
+  report.disks = gyriAreDisks(mesh, adjacency, labels);
   return report;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "surfaces/mesh_adjacency.h"
+#include "surfaces/triangle_mesh.h"
 
 namespace bf {
 
@@ -28,10 +29,11 @@ struct DiskCleaning {
 
 // labels: per vertex, 0 = excluded, > 0 a gyrus.  vertexArea: per vertex (mm², a third of each incident
 // triangle).  Components of label 0 smaller than minExcludedAreaMm2 are merged like fragments.
-DiskCleaning makeGyriDisks(const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
+DiskCleaning makeGyriDisks(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<double>& vertexArea,
                            std::vector<int>& labels, double minExcludedAreaMm2);
 
-// Whether every positive label is one connected region with a connected complement (the check alone).
-bool gyriAreDisks(const MeshAdjacency& adjacency, const std::vector<int>& labels);
+// Whether every positive label is one connected region separated from the rest by a single closed curve (on a
+// genus-0 surface: a disk), the check alone.
+bool gyriAreDisks(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& labels);
 
 }  // namespace bf

@@ -101,7 +101,7 @@ GyralLabelling labelGyri(const TriangleMesh& mesh, const MeshAdjacency& adjacenc
 
   // 2. Watershed by depth; 3. disks.
   out.labels = seededWatershed(adjacency, depth, seeds);
-  DiskCleaning first = makeGyriDisks(adjacency, vertexArea, out.labels, options.minExcludedAreaMm2);
+  DiskCleaning first = makeGyriDisks(mesh, adjacency, vertexArea, out.labels, options.minExcludedAreaMm2);
 
   // 4. Borders not on a fundus take the atlas's border back.
   measureBorders(mesh, adjacency, positions, depth, options, out);
@@ -142,7 +142,7 @@ GyralLabelling labelGyri(const TriangleMesh& mesh, const MeshAdjacency& adjacenc
       }
       for (const auto& [v, l] : changes) out.labels[v] = l;
     }
-    out.cleaning = makeGyriDisks(adjacency, vertexArea, out.labels, options.minExcludedAreaMm2);
+    out.cleaning = makeGyriDisks(mesh, adjacency, vertexArea, out.labels, options.minExcludedAreaMm2);
     measureBorders(mesh, adjacency, positions, depth, options, out);
   } else {
     out.cleaning = first;

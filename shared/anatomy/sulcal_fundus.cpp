@@ -6,39 +6,46 @@
 #include <functional>
 #include <limits>
 #include <queue>
-#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 
 namespace bf {
 namespace {
 
-// Vertices within `radius` of `source` along mesh edges, with their distances (edge-path; an over-estimate of
-// the geodesic by a few per cent, which only widens the search slightly).
-void ballAround(const MeshAdjacency& adjacency, const std::vector<Eigen::Vector3d>& positions, int source,
-                double radius, std::vector<std::pair<int, double>>& out) {
-  out.clear();
-  std::unordered_map<int, double> best;
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  queue.push({0.0, source});
-  best[source] = 0;
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (d > best[v]) continue;
-    out.push_back({v, d});
-    for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u) {
-      const double nd = d + (positions[*u] - positions[v]).norm();
-      if (nd > radius) continue;
-      auto it = best.find(*u);
-      if (it == best.end() || nd < it->second) {
-        best[*u] = nd;
+// Vertices within `radius` of a source along mesh edges, with their distances (edge-path: an over-estimate of
+// the geodesic by a few per cent, which only narrows the search slightly).  Reuses its arrays across calls.
+class BallSearch {
+ public:
+  explicit BallSearch(size_t n) : best_(n, std::numeric_limits<double>::infinity()) {}
+  void collect(const MeshAdjacency& adjacency, const std::vector<Eigen::Vector3d>& positions, int source, double radius,
+               std::vector<std::pair<int, double>>& out) {
+    out.clear();
+    for (int v : touched_) best_[v] = std::numeric_limits<double>::infinity();
+    touched_.clear();
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    queue.push({0.0, source});
+    best_[source] = 0;
+    touched_.push_back(source);
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > best_[v]) continue;
+      out.push_back({v, d});
+      for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u) {
+        const double nd = d + (positions[*u] - positions[v]).norm();
+        if (nd > radius || nd >= best_[*u]) continue;
+        if (best_[*u] == std::numeric_limits<double>::infinity()) touched_.push_back(*u);
+        best_[*u] = nd;
         queue.push({nd, *u});
       }
     }
   }
-}
+
+ private:
+  std::vector<double> best_;
+  std::vector<int> touched_;
+};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -53,13 +60,14 @@ FundusVerdict fundusVerdict(const MeshAdjacency& adjacency, const std::vector<Ei
                             const LabelBorder& border, const FundusOptions& options) {
   FundusVerdict verdict;
   std::vector<std::pair<int, double>> ball;
+  BallSearch search(positions.size());
   std::vector<double> rises;
   int valleys = 0, samples = 0;
   const double reach = std::max(options.radiusMm, options.deepestRadiusMm);
   const size_t stride = std::max<size_t>(1, border.vertices.size() / std::max(1, options.maxSamples));
   for (size_t i = 0; i < border.vertices.size(); i += stride) {
     const int v = border.vertices[i];
-    ballAround(adjacency, positions, v, reach, ball);
+    search.collect(adjacency, positions, v, reach, ball);
     double shallowA = std::numeric_limits<double>::infinity(), shallowB = shallowA;
     int deepest = v;
     std::vector<Eigen::Vector3d> alongBorder;

@@ -14,11 +14,11 @@
 namespace bf {
 
 struct FundusOptions {
-  double radiusMm = 6;    // how far into each gyrus the shallower ground is looked for (geodesic)
-  double minRiseMm = 1.0;  // the depth must fall by at least this into both gyri
-  double minFraction = 0.5;  // of the border's vertices, for the border to be on a fundus
+  double radiusMm = 10;   // how far into each gyrus the shallower ground is looked for (geodesic)
+  double minRiseMm = 2.5;    // the depth must fall by at least this into both gyri
+  double minFraction = 0.6;  // of the border's vertices, for the border to be on a fundus
   double deepestRadiusMm = 3;  // neighbourhood searched for the deepest point across the fold
-  int maxSamples = 400;        // border vertices tested, evenly spaced (a border has up to 10^4)
+  int maxSamples = 100;        // border vertices tested, evenly spaced (a border has up to 10^4)
 };
 
 struct FundusVerdict {

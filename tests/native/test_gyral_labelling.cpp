@@ -142,10 +142,10 @@ TEST(GyralLabelling, FragmentsAndHolesBecomeDisks) {
   for (size_t v = 0; v < labels.size(); ++v)
     if ((mesh.vertices[v] - hole).norm() < 4) labels[v] = 3, ++island;
   ASSERT_GT(island, 10);
-  EXPECT_FALSE(gyriAreDisks(adjacency, labels));  // label 3 is a disk, but the region around it has a hole
-  const DiskCleaning c = makeGyriDisks(adjacency, area, labels, 50);
+  EXPECT_FALSE(gyriAreDisks(mesh, adjacency, labels));  // label 3 is a disk, but the region around it has a hole
+  const DiskCleaning c = makeGyriDisks(mesh, adjacency, area, labels, 50);
   EXPECT_TRUE(c.disks);
-  EXPECT_TRUE(gyriAreDisks(adjacency, labels));
+  EXPECT_TRUE(gyriAreDisks(mesh, adjacency, labels));
   EXPECT_GE(c.holesFilled, 1);
   ASSERT_EQ(c.swallowed.size(), 1u);
   EXPECT_EQ(c.swallowed[0].first, 3);
