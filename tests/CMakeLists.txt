@@ -1,4 +1,7 @@
 # Native test layer: GoogleTest through ctest.  Each tests/native/*.cpp mirrors a source file.
+# The folded anatomy phantom (support/anatomy_phantom.h) written to files, for CLI, browser and bench tests.
+add_executable(bf_anatomy_phantom support/make_anatomy_phantom.cpp)
+target_link_libraries(bf_anatomy_phantom PRIVATE bf_native)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB BF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/native/*.cpp)
@@ -7,8 +10,9 @@ target_link_libraries(brainforest_tests PRIVATE bf_native GTest::gtest_main)
 target_compile_definitions(brainforest_tests PRIVATE
   BF_CLI="$<TARGET_FILE:brainforest>"
   BF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BF_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-add_dependencies(brainforest_tests brainforest)
+  BF_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  BF_ANATOMY_PHANTOM="$<TARGET_FILE:bf_anatomy_phantom>")
+add_dependencies(brainforest_tests brainforest bf_anatomy_phantom)
 gtest_discover_tests(brainforest_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Peer test of the spline fits: `brainforest fit-surface` / `fit-curve` against

@@ -1,0 +1,513 @@
+// The folded anatomy phantom: a white/pial surface pair whose fundi and
+// crests are analytic circles, an atlas whose region borders are displaced a
+// known arc from the fundi, and an unlabelled medial wall, for the tests of
+// the anatomy, macro-element and element stages (thesis V-B/C/D, VI-A/B: the
+// sulcal boundaries follow the fundi, the atlas only names the gyri).
+//
+// Geometry (all relative to `centre`, z superior).  The white surface is the
+// surface of revolution about the z axis whose radius at polar angle theta
+// (from +z) is
+//     r(theta) = R + A cos(2 N theta),
+// so it needs no window: the poles are crests (cos = 1 at theta = 0 and pi,
+// and r is even about both poles, hence smooth there), the N fundus circles
+// lie at theta_j = (2 j + 1) pi / (2 N), j = 0..N-1 (r = R - A), and the
+// crest circles at theta = j pi / N, j = 0..N (r = R + A; j = 0 and N are the
+// poles, circles of radius 0).  Gyri: the N + 1 regions between consecutive
+// fundi (two polar caps and N - 1 bands), gyrus g = 1..N+1 holding crest
+// g - 1.  The pial surface is the exact offset of the white by t along the
+// analytic unit normal; the column of a white point is its normal segment
+// [P, P + t n].  In the meridian plane (rho, z) with e_r = (sin, cos),
+// e_theta = (cos, -sin): P = r e_r, P' = r' e_r + r e_theta, and the outward
+// normal is n = (r e_r - r' e_theta) / |P'|, at angle beta = theta -
+// atan2(r', r) from +z.  The arc of the offset at height h is therefore
+// s_h(theta) = s_0(theta) + h beta(theta) (ds_h = (1 + h kappa) ds_0, kappa ds_0 = d beta).
+//
+// Medial wall: azimuths within `wedgeHalfAngleDeg` of 180 deg (facing -x, the
+// medial side of a right hemisphere) are non-neocortex: the atlas leaves them
+// at 0 and gyrusAt() returns 0 there, so every band is a strip from one wedge
+// edge to the other and each cap a sector.
+//
+// Atlas: a LabelVolume on a `voxelSize` grid; a voxel is labelled when its
+// centre lies in the shell from `atlasInside` inside the white to
+// `atlasOutside` outside the pial (measured along the white's normal) and
+// outside the wedge.  Its label is the gyrus of its column's white foot, with
+// every border moved `atlasShift` mm of white meridian arc past its fundus
+// toward -z (inferior).  Label indices are 2 g (AAL's right-hemisphere
+// labels are even), names Phantom_G<g>_R, codes AAL-like: group * 1000 +
+// 10 g + 2 (group 2 frontal for the top third of the gyri, 6 parietal for
+// the middle, 8 temporal for the bottom).
+//
+// Mesh: a geodesic icosphere (class I, frequency chosen for `targetEdge`)
+// mapped through the profile, with the polar angle reparametrised so that
+// meridian arc of the mid-surface (h = t / 2) is uniform; white and pial share
+// the connectivity.  Triangles counter-clockwise seen from outside.
+//
+// Header-only, core types only (no CGAL, no native IO).
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "surfaces/triangle_mesh.h"
+#include "volume/label_table.h"
+#include "volume/volume.h"
+
+namespace bf::test {
+
+struct PhantomOptions {
+  double radius = 40;       // R, mm: mean radius of the white profile
+  double amplitude = 3;     // A, mm: crests at R + A, fundi at R - A
+  int fundi = 5;            // N >= 1: fundus circles; N + 1 gyri (2 polar caps, N - 1 bands)
+  double thickness = 2.5;   // t, mm: pial = white + t n
+  double wedgeHalfAngleDeg = 30;   // medial wall: |azimuth - 180 deg| <= this
+  double targetEdge = 0.65;        // mm, mean edge length of the meshes (approximately)
+  double atlasShift = 2;           // mm of white meridian arc from each fundus to its atlas border, toward -z
+  double atlasInside = 1, atlasOutside = 1;  // mm: the atlas shell around [white, pial]
+  double voxelSize = 1;                      // mm, atlas grid
+  Eigen::Vector3d centre{50, 0, 0};          // world mm; x > 0 puts the phantom in a right hemisphere
+};
+
+enum class PhantomSurface { White, Pial };
+
+// A circle about the vertical axis through the centre: radius rho, world
+// height z, at white parameter theta (its white foot's polar angle).
+struct PhantomCircle {
+  double theta = 0, rho = 0, z = 0;
+};
+
+// Where a point lies relative to the white surface: the white foot's polar
+// angle and azimuth, and the height along the foot's normal (0 on the white,
+// t on the pial).  `found` is false outside the tubular neighbourhood searched.
+struct PhantomFoot {
+  bool found = false;
+  double theta = 0, phi = 0, height = 0;
+};
+
+struct PhantomGyrus {
+  int id = 0;          // 1..N+1, north to south
+  int atlasIndex = 0;  // 2 id
+  int atlasCode = 0;   // group * 1000 + 10 id + 2
+  int group = 0;       // AAL lobe group: 2 frontal, 6 parietal, 8 temporal
+  std::string name;    // Phantom_G<id>_R
+};
+
+struct AnatomyPhantom {
+  PhantomOptions options;
+  Status status;  // failure: the options cannot make a simple phantom (meshes and atlas then empty)
+  TriangleMesh white, pial;
+  LabelVolume atlas;
+  std::string tableText;  // "index name code" per line (aal.nii.txt layout)
+  LabelTable table;
+  std::vector<PhantomGyrus> gyri;  // by id - 1
+  // Per surface (index 0 white, 1 pial): fundus circles j = 0..N-1 and crest
+  // circles j = 0..N (the first and last of radius 0: the poles).
+  std::array<std::vector<PhantomCircle>, 2> fundi, crests;
+  // Per surface: the atlas border circles, one per fundus: the white point
+  // `atlasShift` arc inferior to white fundus j, and that point's column end.
+  std::array<std::vector<PhantomCircle>, 2> atlasBorders;
+  double minConcaveRadius = 0;  // mm, smallest concave principal radius of the white (t must stay below it)
+  // Per surface: mm, every fundus below the convex hull (the same for all of them).
+  std::array<double, 2> foldDepth{0, 0};
+
+  // --- the profile (meridian plane, relative to the centre) ---
+  double R() const { return options.radius; }
+  double A() const { return options.amplitude; }
+  int N() const { return options.fundi; }
+  double t() const { return options.thickness; }
+  double r(double th) const { return R() + A() * std::cos(2 * N() * th); }
+  double dr(double th) const { return -2.0 * N() * A() * std::sin(2 * N() * th); }
+  // White point and unit normal in (rho, z).
+  Eigen::Vector2d profile(double th) const { return r(th) * Eigen::Vector2d(std::sin(th), std::cos(th)); }
+  Eigen::Vector2d normal2(double th) const {
+    const double rr = r(th), d = dr(th);
+    const Eigen::Vector2d er(std::sin(th), std::cos(th)), et(std::cos(th), -std::sin(th));
+    return (rr * er - d * et) / std::hypot(rr, d);
+  }
+  Eigen::Vector2d offsetProfile(double th, double h) const { return profile(th) + h * normal2(th); }
+  double normalAngle(double th) const { return th - std::atan2(dr(th), r(th)); }  // beta
+  // World point at (theta, phi, height h along the white normal).
+  Eigen::Vector3d pointAt(double th, double phi, double h) const {
+    const Eigen::Vector2d m = offsetProfile(th, h);
+    return options.centre + Eigen::Vector3d(m.x() * std::cos(phi), m.x() * std::sin(phi), m.y());
+  }
+
+  // White meridian arc from the north pole to theta (mm), and of the offset at height h.
+  double arc(double th, double h = 0) const {
+    th = std::clamp(th, 0.0, M_PI);
+    const int n = static_cast<int>(arcTable_.size()) - 1;
+    const double step = M_PI / n;
+    const int i = std::min(n - 1, static_cast<int>(th / step));
+    return arcTable_[i] + integrateSpeed(i * step, th) + h * normalAngle(th);
+  }
+  // Inverse of arc(., h) (it is increasing while 1 + h kappa > 0).
+  double thetaOfArc(double s, double h = 0) const {
+    double lo = 0, hi = M_PI;
+    const double total = arc(M_PI, h);
+    s = std::clamp(s, 0.0, total);
+    double th = s / total * M_PI;
+    for (int it = 0; it < 100; ++it) {
+      const double f = arc(th, h) - s;
+      if (f > 0) hi = th; else lo = th;
+      if (std::abs(f) < 1e-12) break;
+      const double speed = speedAt(th, h);
+      double next = th - f / speed;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      th = next;
+      if (hi - lo < 1e-15) break;
+    }
+    return th;
+  }
+
+  // --- truth queries ---
+  bool inMedialWall(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = p - options.centre;
+    if (std::hypot(q.x(), q.y()) == 0) return false;
+    const double phi = std::atan2(q.y(), q.x());  // (-pi, pi]
+    return std::abs(std::abs(phi) - M_PI) <= options.wedgeHalfAngleDeg * M_PI / 180.0 + 1e-12;
+  }
+  // The white foot of p, searched for heights in [hMin, hMax] (default: the atlas shell).
+  PhantomFoot footOf(const Eigen::Vector3d& p) const {
+    return footOf(p, -options.atlasInside, t() + options.atlasOutside);
+  }
+  PhantomFoot footOf(const Eigen::Vector3d& p, double hMin, double hMax) const {
+    const Eigen::Vector3d q = p - options.centre;
+    const Eigen::Vector2d m(std::hypot(q.x(), q.y()), q.z());
+    PhantomFoot best;
+    best.phi = std::atan2(q.y(), q.x());
+    // (m - P) . P' vanishes at every foot; the feet with |h| below the focal
+    // distances lie within a few hundredths of a radian of m's polar angle.
+    auto g = [&](double th) {
+      const double rr = r(th), d = dr(th);
+      const Eigen::Vector2d er(std::sin(th), std::cos(th)), et(std::cos(th), -std::sin(th));
+      return (m - rr * er).dot(d * er + rr * et);
+    };
+    const double thq = std::atan2(m.x(), m.y());
+    const double window = std::min(M_PI, 1.5 * std::max(std::abs(hMin), std::abs(hMax)) / std::max(1.0, m.norm()) + 0.02);
+    const int steps = std::max(8, static_cast<int>(std::ceil(2 * window / 0.01)));
+    const double a0 = std::max(0.0, thq - window), a1 = std::min(M_PI, thq + window);
+    double bestAbs = 1e300;
+    auto consider = [&](double th) {
+      const double h = (m - profile(th)).dot(normal2(th));
+      if (h < hMin - 1e-9 || h > hMax + 1e-9 || std::abs(h) >= bestAbs) return;
+      bestAbs = std::abs(h);
+      best.found = true;
+      best.theta = th;
+      best.height = h;
+    };
+    double x0 = a0, g0 = g(a0);
+    if (g0 == 0) consider(a0);
+    for (int k = 1; k <= steps; ++k) {
+      const double x1 = a0 + (a1 - a0) * k / steps, g1 = g(x1);
+      if (g1 == 0) consider(x1);
+      else if ((g0 < 0) != (g1 < 0) && g0 != 0) {
+        double lo = x0, hi = x1, glo = g0;
+        for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {
+          const double mid = 0.5 * (lo + hi), gm = g(mid);
+          if ((gm < 0) == (glo < 0)) { lo = mid; glo = gm; } else hi = mid;
+        }
+        consider(0.5 * (lo + hi));
+      }
+      x0 = x1;
+      g0 = g1;
+    }
+    return best;
+  }
+  // Gyrus id 1..N+1 of white parameter theta (borders at the fundi).
+  int gyrusOfTheta(double th) const {
+    int g = 1;
+    for (int j = 0; j < N(); ++j)
+      if (th > fundusTheta(j)) ++g;
+    return g;
+  }
+  // The analytic gyrus of a point of either surface (or of the shell): 0 in
+  // the medial wall, -1 when p has no foot in the shell, else 1..N+1.
+  int gyrusAt(const Eigen::Vector3d& p) const {
+    if (inMedialWall(p)) return 0;
+    const PhantomFoot f = footOf(p);
+    return f.found ? gyrusOfTheta(f.theta) : -1;
+  }
+  // Which slope of its gyrus p lies on: -1 superior to the crest (smaller
+  // theta), +1 inferior, 0 exactly on it (the north cap is all +1, the south
+  // cap all -1); 0 also for points without a foot.
+  int slopeAt(const Eigen::Vector3d& p) const {
+    const PhantomFoot f = footOf(p);
+    if (!f.found) return 0;
+    const double c = crestTheta(gyrusOfTheta(f.theta) - 1);
+    return f.theta > c ? 1 : f.theta < c ? -1 : 0;
+  }
+  // Distance (mm) from p to the nearest fundus circle of a surface (full
+  // circles: the folds continue through the medial wall).
+  double distanceToFundus(const Eigen::Vector3d& p, PhantomSurface s) const {
+    double d = 1e300;
+    for (const PhantomCircle& c : fundi[index(s)]) d = std::min(d, distanceToCircle(p, c));
+    return d;
+  }
+  // Index j of the nearest fundus circle.
+  int nearestFundus(const Eigen::Vector3d& p, PhantomSurface s) const {
+    int best = 0;
+    for (int j = 1; j < N(); ++j)
+      if (distanceToCircle(p, fundi[index(s)][j]) < distanceToCircle(p, fundi[index(s)][best])) best = j;
+    return best;
+  }
+  // Distance from p to the crest circle of gyrus `gyrus` (1..N+1; the caps'
+  // crests are the poles).
+  double distanceToCrest(const Eigen::Vector3d& p, int gyrus, PhantomSurface s) const {
+    return distanceToCircle(p, crests[index(s)][gyrus - 1]);
+  }
+  double distanceToCircle(const Eigen::Vector3d& p, const PhantomCircle& c) const {
+    const Eigen::Vector3d q = p - options.centre;
+    return std::hypot(std::hypot(q.x(), q.y()) - c.rho, p.z() - c.z);
+  }
+  // The analytic column end (on the pial surface) of a point of the white
+  // surface; for white vertex v it is pial.vertices[v].
+  Eigen::Vector3d columnEnd(const Eigen::Vector3d& whitePoint) const {
+    const PhantomFoot f = footOf(whitePoint, -1, 1);
+    return pointAt(f.theta, f.phi, t());
+  }
+  // The atlas label index of a point (what the atlas holds at a voxel centre).
+  int atlasLabelAt(const Eigen::Vector3d& p) const {
+    if (inMedialWall(p)) return 0;
+    const PhantomFoot f = footOf(p);
+    if (!f.found) return 0;
+    const double s = arc(f.theta);
+    int g = 1;
+    for (int j = 0; j < N(); ++j)
+      if (s > arc(fundusTheta(j)) + options.atlasShift) ++g;
+    return 2 * g;
+  }
+  double fundusTheta(int j) const { return (2 * j + 1) * M_PI / (2 * N()); }
+  double crestTheta(int j) const { return j * M_PI / N(); }
+  static int index(PhantomSurface s) { return s == PhantomSurface::White ? 0 : 1; }
+
+  // Filled by makeAnatomyPhantom: white arc at theta = i pi / M.
+  std::vector<double> arcTable_;
+  double speedAt(double th, double h) const {  // d arc(th, h) / d theta
+    const double rr = r(th), d = dr(th), dd = -4.0 * N() * N() * A() * std::cos(2 * N() * th);
+    const double q = rr * rr + d * d;
+    return std::sqrt(q) + h * (rr * rr + 2 * d * d - rr * dd) / q;
+  }
+  double integrateSpeed(double a, double b) const {  // Gauss-Legendre, 5 points
+    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0, 0.5384693101056831, 0.9061798459386640};
+    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                0.2369268850561891};
+    const double c = 0.5 * (a + b), half = 0.5 * (b - a);
+    double sum = 0;
+    for (int k = 0; k < 5; ++k) sum += w[k] * speedAt(c + half * x[k], 0);
+    return sum * half;
+  }
+};
+
+namespace phantom_detail {
+
+// Class I geodesic sphere of frequency n: every icosahedron face split into
+// n^2 triangles, points projected to the unit sphere (Kenner, Geodesic Math
+// and How to Use It, 1976: method 1); vertices on shared
+// edges are keyed by their barycentric weights so they are made once.
+inline TriangleMesh geodesicSphere(int n) {
+  const double p = (1 + std::sqrt(5.0)) / 2;
+  const std::vector<Eigen::Vector3d> ico = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
+                                            {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                            {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                            {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  // A generic turn, so that no vertex lies on the phantom's fundus or crest
+  // circles by the icosahedron's symmetry (their gyrus would be a tie).
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  TriangleMesh m;
+  std::map<std::array<int, 4>, int> shared;  // (u, wu, v, wv) with u < v, or (u, n, -1, 0) for a corner
+  for (const auto& f : faces) {
+    const int c[3] = {f[0], f[1], f[2]};
+    std::vector<int> id((n + 1) * (n + 2) / 2);
+    auto at = [&](int i, int j) -> int& { return id[j * (n + 1) - j * (j - 1) / 2 + i]; };
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i + j <= n; ++i) {
+        const int w[3] = {n - i - j, i, j};
+        std::vector<std::pair<int, int>> nz;
+        for (int k = 0; k < 3; ++k)
+          if (w[k]) nz.push_back({c[k], w[k]});
+        std::sort(nz.begin(), nz.end());
+        const int v = static_cast<int>(m.vertices.size());
+        if (nz.size() < 3) {
+          const std::array<int, 4> key = nz.size() == 1
+                                             ? std::array<int, 4>{nz[0].first, n, -1, 0}
+                                             : std::array<int, 4>{nz[0].first, nz[0].second, nz[1].first, nz[1].second};
+          const auto [it, made] = shared.emplace(key, v);
+          if (!made) {
+            at(i, j) = it->second;
+            continue;
+          }
+        }
+        Eigen::Vector3d x = Eigen::Vector3d::Zero();
+        for (int k = 0; k < 3; ++k) x += w[k] * ico[c[k]];
+        m.vertices.push_back(turn * x.normalized());
+        at(i, j) = v;
+      }
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i + j < n; ++i) {
+        m.triangles.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+        if (i + j + 1 < n) m.triangles.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  return m;
+}
+
+}  // namespace phantom_detail
+
+// Why the options cannot make a simple phantom, or ok.
+inline Status validatePhantomOptions(const PhantomOptions& o) {
+  if (!(o.radius > 0) || !(o.amplitude >= 0) || o.amplitude >= 0.5 * o.radius)
+    return Status::fail("phantom: need radius > 0 and 0 <= amplitude < radius / 2");
+  if (o.fundi < 1 || o.fundi > 40) return Status::fail("phantom: fundi must be in 1..40");
+  if (!(o.thickness > 0) || !(o.targetEdge > 0) || !(o.voxelSize > 0) || !(o.atlasInside >= 0) ||
+      !(o.atlasOutside >= 0) || !(o.atlasShift >= 0))
+    return Status::fail("phantom: thickness, targetEdge, voxelSize must be > 0 and the atlas margins >= 0");
+  if (!(o.wedgeHalfAngleDeg >= 0 && o.wedgeHalfAngleDeg < 90))
+    return Status::fail("phantom: wedgeHalfAngleDeg must be in [0, 90)");
+  return Status::ok();
+}
+
+inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
+  AnatomyPhantom ph;
+  ph.options = options;
+  if (Status s = validatePhantomOptions(options); !s) {
+    ph.status = s;
+    return ph;
+  }
+  const int N = options.fundi, G = N + 1;
+  const double t = options.thickness;
+
+  // Principal curvatures of the white (meridian: d beta / ds; parallel:
+  // n_rho / rho, by Meusnier), sampled finely: the offsets to the shell's
+  // heights are simple only while 1 + h kappa > 0 everywhere.
+  double kMin = 0, kMax = 0;
+  for (int i = 1; i < 20000; ++i) {
+    const double th = M_PI * i / 20000;
+    const double rr = ph.r(th), d = ph.dr(th);
+    const double km = ph.speedAt(th, 1) - ph.speedAt(th, 0);  // (d beta / d theta)
+    const double kMer = km / std::hypot(rr, d);
+    const double kPar = ph.normal2(th).x() / ph.profile(th).x();
+    kMin = std::min({kMin, kMer, kPar});
+    kMax = std::max({kMax, kMer, kPar});
+  }
+  ph.minConcaveRadius = kMin < 0 ? -1 / kMin : 1e300;
+  const double hOut = t + options.atlasOutside, hIn = options.atlasInside;
+  if (hOut * -kMin >= 0.9 || hIn * kMax >= 0.9) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg,
+                  "phantom: thickness + atlasOutside = %.3g mm must stay below 0.9 of the smallest concave radius "
+                  "%.3g mm (and atlasInside below 0.9 of the smallest convex one)",
+                  hOut, ph.minConcaveRadius);
+    ph.status = Status::fail(msg);
+    return ph;
+  }
+
+  const int M = 4096;
+  ph.arcTable_.assign(M + 1, 0.0);
+  for (int i = 0; i < M; ++i) ph.arcTable_[i + 1] = ph.arcTable_[i] + ph.integrateSpeed(M_PI * i / M, M_PI * (i + 1) / M);
+
+  // Circles.
+  auto circle = [&](double th, double h) {
+    const Eigen::Vector2d m = ph.offsetProfile(th, h);
+    return PhantomCircle{th, std::abs(m.x()) < 1e-12 ? 0.0 : m.x(), options.centre.z() + m.y()};
+  };
+  for (int s = 0; s < 2; ++s) {
+    const double h = s == 0 ? 0 : t;
+    for (int j = 0; j < N; ++j) ph.fundi[s].push_back(circle(ph.fundusTheta(j), h));
+    for (int j = 0; j <= N; ++j) ph.crests[s].push_back(circle(ph.crestTheta(j), h));
+    for (int j = 0; j < N; ++j)
+      ph.atlasBorders[s].push_back(circle(ph.thetaOfArc(ph.arc(ph.fundusTheta(j)) + options.atlasShift), h));
+  }
+  // Fold depth: the fundus below the convex hull.  Through the fundus the
+  // meridian section is mirror-symmetric, so the nearest hull point is along
+  // the fundus's radial direction u; the hull's support value there is the
+  // largest P . u over the section (the bitangent touches the crests' flanks).
+  for (int s = 0; s < 2; ++s) {
+    const double h = s == 0 ? 0 : t, th0 = ph.fundusTheta(0);
+    const Eigen::Vector2d u(std::sin(th0), std::cos(th0));
+    auto support = [&](double th) { return ph.offsetProfile(th, h).dot(u); };
+    const int samples = 20000;
+    int best = 0;
+    for (int i = 1; i <= samples; ++i)
+      if (support(M_PI * i / samples) > support(M_PI * best / samples)) best = i;
+    double a = M_PI * std::max(0, best - 1) / samples, b = M_PI * std::min(samples, best + 1) / samples;
+    for (int it = 0; it < 100; ++it) {  // golden section on the unimodal bracket
+      const double c = b - 0.618033988749895 * (b - a), d = a + 0.618033988749895 * (b - a);
+      if (support(c) > support(d)) b = d; else a = c;
+    }
+    ph.foldDepth[s] = support(0.5 * (a + b)) - support(th0);
+  }
+
+  // Gyri and the table.
+  for (int g = 1; g <= G; ++g) {
+    PhantomGyrus gy;
+    gy.id = g;
+    gy.atlasIndex = 2 * g;
+    const int third = (3 * (g - 1)) / G;  // 0 top, 1 middle, 2 bottom
+    gy.group = third == 0 ? 2 : third == 1 ? 6 : 8;
+    gy.atlasCode = gy.group * 1000 + 10 * g + 2;
+    gy.name = "Phantom_G" + std::to_string(g) + "_R";
+    ph.tableText += std::to_string(gy.atlasIndex) + " " + gy.name + " " + std::to_string(gy.atlasCode) + "\n";
+    ph.table.labels[gy.atlasIndex] = AtlasLabel{gy.atlasIndex, gy.name, gy.atlasCode};
+    ph.gyri.push_back(gy);
+  }
+
+  // Meshes: the mid-surface's meridian arc is spread uniformly over the
+  // sphere's polar angle, which balances the white's stretch at the fundi
+  // against the pial's at the crests.
+  const double hMid = 0.5 * t, total = ph.arc(M_PI, hMid);
+  const double rhoEff = std::sqrt(total / M_PI * options.radius);
+  // (1.24: the measured mean edge of this map at frequency n is ~rhoEff / n / 1.24 at the defaults.)
+  const int freq = std::max(2, static_cast<int>(std::lround(1.24 * rhoEff / options.targetEdge)));
+  TriangleMesh sphere = phantom_detail::geodesicSphere(freq);
+  ph.white.triangles = sphere.triangles;
+  ph.pial.triangles = sphere.triangles;
+  ph.white.vertices.resize(sphere.vertices.size());
+  ph.pial.vertices.resize(sphere.vertices.size());
+  for (size_t v = 0; v < sphere.vertices.size(); ++v) {
+    const Eigen::Vector3d& u = sphere.vertices[v];
+    const double th0 = std::atan2(std::hypot(u.x(), u.y()), u.z()), phi = std::atan2(u.y(), u.x());
+    const double th = ph.thetaOfArc(th0 / M_PI * total, hMid);
+    ph.white.vertices[v] = ph.pointAt(th, phi, 0);
+    ph.pial.vertices[v] = ph.pointAt(th, phi, t);
+  }
+
+  // Atlas.
+  const double v = options.voxelSize, extent = options.radius + options.amplitude + hOut + 2 * v;
+  const Eigen::Vector3d lo = ((options.centre.array() - extent) / v).floor() * v;
+  const int n = static_cast<int>(std::ceil(2 * extent / v)) + 2;
+  Eigen::Matrix4d affine = Eigen::Matrix4d::Identity();
+  affine.block<3, 3>(0, 0) *= v;
+  affine.block<3, 1>(0, 3) = lo;
+  ph.atlas = LabelVolume({n, n, n}, affine, 0);
+  std::vector<double> borderArc(N);
+  for (int j = 0; j < N; ++j) borderArc[j] = ph.arc(ph.fundusTheta(j)) + options.atlasShift;
+  // Rays from the centre cross the shell within these radii (normals tilt
+  // at most atan(max|r'| / min r) from the ray).
+  const double tilt = std::atan(2.0 * N * options.amplitude / (options.radius - options.amplitude));
+  const double below = hIn / std::cos(tilt) + 2 * v, above = hOut / std::cos(tilt) + 2 * v;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d p = ph.atlas.worldOf(i, j, k), q = p - options.centre;
+        const double rq = q.norm();
+        const double rw = ph.r(std::atan2(std::hypot(q.x(), q.y()), q.z()));
+        if (rq < rw - below || rq > rw + above || ph.inMedialWall(p)) continue;
+        const PhantomFoot f = ph.footOf(p, -hIn, hOut);
+        if (!f.found) continue;
+        const double s = ph.arc(f.theta);
+        int g = 1;
+        for (int b = 0; b < N; ++b)
+          if (s > borderArc[b]) ++g;
+        ph.atlas.at(i, j, k) = 2 * g;
+      }
+  return ph;
+}
+
+}  // namespace bf::test
