@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <set>
 
@@ -506,6 +507,22 @@ TEST(AnatomyPhantom, TruthQueriesAgreeWithTheVertices) {
            std::sqrt(rc * rc + rf * rf - 2 * rc * rf * std::cos(M_PI / (2 * N))) + 1e-6;
   }
   EXPECT_EQ(bad, 0);
+  // The per-vertex arrays; the geodesic distance on the white against the
+  // mesh's own meridian: near a fundus it exceeds the straight distance by
+  // the curvature's sag only.
+  const std::vector<int> gyri = ph.vertexGyri(), slopes = ph.vertexSlopes();
+  ASSERT_EQ(gyri.size(), ph.white.vertices.size());
+  int mismatches = 0;
+  double worstSag = 0;
+  for (size_t v = 0; v < gyri.size(); v += 5) {
+    mismatches += gyri[v] != ph.gyrusAt(ph.white.vertices[v]) || slopes[v] != ph.slopeAt(ph.pial.vertices[v]);
+    const double geo = ph.geodesicDistanceToFundus(ph.white.vertices[v], PhantomSurface::White);
+    const double straight = ph.distanceToFundus(ph.white.vertices[v], PhantomSurface::White);
+    if (straight < 2) worstSag = std::max(worstSag, geo - straight);
+    mismatches += geo < straight - 1e-9;
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LT(worstSag, 0.05);
   EXPECT_TRUE(ph.inMedialWall(ph.options.centre + Eigen::Vector3d(-10, 0, 0)));
   EXPECT_FALSE(ph.inMedialWall(ph.options.centre + Eigen::Vector3d(10, 0, 0)));
   EXPECT_FALSE(ph.footOf(ph.options.centre).found);
@@ -557,6 +574,67 @@ TEST(AnatomyPhantom, FilesRoundTrip) {
   }
   EXPECT_EQ(truth->find("medial_wall")->find("half_angle_deg")->asNumber(), ph.options.wedgeHalfAngleDeg);
   EXPECT_EQ(truth->find("gyri")->size(), ph.gyri.size());
+
+  // Peers: nibabel reads the atlas (shape, affine, label counts, and an
+  // index-weighted sum that catches a transposed or flipped grid), VTK the
+  // surfaces (counts, bounds).
+  const std::string script = R"(import json, sys
+import nibabel as nib, numpy as np, vtk
+im = nib.load(sys.argv[1] + '/atlas.nii.gz')
+d = np.asarray(im.dataobj).astype(np.int64)
+i, j, k = np.indices(d.shape)
+v, c = np.unique(d, return_counts=True)
+out = {'shape': list(d.shape), 'affine': im.affine.tolist(), 'labels': v.tolist(), 'counts': c.tolist(),
+       'weighted': int(np.sum(d * (i + 7 * j + 13 * k)))}
+for name in ('white', 'pial'):
+    r = vtk.vtkPLYReader()
+    r.SetFileName(sys.argv[1] + '/' + name + '.ply')
+    r.Update()
+    m = r.GetOutput()
+    out[name] = {'points': m.GetNumberOfPoints(), 'cells': m.GetNumberOfCells(), 'bounds': list(m.GetBounds())}
+json.dump(out, open(sys.argv[1] + '/peer.json', 'w'))
+)";
+  ASSERT_TRUE(io::writeFileAtomic((dir / "peer.py").string(), script));
+  const std::string peer = "/usr/bin/python3 '" + (dir / "peer.py").string() + "' '" + dir.string() + "'";
+  ASSERT_EQ(std::system(peer.c_str()), 0) << peer;
+  const Result<std::string> peerText = io::readTextFile((dir / "peer.json").string());
+  ASSERT_TRUE(peerText);
+  const Result<Json> answer = parseJson(*peerText);
+  ASSERT_TRUE(answer) << answer.message();
+  const Json& shape = *answer->find("shape");
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(shape[a].asNumber(), ph.atlas.dims[a]);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      EXPECT_NEAR((*answer->find("affine"))[r][c].asNumber(), ph.atlas.voxelToWorld(r, c), 1e-5);
+  std::map<int, double> counts;
+  long long weighted = 0;
+  for (int k = 0; k < ph.atlas.dims[2]; ++k)
+    for (int j = 0; j < ph.atlas.dims[1]; ++j)
+      for (int i = 0; i < ph.atlas.dims[0]; ++i) {
+        const int label = ph.atlas.at(i, j, k);
+        counts[label] += 1;
+        weighted += static_cast<long long>(label) * (i + 7 * j + 13 * k);
+      }
+  const Json &labels = *answer->find("labels"), &labelCounts = *answer->find("counts");
+  ASSERT_EQ(labels.size(), counts.size());
+  for (size_t n = 0; n < labels.size(); ++n)
+    EXPECT_EQ(labelCounts[n].asNumber(), counts[static_cast<int>(labels[n].asNumber())]);
+  EXPECT_EQ(answer->find("weighted")->asNumber(), static_cast<double>(weighted));
+  for (const char* name : {"white", "pial"}) {
+    const TriangleMesh& ref = name[0] == 'w' ? ph.white : ph.pial;
+    const Json& m = *answer->find(name);
+    EXPECT_EQ(m.find("points")->asNumber(), static_cast<double>(ref.vertices.size()));
+    EXPECT_EQ(m.find("cells")->asNumber(), static_cast<double>(ref.triangles.size()));
+    Eigen::Vector3d lo = ref.vertices[0], hi = ref.vertices[0];
+    for (const auto& p : ref.vertices) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR((*m.find("bounds"))[2 * a].asNumber(), lo[a], 1e-4);
+      EXPECT_NEAR((*m.find("bounds"))[2 * a + 1].asNumber(), hi[a], 1e-4);
+    }
+  }
 }
 
 }  // namespace

@@ -100,9 +100,13 @@ struct PhantomGyrus {
 
 struct AnatomyPhantom {
   PhantomOptions options;
-  Status status;  // failure: the options cannot make a simple phantom (meshes and atlas then empty)
+  // Failure: the options cannot make a simple phantom; then the meshes and
+  // the atlas are empty and the truth queries must not be called.
+  Status status;
   TriangleMesh white, pial;
   LabelVolume atlas;
+  // Per vertex (#V, both surfaces): the white foot's polar angle and azimuth.
+  std::vector<double> vertexTheta, vertexPhi;
   std::string tableText;  // "index name code" per line (aal.nii.txt layout)
   LabelTable table;
   std::vector<PhantomGyrus> gyri;  // by id - 1
@@ -249,6 +253,18 @@ struct AnatomyPhantom {
     for (const PhantomCircle& c : fundi[index(s)]) d = std::min(d, distanceToCircle(p, c));
     return d;
   }
+  // Geodesic distance (mm) on surface s from p (a point of that surface)
+  // to the nearest fundus circle: the meridian arc between p's parallel and
+  // the fundus's (meridians are geodesics orthogonal to the parallels).
+  // Negative when p has no foot.
+  double geodesicDistanceToFundus(const Eigen::Vector3d& p, PhantomSurface s) const {
+    const PhantomFoot f = footOf(p);
+    if (!f.found) return -1;
+    const double h = s == PhantomSurface::White ? 0 : t(), at = arc(f.theta, h);
+    double d = 1e300;
+    for (int j = 0; j < N(); ++j) d = std::min(d, std::abs(at - arc(fundusTheta(j), h)));
+    return d;
+  }
   // Index j of the nearest fundus circle.
   int nearestFundus(const Eigen::Vector3d& p, PhantomSurface s) const {
     int best = 0;
@@ -264,6 +280,21 @@ struct AnatomyPhantom {
   double distanceToCircle(const Eigen::Vector3d& p, const PhantomCircle& c) const {
     const Eigen::Vector3d q = p - options.centre;
     return std::hypot(std::hypot(q.x(), q.y()) - c.rho, p.z() - c.z);
+  }
+  // Per vertex v (of both surfaces: pial vertex v is the column end of white
+  // vertex v): the analytic gyrus (0 in the medial wall) and slope.
+  std::vector<int> vertexGyri() const {
+    std::vector<int> g(vertexTheta.size());
+    for (size_t v = 0; v < g.size(); ++v) g[v] = inMedialWall(white.vertices[v]) ? 0 : gyrusOfTheta(vertexTheta[v]);
+    return g;
+  }
+  std::vector<int> vertexSlopes() const {
+    std::vector<int> sl(vertexTheta.size());
+    for (size_t v = 0; v < sl.size(); ++v) {
+      const double c = crestTheta(gyrusOfTheta(vertexTheta[v]) - 1);
+      sl[v] = vertexTheta[v] > c ? 1 : vertexTheta[v] < c ? -1 : 0;
+    }
+    return sl;
   }
   // The analytic column end (on the pial surface) of a point of the white
   // surface; for white vertex v it is pial.vertices[v].
@@ -474,6 +505,8 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     const Eigen::Vector3d& u = sphere.vertices[v];
     const double th0 = std::atan2(std::hypot(u.x(), u.y()), u.z()), phi = std::atan2(u.y(), u.x());
     const double th = ph.thetaOfArc(th0 / M_PI * total, hMid);
+    ph.vertexTheta.push_back(th);
+    ph.vertexPhi.push_back(phi);
     ph.white.vertices[v] = ph.pointAt(th, phi, 0);
     ph.pial.vertices[v] = ph.pointAt(th, phi, t);
   }
