@@ -288,28 +288,82 @@ struct Trace {
 };
 
 // A streamline of sign * grad u from vertex v of `from` until it crosses `to`.  Fails when it crosses `from`
-// first, leaves the grid, loses the gradient, or runs longer than maxLengthMm.
+// first, leaves the grid, loses the gradient, or runs longer than maxLengthMm.  Crossings are tested on the
+// chord of every checkEveryMm of path (the path bends little over it, and one test per chord instead of per step
+// is most of the speed); a chord is tested against a surface only when a cell within a chord of that surface's
+// triangles holds its start.
 Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleBvh& fromBvh,
             const MeshAdjacency& fromAdj, const Eigen::Vector3d& normal, const TriangleBvh& toBvh, double sign,
             std::uint8_t fromBit, std::uint8_t toBit, const ColumnOptions& o) {
   Trace out;
   const double h = o.stepMm;
+  const int chunk = std::max(1, static_cast<int>(std::floor(o.checkEveryMm / h + 1e-9)));
   const std::vector<int> skip(fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v],
                               fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v + 1]);
   static const std::vector<int> none;
   Eigen::Vector3d p = from.vertices[v];
+  Eigen::Vector3d chordStart = p;
+  double lengthAtChord = 0, chordPath = 0;
+  bool firstChord = true;
+  std::vector<Eigen::Vector3d> points = {p};  // the path since chordStart
+  points.reserve(chunk + 1);
+  // Tests the chord chordStart -> q: 1 when it reaches `to` (out filled), -1 when it crosses `from` first.
+  auto testChord = [&](const Eigen::Vector3d& q) {
+    const std::uint8_t mask = field.nearMask(chordStart);
+    SegmentHit toHit, fromHit;
+    if (mask & toBit) toHit = toBvh.firstHit(chordStart, q);
+    if (mask & fromBit) fromHit = fromBvh.firstHit(chordStart, q, firstChord ? skip : none);
+    if (fromHit.triangle >= 0 && (toHit.triangle < 0 || fromHit.t < toHit.t)) return -1;
+    if (toHit.triangle >= 0) {
+      out.ok = true;
+      out.why = kTraced;
+      out.end = chordStart + toHit.t * (q - chordStart);
+      out.triangle = toHit.triangle;
+      out.length = lengthAtChord + toHit.t * chordPath;
+      // The end and length of the path itself: its first step that crosses `to` (the chord's hit when, bent,
+      // none does).
+      double along = lengthAtChord;
+      for (size_t i = 0; i + 1 < points.size(); ++i) {
+        const SegmentHit s = toBvh.firstHit(points[i], points[i + 1]);
+        const double len = (points[i + 1] - points[i]).norm();
+        if (s.triangle >= 0) {
+          out.end = points[i] + s.t * (points[i + 1] - points[i]);
+          out.triangle = s.triangle;
+          out.length = along + s.t * len;
+          break;
+        }
+        along += len;
+      }
+      return 1;
+    }
+    firstChord = false;
+    chordStart = q;
+    points.assign(1, q);
+    lengthAtChord += chordPath;
+    chordPath = 0;
+    return 0;
+  };
+  // On giving up, the path since the last chord may still have crossed `to` (the gradient vanishes beyond it).
+  auto giveUp = [&](Why why) {
+    if (chordPath > 0) {
+      const int r = testChord(p);
+      if (r == 1) return;
+      if (r == -1) why = kCrossedStart;
+    }
+    out.why = why;
+  };
   const int maxSteps = static_cast<int>(std::ceil(o.maxLengthMm / h));
   for (int step = 0; step < maxSteps; ++step) {
     Eigen::Vector3d g1, g2;
     if (!field.gradient(p, g1)) {
-      out.why = kLeftGrid;
+      giveUp(kLeftGrid);
       return out;
     }
     double n1 = g1.norm();
     if (!(n1 > 1e-9)) {
       // At the start a cell wholly on one side of the surface has no gradient; the surface normal leads out.
       if (step > 0) {
-        out.why = kNoGradient;
+        giveUp(kNoGradient);
         return out;
       }
       g1 = normal;  // both surfaces face the rising u
@@ -319,26 +373,19 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
     const Eigen::Vector3d mid = p + 0.5 * h * d1;
     Eigen::Vector3d d2 = d1;
     if (field.gradient(mid, g2) && g2.norm() > 1e-9) d2 = sign * g2.normalized();
-    const Eigen::Vector3d q = p + h * d2;
-    const std::uint8_t mask = field.nearMask(p) | field.nearMask(q);
-    SegmentHit toHit, fromHit;
-    if (mask & toBit) toHit = toBvh.firstHit(p, q);
-    if (mask & fromBit) fromHit = fromBvh.firstHit(p, q, step == 0 ? skip : none);
-    if (fromHit.triangle >= 0 && (toHit.triangle < 0 || fromHit.t < toHit.t)) {
-      out.why = kCrossedStart;
-      return out;
+    p += h * d2;
+    chordPath += h;
+    points.push_back(p);
+    if ((step + 1) % chunk == 0) {
+      const int r = testChord(p);
+      if (r == 1) return out;
+      if (r == -1) {
+        out.why = kCrossedStart;
+        return out;
+      }
     }
-    if (toHit.triangle >= 0) {
-      out.ok = true;
-      out.why = kTraced;
-      out.end = p + toHit.t * (q - p);
-      out.triangle = toHit.triangle;
-      out.length += toHit.t * h;
-      return out;
-    }
-    out.length += h;
-    p = q;
   }
+  giveUp(kTooLong);
   return out;
 }
 
@@ -428,7 +475,7 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   t0 = Clock::now();
   progress.report("columns: trace", 0);
   field.near.assign(size, 0);
-  const double pad = options.stepMm + 1e-6;
+  const double pad = std::max(options.checkEveryMm, options.stepMm) + 1e-6;  // a chord is no longer
   markNear(white, field, pad, 1);
   markNear(pial, field, pad, 2);
   const TriangleBvh whiteBvh(white), pialBvh(pial);

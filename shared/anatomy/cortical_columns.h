@@ -27,6 +27,7 @@ namespace bf {
 struct ColumnOptions {
   double voxelMm = 0.5;        // grid spacing of the Laplace solve
   double stepMm = 0.1;         // streamline step
+  double checkEveryMm = 0.4;   // path length between tests for crossing a surface (rounded down to whole steps)
   double tolerance = 1e-5;     // conjugate gradients stop at |r| <= tolerance |b|
   int maxIterations = 1000;    // of conjugate gradients
   double maxLengthMm = 12;     // a column not ending on the other surface within this is a fallback
