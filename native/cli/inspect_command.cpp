@@ -3,13 +3,16 @@
 // kind has its own summarizer, so adding one is adding a row to kKinds.
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
+#include "anatomy/anatomy_json.h"
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
 #include "io/file_io.h"
+#include "io/gifti_io.h"
 #include "io/nifti_io.h"
 
 namespace bf::cli {
@@ -19,7 +22,8 @@ const char* kInspectUsage =
     "usage: brainforest inspect FILE\n"
     "Validates FILE and prints a one-line JSON summary of it on stdout.\n"
     "Known kinds: contour stacks (brainforest-contours v1), build reports (brainforest-build-report v1),\n"
-    "NIfTI-1 volumes (.nii, .nii.gz).\n";
+    "gyral anatomies (brainforest-anatomy v1), NIfTI-1 volumes (.nii, .nii.gz), GIFTI labels (.label.gii)\n"
+    "and metrics (.func.gii, .shape.gii).\n";
 
 Result<Json> inspectContours(const std::string& text) {
   auto stack = parseContourStack(text);
@@ -50,9 +54,106 @@ Result<Json> inspectBuildReport(const std::string& text) {
   return summary;
 }
 
-bool isNiftiPath(const std::string& path) {
-  auto ends = [&](const std::string& e) { return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0; };
-  return ends(".nii") || ends(".nii.gz");
+// anatomy.json, validated as the macro-element stage reads it: the hierarchy's
+// counts and how much of the gyri's borders the sulcal-depth watershed put on
+// a fundus (by length, on each surface).
+Result<Json> inspectAnatomy(const std::string& text) {
+  auto json = parseJson(text);
+  if (!json) return Result<Json>::failFrom(json);
+  auto anatomy = anatomyFromJson(*json);
+  if (!anatomy) return Result<Json>::fail("invalid anatomy: " + anatomy.message());
+  Json lobes = Json::array();
+  for (const Lobe& l : anatomy->lobes) {
+    Json j = Json::object();
+    j.set("id", l.id).set("name", l.name).set("gyri", l.gyri.size());
+    lobes.push(std::move(j));
+  }
+  double length[2] = {0, 0}, onFundus[2] = {0, 0}, neocortex[2] = {0, 0};
+  size_t fundusCount = 0, ribs = 0;
+  for (const SulcalBoundary& b : anatomy->boundaries) {
+    length[0] += b.lengthPialMm;
+    length[1] += b.lengthWhiteMm;
+    if (!b.onFundus) continue;
+    ++fundusCount;
+    onFundus[0] += b.lengthPialMm;
+    onFundus[1] += b.lengthWhiteMm;
+  }
+  for (const Gyrus& g : anatomy->gyri) {
+    neocortex[0] += g.areaPialMm2;
+    neocortex[1] += g.areaWhiteMm2;
+    ribs += g.ribs.size();
+  }
+  auto pair = [](Json pial, Json white) {
+    Json j = Json::object();
+    j.set("pial", std::move(pial)).set("white", std::move(white));
+    return j;
+  };
+  auto fraction = [](double part, double whole) { return whole > 0 ? Json(part / whole) : Json(); };
+  Json summary = Json::object();
+  summary.set("kind", "anatomy")
+      .set("valid", true)
+      .set("hemisphere", *json->find("hemisphere"))
+      .set("lobes", std::move(lobes))
+      .set("gyri", anatomy->gyri.size())
+      .set("ribs", ribs)
+      .set("boundaries", anatomy->boundaries.size())
+      .set("boundaries_on_fundus", fundusCount)
+      .set("border_length_mm", pair(length[0], length[1]))
+      .set("fundus_length_fraction", pair(fraction(onFundus[0], length[0]), fraction(onFundus[1], length[1])))
+      .set("neocortex_area_mm2", pair(neocortex[0], neocortex[1]))
+      .set("non_neocortex_area_mm2", pair(anatomy->nonNeocortexPialMm2, anatomy->nonNeocortexWhiteMm2));
+  return summary;
+}
+
+bool endsWith(const std::string& path, const std::string& e) {
+  return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+}
+
+bool isNiftiPath(const std::string& path) { return endsWith(path, ".nii") || endsWith(path, ".nii.gz"); }
+
+// A GIFTI label file: each key of the table with its name and vertex count.
+Result<Json> inspectLabels(const std::string& path) {
+  auto file = io::readGiftiLabels(path);
+  if (!file) return Result<Json>::failFrom(file);
+  std::map<int, size_t> count;
+  for (int k : file->keys) ++count[k];
+  Json labels = Json::array();
+  for (const io::GiftiLabel& l : file->table) {
+    Json j = Json::object();
+    j.set("key", l.key).set("name", l.name).set("vertices", count[l.key]);
+    labels.push(std::move(j));
+  }
+  Json summary = Json::object();
+  summary.set("kind", "labels")
+      .set("vertices", file->keys.size())
+      .set("keys_used", count.size())
+      .set("labels", std::move(labels));
+  return summary;
+}
+
+// A GIFTI metric file: each named array's range.
+Result<Json> inspectMetrics(const std::string& path) {
+  auto arrays = io::readGiftiMetrics(path);
+  if (!arrays) return Result<Json>::failFrom(arrays);
+  Json list = Json::array();
+  for (const io::NamedVertexArray& a : *arrays) {
+    double lo = INFINITY, hi = -INFINITY;
+    size_t nonFinite = 0;
+    for (double v : a.values) {
+      if (!std::isfinite(v)) {
+        ++nonFinite;
+        continue;
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    Json j = Json::object();
+    j.set("name", a.name).set("min", lo).set("max", hi).set("non_finite", nonFinite);
+    list.push(std::move(j));
+  }
+  Json summary = Json::object();
+  summary.set("kind", "metrics").set("vertices", arrays->front().values.size()).set("arrays", std::move(list));
+  return summary;
 }
 
 // A NIfTI volume: grid, world frame, value range, nonzero count.
@@ -100,6 +201,7 @@ struct Kind {
 const Kind kKinds[] = {
     {"brainforest-contours", inspectContours},
     {"brainforest-build-report", inspectBuildReport},
+    {"brainforest-anatomy", inspectAnatomy},
 };
 
 }  // namespace
@@ -113,8 +215,12 @@ int runInspect(const Argv& argv) {
   }
   if (args->positional().size() != 1) return fail(std::string("inspect: expected one FILE\n") + kInspectUsage);
   const std::string path = args->positional().front();
-  if (isNiftiPath(path)) {
-    auto summary = inspectVolume(path);
+  Result<Json> (*byName)(const std::string&) = nullptr;
+  if (isNiftiPath(path)) byName = inspectVolume;
+  if (endsWith(path, ".label.gii")) byName = inspectLabels;
+  if (endsWith(path, ".func.gii") || endsWith(path, ".shape.gii")) byName = inspectMetrics;
+  if (byName) {
+    auto summary = byName(path);
     if (!summary) return fail(summary.message());
     std::printf("%s\n", summary->dump().c_str());
     return 0;
