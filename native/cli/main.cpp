@@ -23,7 +23,7 @@ const Command kCommands[] = {
     {"fit-curve", bf::cli::runFitCurve, "smoothing B-spline curve of a point sequence (Dierckx curfit/percur)"},
     {"reconstruct", bf::cli::runReconstruct, "closed surface from a contour stack (Delaunay, NUAGES)"},
     {"curvature", bf::cli::runCurvature, "principal curvatures, shape metrics, regions, crest/valley points of a mesh"},
-    //PENDING {"anatomy", bf::cli::runAnatomy, "lobes, gyri bounded by sulcal fundi, lines of symmetry, ribs, columns of a hemisphere"},
+    {"anatomy", bf::cli::runAnatomy, "lobes, gyri bounded by sulcal fundi, lines of symmetry, ribs, columns of a hemisphere"},
 };
 
 void usage(FILE* to) {

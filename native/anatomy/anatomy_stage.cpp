@@ -1,0 +1,435 @@
+// The anatomy stage's steps in order; see anatomy_stage.h.
+#include "anatomy/anatomy_stage.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "anatomy/anatomy_json.h"
+#include "anatomy/convex_hull.h"
+#include "anatomy/cortical_columns.h"
+#include "anatomy/gyral_labelling.h"
+#include "anatomy/gyral_line_of_symmetry.h"
+#include "anatomy/sulcal_depth.h"
+#include "anatomy/surface_atlas_labels.h"
+#include "anatomy/surface_nesting.h"
+#include "anatomy/surface_point.h"
+#include "core/parallel.h"
+#include "io/file_io.h"
+#include "io/gifti_io.h"
+#include "io/mesh_writers.h"
+#include "surfaces/mesh_adjacency.h"
+#include "surfaces/surface_guarantees.h"
+#include "surfaces/taubin_smoothing.h"
+
+namespace bf {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// AAL: Hippocampus and Amygdala are archicortex and nuclei, not neocortex (docs/formats.md).
+bool excludedByName(const std::string& name) {
+  return name.rfind("Hippocampus", 0) == 0 || name.rfind("Amygdala", 0) == 0;
+}
+bool corticalGroup(int group) { return group == 2 || group == 3 || group == 4 || group == 5 || group == 6 || group == 8; }
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+Json polylineJson(const Polyline3& line) {
+  Json a = Json::array();
+  for (const auto& p : line) a.push(Json::numbers(p.data(), p.data() + 3));
+  return a;
+}
+
+Status checkSurface(const TriangleMesh& mesh, const std::string& path) {
+  const SurfaceGuarantees g = checkClosedSurface(mesh);
+  if (!g.closed) return Status::fail(path + ": not a closed surface (" + std::to_string(g.boundaryEdges) + " boundary edges)");
+  if (!g.manifold)
+    return Status::fail(path + ": not a manifold surface (" + std::to_string(g.nonManifoldEdges) + " non-manifold edges, " +
+                        std::to_string(g.nonManifoldVertices) + " non-manifold vertices)");
+  if (!g.oriented) return Status::fail(path + ": not consistently oriented (" + std::to_string(g.misorientedEdges) + " edges)");
+  if (!g.outward) return Status::fail(path + ": oriented inward (negative enclosed volume)");
+  if (g.components != 1) return Status::fail(path + ": " + std::to_string(g.components) + " components, expected one hemisphere surface");
+  return Status::ok();
+}
+
+// Per pial vertex, the gyrus of the white vertex nearest to where its column lands.
+std::vector<int> labelsAlongColumns(const TriangleMesh& white, const std::vector<int>& whiteLabels,
+                                    const std::vector<Eigen::Vector3d>& ends, const std::vector<int>& endTriangles) {
+  std::vector<int> labels(ends.size(), 0);
+  for (size_t v = 0; v < ends.size(); ++v) {
+    const int t = endTriangles[v];
+    if (t < 0) continue;
+    int best = white.triangles[t][0];
+    double bestD = 1e300;
+    for (int c = 0; c < 3; ++c) {
+      const int w = white.triangles[t][c];
+      const double d = (white.vertices[w] - ends[v]).squaredNorm();
+      if (d < bestD) bestD = d, best = w;
+    }
+    labels[v] = whiteLabels[best];
+  }
+  return labels;
+}
+
+}  // namespace
+
+Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptions& options, const Progress& progress) {
+  using R = Result<AnatomyResult>;
+  const auto start = Clock::now();
+  Json steps = Json::object();
+  auto timed = [&](const char* name, Clock::time_point t0) { steps.set(name, std::round(secondsSince(t0) * 1000) / 1000); };
+
+  // ---- Inputs -------------------------------------------------------------
+  auto t0 = Clock::now();
+  if (auto s = checkSurface(in.pial, in.pialPath); !s) return R::failFrom(s);
+  if (auto s = checkSurface(in.white, in.whitePath); !s) return R::failFrom(s);
+  const int side = in.rightHemisphere ? 2 : 1, otherSide = 3 - side;
+  // Every label of the atlas must be in the table.
+  {
+    std::set<int> values(in.atlas.data.begin(), in.atlas.data.end());
+    for (int l : values)
+      if (l != 0 && !in.table.find(l))
+        return R::fail(in.atlasPath + ": label " + std::to_string(l) + " is not in the table " + in.tablePath);
+  }
+  int maxLabel = 0;
+  for (const auto& [index, label] : in.table.labels) maxLabel = std::max(maxLabel, index);
+  std::vector<uint8_t> cortical(maxLabel + 1, 0), any(maxLabel + 1, 0);
+  for (const auto& [index, label] : in.table.labels) {
+    if (index <= 0) continue;
+    any[index] = 1;
+    if (corticalGroup(label.code / 1000) && label.code % 10 == side && !excludedByName(label.name)) cortical[index] = 1;
+  }
+  timed("inputs_s", t0);
+
+  // ---- Smoothed copies, sulcal depth --------------------------------------
+  t0 = Clock::now();
+  progress.report("anatomy: smoothing", 0.0);
+  const MeshAdjacency whiteAdjacency = buildMeshAdjacency(in.white), pialAdjacency = buildMeshAdjacency(in.pial);
+  TaubinOptions taubin;
+  taubin.iterations = options.smoothingIterations;
+  std::vector<Eigen::Vector3d> whiteSmooth, pialSmooth;
+  parallelInvoke({[&] { whiteSmooth = taubinSmoothing(in.white, whiteAdjacency, taubin); },
+                  [&] { pialSmooth = taubinSmoothing(in.pial, pialAdjacency, taubin); }});
+  timed("smoothing_s", t0);
+  t0 = Clock::now();
+  progress.report("anatomy: sulcal depth", 0.1);
+  auto hull = convexHullPlanes(pialSmooth);
+  if (!hull) return R::fail(in.pialPath + ": " + hull.message());
+  const std::vector<double> whiteDepth = depthBelowHull(whiteSmooth, *hull);
+  const std::vector<double> pialDepth = depthBelowHull(pialSmooth, *hull);
+  timed("depth_s", t0);
+
+  // ---- Atlas labels on the white surface ----------------------------------
+  t0 = Clock::now();
+  progress.report("anatomy: atlas labels", 0.2);
+  const std::vector<int> whiteAtlas = nearestAtlasLabels(in.white.vertices, in.atlas, in.atlasShift, cortical,
+                                                         options.labelRadiusMm);
+  const std::vector<int> whiteAny = nearestAtlasLabels(in.white.vertices, in.atlas, in.atlasShift, any,
+                                                       options.labelRadiusMm);
+  {
+    size_t labelled = 0, thisSide = 0, thatSide = 0;
+    std::map<int, size_t> thatNames;
+    for (int l : whiteAny) {
+      if (l == 0) continue;
+      ++labelled;
+      const int s = in.table.find(l)->code % 10;
+      if (s == side) ++thisSide;
+      if (s == otherSide) ++thatSide, ++thatNames[l];
+    }
+    const double overlap = static_cast<double>(labelled) / std::max<size_t>(1, whiteAny.size());
+    if (overlap < 0.2)
+      return R::fail(in.atlasPath + ": the atlas does not overlap the surfaces (" +
+                     std::to_string(static_cast<int>(std::round(100 * overlap))) +
+                     " % of white vertices have a label within " + std::to_string(options.labelRadiusMm).substr(0, 3) +
+                     " mm; check --atlas-shift and the surfaces' space)");
+    if (thatSide > thisSide) {
+      int common = thatNames.begin()->first;
+      for (const auto& [l, c] : thatNames)
+        if (c > thatNames[common]) common = l;
+      return R::fail(in.atlasPath + ": the labels at the surfaces are of the " + (side == 2 ? "left" : "right") +
+                     " hemisphere (e.g. " + in.table.find(common)->name + "), not the " + (side == 2 ? "right" : "left") +
+                     " one given by --hemisphere");
+    }
+  }
+  timed("atlas_labels_s", t0);
+
+  // ---- Nesting over the neocortex -----------------------------------------
+  t0 = Clock::now();
+  progress.report("anatomy: nesting", 0.3);
+  std::vector<uint8_t> neocortexMask(whiteAtlas.size());
+  for (size_t v = 0; v < whiteAtlas.size(); ++v) neocortexMask[v] = whiteAtlas[v] > 0;
+  auto nesting = measureNesting(in.white, in.pial, neocortexMask);
+  if (!nesting) return R::fail("nesting check: " + nesting.message());
+  if (nesting->outside > 0 || nesting->surfacesIntersect) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%s: the white surface is not inside the pial surface %s over the neocortex: %d of %d white vertices "
+                  "outside (min distance %.3f mm)%s",
+                  in.whitePath.c_str(), in.pialPath.c_str(), nesting->outside, nesting->vertices, nesting->minMm,
+                  nesting->surfacesIntersect ? ", and the surfaces intersect" : "");
+    return R::fail(buf);
+  }
+  AnatomyResult result;
+  result.nesting = nestingJson(*nesting);
+  timed("nesting_s", t0);
+
+  // ---- Columns ------------------------------------------------------------
+  t0 = Clock::now();
+  progress.report("anatomy: columns", 0.4);
+  auto columns = corticalColumns(in.white, in.pial);
+  if (!columns) return R::fail("columns: " + columns.message());
+  const ColumnCheck columnCheck = checkColumns(in.white, in.pial, *columns);
+  timed("columns_s", t0);
+
+  // ---- Gyri on the white surface, carried to the pial ---------------------
+  t0 = Clock::now();
+  progress.report("anatomy: gyri", 0.6);
+  const std::vector<double> whiteArea = vertexAreas(in.white, in.white.vertices);
+  const std::vector<double> pialArea = vertexAreas(in.pial, in.pial.vertices);
+  GyralLabellingOptions labelling;
+  labelling.seedErosionMm = options.seedErosionMm;
+  GyralLabelling gyri = labelGyri(in.white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, whiteAtlas, labelling);
+  std::vector<int> pialAtlasLabels = labelsAlongColumns(in.white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
+  DiskCleaning pialCleaning = makeGyriDisks(in.pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
+  timed("gyri_s", t0);
+
+  // Gyrus ids 1..G in atlas-index order, lobes in AAL group order.
+  GyralAnatomy& a = result.anatomy;
+  std::map<int, int> idOf;  // atlas index -> gyrus id
+  {
+    std::set<int> present;
+    for (int l : gyri.labels)
+      if (l > 0) present.insert(l);
+    for (int l : pialAtlasLabels)
+      if (l > 0) present.insert(l);
+    std::map<int, int> lobeOfGroup;
+    std::set<int> groups;
+    for (int l : present) groups.insert(in.table.find(l)->code / 1000);
+    for (int g : groups) {
+      Lobe lobe;
+      lobe.id = static_cast<int>(a.lobes.size()) + 1;
+      lobe.group = g;
+      lobe.name = lobeGroupName(g);
+      lobeOfGroup[g] = lobe.id;
+      a.lobes.push_back(lobe);
+    }
+    for (int l : present) {
+      Gyrus g;
+      g.id = static_cast<int>(a.gyri.size()) + 1;
+      const AtlasLabel* label = in.table.find(l);
+      g.name = label->name;
+      g.atlasIndex = l;
+      g.atlasCode = label->code;
+      g.lobe = lobeOfGroup[label->code / 1000];
+      a.lobes[g.lobe - 1].gyri.push_back(g.id);
+      idOf[l] = g.id;
+      a.gyri.push_back(g);
+    }
+  }
+  auto toIds = [&](const std::vector<int>& labels) {
+    std::vector<int> ids(labels.size(), 0);
+    for (size_t v = 0; v < labels.size(); ++v) ids[v] = labels[v] > 0 ? idOf[labels[v]] : 0;
+    return ids;
+  };
+  a.whiteLabels = toIds(gyri.labels);
+  a.pialLabels = toIds(pialAtlasLabels);
+  a.columnEnds = columns->whiteToPial;
+  for (size_t v = 0; v < a.whiteLabels.size(); ++v) {
+    if (a.whiteLabels[v] > 0) a.gyri[a.whiteLabels[v] - 1].areaWhiteMm2 += whiteArea[v];
+    else a.nonNeocortexWhiteMm2 += whiteArea[v];
+  }
+  for (size_t v = 0; v < a.pialLabels.size(); ++v) {
+    if (a.pialLabels[v] > 0) a.gyri[a.pialLabels[v] - 1].areaPialMm2 += pialArea[v];
+    else a.nonNeocortexPialMm2 += pialArea[v];
+  }
+
+  // ---- Borders of both surfaces ---------------------------------------------
+  t0 = Clock::now();
+  progress.report("anatomy: borders", 0.7);
+  std::map<std::pair<int, int>, size_t> verdictOf;  // (gyrus a, gyrus b) -> index in gyri.borders
+  for (size_t i = 0; i < gyri.borders.size(); ++i) {
+    const int x = idOf[gyri.borders[i].a], y = idOf[gyri.borders[i].b];
+    verdictOf[{std::min(x, y), std::max(x, y)}] = i;
+  }
+  const std::vector<LabelBorder> whiteBorders = labelBorders(in.white, in.white.vertices, a.whiteLabels);
+  const std::vector<LabelBorder> pialBorders = labelBorders(in.pial, in.pial.vertices, a.pialLabels);
+  std::map<std::pair<int, int>, const LabelBorder*> pialOf;
+  for (const auto& b : pialBorders) pialOf[{b.a, b.b}] = &b;
+  double fundusLength = 0, borderLength = 0;
+  std::vector<double> deepestOffsets;
+  for (const auto& wb : whiteBorders) {
+    SulcalBoundary s;
+    s.gyrusA = wb.a;
+    s.gyrusB = wb.b;
+    s.white = wb.line;
+    s.lengthWhiteMm = wb.lengthMm;
+    if (auto it = pialOf.find({wb.a, wb.b}); it != pialOf.end()) {
+      s.pial = it->second->line;
+      s.lengthPialMm = it->second->lengthMm;
+    }
+    if (auto it = verdictOf.find({wb.a, wb.b}); it != verdictOf.end()) {
+      s.onFundus = gyri.verdicts[it->second].onFundus;
+      if (s.onFundus)
+        deepestOffsets.insert(deepestOffsets.end(), gyri.verdicts[it->second].deepestOffsetMm.begin(),
+                              gyri.verdicts[it->second].deepestOffsetMm.end());
+    }
+    borderLength += wb.lengthMm;
+    if (s.onFundus) fundusLength += wb.lengthMm;
+    a.gyri[wb.a - 1].neighbours.push_back(wb.b);
+    a.gyri[wb.b - 1].neighbours.push_back(wb.a);
+    a.boundaries.push_back(std::move(s));
+  }
+  for (auto& g : a.gyri) std::sort(g.neighbours.begin(), g.neighbours.end());
+  timed("borders_s", t0);
+
+  // ---- Lines of symmetry and ribs (white), carried to the pial along the columns ----
+  t0 = Clock::now();
+  progress.report("anatomy: lines of symmetry", 0.8);
+  std::vector<Result<GyralLines>> lines(a.gyri.size(), Result<GyralLines>::fail("not run"));
+  {
+    auto range = [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i)
+        lines[i] = gyralLines(in.white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
+    };
+    const size_t half = a.gyri.size() / 2;
+    parallelInvoke({[&] { range(0, half); }, [&] { range(half, a.gyri.size()); }});
+  }
+  Json lineProblems = Json::array();
+  int ribs = 0;
+  for (size_t i = 0; i < a.gyri.size(); ++i) {
+    Gyrus& g = a.gyri[i];
+    if (!lines[i]) {
+      lineProblems.push(g.name + ": " + lines[i].message());
+      continue;
+    }
+    g.symmetryWhite = positionsOf(lines[i]->symmetry, in.white.vertices);
+    g.symmetryPial = positionsOf(lines[i]->symmetry, columns->whiteToPial);
+    for (const auto& r : lines[i]->ribs) {
+      GyralRib rib;
+      rib.white = positionsOf(r.line, in.white.vertices);
+      rib.pial = positionsOf(r.line, columns->whiteToPial);
+      rib.bendDeg = r.bendDeg;
+      g.ribs.push_back(std::move(rib));
+      ++ribs;
+    }
+  }
+  timed("lines_s", t0);
+
+  // ---- Report ---------------------------------------------------------------
+  auto names = [&](const std::vector<std::pair<int, int>>& swallowed) {
+    Json list = Json::array();
+    for (const auto& [l, into] : swallowed)
+      list.push(Json::object()
+                    .set("gyrus", in.table.find(l)->name)
+                    .set("into", into > 0 ? Json(in.table.find(into)->name) : Json("non-neocortex")));
+    return list;
+  };
+  std::set<int> cortexLabels;
+  for (size_t l = 0; l < cortical.size(); ++l)
+    if (cortical[l]) cortexLabels.insert(static_cast<int>(l));
+  std::set<int> onSurface(whiteAtlas.begin(), whiteAtlas.end());
+  Json missing = Json::array();
+  for (int l : cortexLabels)
+    if (!idOf.count(l)) {
+      const bool reached = onSurface.count(l) > 0;
+      missing.push(Json::object().set("gyrus", in.table.find(l)->name).set(
+          "reason", reached ? "merged into a neighbour (see merged)" : "no atlas voxel of it near the surfaces"));
+    }
+  Json report = Json::object();
+  report.set("gyri", static_cast<double>(a.gyri.size()))
+      .set("lobes", static_cast<double>(a.lobes.size()))
+      .set("sulcal_boundaries", static_cast<double>(a.boundaries.size()))
+      .set("border_length_mm", borderLength)
+      .set("fundus_fraction_of_border_length", borderLength > 0 ? fundusLength / borderLength : 0.0)
+      .set("fundus_offset_to_deepest_line_mm", Json::object()
+                                                   .set("median", percentile(deepestOffsets, 0.5))
+                                                   .set("p95", percentile(deepestOffsets, 0.95)))
+      .set("seeds", gyri.seeds)
+      .set("disks", Json::object().set("white", gyriAreDisks(in.white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(in.pial, pialAdjacency, a.pialLabels)))
+      .set("cleaning", Json::object()
+                           .set("white", Json::object()
+                                             .set("fragments_merged", gyri.cleaning.fragmentsMerged)
+                                             .set("holes_filled", gyri.cleaning.holesFilled)
+                                             .set("vertices_relabelled", gyri.cleaning.verticesRelabelled))
+                           .set("pial", Json::object()
+                                            .set("fragments_merged", pialCleaning.fragmentsMerged)
+                                            .set("holes_filled", pialCleaning.holesFilled)
+                                            .set("vertices_relabelled", pialCleaning.verticesRelabelled)))
+      .set("merged", names(gyri.cleaning.swallowed))
+      .set("missing", missing)
+      .set("ribs", ribs)
+      .set("line_problems", lineProblems)
+      .set("columns", Json::object()
+                          .set("fallbacks", Json::object().set("white", columns->whiteFallbacks).set("pial", columns->pialFallbacks))
+                          .set("max_end_distance_mm", columnCheck.maxEndDistanceMm)
+                          .set("crossing_white", columnCheck.crossingWhite)
+                          .set("crossing_pial", columnCheck.crossingPial)
+                          .set("folded_triangles", columnCheck.foldedTriangles)
+                          .set("length_median_mm", percentile(columns->whiteLengthMm, 0.5)))
+      .set("non_neocortex_mm2", Json::object().set("pial", a.nonNeocortexPialMm2).set("white", a.nonNeocortexWhiteMm2))
+      .set("smoothing_iterations", options.smoothingIterations)
+      .set("label_radius_mm", options.labelRadiusMm)
+      .set("seed_erosion_mm", options.seedErosionMm)
+      .set("hull_planes", static_cast<double>(hull->size()))
+      .set("depth_p95_mm", Json::object().set("white", percentile(whiteDepth, 0.95)).set("pial", percentile(pialDepth, 0.95)));
+  timed("total_s", start);
+  report.set("steps_s", steps);
+  result.report = report;
+  progress.report("anatomy: done", 1.0);
+  return result;
+}
+
+Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const AnatomyResult& result) {
+  namespace fs = std::filesystem;
+  const GyralAnatomy& a = result.anatomy;
+  if (auto s = io::makeDirectories(dir); !s) return s;
+  const std::string tmp = dir + "/.anatomy-partial";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  if (auto s = io::makeDirectories(tmp); !s) return s;
+  auto fail = [&](const Status& s) {
+    fs::remove_all(tmp, ec);
+    return s;
+  };
+  const char* structure = in.rightHemisphere ? "CortexRight" : "CortexLeft";
+  if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", in.pial, structure); !s) return fail(s);
+  if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", in.white, structure); !s) return fail(s);
+  const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
+  if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return fail(s);
+  if (auto s = io::writeGiftiLabels(tmp + "/white.gyri.label.gii", a.whiteLabels, table, structure); !s) return fail(s);
+  {
+    std::vector<io::NamedVertexArray> xyz(3);
+    const char* names[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c) {
+      xyz[c].name = names[c];
+      xyz[c].values.resize(a.columnEnds.size());
+      for (size_t v = 0; v < a.columnEnds.size(); ++v) xyz[c].values[v] = a.columnEnds[v][c];
+    }
+    if (auto s = io::writeGiftiMetrics(tmp + "/white.columns.func.gii", xyz); !s) return fail(s);
+  }
+  Json extra = Json::object();
+  extra.set("nesting", result.nesting).set("report", result.report);
+  const Json json = anatomyJson(a, in.rightHemisphere ? "right" : "left", extra);
+  if (auto s = io::writeFileAtomic(tmp + "/anatomy.json", json.dump(1) + "\n"); !s) return fail(s);
+  for (const char* name : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
+                           "white.columns.func.gii", "anatomy.json"}) {
+    fs::rename(tmp + "/" + name, dir + "/" + name, ec);
+    if (ec) return fail(Status::fail(dir + "/" + name + ": " + ec.message()));
+  }
+  fs::remove_all(tmp, ec);
+  return Status::ok();
+}
+
+}  // namespace bf
