@@ -1,0 +1,158 @@
+// The gyral line of symmetry as the set of points equidistant from the two
+// sides of the gyrus, with the ends refined from the coarse line's feet
+// (gyral_line_of_symmetry.h).  Geodesic distances: Crane et al. 2013 (heat method).
+#include "anatomy/gyral_line_of_symmetry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "anatomy/level_set_polylines.h"
+
+namespace bf {
+
+namespace {
+
+// The border arc from loop index `from` to `to` (both included), going forwards.
+std::vector<int> borderArc(const std::vector<int>& loop, int from, int to) {
+  const int n = static_cast<int>(loop.size());
+  std::vector<int> arc;
+  for (int k = from;; k = (k + 1) % n) {
+    arc.push_back(loop[k]);
+    if (k == to) break;
+  }
+  return arc;
+}
+
+// The longest open chain with both ends on the border; failing that the longest open chain.
+const LevelSetChain* spanningChain(const std::vector<LevelSetChain>& chains, const std::vector<Eigen::Vector3d>& pos) {
+  const LevelSetChain* best = nullptr;
+  double bestScore = -1;
+  for (const LevelSetChain& c : chains) {
+    if (c.closed || c.points.size() < 2) continue;
+    double score = polylineLength(positionsOf(c.points, pos));
+    if (c.startOnBorder && c.endOnBorder) score += 1e9;
+    if (score > bestScore) bestScore = score, best = &c;
+  }
+  return best;
+}
+
+int nearerVertex(const SurfacePoint& p) { return p.b < 0 || p.t < 0.5 ? p.a : p.b; }
+
+}  // namespace
+
+Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatGeodesics& geodesics,
+                                          const GyralLinesOptions& options) {
+  const auto& pos = region.mesh.vertices;
+  const std::vector<int>& loop = region.border;
+  const int nb = static_cast<int>(loop.size());
+  const std::string name = "line of symmetry (gyrus of " + std::to_string(pos.size()) + " vertices)";
+  if (nb < 4) return Result<GyralSymmetry>::fail(name + ": border of " + std::to_string(nb) + " vertices");
+
+  auto farthestOnBorder = [&](const std::vector<double>& d) {
+    int best = 0;
+    for (int k = 1; k < nb; ++k)
+      if (d[loop[k]] > d[loop[best]]) best = k;
+    return best;
+  };
+  const int i1 = farthestOnBorder(geodesics.distance({loop[0]}));
+  const int i2 = farthestOnBorder(geodesics.distance({loop[i1]}));
+  if (i1 == i2) return Result<GyralSymmetry>::fail(name + ": the double sweep found a single border point");
+
+  GyralSymmetry out;
+  out.farthestPair = {loop[i1], loop[i2]};
+  const std::vector<int> sideA = borderArc(loop, i1, i2), sideB = borderArc(loop, i2, i1);
+  std::vector<double> dA = geodesics.distance(sideA), dB = geodesics.distance(sideB);
+
+  // The zero set of a - b from border to border, from the end nearer the first of the farthest pair.
+  auto zeroSetOf = [&](const std::vector<double>& a, const std::vector<double>& b) -> std::optional<LevelSetChain> {
+    std::vector<double> f(a.size());
+    for (size_t i = 0; i < f.size(); ++i) f[i] = a[i] - b[i];
+    const std::vector<LevelSetChain> chains = levelSetPolylines(region.mesh, f);
+    const LevelSetChain* c = spanningChain(chains, pos);
+    if (!c) return std::nullopt;
+    LevelSetChain chain = *c;
+    const Eigen::Vector3d& first = pos[out.farthestPair[0]];
+    if ((positionOf(chain.points.back(), pos) - first).norm() < (positionOf(chain.points.front(), pos) - first).norm()) {
+      std::reverse(chain.points.begin(), chain.points.end());
+      std::swap(chain.startOnBorder, chain.endOnBorder);
+    }
+    return chain;
+  };
+  const std::optional<LevelSetChain> coarse = zeroSetOf(dA, dB);
+  if (!coarse) return Result<GyralSymmetry>::fail(name + ": d_A - d_B has no zero set between the sides");
+  std::vector<SurfacePoint> line = coarse->points;
+  {
+    std::vector<double> widths;
+    for (const SurfacePoint& p : line) widths.push_back(valueOf(p, dA) + valueOf(p, dB));
+    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+    out.widthMm = widths[widths.size() / 2];
+  }
+
+  // Step 2, twice: from the first line's points `trim` in from its ends, then
+  // from the refined line's points closer to the ends, so that the part of
+  // the line past the feet (the geodesic bisector of the two feet, which
+  // leaves the crest where the crest is not a geodesic) is short.
+  auto refine = [&](const std::vector<SurfacePoint>& current, double trim) -> bool {
+    const Polyline3 points = positionsOf(current, pos);
+    const size_t m = current.size();
+    std::array<std::array<int, 2>, 2> footIndex{};
+    for (int end = 0; end < 2; ++end) {
+      double run = 0;
+      size_t k = 0;
+      for (; k + 1 < m; ++k) {
+        const size_t i = end == 0 ? k : m - 1 - k, j = end == 0 ? k + 1 : m - 2 - k;
+        run += (points[j] - points[i]).norm();
+        if (run >= trim) break;
+      }
+      const size_t qi = end == 0 ? std::min(k + 1, m - 1) : m - 1 - std::min(k + 1, m - 1);
+      const Eigen::Vector3d q = points[qi];
+      // The feet lie in the cross-section through q, perpendicular to the
+      // line (the plane through q with the line's tangent as normal): the
+      // nearest side vertex by distance alone would be wherever the jagged
+      // border of a labelled region happens to stick out, up to ~2 mm along.
+      size_t lo = qi, hi = qi;
+      while (lo > 0 && (points[lo] - q).norm() < 0.2 * out.widthMm) --lo;
+      while (hi + 1 < m && (points[hi] - q).norm() < 0.2 * out.widthMm) ++hi;
+      const Eigen::Vector3d tangent = (points[hi] - points[lo]).normalized();
+      const std::vector<double> dq = geodesics.distance({nearerVertex(current[qi])});
+      for (int side = 0; side < 2; ++side) {
+        const std::vector<int>& arc = side == 0 ? sideA : sideB;
+        int best = -1, nearest = 0;
+        for (int a = 0; a < static_cast<int>(arc.size()); ++a) {
+          if (dq[arc[a]] < dq[arc[nearest]]) nearest = a;
+          // Only the side's stretch across from q: a curved gyrus's side
+          // crosses the plane again far away.
+          if (dq[arc[a]] > 1.5 * out.widthMm) continue;
+          if (best < 0 || std::abs((pos[arc[a]] - q).dot(tangent)) < std::abs((pos[arc[best]] - q).dot(tangent)))
+            best = a;
+        }
+        footIndex[end][side] = best < 0 ? nearest : best;
+      }
+    }
+    std::vector<int> trimmedA(sideA.begin() + std::min(footIndex[0][0], footIndex[1][0]),
+                              sideA.begin() + std::max(footIndex[0][0], footIndex[1][0]) + 1);
+    std::vector<int> trimmedB(sideB.begin() + std::min(footIndex[0][1], footIndex[1][1]),
+                              sideB.begin() + std::max(footIndex[0][1], footIndex[1][1]) + 1);
+    if (trimmedA.size() < 2 || trimmedB.size() < 2) return false;
+    const std::optional<LevelSetChain> fine = zeroSetOf(geodesics.distance(trimmedA), geodesics.distance(trimmedB));
+    if (!fine || !fine->startOnBorder || !fine->endOnBorder) return false;
+    line = fine->points;
+    for (int end = 0; end < 2; ++end)
+      for (int side = 0; side < 2; ++side) out.feet[end][side] = (side == 0 ? sideA : sideB)[footIndex[end][side]];
+    return true;
+  };
+  const double coarseLength = polylineLength(positionsOf(line, pos));
+  const double trim = options.endTrimWidths * out.widthMm;
+  if (trim > 0 && coarseLength > 2 * trim + 0.5 * out.widthMm && refine(line, trim)) {
+    out.endsRefined = true;
+    refine(std::vector<SurfacePoint>(line), options.finalTrimWidths * out.widthMm);
+  }
+  out.line = std::move(line);
+  out.lengthMm = polylineLength(positionsOf(out.line, pos));
+  return out;
+}
+
+}  // namespace bf

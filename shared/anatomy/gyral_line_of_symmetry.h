@@ -1,0 +1,72 @@
+// The gyral line of symmetry (thesis V-D, VI-B): the crest that runs along a
+// gyrus from one end to the other and splits it into two slopes, traced on
+// the white surface as the set of points geodesically equidistant from the
+// gyrus's two sides (the zero set of d_A - d_B, distances by the heat
+// method).  On a surface of revolution whose gyri lie between two fundus
+// circles, the meridians are geodesics and the fold is symmetric in arc
+// length, so equidistance from the two circles is the crest circle exactly
+// (a harmonic 0/1 interpolant between them is not).
+//
+// Where the thesis goes from coarse to fine (a very smooth tensor fit finds
+// the crest, the detailed fit places it), this goes from the border to the
+// crest in two passes on the same mesh:
+//  1. coarse: the two ends of the gyrus are the border points farthest apart
+//     (a double sweep of geodesic distance); they split the border into two
+//     sides, and the zero set of d_A - d_B is the crest between them.  Where a
+//     gyrus ends in a cut across it (an atlas border, the medial wedge), the
+//     farthest pair are corners of the cut, and near the ends this first line
+//     runs diagonally into a corner.
+//  2. fine: from the first line's point one gyral width in from each end,
+//     the cross-section of the gyrus there (the plane through it across the
+//     line) meets each side at a foot; the sides trimmed to the part between
+//     their feet face each other across the gyrus, and the caps between the
+//     feet belong to neither side.  The zero set of d_A' - d_B' is the crest
+//     in the middle and, past the feet, the geodesic bisector of the two
+//     feet: it leaves through the middle of the cap instead of a corner.
+//     Then once more from the new line's points 0.4 width from its ends, so
+//     that the bisector part is short (where the crest is not a geodesic, as
+//     on a surface of revolution, the bisector leaves it by about
+//     k_g l^2 / 2 over its length l).  A rounded end is unchanged.
+// A gyrus shorter than (2 trims + 0.5) widths keeps the coarse line.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "anatomy/gyral_region.h"
+#include "anatomy/surface_point.h"
+#include "core/result.h"
+#include "surfaces/heat_geodesics.h"
+
+namespace bf {
+
+struct GyralLinesOptions {
+  // A rib is cut where the line of symmetry turns by more than this over the
+  // window (gyral_ribs.h).
+  double bendThresholdDeg = 30;
+  // Arc length of the line of symmetry over which its turning is measured,
+  // half before and half after the point, mm.  About a gyral width, so that
+  // the zig-zag of a line traced on mesh edges and small wiggles of the crest
+  // do not count as bends.
+  double bendWindowMm = 16;
+  // Step 2 above: the feet are taken this many gyral widths from each end.
+  double endTrimWidths = 1.0, finalTrimWidths = 0.4;
+  HeatGeodesicsOptions heat;
+};
+
+struct GyralSymmetry {
+  std::vector<SurfacePoint> line;  // region-local vertex ids, end to end, from the end nearer farthestPair[0]
+  std::array<int, 2> farthestPair{{-1, -1}};  // border vertices (local) of the double sweep
+  // Feet of step 2, local vertex ids: feet[end][side] (end 0 = line's start, side 0 = A); -1 when not refined.
+  std::array<std::array<int, 2>, 2> feet{{{{-1, -1}}, {{-1, -1}}}};
+  double widthMm = 0;   // median over the line of d_A + d_B (coarse pass): the gyrus's width across its crest
+  double lengthMm = 0;  // length of the line (region's positions)
+  bool endsRefined = false;
+};
+
+// Fails when the border has fewer than 4 vertices or no zero set runs from
+// border to border (message names the gyrus size).  Thread-safe.
+Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatGeodesics& geodesics,
+                                          const GyralLinesOptions& options = {});
+
+}  // namespace bf

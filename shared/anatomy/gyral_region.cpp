@@ -1,0 +1,110 @@
+// Cutting one labelled gyrus out of a surface (gyral_region.h).
+#include "anatomy/gyral_region.h"
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+namespace bf {
+
+namespace {
+
+int findRoot(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+Result<GyralRegion> gyralRegion(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
+                                const std::vector<int>& labels, int gyrus) {
+  const std::string name = "gyrus " + std::to_string(gyrus);
+  if (labels.size() != mesh.vertices.size())
+    return Result<GyralRegion>::fail(name + ": " + std::to_string(labels.size()) + " labels for " +
+                                     std::to_string(mesh.vertices.size()) + " vertices");
+  // A triangle is collected once, from its smallest vertex.
+  std::vector<std::array<int, 3>> tris;
+  for (int v = 0; v < static_cast<int>(labels.size()); ++v) {
+    if (labels[v] != gyrus) continue;
+    for (int k = adjacency.triangleOffsets[v]; k < adjacency.triangleOffsets[v + 1]; ++k) {
+      const auto& t = mesh.triangles[adjacency.vertexTriangles[k]];
+      if (std::min({t[0], t[1], t[2]}) != v) continue;
+      if (labels[t[0]] == gyrus && labels[t[1]] == gyrus && labels[t[2]] == gyrus) tris.push_back(t);
+    }
+  }
+  if (tris.empty()) return Result<GyralRegion>::fail(name + ": no triangle has all three vertices in the gyrus");
+
+  // Largest piece joined through edges (vertex contacts do not join: they
+  // would make the border pinch).
+  const int nt = static_cast<int>(tris.size());
+  std::vector<int> parent(nt);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::unordered_map<long long, int> edgeOwner;
+  edgeOwner.reserve(nt * 3);
+  auto key = [](int a, int b) { return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b); };
+  for (int t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      auto [it, fresh] = edgeOwner.emplace(key(tris[t][k], tris[t][(k + 1) % 3]), t);
+      if (!fresh) parent[findRoot(parent, t)] = findRoot(parent, it->second);
+    }
+  std::vector<int> size(nt, 0);
+  for (int t = 0; t < nt; ++t) ++size[findRoot(parent, t)];
+  const int biggest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+
+  GyralRegion region;
+  std::unordered_map<int, int> toLocal;
+  for (int t = 0; t < nt; ++t) {
+    if (findRoot(parent, t) != biggest) continue;
+    std::array<int, 3> local;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, fresh] = toLocal.emplace(tris[t][k], static_cast<int>(region.toGlobal.size()));
+      if (fresh) {
+        region.toGlobal.push_back(tris[t][k]);
+        region.mesh.vertices.push_back(mesh.vertices[tris[t][k]]);
+      }
+      local[k] = it->second;
+    }
+    region.mesh.triangles.push_back(local);
+  }
+
+  // Border half-edges: a -> b of a triangle with no b -> a.  Following them
+  // head to tail walks each loop with the interior on the left.
+  std::unordered_map<long long, int> halfEdges;
+  auto directed = [](int a, int b) { return (static_cast<long long>(a) << 32) | b; };
+  for (const auto& t : region.mesh.triangles)
+    for (int k = 0; k < 3; ++k) halfEdges[directed(t[k], t[(k + 1) % 3])] = 1;
+  const int n = static_cast<int>(region.toGlobal.size());
+  std::vector<std::vector<int>> next(n);
+  int borderEdges = 0;
+  for (const auto& t : region.mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (!halfEdges.count(directed(b, a))) {
+        next[a].push_back(b);
+        ++borderEdges;
+      }
+    }
+  if (borderEdges == 0) return Result<GyralRegion>::fail(name + ": the gyrus is a closed surface (no border)");
+  std::vector<std::vector<int>> loops;
+  for (int start = 0; start < n; ++start) {
+    while (!next[start].empty()) {
+      std::vector<int> loop;
+      int v = start;
+      while (!next[v].empty()) {
+        loop.push_back(v);
+        const int w = next[v].back();
+        next[v].pop_back();
+        v = w;
+        if (v == start) break;
+      }
+      loops.push_back(std::move(loop));
+    }
+  }
+  std::sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  region.border = std::move(loops.front());
+  region.holeCount = static_cast<int>(loops.size()) - 1;
+  return region;
+}
+
+}  // namespace bf

@@ -1,0 +1,74 @@
+// Gyral ribs (thesis V-D, VI-B): cuts across a gyrus, from border to border,
+// at the sharp bends of its line of symmetry, so that the macro-element stage
+// can split a long curved gyrus into nearly straight segments.
+//
+// Bend: the geodesic turning of the line of symmetry at arc length s is the
+// angle between its tangents at s - w/2 and s + w/2 (each a chord over w/4),
+// both projected onto the surface's tangent plane at p(s) (w =
+// bendWindowMm); on a plane it is the full turn of any bend that lies within
+// the window.  A rib is cut at each local maximum of the turning above
+// bendThresholdDeg (at the middle of its plateau: a bend sharper than the
+// window turns the line by its full angle wherever the window spans it), no
+// two within w of each other, none within w/2 + w/8 of an end.
+//
+// Cut: the level set through the bend point of the along-gyrus coordinate
+// u = d(x1) - d(x2), x1, x2 the line's ends (heat-method distances).  Where
+// the geodesics to the two ends run along the gyrus, grad u is the line's
+// tangent, so the cut crosses the line at a right angle; at a corner with two
+// straight arms it is the corner's bisector.
+//
+// gyralLines() runs the whole of it for one gyrus of a labelled surface.
+#pragma once
+
+#include <vector>
+
+#include "anatomy/gyral_line_of_symmetry.h"
+#include "anatomy/gyral_region.h"
+#include "anatomy/surface_point.h"
+#include "core/result.h"
+#include "surfaces/heat_geodesics.h"
+#include "surfaces/mesh_adjacency.h"
+#include "surfaces/triangle_mesh.h"
+
+namespace bf {
+
+struct GyralRibLine {
+  std::vector<SurfacePoint> line;  // border to border; starts on the left of the line of symmetry (seen from outside)
+  double bendDeg = 0;              // turning of the line of symmetry at the rib (unsigned)
+  double atMm = 0;                 // arc length along the line of symmetry where the rib crosses it
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();  // that point
+};
+
+// Ribs of the line of symmetry `symmetry` (region-local ids, end to end), in
+// order along it.  Thread-safe.
+Result<std::vector<GyralRibLine>> gyralRibs(const GyralRegion& region, const HeatGeodesics& geodesics,
+                                            const std::vector<SurfacePoint>& symmetry,
+                                            const GyralLinesOptions& options = {});
+
+// The turning (signed, degrees, positive = to the left seen from outside) of
+// a line on the region at arc lengths w/2, w/2 + step, ... , length - w/2.
+struct TurningProfile {
+  std::vector<double> atMm, turningDeg;
+};
+TurningProfile turningProfile(const GyralRegion& region, const std::vector<SurfacePoint>& line, double windowMm,
+                              double stepMm);
+
+struct GyralLines {
+  std::vector<SurfacePoint> symmetry;  // the surface's vertex ids; end to end
+  std::vector<GyralRibLine> ribs;      // the surface's vertex ids; in order along the line of symmetry
+  double widthMm = 0, lengthMm = 0;    // see GyralSymmetry
+  bool endsRefined = false;
+  int regionVertices = 0;
+};
+
+// The line of symmetry and the ribs of gyrus `gyrus` of `mesh` (the white
+// surface).  `labels`: per-vertex gyrus id (0 = non-neocortex); the gyrus is a
+// topological disk (when it is several pieces, the largest is used).  `depth`:
+// per-vertex sulcal depth, mm (#V or empty); accepted for the interface and
+// not used: on the phantom and on Colin27's white surface the equidistant
+// crest already lies within the shallow crown.  Thread-safe: one call per gyrus
+// may run on every thread.
+Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& labels,
+                              int gyrus, const std::vector<double>& depth, const GyralLinesOptions& options = {});
+
+}  // namespace bf

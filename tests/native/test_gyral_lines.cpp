@@ -1,0 +1,314 @@
+// Gyral lines of symmetry and ribs (shared/anatomy/gyral_line_of_symmetry.h,
+// gyral_ribs.h) and the heat-method distance under them, against analytic
+// truth on labelled irregular meshes (tests/native/feature_meshes.h): a band
+// between two parallels of a sphere (crest = the middle parallel), a
+// sinusoidal fold between two fundi (crest = the fold's top line), an L strip
+// (one rib at the corner, 90 degrees) and a strip bent by 60 degrees.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+
+#include "anatomy/gyral_ribs.h"
+#include "anatomy/level_set_polylines.h"
+#include "core/parallel.h"
+#include "feature_meshes.h"
+#include "io/mesh_reader.h"
+#include "surfaces/heat_geodesics.h"
+#include "surfaces/mesh_adjacency.h"
+
+namespace bf {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+std::vector<int> labelsWhere(const TriangleMesh& mesh, const std::function<bool(const Eigen::Vector3d&)>& inside) {
+  std::vector<int> labels(mesh.vertices.size(), 0);
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = inside(mesh.vertices[v]) ? 1 : 0;
+  return labels;
+}
+
+GyralLines linesOf(const TriangleMesh& mesh, const std::vector<int>& labels, double* msPer10k = nullptr,
+                   const GyralLinesOptions& options = {}) {
+  const MeshAdjacency adjacency = buildMeshAdjacency(mesh);
+  const auto start = std::chrono::steady_clock::now();
+  Result<GyralLines> r = gyralLines(mesh, adjacency, labels, 1, {}, options);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(r.isOk()) << r.message();
+  if (!r) return {};
+  if (msPer10k) *msPer10k = ms * 1e4 / r->regionVertices;
+  return *r;
+}
+
+// Unit tangent of a polyline at its point nearest `p` (chord over +-2 mm).
+Eigen::Vector3d tangentNear(const Polyline3& line, const Eigen::Vector3d& p) {
+  size_t best = 0;
+  for (size_t i = 1; i < line.size(); ++i)
+    if ((line[i] - p).norm() < (line[best] - p).norm()) best = i;
+  size_t lo = best, hi = best;
+  while (lo > 0 && (line[lo] - line[best]).norm() < 2) --lo;
+  while (hi + 1 < line.size() && (line[hi] - line[best]).norm() < 2) ++hi;
+  return (line[hi] - line[lo]).normalized();
+}
+
+TEST(HeatGeodesics, GreatCircleDistanceOnASphere) {
+  const double R = 30;
+  const test::TestSurface s = test::sphereSurface(R, 30);
+  Result<HeatGeodesics> g = HeatGeodesics::build(s.mesh);
+  ASSERT_TRUE(g.isOk()) << g.message();
+  int source = 0;
+  for (int v = 0; v < static_cast<int>(s.mesh.vertices.size()); ++v)
+    if (s.mesh.vertices[v].z() > s.mesh.vertices[source].z()) source = v;
+  const Eigen::Vector3d pole = s.mesh.vertices[source].normalized();
+  const std::vector<double> d = g->distance({source});
+  std::vector<double> err, relative;
+  for (size_t v = 0; v < d.size(); ++v) {
+    const double truth = R * std::acos(std::clamp(pole.dot(s.mesh.vertices[v].normalized()), -1.0, 1.0));
+    if (truth < 0.8 * M_PI * R) err.push_back(std::abs(d[v] - truth));
+    if (truth > 5 && truth < 0.8 * M_PI * R) relative.push_back(std::abs(d[v] - truth) / truth);
+  }
+  const double p95 = percentile(err, 0.95), h = g->meanEdgeLength();
+  std::printf("heat geodesics, sphere R %.0f, h %.2f mm: |error| median %.3f p95 %.3f mm, relative median %.4f\n", R,
+              h, percentile(err, 0.5), p95, percentile(relative, 0.5));
+  // Crane et al. report mean relative errors of 1-3 % on meshes of this size.
+  EXPECT_LT(p95, h);
+  EXPECT_LT(percentile(relative, 0.5), 0.02);
+}
+
+// Sphere R 40, gyrus between the parallels at 20 and 40 degrees, longitude
+// 30..330 (a wedge of 60 degrees unlabelled, like the phantom's medial cut).
+TEST(GyralLines, SphereBandCrestIsTheMiddleParallel) {
+  const double R = 40;
+  const test::TestSurface s = test::parametricSurface(
+      [=](double lon, double lat) {
+        return Eigen::Vector3d(R * std::cos(lat) * std::cos(lon), R * std::cos(lat) * std::sin(lon), R * std::sin(lat));
+      },
+      [=](const Eigen::Vector3d& p) { return p.norm() - R; }, 0, 2 * M_PI, 5 * kDeg, 55 * kDeg, 240, 36, true, false,
+      0.4, 11);
+  auto latOf = [](const Eigen::Vector3d& p) { return std::asin(p.z() / p.norm()); };
+  auto lonOf = [](const Eigen::Vector3d& p) {
+    const double a = std::atan2(p.y(), p.x());
+    return a < 0 ? a + 2 * M_PI : a;
+  };
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return latOf(p) >= 20 * kDeg && latOf(p) <= 40 * kDeg && lonOf(p) >= 30 * kDeg && lonOf(p) <= 330 * kDeg;
+  });
+  double msPer10k = 0;
+  const GyralLines lines = linesOf(s.mesh, labels, &msPer10k);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(R * std::abs(latOf(p) - 30 * kDeg));
+  const double p95 = percentile(err, 0.95), worst = percentile(err, 1.0);
+  // The ends: the middles of the two meridian cuts.
+  const double lon0 = std::min(lonOf(line.front()), lonOf(line.back()));
+  const double lon1 = std::max(lonOf(line.front()), lonOf(line.back()));
+  const double rc = R * std::cos(30 * kDeg);
+  std::printf("sphere band: %d vertices, crest error p50 %.3f p95 %.3f max %.3f mm; ends %.2f / %.2f mm inside the "
+              "cuts, latitude error %.2f / %.2f mm; width %.1f mm (true %.1f), length %.1f (true %.1f); "
+              "refined %d; ribs %zu; %.0f ms per 10k vertices\n",
+              lines.regionVertices, percentile(err, 0.5), p95, worst, rc * (lon0 - 30 * kDeg),
+              rc * (330 * kDeg - lon1), R * std::abs(latOf(line.front()) - 30 * kDeg),
+              R * std::abs(latOf(line.back()) - 30 * kDeg), lines.widthMm, R * 20 * kDeg, lines.lengthMm,
+              rc * 300 * kDeg, lines.endsRefined, lines.ribs.size(), msPer10k);
+  EXPECT_LE(p95, 1.0);
+  EXPECT_LE(worst, 2.0);
+  EXPECT_LT(rc * (lon0 - 30 * kDeg), 2.0);  // the border lies up to an edge inside the labelled range
+  EXPECT_LT(rc * (330 * kDeg - lon1), 2.0);
+  EXPECT_LT(R * std::abs(latOf(line.front()) - 30 * kDeg), 1.5);
+  EXPECT_LT(R * std::abs(latOf(line.back()) - 30 * kDeg), 1.5);
+  EXPECT_TRUE(lines.ribs.empty());  // the parallel turns by 300 sin(30 deg) = 150 degrees, evenly: 13 per 16 mm
+}
+
+// z = A cos(2 pi x / L): fundi at x = +-L/2, crest x = 0; gyrus y in [0, 60].
+TEST(GyralLines, FoldedStripCrestAndNoRib) {
+  const double A = 4, L = 16;
+  const test::TestSurface s = test::heightFieldSurface(
+      [=](double x, double) { return A * std::cos(2 * M_PI * x / L); }, -16, 16, -6, 66, 44, 90, 0.4, 12);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= 60;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const double y0 = std::min(line.front().y(), line.back().y()), y1 = std::max(line.front().y(), line.back().y());
+  std::printf("folded strip: crest error p50 %.3f p95 %.3f max %.3f mm; ends at y %.2f, %.2f (cuts 0, 60), x %.2f, "
+              "%.2f; ribs %zu\n",
+              percentile(err, 0.5), percentile(err, 0.95), percentile(err, 1.0), y0, y1, line.front().x(),
+              line.back().x(), lines.ribs.size());
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT(y0, 1.5);
+  EXPECT_GT(y1, 58.5);
+  EXPECT_LT(std::abs(line.front().x()), 1.0);
+  EXPECT_LT(std::abs(line.back().x()), 1.0);
+  EXPECT_TRUE(lines.ribs.empty());
+}
+
+// Two arms of width 10 meeting at a right angle: the crest runs along the
+// arms' middles (y = 5, x = 5) and rounds the corner through (5.86, 5.86)
+// (equidistant from the inner corner and the outer sides); the rib is the
+// corner's bisector, from the outer corner (0, 0) to the inner one (10, 10).
+TEST(GyralLines, LStripHasOneRibAtTheCorner) {
+  const double W = 10;
+  const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, -6, 46, -6, 46, 70, 70,
+                                                       0.4, 13);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    const bool inX = p.x() >= 0 && p.x() <= 40 && p.y() >= 0 && p.y() <= W;
+    const bool inY = p.x() >= 0 && p.x() <= W && p.y() >= 0 && p.y() <= 40;
+    return inX || inY;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) {
+    if (p.x() >= W) err.push_back(std::abs(p.y() - W / 2));
+    else if (p.y() >= W) err.push_back(std::abs(p.x() - W / 2));
+  }
+  ASSERT_EQ(lines.ribs.size(), 1u);
+  const GyralRibLine& rib = lines.ribs[0];
+  const Polyline3 ribLine = positionsOf(rib.line, s.mesh.vertices);
+  const Eigen::Vector3d corner(0.586 * W, 0.586 * W, 0);
+  const Eigen::Vector3d ribDir = (ribLine.back() - ribLine.front()).normalized();
+  const double crossing = std::acos(std::abs(ribDir.dot(tangentNear(line, rib.at)))) / kDeg;
+  const double e0 = std::min(ribLine.front().head<2>().norm(), ribLine.back().head<2>().norm());
+  const double e1 = std::min((ribLine.front() - Eigen::Vector3d(W, W, 0)).norm(),
+                             (ribLine.back() - Eigen::Vector3d(W, W, 0)).norm());
+  if (std::getenv("BF_DEBUG_LINES"))
+    for (const auto& p : line) std::printf("L %.2f %.2f\n", p.x(), p.y());
+  std::printf("L strip: arm crest error p95 %.3f mm; rib bend %.1f deg (true 90) at %.2f mm from the crest's corner, "
+              "crossing the line at %.1f deg; rib ends %.2f / %.2f mm from the outer / inner corners\n",
+              percentile(err, 0.95), rib.bendDeg, (rib.at - corner).norm(), crossing, e0, e1);
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_NEAR(rib.bendDeg, 90, 5);
+  EXPECT_LT((rib.at - corner).norm(), 1.5);
+  EXPECT_GT(crossing, 80);
+  EXPECT_LT(e0, 1.5);
+  EXPECT_LT(e1, 1.5);
+}
+
+// The points within 5 mm of the polyline (0,0) -> (40,0) -> 40 + 30 (cos 60, sin 60):
+// a strip bent by 60 degrees with rounded ends.
+TEST(GyralLines, StripBentBySixtyDegreesHasOneRib) {
+  const Eigen::Vector2d a(0, 0), b(40, 0), c = b + 30 * Eigen::Vector2d(std::cos(60 * kDeg), std::sin(60 * kDeg));
+  // The crest runs on to the tips of the rounded ends.
+  const Eigen::Vector2d tipA = a - 5 * (b - a).normalized(), tipC = c + 5 * (c - b).normalized();
+  auto segmentDistance = [](const Eigen::Vector2d& p, const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    const double t = std::clamp((p - u).dot(v - u) / (v - u).squaredNorm(), 0.0, 1.0);
+    return (p - (u + t * (v - u))).norm();
+  };
+  const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, -8, 63, -8, 40, 95, 64,
+                                                       0.4, 14);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d q = p.head<2>();
+    return std::min(segmentDistance(q, a, b), segmentDistance(q, b, c)) <= 5;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line)
+    if ((p.head<2>() - b).norm() > 10)
+      err.push_back(std::min(segmentDistance(p.head<2>(), tipA, b), segmentDistance(p.head<2>(), b, tipC)));
+  ASSERT_EQ(lines.ribs.size(), 1u);
+  if (std::getenv("BF_DEBUG_LINES"))
+    for (const auto& p : line) std::printf("B %.2f %.2f\n", p.x(), p.y());
+  std::printf("bent strip: crest error p95 %.3f mm (away from the bend); rib bend %.1f deg (true 60) at %.2f mm from "
+              "the bend; ends %.2f / %.2f mm from the tips\n",
+              percentile(err, 0.95), lines.ribs[0].bendDeg, (lines.ribs[0].at.head<2>() - b).norm(),
+              std::min((line.front().head<2>() - tipA).norm(), (line.back().head<2>() - tipA).norm()),
+              std::min((line.front().head<2>() - tipC).norm(), (line.back().head<2>() - tipC).norm()));
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_NEAR(lines.ribs[0].bendDeg, 60, 4);
+  EXPECT_LT((lines.ribs[0].at.head<2>() - b).norm(), 3.0);
+}
+
+TEST(GyralLines, MissingGyrusIsAnError) {
+  const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, 0, 10, 0, 10, 10, 10);
+  const std::vector<int> labels(s.mesh.vertices.size(), 0);
+  Result<GyralLines> r = gyralLines(s.mesh, buildMeshAdjacency(s.mesh), labels, 3, {});
+  ASSERT_FALSE(r.isOk());
+  EXPECT_NE(r.message().find("gyrus 3"), std::string::npos) << r.message();
+}
+
+// Every gyrus of a labelled white surface, two at a time, as the anatomy
+// stage will call it: a manual check on Colin27, skipped unless
+// BF_GYRAL_WHITE (a surface) and BF_GYRAL_LABELS (one integer label per
+// vertex, text) are set.  Prints each gyrus's lines and the total time.
+TEST(GyralLinesColin27, EveryGyrus) {
+  const char* whitePath = std::getenv("BF_GYRAL_WHITE");
+  const char* labelPath = std::getenv("BF_GYRAL_LABELS");
+  if (!whitePath || !labelPath) GTEST_SKIP() << "BF_GYRAL_WHITE / BF_GYRAL_LABELS not set";
+  Result<TriangleMesh> mesh = io::readMesh(whitePath);
+  ASSERT_TRUE(mesh.isOk()) << mesh.message();
+  std::vector<int> labels;
+  std::ifstream in(labelPath);
+  for (int l; in >> l;) labels.push_back(l);
+  ASSERT_EQ(labels.size(), mesh->vertices.size());
+  const MeshAdjacency adjacency = buildMeshAdjacency(*mesh);
+  std::vector<int> gyri;
+  for (int l : labels)
+    if (l > 0 && std::find(gyri.begin(), gyri.end(), l) == gyri.end()) gyri.push_back(l);
+  std::sort(gyri.begin(), gyri.end());
+  std::vector<Result<GyralLines>> results(gyri.size(), Result<GyralLines>::fail("not run"));
+  std::vector<double> ms(gyri.size());
+  size_t nextGyrus = 0;
+  std::mutex m;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (;;) {
+      size_t g;
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (nextGyrus == gyri.size()) return;
+        g = nextGyrus++;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      results[g] = gyralLines(*mesh, adjacency, labels, gyri[g], {});
+      ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+  };
+  parallelInvoke({worker, worker});
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  long vertices = 0;
+  for (size_t g = 0; g < gyri.size(); ++g) {
+    if (!results[g]) {
+      std::printf("label %3d: %s\n", gyri[g], results[g].message().c_str());
+      continue;
+    }
+    const GyralLines& r = *results[g];
+    vertices += r.regionVertices;
+    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f width %5.1f refined %d  ribs", gyri[g],
+                r.regionVertices, ms[g], r.lengthMm, r.widthMm, r.endsRefined);
+    for (const auto& rib : r.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
+    std::printf("\n");
+  }
+  std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads\n", gyri.size(), vertices, total);
+  if (const char* dump = std::getenv("BF_GYRAL_DUMP")) {
+    std::ofstream out(dump);
+    for (size_t g = 0; g < gyri.size(); ++g) {
+      if (!results[g]) continue;
+      auto put = [&](const char* kind, double bend, const std::vector<SurfacePoint>& line) {
+        out << gyri[g] << " " << kind << " " << bend;
+        for (const auto& p : positionsOf(line, mesh->vertices)) out << " " << p.x() << " " << p.y() << " " << p.z();
+        out << "\n";
+      };
+      put("symmetry", 0, results[g]->symmetry);
+      for (const auto& rib : results[g]->ribs) put("rib", rib.bendDeg, rib.line);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bf
