@@ -14,7 +14,8 @@
 #include "anatomy/convex_hull.h"
 #include "anatomy/cortical_columns.h"
 #include "anatomy/gyral_labelling.h"
-#include "anatomy/gyral_line_of_symmetry.h"
+#include "anatomy/gyral_ribs.h"
+#include "anatomy/neocortex_mask.h"
 #include "anatomy/sulcal_depth.h"
 #include "anatomy/surface_atlas_labels.h"
 #include "anatomy/surface_nesting.h"
@@ -200,7 +201,19 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   const std::vector<double> pialArea = vertexAreas(in.pial, in.pial.vertices);
   GyralLabellingOptions labelling;
   labelling.seedErosionMm = options.seedErosionMm;
-  GyralLabelling gyri = labelGyri(in.white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, whiteAtlas, labelling);
+  // The atlas at the middle of each column, where the grey matter it was drawn on is; the neocortex mask
+  // smoothed over the surface (anatomy/neocortex_mask.h).
+  std::vector<Eigen::Vector3d> midpoints(in.white.vertices.size());
+  for (size_t v = 0; v < midpoints.size(); ++v) midpoints[v] = 0.5 * (in.white.vertices[v] + columns->whiteToPial[v]);
+  const std::vector<int> direct = atlasLabelsAt(midpoints, in.atlas, in.atlasShift);
+  std::vector<uint8_t> inside(direct.size());
+  for (size_t v = 0; v < direct.size(); ++v)
+    inside[v] = direct[v] > 0 && direct[v] < static_cast<int>(cortical.size()) && cortical[direct[v]];
+  const std::vector<uint8_t> neocortex = smoothedMask(whiteAdjacency, inside, options.maskSmoothingIterations);
+  std::vector<int> columnAtlas = nearestAtlasLabels(midpoints, in.atlas, in.atlasShift, cortical, options.labelRadiusMm);
+  for (size_t v = 0; v < columnAtlas.size(); ++v)
+    if (!neocortex[v]) columnAtlas[v] = 0;
+  GyralLabelling gyri = labelGyri(in.white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, columnAtlas, labelling);
   std::vector<int> pialAtlasLabels = labelsAlongColumns(in.white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
   DiskCleaning pialCleaning = makeGyriDisks(in.pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
   timed("gyri_s", t0);
@@ -339,7 +352,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   std::set<int> cortexLabels;
   for (size_t l = 0; l < cortical.size(); ++l)
     if (cortical[l]) cortexLabels.insert(static_cast<int>(l));
-  std::set<int> onSurface(whiteAtlas.begin(), whiteAtlas.end());
+  std::set<int> onSurface(columnAtlas.begin(), columnAtlas.end());
   Json missing = Json::array();
   for (int l : cortexLabels)
     if (!idOf.count(l)) {

@@ -37,7 +37,8 @@ struct AnatomyInputs {
 
 struct AnatomyOptions {
   int smoothingIterations = 20;  // Taubin λ|μ pairs for the copies depth and borders are measured on
-  double labelRadiusMm = 3.0;    // a vertex with no cortical atlas voxel this near is non-neocortex
+  double labelRadiusMm = 3.0;    // the gyrus of a vertex: the nearest cortical atlas voxel this near its column's middle
+  int maskSmoothingIterations = 10;  // of the neocortex mask over the surface (about 1.5 mm; neocortex_mask.h)
   double seedErosionMm = 3.0;
 };
 

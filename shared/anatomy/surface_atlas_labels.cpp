@@ -68,4 +68,19 @@ std::vector<int> nearestAtlasLabels(const std::vector<Eigen::Vector3d>& points, 
   return out;
 }
 
+std::vector<int> atlasLabelsAt(const std::vector<Eigen::Vector3d>& points, const LabelVolume& atlas,
+                               const Eigen::Vector3d& worldShift) {
+  std::vector<int> out(points.size(), 0);
+  if (atlas.size() == 0) return out;
+  const Eigen::Matrix4d toVoxel = atlas.voxelToWorld.inverse();
+  for (size_t p = 0; p < points.size(); ++p) {
+    const Eigen::Vector3d w = points[p] + worldShift;
+    const Eigen::Vector3d c = (toVoxel * Eigen::Vector4d(w.x(), w.y(), w.z(), 1.0)).head<3>();
+    const long i = std::lround(c.x()), j = std::lround(c.y()), k = std::lround(c.z());
+    if (atlas.inside(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k)))
+      out[p] = atlas.at(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
+  }
+  return out;
+}
+
 }  // namespace bf

@@ -23,4 +23,8 @@ std::vector<int> nearestAtlasLabels(const std::vector<Eigen::Vector3d>& points, 
                                     const Eigen::Vector3d& worldShift, const std::vector<uint8_t>& accepted,
                                     double maxDistanceMm);
 
+// The label of the voxel holding each point (nearest voxel centre), 0 outside the atlas.
+std::vector<int> atlasLabelsAt(const std::vector<Eigen::Vector3d>& points, const LabelVolume& atlas,
+                               const Eigen::Vector3d& worldShift);
+
 }  // namespace bf
