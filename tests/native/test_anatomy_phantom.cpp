@@ -99,7 +99,8 @@ TEST(AnatomyPhantom, MeshesAreClosedOrientedOutwardSpheres) {
         ++count;
       }
     std::printf("[phantom] %s: %zu vertices, edges %.3f..%.3f mean %.3f mm, area %.0f mm2, volume %.0f mm3\n",
-                m == &ph.white ? "white" : "pial", m->vertices.size(), lo, hi, sum / count, g.area, g.enclosedVolume);
+                m == &ph.white ? "white" : "pial", m->vertices.size(), lo, hi, sum / count, g.area,
+                g.enclosedVolume);
     EXPECT_NEAR(sum / count, ph.options.targetEdge, 0.1 * ph.options.targetEdge);
     EXPECT_GT(lo, 0.3 * ph.options.targetEdge);
     EXPECT_LT(hi, 2.0 * ph.options.targetEdge);
@@ -125,21 +126,24 @@ TEST(AnatomyPhantom, PialIsTheOffsetOfTheWhite) {
   const AnatomyPhantom& ph = phantom();
   const double t = ph.options.thickness;
   const Mesh white = toCgal(ph.white), pial = toCgal(ph.pial);
-  Tree whiteTree(faces(white).first, faces(white).second, white), pialTree(faces(pial).first, faces(pial).second, pial);
+  Tree whiteTree(faces(white).first, faces(white).second, white),
+      pialTree(faces(pial).first, faces(pial).second, pial);
   whiteTree.accelerate_distance_queries();
   pialTree.accelerate_distance_queries();
   const CGAL::Side_of_triangle_mesh<Mesh, K> insideWhite(white), insidePial(pial);
   double worstOut = 0, worstIn = 0;
   int wrongSide = 0;
   for (size_t v = 0; v < ph.pial.vertices.size(); ++v) {
-    worstOut = std::max(worstOut, std::abs(std::sqrt(whiteTree.squared_distance(pt(ph.pial.vertices[v]))) - t));
+    worstOut =
+        std::max(worstOut, std::abs(std::sqrt(whiteTree.squared_distance(pt(ph.pial.vertices[v]))) - t));
     worstIn = std::max(worstIn, std::abs(std::sqrt(pialTree.squared_distance(pt(ph.white.vertices[v]))) - t));
     if (v % 7 == 0) {  // the inside tests cast rays: a sample suffices
       wrongSide += insideWhite(pt(ph.pial.vertices[v])) != CGAL::ON_UNBOUNDED_SIDE;
       wrongSide += insidePial(pt(ph.white.vertices[v])) != CGAL::ON_BOUNDED_SIDE;
     }
   }
-  std::printf("[phantom] |closest distance - t|: pial to white %.4f, white to pial %.4f mm\n", worstOut, worstIn);
+  std::printf("[phantom] |closest distance - t|: pial to white %.4f, white to pial %.4f mm\n", worstOut,
+              worstIn);
   EXPECT_LT(worstOut, 0.03);
   EXPECT_LT(worstIn, 0.03);
   EXPECT_EQ(wrongSide, 0);
@@ -154,8 +158,10 @@ TEST(AnatomyPhantom, PialIsTheOffsetOfTheWhite) {
   double worstDeg = 0, worstEnd = 0;
   for (size_t v = 0; v < normal.size(); ++v) {
     const Eigen::Vector3d column = ph.pial.vertices[v] - ph.white.vertices[v];
-    worstDeg = std::max(worstDeg, std::acos(std::min(1.0, column.normalized().dot(normal[v].normalized()))) * 180 / M_PI);
-    if (v % 11 == 0) worstEnd = std::max(worstEnd, (ph.columnEnd(ph.white.vertices[v]) - ph.pial.vertices[v]).norm());
+    worstDeg = std::max(
+        worstDeg, std::acos(std::min(1.0, column.normalized().dot(normal[v].normalized()))) * 180 / M_PI);
+    if (v % 11 == 0)
+      worstEnd = std::max(worstEnd, (ph.columnEnd(ph.white.vertices[v]) - ph.pial.vertices[v]).norm());
   }
   std::printf("[phantom] column vs white mesh normal: worst %.2f deg\n", worstDeg);
   EXPECT_LT(worstDeg, 2.0);
@@ -228,7 +234,8 @@ TEST(AnatomyPhantom, FundiAndCrestsAreDepthExtrema) {
     for (const auto& p : m.vertices) points.push_back(pt(p));
     Mesh hull;
     CGAL::convex_hull_3(points.begin(), points.end(), hull);
-    std::vector<std::pair<Eigen::Vector3d, double>> planes;  // outward unit normal n, offset: n . x <= d inside
+    std::vector<std::pair<Eigen::Vector3d, double>>
+        planes;  // outward unit normal n, offset: n . x <= d inside
     for (auto f : faces(hull)) {
       std::vector<Eigen::Vector3d> c;
       for (auto v : vertices_around_face(halfedge(f, hull), hull)) {
@@ -258,7 +265,9 @@ TEST(AnatomyPhantom, FundiAndCrestsAreDepthExtrema) {
         angle.push_back(polarAngle(ph, m.vertices[v]));
         dep.push_back(depth(m.vertices[v]));
       }
-      auto circleAngle = [&](const PhantomCircle& c) { return std::atan2(c.rho, c.z - ph.options.centre.z()); };
+      auto circleAngle = [&](const PhantomCircle& c) {
+        return std::atan2(c.rho, c.z - ph.options.centre.z());
+      };
       for (int j = 0; j < N; ++j) {
         const PhantomCircle& c = ph.fundi[s][j];
         const double centre = circleAngle(c);
@@ -305,11 +314,12 @@ TEST(AnatomyPhantom, FundiAndCrestsAreDepthExtrema) {
     const PhantomCircle& f = ph.fundi[s][1];
     const double analytic = sectionDepth(ph, s == 0 ? 0 : ph.options.thickness,
                                          Eigen::Vector2d(f.rho, f.z - ph.options.centre.z()));
-    std::printf("[phantom] %s: hull %zu facets; fundus depth %.3f..%.3f mm (section hull %.3f, header %.3f); "
-                "deepest vertex <= %.3f mm from its fundus; crest bands on the hull %.2f..%.2f mm wide, centred "
-                "<= %.3f mm from the crest\n",
-                s == 0 ? "white" : "pial", planes.size(), depthLo, depthHi, analytic, ph.foldDepth[s], worstFundus,
-                bandLo, bandHi, worstCrest);
+    std::printf(
+        "[phantom] %s: hull %zu facets; fundus depth %.3f..%.3f mm (section hull %.3f, header %.3f); "
+        "deepest vertex <= %.3f mm from its fundus; crest bands on the hull %.2f..%.2f mm wide, centred "
+        "<= %.3f mm from the crest\n",
+        s == 0 ? "white" : "pial", planes.size(), depthLo, depthHi, analytic, ph.foldDepth[s], worstFundus,
+        bandLo, bandHi, worstCrest);
     EXPECT_LT(worstFundus, 0.8);
     EXPECT_LT(worstCrest, 0.5);
     EXPECT_NEAR(depthHi, analytic, 0.05);
@@ -361,8 +371,9 @@ TEST(AnatomyPhantom, AtlasBordersLieTheShiftPastTheFundi) {
     double width = 0;
     for (int b = 0; b < 16; ++b)
       if (all[b] > 0) width += bin * relabelled[b] / all[b];
-    std::printf("[phantom] fundus %d: atlas border %.3f mm past it (nominal %.2f of arc), %d of %d vertices off\n", j,
-                width, shift, wrong, seen);
+    std::printf(
+        "[phantom] fundus %d: atlas border %.3f mm past it (nominal %.2f of arc), %d of %d vertices off\n", j,
+        width, shift, wrong, seen);
     EXPECT_GT(seen, 1000);
     EXPECT_EQ(wrong, 0);
     // Each circle is horizontal: the rounding of its height to the grid
@@ -388,7 +399,8 @@ TEST(AnatomyPhantom, MedialWallIsUnlabelled) {
         inside += M_PI - std::abs(phi) <= half;
         nearEdge += M_PI - std::abs(phi) <= half + 5 * M_PI / 180;
       }
-  std::printf("[phantom] atlas: %d labelled voxels, %d within 5 deg of the medial wall\n", labelled, nearEdge);
+  std::printf("[phantom] atlas: %d labelled voxels, %d within 5 deg of the medial wall\n", labelled,
+              nearEdge);
   EXPECT_EQ(inside, 0);
   EXPECT_GT(nearEdge, 500);
   // Vertices of both surfaces: unlabelled 1.5 mm inside the wedge, labelled 1.5 mm outside.
@@ -415,7 +427,8 @@ TEST(AnatomyPhantom, AtlasCoversTheShell) {
   const AnatomyPhantom& ph = phantom();
   const PhantomOptions& o = ph.options;
   const Mesh white = toCgal(ph.white), pial = toCgal(ph.pial);
-  Tree whiteTree(faces(white).first, faces(white).second, white), pialTree(faces(pial).first, faces(pial).second, pial);
+  Tree whiteTree(faces(white).first, faces(white).second, white),
+      pialTree(faces(pial).first, faces(pial).second, pial);
   whiteTree.accelerate_distance_queries();
   pialTree.accelerate_distance_queries();
   const CGAL::Side_of_triangle_mesh<Mesh, K> insideWhite(whiteTree), insidePial(pialTree);
@@ -429,13 +442,16 @@ TEST(AnatomyPhantom, AtlasCoversTheShell) {
     const double r = (p - o.centre).norm();
     if (r < o.radius - o.amplitude - 3 || r > o.radius + o.amplitude + o.thickness + 3) continue;
     if (std::abs(intoWedge(ph, p)) < 0.5) continue;
-    const bool inW = insideWhite(pt(p)) == CGAL::ON_BOUNDED_SIDE, inP = insidePial(pt(p)) == CGAL::ON_BOUNDED_SIDE;
-    const double dW = std::sqrt(whiteTree.squared_distance(pt(p))), dP = std::sqrt(pialTree.squared_distance(pt(p)));
+    const bool inW = insideWhite(pt(p)) == CGAL::ON_BOUNDED_SIDE,
+               inP = insidePial(pt(p)) == CGAL::ON_BOUNDED_SIDE;
+    const double dW = std::sqrt(whiteTree.squared_distance(pt(p))),
+                 dP = std::sqrt(pialTree.squared_distance(pt(p)));
     const int label = a.at(i, j, k);
     if (!inW && inP && intoWedge(ph, p) < 0) {
       ++between;
       bad += label == 0;
-    } else if ((inW && dW > o.atlasInside + 0.05) || (!inP && dP > o.atlasOutside + 0.05) || intoWedge(ph, p) > 0) {
+    } else if ((inW && dW > o.atlasInside + 0.05) || (!inP && dP > o.atlasOutside + 0.05) ||
+               intoWedge(ph, p) > 0) {
       ++beyond;
       bad += label != 0;
     } else if (!inW || !inP) {
@@ -443,8 +459,8 @@ TEST(AnatomyPhantom, AtlasCoversTheShell) {
       if (dW < o.atlasInside - 0.05 || dP < o.atlasOutside - 0.05) bad += label == 0;
     }
   }
-  std::printf("[phantom] shell sample: %d voxels between the surfaces, %d beyond the margins, %d wrong\n", between,
-              beyond, bad);
+  std::printf("[phantom] shell sample: %d voxels between the surfaces, %d beyond the margins, %d wrong\n",
+              between, beyond, bad);
   EXPECT_GT(between, 3000);
   EXPECT_GT(beyond, 3000);
   EXPECT_EQ(bad, 0);
@@ -498,7 +514,8 @@ TEST(AnatomyPhantom, TruthQueriesAgreeWithTheVertices) {
     for (int j = 0; j < N; ++j) {
       const double f = (2 * j + 1) * M_PI / (2 * N), r = ph.options.radius - ph.options.amplitude;
       const Eigen::Vector3d q = w - ph.options.centre;
-      expectedFundus = std::min(expectedFundus, std::hypot(std::hypot(q.x(), q.y()) - r * std::sin(f), q.z() - r * std::cos(f)));
+      expectedFundus = std::min(
+          expectedFundus, std::hypot(std::hypot(q.x(), q.y()) - r * std::sin(f), q.z() - r * std::cos(f)));
     }
     bad += std::abs(toFundus - expectedFundus) > 1e-9;
     // Within its gyrus a white point is nearer its crest than the gyrus's fundi are.
@@ -548,7 +565,8 @@ TEST(AnatomyPhantom, FilesRoundTrip) {
     ASSERT_EQ(m->vertices.size(), ref.vertices.size());
     EXPECT_EQ(m->triangles, ref.triangles);
     double worst = 0;
-    for (size_t v = 0; v < ref.vertices.size(); ++v) worst = std::max(worst, (m->vertices[v] - ref.vertices[v]).norm());
+    for (size_t v = 0; v < ref.vertices.size(); ++v)
+      worst = std::max(worst, (m->vertices[v] - ref.vertices[v]).norm());
     EXPECT_LT(worst, 1e-4) << name;  // float32
   }
   const Result<LabelVolume> atlas = io::readLabelVolume((dir / "atlas.nii.gz").string());

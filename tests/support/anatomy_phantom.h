@@ -22,6 +22,12 @@
 // atan2(r', r) from +z.  The arc of the offset at height h is therefore
 // s_h(theta) = s_0(theta) + h beta(theta) (ds_h = (1 + h kappa) ds_0, kappa ds_0 = d beta).
 //
+// What the anatomy stage should find: gyri g and g + 1 are the neighbours
+// sharing fundus g - 1 (sulcal boundary on the fundus: the fundus circle
+// outside the wedge); gyrus g's line of symmetry is its crest circle outside
+// the wedge (the caps' crests are the poles); its ribs run along meridians
+// between its fundi; the atlas names the gyri but its borders are off.
+//
 // Medial wall: azimuths within `wedgeHalfAngleDeg` of 180 deg (facing -x, the
 // medial side of a right hemisphere) are non-neocortex: the atlas leaves them
 // at 0 and gyrusAt() returns 0 there, so every band is a strip from one wedge
@@ -62,13 +68,13 @@
 namespace bf::test {
 
 struct PhantomOptions {
-  double radius = 40;       // R, mm: mean radius of the white profile
-  double amplitude = 3;     // A, mm: crests at R + A, fundi at R - A
-  int fundi = 5;            // N >= 1: fundus circles; N + 1 gyri (2 polar caps, N - 1 bands)
-  double thickness = 2.5;   // t, mm: pial = white + t n
-  double wedgeHalfAngleDeg = 30;   // medial wall: |azimuth - 180 deg| <= this
-  double targetEdge = 0.65;        // mm, mean edge length of the meshes (approximately)
-  double atlasShift = 2;           // mm of white meridian arc from each fundus to its atlas border, toward -z
+  double radius = 40;             // R, mm: mean radius of the white profile
+  double amplitude = 3;           // A, mm: crests at R + A, fundi at R - A
+  int fundi = 5;                  // N >= 1: fundus circles; N + 1 gyri (2 polar caps, N - 1 bands)
+  double thickness = 2.5;         // t, mm: pial = white + t n
+  double wedgeHalfAngleDeg = 30;  // medial wall: |azimuth - 180 deg| <= this
+  double targetEdge = 0.65;       // mm, mean edge length of the meshes (approximately)
+  double atlasShift = 2;          // mm of white meridian arc from each fundus to its atlas border, toward -z
   double atlasInside = 1, atlasOutside = 1;  // mm: the atlas shell around [white, pial]
   double voxelSize = 1;                      // mm, atlas grid
   Eigen::Vector3d centre{50, 0, 0};          // world mm; x > 0 puts the phantom in a right hemisphere
@@ -158,7 +164,10 @@ struct AnatomyPhantom {
     double th = s / total * M_PI;
     for (int it = 0; it < 100; ++it) {
       const double f = arc(th, h) - s;
-      if (f > 0) hi = th; else lo = th;
+      if (f > 0)
+        hi = th;
+      else
+        lo = th;
       if (std::abs(f) < 1e-12) break;
       const double speed = speedAt(th, h);
       double next = th - f / speed;
@@ -193,7 +202,8 @@ struct AnatomyPhantom {
       return (m - rr * er).dot(d * er + rr * et);
     };
     const double thq = std::atan2(m.x(), m.y());
-    const double window = std::min(M_PI, 1.5 * std::max(std::abs(hMin), std::abs(hMax)) / std::max(1.0, m.norm()) + 0.02);
+    const double window =
+        std::min(M_PI, 1.5 * std::max(std::abs(hMin), std::abs(hMax)) / std::max(1.0, m.norm()) + 0.02);
     const int steps = std::max(8, static_cast<int>(std::ceil(2 * window / 0.01)));
     const double a0 = std::max(0.0, thq - window), a1 = std::min(M_PI, thq + window);
     double bestAbs = 1e300;
@@ -209,12 +219,17 @@ struct AnatomyPhantom {
     if (g0 == 0) consider(a0);
     for (int k = 1; k <= steps; ++k) {
       const double x1 = a0 + (a1 - a0) * k / steps, g1 = g(x1);
-      if (g1 == 0) consider(x1);
+      if (g1 == 0)
+        consider(x1);
       else if ((g0 < 0) != (g1 < 0) && g0 != 0) {
         double lo = x0, hi = x1, glo = g0;
         for (int it = 0; it < 60 && hi - lo > 1e-15; ++it) {
           const double mid = 0.5 * (lo + hi), gm = g(mid);
-          if ((gm < 0) == (glo < 0)) { lo = mid; glo = gm; } else hi = mid;
+          if ((gm < 0) == (glo < 0)) {
+            lo = mid;
+            glo = gm;
+          } else
+            hi = mid;
         }
         consider(0.5 * (lo + hi));
       }
@@ -285,7 +300,8 @@ struct AnatomyPhantom {
   // vertex v): the analytic gyrus (0 in the medial wall) and slope.
   std::vector<int> vertexGyri() const {
     std::vector<int> g(vertexTheta.size());
-    for (size_t v = 0; v < g.size(); ++v) g[v] = inMedialWall(white.vertices[v]) ? 0 : gyrusOfTheta(vertexTheta[v]);
+    for (size_t v = 0; v < g.size(); ++v)
+      g[v] = inMedialWall(white.vertices[v]) ? 0 : gyrusOfTheta(vertexTheta[v]);
     return g;
   }
   std::vector<int> vertexSlopes() const {
@@ -325,9 +341,10 @@ struct AnatomyPhantom {
     return std::sqrt(q) + h * (rr * rr + 2 * d * d - rr * dd) / q;
   }
   double integrateSpeed(double a, double b) const {  // Gauss-Legendre, 5 points
-    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0, 0.5384693101056831, 0.9061798459386640};
-    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
-                                0.2369268850561891};
+    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0, 0.5384693101056831,
+                                0.9061798459386640};
+    static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                0.4786286704993665, 0.2369268850561891};
     const double c = 0.5 * (a + b), half = 0.5 * (b - a);
     double sum = 0;
     for (int k = 0; k < 5; ++k) sum += w[k] * speedAt(c + half * x[k], 0);
@@ -343,14 +360,17 @@ namespace phantom_detail {
 // edges are keyed by their barycentric weights so they are made once.
 inline TriangleMesh geodesicSphere(int n) {
   const double p = (1 + std::sqrt(5.0)) / 2;
-  const std::vector<Eigen::Vector3d> ico = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-                                            {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
-  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                            {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                            {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  const std::vector<Eigen::Vector3d> ico = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0},
+                                            {0, -1, p}, {0, 1, p}, {0, -1, -p}, {0, 1, -p},
+                                            {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   // A generic turn, so that no vertex lies on the phantom's fundus or crest
   // circles by the icosahedron's symmetry (their gyrus would be a tie).
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   TriangleMesh m;
   std::map<std::array<int, 4>, int> shared;  // (u, wu, v, wv) with u < v, or (u, n, -1, 0) for a corner
   for (const auto& f : faces) {
@@ -366,9 +386,9 @@ inline TriangleMesh geodesicSphere(int n) {
         std::sort(nz.begin(), nz.end());
         const int v = static_cast<int>(m.vertices.size());
         if (nz.size() < 3) {
-          const std::array<int, 4> key = nz.size() == 1
-                                             ? std::array<int, 4>{nz[0].first, n, -1, 0}
-                                             : std::array<int, 4>{nz[0].first, nz[0].second, nz[1].first, nz[1].second};
+          const std::array<int, 4> key =
+              nz.size() == 1 ? std::array<int, 4>{nz[0].first, n, -1, 0}
+                             : std::array<int, 4>{nz[0].first, nz[0].second, nz[1].first, nz[1].second};
           const auto [it, made] = shared.emplace(key, v);
           if (!made) {
             at(i, j) = it->second;
@@ -431,17 +451,19 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
   const double hOut = t + options.atlasOutside, hIn = options.atlasInside;
   if (hOut * -kMin >= 0.9 || hIn * kMax >= 0.9) {
     char msg[200];
-    std::snprintf(msg, sizeof msg,
-                  "phantom: thickness + atlasOutside = %.3g mm must stay below 0.9 of the smallest concave radius "
-                  "%.3g mm (and atlasInside below 0.9 of the smallest convex one)",
-                  hOut, ph.minConcaveRadius);
+    std::snprintf(
+        msg, sizeof msg,
+        "phantom: thickness + atlasOutside = %.3g mm must stay below 0.9 of the smallest concave radius "
+        "%.3g mm (and atlasInside below 0.9 of the smallest convex one)",
+        hOut, ph.minConcaveRadius);
     ph.status = Status::fail(msg);
     return ph;
   }
 
   const int M = 4096;
   ph.arcTable_.assign(M + 1, 0.0);
-  for (int i = 0; i < M; ++i) ph.arcTable_[i + 1] = ph.arcTable_[i] + ph.integrateSpeed(M_PI * i / M, M_PI * (i + 1) / M);
+  for (int i = 0; i < M; ++i)
+    ph.arcTable_[i + 1] = ph.arcTable_[i] + ph.integrateSpeed(M_PI * i / M, M_PI * (i + 1) / M);
 
   // Circles.
   auto circle = [&](double th, double h) {
@@ -470,7 +492,10 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     double a = M_PI * std::max(0, best - 1) / samples, b = M_PI * std::min(samples, best + 1) / samples;
     for (int it = 0; it < 100; ++it) {  // golden section on the unimodal bracket
       const double c = b - 0.618033988749895 * (b - a), d = a + 0.618033988749895 * (b - a);
-      if (support(c) > support(d)) b = d; else a = c;
+      if (support(c) > support(d))
+        b = d;
+      else
+        a = c;
     }
     ph.foldDepth[s] = support(0.5 * (a + b)) - support(th0);
   }

@@ -36,8 +36,9 @@ bf::Json truthJson(const bf::test::AnatomyPhantom& ph) {
   p.set("atlas_outside", o.atlasOutside).set("voxel_size", o.voxelSize);
   p.set("centre", bf::Json::numbers(o.centre.data(), o.centre.data() + 3));
   j.set("parameters", std::move(p));
-  j.set("profile", "white r(theta) = radius + amplitude cos(2 fundi theta) about the vertical axis through centre, "
-                   "theta from +z; pial = white + thickness * unit normal; circles: rho about that axis, world z");
+  j.set("profile",
+        "white r(theta) = radius + amplitude cos(2 fundi theta) about the vertical axis through centre, "
+        "theta from +z; pial = white + thickness * unit normal; circles: rho about that axis, world z");
   bf::Json wedge = bf::Json::object();
   wedge.set("azimuth_deg", 180).set("half_angle_deg", o.wedgeHalfAngleDeg);
   j.set("medial_wall", std::move(wedge));
@@ -85,17 +86,23 @@ int main(int argc, char** argv) {
     char* end = nullptr;
     const double value = std::strtod(argv[++i], &end);
     if (!end || *end) return fail(a + ": not a number: " + argv[i]);
-    if (a == "--edge") options.targetEdge = value;
-    else if (a == "--fundi") options.fundi = static_cast<int>(value);
-    else if (a == "--thickness") options.thickness = value;
-    else return fail("unknown option " + a);
+    if (a == "--edge")
+      options.targetEdge = value;
+    else if (a == "--fundi")
+      options.fundi = static_cast<int>(value);
+    else if (a == "--thickness")
+      options.thickness = value;
+    else
+      return fail("unknown option " + a);
   }
   const bf::test::AnatomyPhantom ph = bf::test::makeAnatomyPhantom(options);
   if (!ph.status) return fail(ph.status.message());
   if (bf::Status s = bf::io::makeDirectories(dir); !s) return fail(s.message());
   const std::string base = dir + "/";
-  if (bf::Status s = bf::io::writeSurfaceByExtension(base + "white.ply", ph.white); !s) return fail(s.message());
-  if (bf::Status s = bf::io::writeSurfaceByExtension(base + "pial.ply", ph.pial); !s) return fail(s.message());
+  if (bf::Status s = bf::io::writeSurfaceByExtension(base + "white.ply", ph.white); !s)
+    return fail(s.message());
+  if (bf::Status s = bf::io::writeSurfaceByExtension(base + "pial.ply", ph.pial); !s)
+    return fail(s.message());
   if (bf::Status s = bf::io::writeLabelVolume(base + "atlas.nii.gz", ph.atlas); !s) return fail(s.message());
   if (bf::Status s = bf::io::writeFileAtomic(base + "atlas.txt", ph.tableText); !s) return fail(s.message());
   if (bf::Status s = bf::io::writeFileAtomic(base + "truth.json", truthJson(ph).dump(1) + "\n"); !s)
