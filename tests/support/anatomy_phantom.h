@@ -22,6 +22,12 @@
 // atan2(r', r) from +z.  The arc of the offset at height h is therefore
 // s_h(theta) = s_0(theta) + h beta(theta) (ds_h = (1 + h kappa) ds_0, kappa ds_0 = d beta).
 //
+// Depth below the convex hull (measured on the meshes by the tests): 4.17 mm
+// at every fundus at the defaults, the same on both surfaces (the hull of an
+// offset is the offset of the hull); near a crest the surface touches its
+// hull on a band (~4 mm wide on the white, ~5.5 on the pial) centred on the
+// crest circle, so depth has a plateau of 0 there, not a point minimum.
+//
 // What the anatomy stage should find: gyri g and g + 1 are the neighbours
 // sharing fundus g - 1 (sulcal boundary on the fundus: the fundus circle
 // outside the wedge); gyrus g's line of symmetry is its crest circle outside
