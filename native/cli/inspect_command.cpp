@@ -117,6 +117,7 @@ Result<Json> inspectLabels(const std::string& path) {
   if (!file) return Result<Json>::failFrom(file);
   std::map<int, size_t> count;
   for (int k : file->keys) ++count[k];
+  const size_t keysUsed = count.size();  // before the table's unused keys enter `count` below
   Json labels = Json::array();
   for (const io::GiftiLabel& l : file->table) {
     Json j = Json::object();
@@ -126,7 +127,7 @@ Result<Json> inspectLabels(const std::string& path) {
   Json summary = Json::object();
   summary.set("kind", "labels")
       .set("vertices", file->keys.size())
-      .set("keys_used", count.size())
+      .set("keys_used", keysUsed)
       .set("labels", std::move(labels));
   return summary;
 }

@@ -19,8 +19,8 @@ constexpr const char* kFormat = "brainforest-anatomy";
 constexpr int kVersion = 1;
 
 // The lobe groups of the neocortex (AAL's thousands digit; volume/label_table.h).
-const std::pair<int, const char*> kNeocorticalGroups[] = {
-    {2, "frontal"}, {3, "insula"}, {4, "limbic"}, {5, "occipital"}, {6, "parietal"}, {8, "temporal"}};
+const std::pair<int, const char*> kNeocorticalGroups[] = {{2, "frontal"},   {3, "insula"},   {4, "limbic"},
+                                                          {5, "occipital"}, {6, "parietal"}, {8, "temporal"}};
 
 Json point(const Eigen::Vector3d& p) { return Json::numbers(p.data(), p.data() + 3); }
 
@@ -40,12 +40,18 @@ Json ints(const std::vector<int>& v) { return Json::numbers(v.begin(), v.end());
 
 const char* typeName(const Json& v) {
   switch (v.type()) {
-    case Json::Type::Null: return "null";
-    case Json::Type::Bool: return "a boolean";
-    case Json::Type::Number: return "a number";
-    case Json::Type::String: return "a string";
-    case Json::Type::Array: return "an array";
-    case Json::Type::Object: return "an object";
+    case Json::Type::Null:
+      return "null";
+    case Json::Type::Bool:
+      return "a boolean";
+    case Json::Type::Number:
+      return "a number";
+    case Json::Type::String:
+      return "a string";
+    case Json::Type::Array:
+      return "an array";
+    case Json::Type::Object:
+      return "an object";
   }
   return "?";
 }
@@ -126,7 +132,8 @@ class Reader {
     if (!v) return fail(where, std::string("missing \"") + key + "\"");
     if (!v->isNumber()) return fail(at(where, key), std::string("expected a number, got ") + typeName(*v));
     out = v->asNumber();
-    if (!std::isfinite(out) || out < 0) return fail(at(where, key), numberText(out) + " is not a finite number >= 0");
+    if (!std::isfinite(out) || out < 0)
+      return fail(at(where, key), numberText(out) + " is not a finite number >= 0");
     return true;
   }
 
@@ -140,9 +147,11 @@ class Reader {
   }
 
   // {"pial": a, "white": b}, both finite and >= 0.
-  bool nonNegativePair(const Json& o, const std::string& where, const char* key, double& pial, double& white) {
+  bool nonNegativePair(const Json& o, const std::string& where, const char* key, double& pial,
+                       double& white) {
     const Json* p = object(o, where, key);
-    return p && nonNegative(*p, at(where, key), "pial", pial) && nonNegative(*p, at(where, key), "white", white);
+    return p && nonNegative(*p, at(where, key), "pial", pial) &&
+           nonNegative(*p, at(where, key), "white", white);
   }
 
   bool polyline(const Json& o, const std::string& where, const char* key, Polyline3& out) {
@@ -153,8 +162,9 @@ class Reader {
     for (size_t i = 0; i < a->size(); ++i) {
       const Json& p = (*a)[i];
       if (!p.isArray() || p.size() != 3)
-        return fail(index(here, i), std::string("expected [x, y, z], got ") +
-                                        (p.isArray() ? "an array of " + std::to_string(p.size()) : typeName(p)));
+        return fail(index(here, i),
+                    std::string("expected [x, y, z], got ") +
+                        (p.isArray() ? "an array of " + std::to_string(p.size()) : typeName(p)));
       for (int k = 0; k < 3; ++k) {
         if (!p[k].isNumber() || !std::isfinite(p[k].asNumber()))
           return fail(index(here, i), std::string("coordinate ") + "xyz"[k] + " is not a finite number");
@@ -165,7 +175,8 @@ class Reader {
   }
 
   // {"pial": [...], "white": [...]}.
-  bool polylinePair(const Json& o, const std::string& where, const char* key, Polyline3& pial, Polyline3& white) {
+  bool polylinePair(const Json& o, const std::string& where, const char* key, Polyline3& pial,
+                    Polyline3& white) {
     const Json* p = object(o, where, key);
     return p && polyline(*p, at(where, key), "pial", pial) && polyline(*p, at(where, key), "white", white);
   }
@@ -173,7 +184,9 @@ class Reader {
   static std::string at(const std::string& where, const char* key) {
     return where.empty() ? std::string(key) : where + "." + key;
   }
-  static std::string index(const std::string& where, size_t i) { return where + "[" + std::to_string(i) + "]"; }
+  static std::string index(const std::string& where, size_t i) {
+    return where + "[" + std::to_string(i) + "]";
+  }
 
  private:
   std::string error_;
@@ -186,9 +199,10 @@ bool readLobe(Reader& r, const Json& j, const std::string& where, Lobe& lobe) {
   for (const auto& [group, name] : kNeocorticalGroups)
     if (lobe.name == name) lobe.group = group;
   if (!lobe.group)
-    return r.fail(Reader::at(where, "name"), "\"" + lobe.name +
-                                                 "\" is not a neocortical lobe group (frontal, insula, limbic, "
-                                                 "occipital, parietal, temporal)");
+    return r.fail(Reader::at(where, "name"),
+                  "\"" + lobe.name +
+                      "\" is not a neocortical lobe group (frontal, insula, limbic, "
+                      "occipital, parietal, temporal)");
   if (!r.integers(j, where, "gyri", lobe.gyri)) return false;
   if (lobe.gyri.empty()) return r.fail(Reader::at(where, "gyri"), "empty (a lobe has at least one gyrus)");
   return true;
@@ -226,8 +240,8 @@ bool readBoundary(Reader& r, const Json& j, const std::string& where, SulcalBoun
   b.gyrusA = pair[0];
   b.gyrusB = pair[1];
   if (b.gyrusA >= b.gyrusB)
-    return r.fail(Reader::at(where, "gyri"), "[" + std::to_string(b.gyrusA) + ", " + std::to_string(b.gyrusB) +
-                                                 "]: expected a < b");
+    return r.fail(Reader::at(where, "gyri"),
+                  "[" + std::to_string(b.gyrusA) + ", " + std::to_string(b.gyrusB) + "]: expected a < b");
   return r.boolean(j, where, "on_fundus", b.onFundus) &&
          r.nonNegativePair(j, where, "length_mm", b.lengthPialMm, b.lengthWhiteMm) &&
          r.polyline(j, where, "pial", b.pial) && r.polyline(j, where, "white", b.white);
@@ -243,8 +257,8 @@ bool checkIds(Reader& r, const std::vector<T>& items, const char* what, std::vec
     const int id = items[i].id;
     const std::string where = Reader::index(what, i) + ".id";
     if (id < 1 || static_cast<size_t>(id) > n)
-      return r.fail(where, std::to_string(id) + " is not in 1.." + std::to_string(n) + " (ids are 1 to the number of " +
-                               what + ")");
+      return r.fail(where, std::to_string(id) + " is not in 1.." + std::to_string(n) +
+                               " (ids are 1 to the number of " + what + ")");
     if (order[id - 1] != n)
       return r.fail(where, std::to_string(id) + " repeats " + Reader::index(what, order[id - 1]) + ".id");
     order[id - 1] = i;
@@ -334,8 +348,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
   const Json* gyri = lobes ? r.array(doc, "", "gyri") : nullptr;
   const Json* boundaries = gyri ? r.array(doc, "", "sulcal_boundaries") : nullptr;
   const Json* nonNeocortex = boundaries ? r.object(doc, "", "non_neocortex") : nullptr;
-  if (!nonNeocortex ||
-      !r.nonNegativePair(*nonNeocortex, "non_neocortex", "area_mm2", a.nonNeocortexPialMm2, a.nonNeocortexWhiteMm2))
+  if (!nonNeocortex || !r.nonNegativePair(*nonNeocortex, "non_neocortex", "area_mm2", a.nonNeocortexPialMm2,
+                                          a.nonNeocortexWhiteMm2))
     return R::fail(r.error());
   if (lobes->size() == 0) return R::fail("lobes: empty (an anatomy has at least one lobe)");
   if (gyri->size() == 0) return R::fail("gyri: empty (an anatomy has at least one gyrus)");
@@ -353,7 +367,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
 
   // References, by id: lobeAt[id - 1] / gyrusAt[id - 1] = the entry's index in the file.
   std::vector<size_t> lobeAt, gyrusAt;
-  if (!checkIds(r, a.lobes, "lobes", lobeAt) || !checkIds(r, a.gyri, "gyri", gyrusAt)) return R::fail(r.error());
+  if (!checkIds(r, a.lobes, "lobes", lobeAt) || !checkIds(r, a.gyri, "gyri", gyrusAt))
+    return R::fail(r.error());
   const int nLobes = static_cast<int>(a.lobes.size()), nGyri = static_cast<int>(a.gyri.size());
   auto gyrusExists = [&](int id) { return id >= 1 && id <= nGyri; };
   auto gyrusText = [](int id) { return "gyrus " + std::to_string(id); };
@@ -366,8 +381,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
     const Lobe& lobe = a.lobes[lobeAt[g.lobe - 1]];
     if (g.atlasCode / 1000 != lobe.group)
       return R::fail(where + ".atlas_code: " + std::to_string(g.atlasCode) + " is of AAL lobe group " +
-                     std::to_string(g.atlasCode / 1000) + ", but its lobe " + std::to_string(g.lobe) + " is " +
-                     lobe.name + " (group " + std::to_string(lobe.group) + ")");
+                     std::to_string(g.atlasCode / 1000) + ", but its lobe " + std::to_string(g.lobe) +
+                     " is " + lobe.name + " (group " + std::to_string(lobe.group) + ")");
   }
   // Every gyrus in exactly one lobe's list: the one its "lobe" names.
   std::vector<int> listedIn(nGyri, 0);
@@ -378,7 +393,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
       const std::string where = Reader::index(Reader::index("lobes", l) + ".gyri", k);
       if (!gyrusExists(id)) return R::fail(where + ": " + gyrusText(id) + " does not exist");
       if (listedIn[id - 1])
-        return R::fail(where + ": " + gyrusText(id) + " is already in lobe " + std::to_string(listedIn[id - 1]) +
+        return R::fail(where + ": " + gyrusText(id) + " is already in lobe " +
+                       std::to_string(listedIn[id - 1]) +
                        (listedIn[id - 1] == lobe.id ? " (listed twice)" : ""));
       listedIn[id - 1] = lobe.id;
       const int own = a.gyri[gyrusAt[id - 1]].lobe;
@@ -389,8 +405,9 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
   }
   for (size_t i = 0; i < a.gyri.size(); ++i)
     if (!listedIn[a.gyri[i].id - 1])
-      return R::fail(Reader::index("gyri", i) + ": " + gyrusText(a.gyri[i].id) + " is in no lobe's \"gyri\" (lobe " +
-                     std::to_string(a.gyri[i].lobe) + " does not list it)");
+      return R::fail(Reader::index("gyri", i) + ": " + gyrusText(a.gyri[i].id) +
+                     " is in no lobe's \"gyri\" (lobe " + std::to_string(a.gyri[i].lobe) +
+                     " does not list it)");
 
   // Neighbours: existing, ascending, not itself, symmetric.
   std::set<std::pair<int, int>> neighbourPairs;
@@ -406,7 +423,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
                        " (neighbours are ascending, without repeats)");
       const auto& theirs = a.gyri[gyrusAt[n - 1]].neighbours;
       if (std::find(theirs.begin(), theirs.end(), g.id) == theirs.end())
-        return R::fail(where + ": " + gyrusText(n) + " does not list " + gyrusText(g.id) + " among its neighbours");
+        return R::fail(where + ": " + gyrusText(n) + " does not list " + gyrusText(g.id) +
+                       " among its neighbours");
       if (g.id < n) neighbourPairs.emplace(g.id, n);
     }
   }
@@ -427,8 +445,8 @@ Result<GyralAnatomy> anatomyFromJson(const Json& doc) {
   }
   for (const auto& pair : neighbourPairs)
     if (!boundaryOf.count(pair))
-      return R::fail("sulcal_boundaries: gyri " + std::to_string(pair.first) + " and " + std::to_string(pair.second) +
-                     " are neighbours but have no entry");
+      return R::fail("sulcal_boundaries: gyri " + std::to_string(pair.first) + " and " +
+                     std::to_string(pair.second) + " are neighbours but have no entry");
 
   // Sorted by id, so that the next stage can index lobes[id - 1], gyri[id - 1].
   std::sort(a.lobes.begin(), a.lobes.end(), [](const Lobe& x, const Lobe& y) { return x.id < y.id; });

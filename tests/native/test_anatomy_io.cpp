@@ -120,16 +120,17 @@ TEST(AnatomyJson, RoundTripOfAHandMadeAnatomyIsExact) {
 TEST(AnatomyJson, WritesExactlyTheDocumentedKeys) {
   const Json doc = anatomyJson(handMadeAnatomy(), "left", extraKeys());
   // docs/formats.md "Gyral anatomy"; "format" of `extra` does not replace the document's.
-  EXPECT_EQ(keysOf(doc), (std::vector<std::string>{"format", "version", "hemisphere", "lobes", "gyri",
-                                                   "sulcal_boundaries", "non_neocortex", "nesting", "report"}));
+  EXPECT_EQ(keysOf(doc),
+            (std::vector<std::string>{"format", "version", "hemisphere", "lobes", "gyri", "sulcal_boundaries",
+                                      "non_neocortex", "nesting", "report"}));
   EXPECT_EQ(doc.find("format")->asString(), "brainforest-anatomy");
   EXPECT_EQ(doc.find("version")->asNumber(), 1);
   EXPECT_EQ(doc.find("hemisphere")->asString(), "left");
   EXPECT_EQ(doc.find("nesting")->find("inside_fraction")->asNumber(), 0.999);
   EXPECT_EQ(keysOf((*doc.find("lobes"))[0]), (std::vector<std::string>{"id", "name", "gyri"}));
   const Json& g = (*doc.find("gyri"))[0];
-  EXPECT_EQ(keysOf(g), (std::vector<std::string>{"id", "name", "atlas_index", "atlas_code", "lobe", "neighbours",
-                                                 "area_mm2", "line_of_symmetry", "ribs"}));
+  EXPECT_EQ(keysOf(g), (std::vector<std::string>{"id", "name", "atlas_index", "atlas_code", "lobe",
+                                                 "neighbours", "area_mm2", "line_of_symmetry", "ribs"}));
   EXPECT_EQ(keysOf(*g.find("area_mm2")), (std::vector<std::string>{"pial", "white"}));
   EXPECT_EQ(keysOf(*g.find("line_of_symmetry")), (std::vector<std::string>{"pial", "white"}));
   EXPECT_EQ(keysOf((*g.find("ribs"))[0]), (std::vector<std::string>{"pial", "white", "bend_deg"}));
@@ -182,20 +183,27 @@ Json ids(std::vector<double> v) { return Json::numbers(v.begin(), v.end()); }
 TEST(AnatomyJson, RejectsEachBrokenCaseNamingThePlace) {
   const std::vector<Broken> cases = {
       {"not an object", [](Json& d) { d = Json::array(); }, "document: expected an object, got an array"},
-      {"no format", [](Json& d) { d.asObject().erase(d.asObject().begin()); }, "document: missing \"format\""},
+      {"no format", [](Json& d) { d.asObject().erase(d.asObject().begin()); },
+       "document: missing \"format\""},
       {"other format", [](Json& d) { d.set("format", "brainforest-contours"); },
        "format: \"brainforest-contours\" is not \"brainforest-anatomy\""},
-      {"version 2", [](Json& d) { d.set("version", 2); }, "version: 2 is not supported (this reader reads version 1)"},
+      {"version 2", [](Json& d) { d.set("version", 2); },
+       "version: 2 is not supported (this reader reads version 1)"},
       {"version text", [](Json& d) { d.set("version", "1"); }, "version: expected an integer, got a string"},
-      {"hemisphere", [](Json& d) { d.set("hemisphere", "both"); }, "hemisphere: \"both\" is not \"left\" or \"right\""},
-      {"lobes not array", [](Json& d) { d.set("lobes", Json::object()); }, "lobes: expected an array, got an object"},
-      {"no lobes", [](Json& d) { d.set("lobes", Json::array()); }, "lobes: empty (an anatomy has at least one lobe)"},
-      {"no gyri", [](Json& d) { d.set("gyri", Json::array()); }, "gyri: empty (an anatomy has at least one gyrus)"},
+      {"hemisphere", [](Json& d) { d.set("hemisphere", "both"); },
+       "hemisphere: \"both\" is not \"left\" or \"right\""},
+      {"lobes not array", [](Json& d) { d.set("lobes", Json::object()); },
+       "lobes: expected an array, got an object"},
+      {"no lobes", [](Json& d) { d.set("lobes", Json::array()); },
+       "lobes: empty (an anatomy has at least one lobe)"},
+      {"no gyri", [](Json& d) { d.set("gyri", Json::array()); },
+       "gyri: empty (an anatomy has at least one gyrus)"},
       {"no boundaries key", [](Json& d) { d.asObject().erase(d.asObject().begin() + 5); },
        "document: missing \"sulcal_boundaries\""},
       {"no non_neocortex area", [](Json& d) { d.set("non_neocortex", Json::object()); },
        "non_neocortex: missing \"area_mm2\""},
-      {"lobe not object", [](Json& d) { lobe(d, 1) = Json(2); }, "lobes[1]: expected an object, got a number"},
+      {"lobe not object", [](Json& d) { lobe(d, 1) = Json(2); },
+       "lobes[1]: expected an object, got a number"},
       {"lobe name", [](Json& d) { lobe(d, 0).set("name", "frontal lobe"); },
        "lobes[0].name: \"frontal lobe\" is not a neocortical lobe group (frontal, insula, limbic, occipital, "
        "parietal, temporal)"},
@@ -209,12 +217,14 @@ TEST(AnatomyJson, RejectsEachBrokenCaseNamingThePlace) {
        "lobes[0].id: 0 is not in 1..2 (ids are 1 to the number of lobes)"},
       {"gyrus id out of range", [](Json& d) { gyrus(d, 2).set("id", 7); },
        "gyri[2].id: 7 is not in 1..3 (ids are 1 to the number of gyri)"},
-      {"gyrus id fraction", [](Json& d) { gyrus(d, 1).set("id", 1.5); }, "gyri[1].id: expected an integer, got 1.5"},
+      {"gyrus id fraction", [](Json& d) { gyrus(d, 1).set("id", 1.5); },
+       "gyri[1].id: expected an integer, got 1.5"},
       {"gyrus id repeats", [](Json& d) { gyrus(d, 2).set("id", 2); }, "gyri[2].id: 2 repeats gyri[1].id"},
       {"gyrus no name", [](Json& d) { gyrus(d, 0).asObject().erase(gyrus(d, 0).asObject().begin() + 1); },
        "gyri[0]: missing \"name\""},
       {"gyrus empty name", [](Json& d) { gyrus(d, 0).set("name", ""); }, "gyri[0].name: empty"},
-      {"gyrus lobe missing", [](Json& d) { gyrus(d, 0).set("lobe", 3); }, "gyri[0].lobe: lobe 3 does not exist"},
+      {"gyrus lobe missing", [](Json& d) { gyrus(d, 0).set("lobe", 3); },
+       "gyri[0].lobe: lobe 3 does not exist"},
       {"lobe lists a missing gyrus", [](Json& d) { member(lobe(d, 0), "gyri").push(57); },
        "lobes[0].gyri[2]: gyrus 57 does not exist"},
       {"gyrus in two lobes", [](Json& d) { member(lobe(d, 1), "gyri").push(1); },
@@ -223,18 +233,24 @@ TEST(AnatomyJson, RejectsEachBrokenCaseNamingThePlace) {
        "lobes[0].gyri[2]: gyrus 2 is already in lobe 1 (listed twice)"},
       {"gyrus in no lobe", [](Json& d) { lobe(d, 0).set("gyri", ids({1})); },
        "gyri[1]: gyrus 2 is in no lobe's \"gyri\" (lobe 1 does not list it)"},
-      {"gyrus listed by another lobe",
-       [](Json& d) {
-         gyrus(d, 2).set("lobe", 1).set("atlas_code", 2302);
-       },
+      {"gyrus listed by another lobe", [](Json& d) { gyrus(d, 2).set("lobe", 1).set("atlas_code", 2302); },
        "lobes[1].gyri[0]: gyrus 3 names lobe 1, not lobe 2"},
       {"atlas code of another lobe group", [](Json& d) { gyrus(d, 2).set("atlas_code", 6202); },
        "gyri[2].atlas_code: 6202 is of AAL lobe group 6, but its lobe 2 is temporal (group 8)"},
-      {"neighbour missing", [](Json& d) { gyrus(d, 0).set("neighbours", ids({2, 57})); },
+      {"neighbour missing",
+       [](Json& d) {
+         gyrus(d, 0).set("neighbours", ids({2, 57}));
+       },
        "gyri[0].neighbours[1]: gyrus 57 does not exist"},
-      {"neighbour itself", [](Json& d) { gyrus(d, 0).set("neighbours", ids({1, 2, 3})); },
+      {"neighbour itself",
+       [](Json& d) {
+         gyrus(d, 0).set("neighbours", ids({1, 2, 3}));
+       },
        "gyri[0].neighbours[0]: gyrus 1 is the gyrus itself"},
-      {"neighbours descending", [](Json& d) { gyrus(d, 0).set("neighbours", ids({3, 2})); },
+      {"neighbours descending",
+       [](Json& d) {
+         gyrus(d, 0).set("neighbours", ids({3, 2}));
+       },
        "gyri[0].neighbours[1]: 2 after 3 (neighbours are ascending, without repeats)"},
       {"neighbours not symmetric", [](Json& d) { gyrus(d, 0).set("neighbours", ids({2})); },
        "gyri[2].neighbours[0]: gyrus 1 does not list gyrus 3 among its neighbours"},
@@ -242,26 +258,48 @@ TEST(AnatomyJson, RejectsEachBrokenCaseNamingThePlace) {
        "gyri[1].neighbours: expected an array, got a string"},
       {"negative area", [](Json& d) { member(gyrus(d, 1), "area_mm2").set("white", -1); },
        "gyri[1].area_mm2.white: -1 is not a finite number >= 0"},
-      {"point of two", [](Json& d) { item(member(member(gyrus(d, 0), "line_of_symmetry"), "pial"), 0) = ids({1, 2}); },
+      {"point of two",
+       [](Json& d) {
+         item(member(member(gyrus(d, 0), "line_of_symmetry"), "pial"), 0) = ids({1, 2});
+       },
        "gyri[0].line_of_symmetry.pial[0]: expected [x, y, z], got an array of 2"},
-      {"point not array", [](Json& d) { item(member(member(gyrus(d, 0), "line_of_symmetry"), "white"), 0) = Json(1); },
+      {"point not array",
+       [](Json& d) { item(member(member(gyrus(d, 0), "line_of_symmetry"), "white"), 0) = Json(1); },
        "gyri[0].line_of_symmetry.white[0]: expected [x, y, z], got a number"},
       {"coordinate text",
        [](Json& d) {
-         item(member(member(gyrus(d, 0), "line_of_symmetry"), "pial"), 1) = Json(Json::Array{Json(0), Json("a"), Json(0)});
+         item(member(member(gyrus(d, 0), "line_of_symmetry"), "pial"), 1) =
+             Json(Json::Array{Json(0), Json("a"), Json(0)});
        },
        "gyri[0].line_of_symmetry.pial[1]: coordinate y is not a finite number"},
       {"rib bend", [](Json& d) { item(member(gyrus(d, 0), "ribs"), 1).set("bend_deg", "x"); },
        "gyri[0].ribs[1].bend_deg: expected a number, got a string"},
-      {"rib no white", [](Json& d) { auto& rib = item(member(gyrus(d, 0), "ribs"), 0).asObject(); rib.erase(rib.begin() + 1); },
+      {"rib no white",
+       [](Json& d) {
+         auto& rib = item(member(gyrus(d, 0), "ribs"), 0).asObject();
+         rib.erase(rib.begin() + 1);
+       },
        "gyri[0].ribs[0]: missing \"white\""},
-      {"boundary order", [](Json& d) { boundary(d, 0).set("gyri", ids({2, 1})); },
+      {"boundary order",
+       [](Json& d) {
+         boundary(d, 0).set("gyri", ids({2, 1}));
+       },
        "sulcal_boundaries[0].gyri: [2, 1]: expected a < b"},
-      {"boundary of three", [](Json& d) { boundary(d, 0).set("gyri", ids({1, 2, 3})); },
+      {"boundary of three",
+       [](Json& d) {
+         boundary(d, 0).set("gyri", ids({1, 2, 3}));
+       },
        "sulcal_boundaries[0].gyri: expected [a, b], got 3 ids"},
-      {"boundary gyrus missing", [](Json& d) { boundary(d, 1).set("gyri", ids({1, 9})); },
+      {"boundary gyrus missing",
+       [](Json& d) {
+         boundary(d, 1).set("gyri", ids({1, 9}));
+       },
        "sulcal_boundaries[1].gyri: gyrus 9 does not exist"},
-      {"boundary repeated", [](Json& d) { Json copy = boundary(d, 2); member(d, "sulcal_boundaries").push(copy); },
+      {"boundary repeated",
+       [](Json& d) {
+         Json copy = boundary(d, 2);
+         member(d, "sulcal_boundaries").push(copy);
+       },
        "sulcal_boundaries[3].gyri: gyri 2 and 3 already have sulcal_boundaries[2]"},
       {"boundary missing", [](Json& d) { member(d, "sulcal_boundaries").asArray().pop_back(); },
        "sulcal_boundaries: gyri 2 and 3 are neighbours but have no entry"},
@@ -308,17 +346,21 @@ std::string write(const std::filesystem::path& p, const std::string& bytes) {
 
 // A GIFTI label file written by hand (the format's XML, not libgiftiio's writer).
 std::string asciiLabelGifti(const std::string& table, const std::string& data, int n,
-                            const char* type = "NIFTI_TYPE_INT32", const char* intent = "NIFTI_INTENT_LABEL") {
-  return std::string("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<GIFTI Version=\"1.0\" NumberOfDataArrays=\"1\">\n") +
+                            const char* type = "NIFTI_TYPE_INT32",
+                            const char* intent = "NIFTI_INTENT_LABEL") {
+  return std::string(
+             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<GIFTI Version=\"1.0\" "
+             "NumberOfDataArrays=\"1\">\n") +
          "<LabelTable>" + table + "</LabelTable>\n<DataArray Intent=\"" + intent + "\" DataType=\"" + type +
          "\" ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"1\" Dim0=\"" + std::to_string(n) +
-         "\" Encoding=\"ASCII\" Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\">\n<Data>" + data +
-         "</Data>\n</DataArray>\n</GIFTI>\n";
+         "\" Encoding=\"ASCII\" Endian=\"LittleEndian\" ExternalFileName=\"\" "
+         "ExternalFileOffset=\"\">\n<Data>" +
+         data + "</Data>\n</DataArray>\n</GIFTI>\n";
 }
 
 std::string labelEntry(int key, const char* name) {
-  return "<Label Key=\"" + std::to_string(key) + "\" Red=\"1\" Green=\"0\" Blue=\"0.5\" Alpha=\"1\"><![CDATA[" + name +
-         "]]></Label>";
+  return "<Label Key=\"" + std::to_string(key) +
+         "\" Red=\"1\" Green=\"0\" Blue=\"0.5\" Alpha=\"1\"><![CDATA[" + name + "]]></Label>";
 }
 
 // 1000 vertices: key 0 on every 7th, else 1 + (v mod 5); gyri 1..5 of the hand-made anatomy and two more.
@@ -348,14 +390,15 @@ TEST(GiftiLabels, ColoursAreStableDistinctAndKeyZeroIsGrey) {
   // Key 1: hue 137.508 degrees (green, a little toward cyan), saturation 0.7, value 0.75 (1 mod 4).
   const io::GiftiLabel one = io::labelWithColour(1, "x");
   const double r = one.rgba[0], g = one.rgba[1], b = one.rgba[2];
-  EXPECT_NEAR(g, 0.75, 1e-6);          // the largest component is the value
-  EXPECT_NEAR(r, 0.75 * 0.3, 1e-6);    // the smallest is value (1 - saturation)
+  EXPECT_NEAR(g, 0.75, 1e-6);        // the largest component is the value
+  EXPECT_NEAR(r, 0.75 * 0.3, 1e-6);  // the smallest is value (1 - saturation)
   EXPECT_NEAR(120 + 60 * (b - r) / (g - r), 137.50776, 1e-4);
   double closest = INFINITY;
   for (int i = 0; i <= 45; ++i)
     for (int j = i + 1; j <= 45; ++j) {
       const io::GiftiLabel x = io::labelWithColour(i, ""), y = io::labelWithColour(j, "");
-      closest = std::min<double>(closest, std::hypot(x.rgba[0] - y.rgba[0], x.rgba[1] - y.rgba[1], x.rgba[2] - y.rgba[2]));
+      closest = std::min<double>(
+          closest, std::hypot(x.rgba[0] - y.rgba[0], x.rgba[1] - y.rgba[1], x.rgba[2] - y.rgba[2]));
     }
   EXPECT_GT(closest, 0.1);
   const io::GiftiLabel again = io::labelWithColour(1, "y");
@@ -404,8 +447,8 @@ TEST(GiftiLabels, WorkbenchReadsTheKeysNamesAndColours) {
   EXPECT_NE(info.find("white.gyri"), std::string::npos) << info;  // the map name
   for (const auto& l : table) EXPECT_NE(info.find(l.name), std::string::npos) << l.name << "\n" << info;
   // -label-export-table: per label a name line, then "key red green blue alpha" in 0..255.
-  const std::string exported = runShell("wb_command -label-export-table " + q(path) + " " + q(dir / "table.txt"),
-                                        dir / "export.txt");
+  const std::string exported =
+      runShell("wb_command -label-export-table " + q(path) + " " + q(dir / "table.txt"), dir / "export.txt");
   ASSERT_EQ(exported.rfind("FAILED", 0), std::string::npos) << exported;
   std::istringstream in(test::slurp(dir / "table.txt"));
   std::map<int, std::pair<std::string, std::vector<int>>> read;
@@ -420,7 +463,8 @@ TEST(GiftiLabels, WorkbenchReadsTheKeysNamesAndColours) {
   for (const auto& l : table) {
     ASSERT_TRUE(read.count(l.key)) << l.key;
     EXPECT_EQ(read[l.key].first, l.name);
-    for (int c = 0; c < 4; ++c) EXPECT_NEAR(read[l.key].second[c], l.rgba[c] * 255, 1.0) << l.name << " " << c;
+    for (int c = 0; c < 4; ++c)
+      EXPECT_NEAR(read[l.key].second[c], l.rgba[c] * 255, 1.0) << l.name << " " << c;
   }
 }
 
@@ -438,7 +482,8 @@ TEST(GiftiLabels, NibabelReadsOursAndWeReadNibabels) {
       "assert d.data.dtype == np.int32, d.data.dtype\n"
       "for k, name in g.labeltable.get_labels_as_dict().items(): print(k, name, int((d.data == k).sum()))\n"
       "lt = nb.gifti.GiftiLabelTable()\n"
-      "for k, name, rgba in [(0, 'zero', (0.5, 0.5, 0.5, 1)), (1, 'Precentral_R', (1, 0, 0, 1)), (2, 'b c', (0, 0.25, 1, 1))]:\n"
+      "for k, name, rgba in [(0, 'zero', (0.5, 0.5, 0.5, 1)), (1, 'Precentral_R', (1, 0, 0, 1)), (2, 'b c', "
+      "(0, 0.25, 1, 1))]:\n"
       "    l = nb.gifti.GiftiLabel(k, *rgba); l.label = name; lt.labels.append(l)\n"
       "out = nb.gifti.GiftiImage(labeltable=lt)\n"
       "out.add_gifti_data_array(nb.gifti.GiftiDataArray(np.arange(10, dtype=np.int32) % 3, "
@@ -450,7 +495,8 @@ TEST(GiftiLabels, NibabelReadsOursAndWeReadNibabels) {
   std::map<int, size_t> count;
   for (int k : keys) ++count[k];
   std::string expected;
-  for (const auto& l : patternTable()) expected += std::to_string(l.key) + " " + l.name + " " + std::to_string(count[l.key]) + "\n";
+  for (const auto& l : patternTable())
+    expected += std::to_string(l.key) + " " + l.name + " " + std::to_string(count[l.key]) + "\n";
   EXPECT_EQ(text, expected);
   auto back = io::readGiftiLabels(theirs.string());
   ASSERT_TRUE(back) << back.message();
@@ -474,7 +520,8 @@ TEST(GiftiLabels, TheWriterRefusesBadInputAndLeavesTheOldFile) {
   };
   expectFail(io::writeGiftiLabels(path, {}, table), path + ": no vertices to label");
   expectFail(io::writeGiftiLabels(path, {0, 1}, {}), path + ": empty label table");
-  expectFail(io::writeGiftiLabels(path, {0, 1, 6}, table), path + ": vertex 2: key 6 is not in the label table");
+  expectFail(io::writeGiftiLabels(path, {0, 1, 6}, table),
+             path + ": vertex 2: key 6 is not in the label table");
   auto repeated = table;
   repeated[4].key = 2;
   expectFail(io::writeGiftiLabels(path, {0}, repeated),
@@ -485,7 +532,8 @@ TEST(GiftiLabels, TheWriterRefusesBadInputAndLeavesTheOldFile) {
              path + ": label table entry 1 (key 1): colour component 1.500000 is not in [0, 1]");
   auto cdata = table;
   cdata[2].name = "a]]>b";
-  expectFail(io::writeGiftiLabels(path, {0}, cdata), path + ": label table entry 2 (key 2): name contains \"]]>\"");
+  expectFail(io::writeGiftiLabels(path, {0}, cdata),
+             path + ": label table entry 2 (key 2): name contains \"]]>\"");
   for (const auto& e : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "x.label.gii") << "left behind: " << e.path();
 }
@@ -503,15 +551,19 @@ TEST(GiftiLabels, TheReaderRejectsMalformedFilesNamingThem) {
   ASSERT_TRUE(good) << good.message();
   EXPECT_EQ(good->keys, (std::vector<int>{0, 1, 1, 0}));
   EXPECT_FLOAT_EQ(good->table[1].rgba[2], 0.5f);
-  expectFail(write(dir / "a.label.gii", asciiLabelGifti(table, "0 1 9 0", 4)), "vertex 2: key 9 is not in the label table");
+  expectFail(write(dir / "a.label.gii", asciiLabelGifti(table, "0 1 9 0", 4)),
+             "vertex 2: key 9 is not in the label table");
   expectFail(write(dir / "b.label.gii", asciiLabelGifti(table + labelEntry(1, "again"), "0 1 1 0", 4)),
              "label table entry 2 (key 1): key repeats an earlier entry");
-  expectFail(write(dir / "c.label.gii", asciiLabelGifti("", "0 0 0 0", 4)), "no label table (or an empty one)");
+  expectFail(write(dir / "c.label.gii", asciiLabelGifti("", "0 0 0 0", 4)),
+             "no label table (or an empty one)");
   expectFail(write(dir / "d.label.gii", asciiLabelGifti(table, "0 1 1 0", 4, "NIFTI_TYPE_FLOAT32")),
              "label data type 16 is not int32");
-  expectFail(write(dir / "e.label.gii", asciiLabelGifti(table, "0 1 1 0", 4, "NIFTI_TYPE_INT32", "NIFTI_INTENT_NONE")),
+  expectFail(write(dir / "e.label.gii",
+                   asciiLabelGifti(table, "0 1 1 0", 4, "NIFTI_TYPE_INT32", "NIFTI_INTENT_NONE")),
              "no NIFTI_INTENT_LABEL data array (not a label file)");
-  expectFail(write(dir / "f.label.gii", "<GIFTI"), "not a readable GIFTI file (libgiftiio failed to parse it)");
+  expectFail(write(dir / "f.label.gii", "<GIFTI"),
+             "not a readable GIFTI file (libgiftiio failed to parse it)");
   const std::string missing = (dir / "missing.label.gii").string();
   auto r = io::readGiftiLabels(missing);
   ASSERT_FALSE(r);
@@ -540,18 +592,19 @@ TEST(GiftiMetrics, ReadsTheNamedArraysWriteGiftiMetricsWrites) {
     EXPECT_EQ((*back)[2].values[v], static_cast<float>(z[v]));
   }
   // A metric file with arrays of different lengths, by hand.
-  const std::string da = "<DataArray Intent=\"NIFTI_INTENT_NONE\" DataType=\"NIFTI_TYPE_FLOAT32\" "
-                         "ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"1\" Dim0=\"%N\" Encoding=\"ASCII\" "
-                         "Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\"><Data>%D</Data></DataArray>\n";
+  const std::string da =
+      "<DataArray Intent=\"NIFTI_INTENT_NONE\" DataType=\"NIFTI_TYPE_FLOAT32\" "
+      "ArrayIndexingOrder=\"RowMajorOrder\" Dimensionality=\"1\" Dim0=\"%N\" Encoding=\"ASCII\" "
+      "Endian=\"LittleEndian\" ExternalFileName=\"\" ExternalFileOffset=\"\"><Data>%D</Data></DataArray>\n";
   auto array = [&](const char* n, const char* d) {
     std::string s = da;
     s.replace(s.find("%N"), 2, n);
     s.replace(s.find("%D"), 2, d);
     return s;
   };
-  const std::string uneven = write(dir / "uneven.func.gii",
-                                   "<?xml version=\"1.0\"?>\n<GIFTI Version=\"1.0\" NumberOfDataArrays=\"2\">\n" +
-                                       array("3", "1 2 3") + array("2", "1 2") + "</GIFTI>\n");
+  const std::string uneven = write(
+      dir / "uneven.func.gii", "<?xml version=\"1.0\"?>\n<GIFTI Version=\"1.0\" NumberOfDataArrays=\"2\">\n" +
+                                   array("3", "1 2 3") + array("2", "1 2") + "</GIFTI>\n");
   auto r = io::readGiftiMetrics(uneven);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.message(), uneven + ": data array 1: 2 values, array \"\" has 3");
@@ -561,7 +614,8 @@ TEST(GiftiMetrics, ReadsTheNamedArraysWriteGiftiMetricsWrites) {
 
 TEST(InspectAnatomy, SummarizesAnatomyJsonAndRejectsABrokenOne) {
   const auto dir = test::scratchDir("inspect_anatomy");
-  const std::string good = write(dir / "anatomy.json", anatomyJson(handMadeAnatomy(), "right", extraKeys()).dump(2));
+  const std::string good =
+      write(dir / "anatomy.json", anatomyJson(handMadeAnatomy(), "right", extraKeys()).dump(2));
   test::CliRun run = test::runCli("inspect " + q(good), dir);
   ASSERT_EQ(run.code, 0) << run.err;
   auto s = parseJson(run.out);
@@ -580,7 +634,8 @@ TEST(InspectAnatomy, SummarizesAnatomyJsonAndRejectsABrokenOne) {
   EXPECT_EQ(lobes[1].find("gyri")->asNumber(), 1);
   // Boundary lengths pial 12.5, 5, 7.125 (on a fundus: the 1st and 3rd); white 10/3, 2, 6.
   EXPECT_DOUBLE_EQ(s->find("fundus_length_fraction")->find("pial")->asNumber(), 19.625 / 24.625);
-  EXPECT_DOUBLE_EQ(s->find("fundus_length_fraction")->find("white")->asNumber(), (10.0 / 3 + 6) / (10.0 / 3 + 8));
+  EXPECT_DOUBLE_EQ(s->find("fundus_length_fraction")->find("white")->asNumber(),
+                   (10.0 / 3 + 6) / (10.0 / 3 + 8));
   EXPECT_DOUBLE_EQ(s->find("border_length_mm")->find("white")->asNumber(), 10.0 / 3 + 8);
   EXPECT_DOUBLE_EQ(s->find("neocortex_area_mm2")->find("pial")->asNumber(), 2000.0);
   EXPECT_DOUBLE_EQ(s->find("non_neocortex_area_mm2")->find("white")->asNumber(), 987.0 / 13);
@@ -592,7 +647,8 @@ TEST(InspectAnatomy, SummarizesAnatomyJsonAndRejectsABrokenOne) {
   run = test::runCli("inspect " + q(bad), dir);
   EXPECT_NE(run.code, 0);
   EXPECT_EQ(run.out, "");
-  EXPECT_NE(run.err.find(bad + ": invalid anatomy: gyri[0].neighbours[2]: gyrus 57 does not exist"), std::string::npos)
+  EXPECT_NE(run.err.find(bad + ": invalid anatomy: gyri[0].neighbours[2]: gyrus 57 does not exist"),
+            std::string::npos)
       << run.err;
 }
 
@@ -600,7 +656,9 @@ TEST(InspectAnatomy, SummarizesLabelFilesAndRejectsABrokenOne) {
   const auto dir = test::scratchDir("inspect_labels");
   const auto path = dir / "pial.gyri.label.gii";
   const auto keys = patternKeys();
-  ASSERT_TRUE(io::writeGiftiLabels(path.string(), keys, patternTable()));
+  auto table = patternTable();
+  table.push_back(io::labelWithColour(9, "Unused_R"));  // listed, on no vertex
+  ASSERT_TRUE(io::writeGiftiLabels(path.string(), keys, table));
   test::CliRun run = test::runCli("inspect " + q(path), dir);
   ASSERT_EQ(run.code, 0) << run.err;
   auto s = parseJson(run.out);
@@ -609,7 +667,9 @@ TEST(InspectAnatomy, SummarizesLabelFilesAndRejectsABrokenOne) {
   EXPECT_EQ(s->find("vertices")->asNumber(), 1000);
   EXPECT_EQ(s->find("keys_used")->asNumber(), 6);
   const Json& labels = *s->find("labels");
-  ASSERT_EQ(labels.size(), 6u);
+  ASSERT_EQ(labels.size(), 7u);
+  EXPECT_EQ(labels[6].find("name")->asString(), "Unused_R");
+  EXPECT_EQ(labels[6].find("vertices")->asNumber(), 0);
   // Key 0 on v = 0, 7, ..., 994: 143 vertices; key k > 0 on the others with v mod 5 = k - 1.
   EXPECT_EQ(labels[0].find("name")->asString(), "non-neocortex");
   EXPECT_EQ(labels[0].find("vertices")->asNumber(), 143);
@@ -619,14 +679,14 @@ TEST(InspectAnatomy, SummarizesLabelFilesAndRejectsABrokenOne) {
   EXPECT_EQ(labels[3].find("name")->asString(), "Temporal_Mid_R");
   EXPECT_EQ(labels[3].find("vertices")->asNumber(), k3);
 
-  const std::string bad = write(dir / "bad.label.gii",
-                                asciiLabelGifti(labelEntry(0, "zero"), "0 0 3", 3));
+  const std::string bad = write(dir / "bad.label.gii", asciiLabelGifti(labelEntry(0, "zero"), "0 0 3", 3));
   run = test::runCli("inspect " + q(bad), dir);
   EXPECT_NE(run.code, 0);
   EXPECT_NE(run.err.find(bad + ": vertex 2: key 3 is not in the label table"), std::string::npos) << run.err;
 
   const auto metric = dir / "white.columns.func.gii";
-  ASSERT_TRUE(io::writeGiftiMetrics(metric.string(), {{"x", {1, 2, -3}}, {"y", {0, 0, 0}}, {"z", {5, 5, 5}}}));
+  ASSERT_TRUE(
+      io::writeGiftiMetrics(metric.string(), {{"x", {1, 2, -3}}, {"y", {0, 0, 0}}, {"z", {5, 5, 5}}}));
   run = test::runCli("inspect " + q(metric), dir);
   ASSERT_EQ(run.code, 0) << run.err;
   s = parseJson(run.out);
