@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "anatomy/gyral_watershed.h"
+#include "core/parallel.h"
 
 namespace bf {
 namespace {
@@ -48,8 +49,13 @@ void measureBorders(const TriangleMesh& mesh, const MeshAdjacency& adjacency, co
                     const std::vector<double>& depth, const GyralLabellingOptions& options, GyralLabelling& out) {
   out.borders = labelBorders(mesh, positions, out.labels);
   out.verdicts.assign(out.borders.size(), {});
-  for (size_t i = 0; i < out.borders.size(); ++i)
-    out.verdicts[i] = fundusVerdict(adjacency, positions, out.labels, depth, out.borders[i], options.fundus);
+  // Borders are independent: half on each core.
+  auto range = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      out.verdicts[i] = fundusVerdict(adjacency, positions, out.labels, depth, out.borders[i], options.fundus);
+  };
+  const size_t n = out.borders.size();
+  parallelInvoke({[&] { range(0, n / 2); }, [&] { range(n / 2, n); }});
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ struct FundusOptions {
   double minRiseMm = 2.5;    // the depth must fall by at least this into both gyri
   double minFraction = 0.6;  // of the border's vertices, for the border to be on a fundus
   double deepestRadiusMm = 3;  // neighbourhood searched for the deepest point across the fold
-  int maxSamples = 100;        // border vertices tested, evenly spaced (a border has up to 10^4)
+  int maxSamples = 60;         // border vertices tested, evenly spaced (a border has up to 10^4)
 };
 
 struct FundusVerdict {
