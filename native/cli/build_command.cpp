@@ -195,8 +195,9 @@ int runBuild(const Argv& argv) {
     surfacesJson.set("all_guarantees_met", allMet);
 
     // ---- Stage 4: features of each written surface -> out/<name>.glb ----
-    // The feature stage (2-ring curvatures, regions, extremal points) and the
-    // viewer's Draco-compressed glb (io/gltf_writer.h), side by side.
+    // The feature stage at the millimetre scale (a Taubin-smoothed copy, 2 mm
+    // neighbourhoods: the folds' curvatures, not the 0.7 mm terraces'; regions,
+    // extremal points) and the viewer's Draco-compressed glb (io/gltf_writer.h), side by side.
     struct GlbJob {
       std::string name;
       const TriangleMesh* mesh;
@@ -215,8 +216,7 @@ int runBuild(const Argv& argv) {
       glbTasks.push_back([&job, quiet] {
         const auto g0 = std::chrono::steady_clock::now();
         ProgressPrinter printer("features " + job.name, quiet);
-        SurfaceFeatureOptions options;
-        options.curvature.neighbourhood.rings = 2;
+        const SurfaceFeatureOptions options = millimetreScaleFeatureOptions();
         auto features = surfaceFeatures(*job.mesh, options, printer.progress());
         if (!features) {
           job.status = Status::fail("features of the " + job.name + " surface: " + features.message());
@@ -231,7 +231,9 @@ int runBuild(const Argv& argv) {
     parallelInvoke(glbTasks);
     for (GlbJob& job : glbJobs) {
       if (!job.status) return fail(job.status.message());
-      if (Json* j = surfacesJson.find(job.name)) j->set("glb", job.path).set("glb_bytes", job.bytes).set("features_s", job.seconds);
+      if (Json* j = surfacesJson.find(job.name)) j->set("glb", job.path).set("glb_bytes", job.bytes).set("features_s", job.seconds)
+                                                    .set("features_smoothing_iterations", kFeatureSmoothingIterations)
+                                                    .set("features_radius_mm", kFeatureRadiusMm);
     }
     report.set("surfaces", surfacesJson);
   }

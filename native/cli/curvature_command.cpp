@@ -20,6 +20,7 @@
 #include "io/gifti_io.h"
 #include "io/gltf_writer.h"
 #include "io/mesh_reader.h"
+#include "io/mesh_writers.h"
 #include "io/ply_io.h"
 
 namespace bf::cli {
@@ -29,9 +30,9 @@ const char* kCurvatureUsage =
     "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
     "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
     "                             [--order 2|3|4] [--fit interpolate|approximate|auto]\n"
-    "                             [--extremal-points POINTS.csv] [--quiet]\n"
-    "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
-    "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
+    "                             [--smooth ITER] [--smoothed-mesh SMOOTH.ply] [--extremal-points POINTS.csv] [--quiet]\n"
+    "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4)\n"
+    "or the vertices within R mm (default 2), shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
     "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n"
     ".glb: Draco-compressed glTF with the metrics as vertex attributes; NAME names its node and mesh\n"
@@ -41,7 +42,13 @@ const char* kCurvatureUsage =
     "less accurate on noisy ones.\n"
     "--fit interpolate (default) passes the fit through the vertex (Hamann); approximate adds a constant\n"
     "term, the vertex one data point (order 2 only): more accurate with noise; auto chooses for the mesh\n"
-    "between order 4 interpolating and order 2 approximating from the fits' residuals (leave --order out).\n";
+    "between order 4 interpolating and order 2 approximating from the fits' residuals (leave --order out).\n"
+    "Scale: by default, as build, the features of the folds rather than of the 0.7 mm terraces of a\n"
+    "section-based reconstruction: a Taubin-smoothed copy (--smooth 20) and --radius 2. --smooth ITER sets\n"
+    "the lambda|mu pairs (0..1000; 0: the input itself), --rings K or --radius R the neighbourhood; every\n"
+    "output still indexes (and the CSV / glb positions are) the input's vertices. The raw 2-ring fit of the\n"
+    "thesis: --smooth 0 --rings 2.\n"
+    "--smoothed-mesh writes the smoothed copy (.ply, .obj or .surf.gii).\n";
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -92,9 +99,17 @@ std::string surfaceNameOf(const std::string& path) {
   return name;
 }
 
-std::string csvTable(const TriangleMesh& mesh, const SurfaceFeatures& f) {
+std::string csvTable(const TriangleMesh& mesh, const SurfaceFeatures& f, const NeighbourhoodOptions& neighbourhood) {
   const auto& pc = f.curvatures;
-  std::string out = "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z\n";
+  // The scale of the features, as the glb's extras say it, on one '#' line (pandas: comment='#').
+  std::string out = "# smoothing: ";
+  out += f.smoothing.iterations > 0 ? "taubin iterations " + std::to_string(f.smoothing.iterations) + " lambda " +
+                                          Json(f.smoothing.lambda).dump() + " mu " + Json(f.smoothing.mu).dump()
+                                    : std::string("none");
+  out += neighbourhood.radius > 0 ? "; radius_mm " + Json(neighbourhood.radius).dump()
+                                  : "; rings " + std::to_string(neighbourhood.rings);
+  out += "\n";
+  out += "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z\n";
   out.reserve(out.size() + mesh.vertices.size() * 380);
   char buf[640];
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -126,7 +141,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points", "smooth", "smoothed-mesh"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -144,7 +159,7 @@ int runCurvature(const Argv& argv) {
   const std::string surfaceName = args->has("name") ? args->get("name") : surfaceNameOf(meshPath);
   if (surfaceName.empty()) return fail("curvature: --name must not be empty");
 
-  SurfaceFeatureOptions options;
+  SurfaceFeatureOptions options = millimetreScaleFeatureOptions();
   if (args->has("rings") && args->has("radius")) return fail("curvature: give --rings or --radius, not both");
   if (args->has("rings")) {
     auto rings = args->number("rings", 2);
@@ -152,6 +167,7 @@ int runCurvature(const Argv& argv) {
     if (*rings != std::floor(*rings) || *rings < 1 || *rings > 4)
       return fail("curvature: --rings must be 1, 2, 3 or 4 (got " + args->get("rings") + ")");
     options.curvature.neighbourhood.rings = static_cast<int>(*rings);
+    options.curvature.neighbourhood.radius = 0;
   }
   if (args->has("radius")) {
     auto radius = args->number("radius", 0);
@@ -189,6 +205,15 @@ int runCurvature(const Argv& argv) {
     return fail("curvature: --fit " + fit + " fits order 2 (auto: 2 or 4 itself); leave --order out (got --order " +
                 args->get("order") + ")");
 
+  if (args->has("smooth")) {
+    auto smooth = args->number("smooth", kFeatureSmoothingIterations);
+    if (!smooth) return fail("curvature: " + smooth.message());
+    if (*smooth != std::floor(*smooth) || *smooth < 0 || *smooth > kMaxFeatureSmoothingIterations)
+      return fail("curvature: --smooth must be a whole number of iterations 0.." +
+                  std::to_string(kMaxFeatureSmoothingIterations) + " (got " + args->get("smooth") + ")");
+    options.smoothing.iterations = static_cast<int>(*smooth);
+  }
+
   const auto start = std::chrono::steady_clock::now();
   auto mesh = io::readMesh(meshPath);
   if (!mesh) return fail("curvature: " + mesh.message());
@@ -197,7 +222,7 @@ int runCurvature(const Argv& argv) {
   if (!features) return fail("curvature: " + meshPath + ": " + features.message());
 
   Status written;
-  if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features));
+  if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features, options.curvature.neighbourhood));
   else if (format == OutFormat::kPly) written = io::writePlyWithVertexData(outPath, *mesh, vertexArrays(*features));
   else if (format == OutFormat::kGifti) written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
   else written = io::writeSurfaceGlb(outPath, {io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood)});
@@ -205,6 +230,14 @@ int runCurvature(const Argv& argv) {
   if (args->has("extremal-points"))
     if (Status s = io::writeFileAtomic(args->get("extremal-points"), extremalCsv(*features)); !s)
       return fail("curvature: " + s.message());
+  if (args->has("smoothed-mesh")) {
+    const MeshAdjacency adjacency = buildMeshAdjacency(*mesh);
+    TriangleMesh smoothed{options.smoothing.iterations > 0 ? taubinSmoothing(*mesh, adjacency, options.smoothing)
+                                                           : mesh->vertices,
+                          mesh->triangles};
+    if (Status s = io::writeSurfaceByExtension(args->get("smoothed-mesh"), smoothed); !s)
+      return fail("curvature: " + s.message());
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const auto& r = features->regions;
@@ -236,6 +269,8 @@ int runCurvature(const Argv& argv) {
       .set("fit", features->curvatures.chosenFit == CurvatureFit::kApproximate ? "approximate" : "interpolate")
       .set("noise_sigma_mm", features->curvatures.noiseSigma)
       .set("lower_order_fits", lowerOrder)
+      .set("smoothing_iterations", features->smoothing.iterations)
+      .set("smoothing_rms_shift_mm", features->smoothingShiftMm)
       .set("time_s", std::round(seconds * 1000) / 1000);
   std::printf("%s\n", summary.dump().c_str());
   return 0;

@@ -412,6 +412,19 @@ tinygltf::Value meshExtras(const GlbSurface& s, const EncodedSurface& e) {
     extras["rings"] = Value();
   if (s.radiusMm > 0) extras["radius_mm"] = Value(s.radiusMm);
   extras["flatness"] = Value(r.flatness);
+  // The scale of the metrics: the surface they were measured on (features/surface_features.h).
+  Value::Object smoothing;
+  if (f.smoothing.iterations > 0) {
+    smoothing["method"] = Value(std::string("taubin"));
+    smoothing["iterations"] = Value(f.smoothing.iterations);
+    smoothing["lambda"] = Value(f.smoothing.lambda);
+    smoothing["mu"] = Value(f.smoothing.mu);
+    smoothing["rms_shift_mm"] = Value(f.smoothingShiftMm);
+  } else {
+    smoothing["method"] = Value(std::string("none"));
+    smoothing["iterations"] = Value(0);
+  }
+  extras["smoothing"] = Value(std::move(smoothing));
   Value::Array regions;
   regions.reserve(r.regionType.size());
   for (size_t i = 0; i < r.regionType.size(); ++i) {
