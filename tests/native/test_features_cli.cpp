@@ -12,6 +12,7 @@
 
 #include "cli_runner.h"
 #include "feature_meshes.h"
+#include "io/mesh_reader.h"
 #include "io/obj_io.h"
 #include "io/ply_io.h"
 
@@ -39,9 +40,14 @@ void writeAsciiGiftiSurface(const std::filesystem::path& p, const TriangleMesh& 
   o << "</Data>\n</DataArray>\n</GIFTI>\n";
 }
 
-std::vector<std::vector<double>> csvRows(const std::string& text, std::string& header) {
+// The table under the header; `scale` gets the '#' line above it (what the features were measured at).
+std::vector<std::vector<double>> csvRows(const std::string& text, std::string& header, std::string* scale = nullptr) {
   std::istringstream in(text);
   std::getline(in, header);
+  if (header.rfind("#", 0) == 0) {
+    if (scale) *scale = header;
+    std::getline(in, header);
+  }
   std::vector<std::vector<double>> rows;
   for (std::string line; std::getline(in, line);) {
     std::vector<double> row;
@@ -56,14 +62,15 @@ TEST(FeatureCli, CsvHasTheHeaderAndTheSphereCurvatures) {
   const auto dir = scratchDir("feature_cli_csv");
   const test::TestSurface s = test::sphereSurface(10, 24);
   ASSERT_TRUE(io::writeObjMesh((dir / "sphere.obj").string(), s.mesh));
-  auto r = runCli("curvature --mesh " + q(dir / "sphere.obj") + " --rings 2 --out " + q(dir / "c.csv") +
+  auto r = runCli("curvature --mesh " + q(dir / "sphere.obj") + " --smooth 0 --rings 2 --out " + q(dir / "c.csv") +
                       " --extremal-points " + q(dir / "p.csv"),
                   dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"command\":\"curvature\""), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("[curvature] principal curvatures"), std::string::npos) << r.err;  // progress on stderr
-  std::string header;
-  const auto rows = csvRows(test::slurp(dir / "c.csv"), header);
+  std::string header, scale;
+  const auto rows = csvRows(test::slurp(dir / "c.csv"), header, &scale);
+  EXPECT_EQ(scale, "# smoothing: none; rings 2");
   EXPECT_EQ(header, "x,y,z,k1,k2,mean,gauss,curvedness,shape_index,e_max,e_min,region,d1x,d1y,d1z,d2x,d2y,d2z");
   ASSERT_EQ(rows.size(), s.mesh.vertices.size());
   for (const auto& row : rows) {
@@ -95,15 +102,16 @@ TEST(FeatureCli, OrderFourIsFarMoreAccurateOnTheSphere) {
     std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
     return e[e.size() / 2];
   };
-  auto r2 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --out " + q(dir / "o2.csv"), dir);
-  auto r4 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --order 4 --out " + q(dir / "o4.csv"), dir);
+  // The raw fits (the premise: the fit's own accuracy, not the millimetre scale's).
+  auto r2 = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "sphere.obj") + " --out " + q(dir / "o2.csv"), dir);
+  auto r4 = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "sphere.obj") + " --order 4 --out " + q(dir / "o4.csv"), dir);
   ASSERT_EQ(r2.code, 0) << r2.err;
   ASSERT_EQ(r4.code, 0) << r4.err;
   EXPECT_NE(r2.out.find("\"fit_order\":2"), std::string::npos) << r2.out;
   EXPECT_NE(r4.out.find("\"fit_order\":4"), std::string::npos) << r4.out;
   EXPECT_NE(r2.out.find("\"lower_order_fits\":0"), std::string::npos) << r2.out;
   EXPECT_LT(medianError("o4.csv"), 0.01 * medianError("o2.csv"));  // H, 1/mm
-  auto r1 = runCli("curvature --quiet --mesh " + q(dir / "sphere.obj") + " --order 4 --rings 1 --out " + q(dir / "o1.csv"),
+  auto r1 = runCli("curvature --quiet --smooth 0 --mesh " + q(dir / "sphere.obj") + " --order 4 --rings 1 --out " + q(dir / "o1.csv"),
                    dir);
   ASSERT_EQ(r1.code, 0) << r1.err;
   EXPECT_EQ(r1.out.find("\"lower_order_fits\":0"), std::string::npos) << r1.out;
@@ -126,7 +134,7 @@ TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
     return e[e.size() / 2];
   };
   auto run = [&](const std::string& mesh, const std::string& fit, const std::string& csv) {
-    auto r = runCli("curvature --quiet --mesh " + q(dir / mesh) + fit + " --out " + q(dir / csv), dir);
+    auto r = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / mesh) + fit + " --out " + q(dir / csv), dir);
     EXPECT_EQ(r.code, 0) << r.err;
     return r.out;
   };
@@ -140,6 +148,54 @@ TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
   const std::string clean = run("clean.obj", " --fit auto", "c.csv");
   EXPECT_NE(clean.find("\"fit\":\"interpolate\""), std::string::npos) << clean;
   EXPECT_NE(clean.find("\"fit_order\":4"), std::string::npos) << clean;
+}
+
+// The default is the build's millimetre scale (features/surface_features.h): the
+// CSV's '#' line and the summary say so, the rows are still the input's vertices
+// (positions exactly), and --smoothed-mesh writes the copy the fit saw.  On a
+// terraced sphere (10 um every 0.7 mm) the default's H is the sphere's (median
+// error measured 1.3 %) where the raw 2-ring fit's is not (27 %).
+TEST(FeatureCli, DefaultScaleIsTheBuildsAndSaysSo) {
+  const auto dir = scratchDir("feature_cli_scale");
+  test::TestSurface s = test::sphereSurface(10, 41);
+  for (size_t v = 0; v < s.mesh.vertices.size(); ++v)
+    s.mesh.vertices[v] += 0.01 * std::sin(2 * M_PI * s.mesh.vertices[v].y() / 0.7) * s.mesh.vertices[v].normalized();
+  ASSERT_TRUE(io::writeObjMesh((dir / "terraced.obj").string(), s.mesh));
+  auto r = runCli("curvature --quiet --mesh " + q(dir / "terraced.obj") + " --out " + q(dir / "d.csv") +
+                      " --smoothed-mesh " + q(dir / "smoothed.obj"),
+                  dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"smoothing_iterations\":20"), std::string::npos) << r.out;
+  auto raw = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "terraced.obj") + " --out " + q(dir / "r.csv"), dir);
+  ASSERT_EQ(raw.code, 0) << raw.err;
+  EXPECT_NE(raw.out.find("\"smoothing_iterations\":0"), std::string::npos) << raw.out;
+  auto medianError = [&](const std::string& csv, std::string* scale) {
+    std::string header;
+    std::vector<double> e;
+    const auto rows = csvRows(test::slurp(dir / csv), header, scale);
+    EXPECT_EQ(rows.size(), s.mesh.vertices.size());
+    for (size_t v = 0; v < rows.size(); ++v) {
+      // The obj's %.17g positions read back exactly, and the CSV's are the input's.
+      EXPECT_EQ(rows[v][1], s.mesh.vertices[v].y()) << csv << " row " << v;
+      e.push_back(std::abs(rows[v][5] - 0.1));
+    }
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  std::string scale;
+  const double defaultError = medianError("d.csv", &scale), rawError = medianError("r.csv", nullptr);
+  EXPECT_EQ(scale, "# smoothing: taubin iterations 20 lambda 0.5 mu -0.53; radius_mm 2");
+  std::printf("terraced sphere, H median error: default %.2f %%, raw 2 rings %.2f %%\n", 1000 * defaultError,
+              1000 * rawError);
+  EXPECT_LT(defaultError, 0.003);
+  EXPECT_GT(rawError, 0.01);
+  auto smoothed = io::readMesh((dir / "smoothed.obj").string());
+  ASSERT_TRUE(smoothed) << smoothed.message();
+  ASSERT_EQ(smoothed->vertices.size(), s.mesh.vertices.size());
+  double shift = 0;
+  for (size_t v = 0; v < s.mesh.vertices.size(); ++v) shift = std::max(shift, (smoothed->vertices[v] - s.mesh.vertices[v]).norm());
+  EXPECT_GT(shift, 0.0);
+  EXPECT_LT(shift, 0.5);
 }
 
 TEST(FeatureCli, PlyOutputCarriesVertexProperties) {
@@ -167,7 +223,7 @@ TEST(FeatureCli, WorkbenchReadsTheGiftiMetrics) {
   const auto dir = scratchDir("feature_cli_gifti");
   const test::TestSurface s = test::sphereSurface(10, 24);
   writeAsciiGiftiSurface(dir / "s.surf.gii", s.mesh);
-  auto r = runCli("curvature --mesh " + q(dir / "s.surf.gii") + " --out " + q(dir / "s.func.gii"), dir);
+  auto r = runCli("curvature --smooth 0 --rings 2 --mesh " + q(dir / "s.surf.gii") + " --out " + q(dir / "s.func.gii"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   auto info = runCli("--version", dir);  // (keeps runCli's capture files fresh)
   const std::string infoCmd = "wb_command -file-information " + q(dir / "s.func.gii") + " > " + q(dir / "info.txt") + " 2>&1";
@@ -227,6 +283,8 @@ TEST(FeatureCli, BadInputsGiveOneClearLineAndExitOne) {
        "--fit approximate fits order 2 (auto: 2 or 4 itself); leave --order out (got --order 4)"},
       {"curvature --mesh " + ok + " --out " + out + " --fit auto --order 3",
        "--fit auto fits order 2 (auto: 2 or 4 itself); leave --order out (got --order 3)"},
+      {"curvature --mesh " + ok + " --out " + out + " --smooth -1", "--smooth must be a whole number of iterations 0..1000 (got -1)"},
+      {"curvature --mesh " + ok + " --out " + out + " --smooth 2.5", "--smooth must be a whole number of iterations 0..1000 (got 2.5)"},
       {"curvature --mesh " + ok + " --out " + out + " --ring 2", "unknown option --ring"},
       {"curvature --mesh " + ok + " --out " + q(dir / "no/such/dir/out.csv"), "out.csv: cannot write"},
   };

@@ -537,7 +537,13 @@ TEST(GltfBuild, WrittenSurfacesGetAGlbListedInTheReport) {
     EXPECT_EQ(at(at(g.json, "nodes")[0], "name").asString(), name);
     const Json& mesh = at(g.json, "meshes")[0];
     EXPECT_EQ(at(mesh, "name").asString(), name);
-    EXPECT_EQ(at(at(mesh, "extras"), "rings").asNumber(), 2);
+    // The build's millimetre scale (features/surface_features.h), as the extras say it.
+    const Json& extras = at(mesh, "extras");
+    EXPECT_TRUE(at(extras, "rings").isNull());
+    EXPECT_EQ(at(extras, "radius_mm").asNumber(), kFeatureRadiusMm);
+    EXPECT_EQ(at(at(extras, "smoothing"), "method").asString(), "taubin");
+    EXPECT_EQ(at(at(extras, "smoothing"), "iterations").asNumber(), kFeatureSmoothingIterations);
+    EXPECT_GT(at(at(extras, "smoothing"), "rms_shift_mm").asNumber(), 0.0);
     const Json& prim = at(mesh, "primitives")[0];
     const Json& position =
         at(g.json, "accessors")[static_cast<size_t>(at(at(prim, "attributes"), "POSITION").asNumber())];
