@@ -420,6 +420,8 @@ describe('viewer: surfaces', () => {
       cliPath(),
       [
         'curvature',
+        '--smooth',
+        '0',
         '--mesh',
         ply,
         '--order',
@@ -464,6 +466,8 @@ describe('viewer: surfaces', () => {
     const summary = JSON.parse(
       runCli([
         'curvature',
+        '--smooth',
+        '0',
         '--mesh',
         ply,
         '--rings',

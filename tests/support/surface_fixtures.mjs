@@ -120,10 +120,17 @@ export function runCli(args) {
 }
 
 // `brainforest curvature --out X.csv`: {column: Float64Array} (the CLI prints %.9g).  `flags`:
-// more of its options, e.g. ['--order', '4'] or ['--fit', 'approximate'].
+// more of its options, e.g. ['--order', '4'] or ['--fit', 'approximate'].  Every CLI run here is
+// --smooth 0 (the input mesh itself, not the build's smoothed copy): the fixtures compare the CLI
+// with the WASM core's computeCurvature, which fits the mesh it is given.
 export function nativeCurvatureCsv(plyFile, csvFile, rings = 2, flags = []) {
-  runCli(['curvature', '--mesh', plyFile, '--rings', String(rings), ...flags, '--out', csvFile, '--quiet']);
-  const [header, ...rows] = fs.readFileSync(csvFile, 'utf8').trim().split('\n');
+  runCli(['curvature', '--smooth', '0', '--mesh', plyFile, '--rings', String(rings), ...flags, '--out', csvFile, '--quiet']);
+  // The '#' line above the header says the scale (docs/formats.md "Curvature outputs").
+  const [header, ...rows] = fs
+    .readFileSync(csvFile, 'utf8')
+    .trim()
+    .split('\n')
+    .filter((line) => !line.startsWith('#'));
   const columns = header.split(',');
   const table = Object.fromEntries(columns.map((c) => [c, new Float64Array(rows.length)]));
   rows.forEach((row, v) => row.split(',').forEach((x, c) => (table[columns[c]][v] = Number(x))));
@@ -136,6 +143,8 @@ export function nativeExtremalPoints(plyFile, csvFile, rings = 2) {
   const pointsFile = csvFile.replace(/\.csv$/, '') + '-points.csv';
   runCli([
     'curvature',
+    '--smooth',
+    '0',
     '--mesh',
     plyFile,
     '--rings',
@@ -329,7 +338,7 @@ const kMetricColumns = {
 function glbFromCliOutputs(glbFile, plyFile, { name, mesh, rings }) {
   const base = glbFile.replace(/\.glb$/, '');
   const stdout = runCli([
-    'curvature', '--mesh', plyFile, '--rings', String(rings), '--out', `${base}.features.ply`,
+    'curvature', '--smooth', '0', '--mesh', plyFile, '--rings', String(rings), '--out', `${base}.features.ply`,
     '--extremal-points', `${base}.extremal.csv`, '--quiet',
   ]); // prettier-ignore
   const summary = JSON.parse(stdout);
@@ -374,7 +383,7 @@ export function makeSurfaceGlb(dir, name, mesh, { rings = 2 } = {}) {
   const glb = path.join(dir, `${name}.glb`);
   writePly(ply, mesh);
   const native = cliWritesGlb();
-  if (native) runCli(['curvature', '--mesh', ply, '--rings', String(rings), '--out', glb, '--quiet']);
+  if (native) runCli(['curvature', '--smooth', '0', '--mesh', ply, '--rings', String(rings), '--out', glb, '--quiet']);
   else glbFromCliOutputs(glb, ply, { name, mesh, rings });
   return { ply, glb, native };
 }

@@ -111,15 +111,20 @@ function nativeCurvature(mesh, rings, name, { points = false, summary = false } 
   const ply = path.join(tmp, `${name}.ply`), csv = path.join(tmp, `${name}.csv`), pts = path.join(tmp, `${name}-points.csv`);
   writePly(ply, mesh);
   const o = typeof rings === 'number' ? { rings } : rings;
-  const args = ['curvature', '--mesh', ply, '--out', csv, '--quiet'];
-  if (o.rings !== undefined) args.push('--rings', String(o.rings));
+  // --smooth 0: computeCurvature fits the mesh it is given, not the build's smoothed copy.
+  const args = ['curvature', '--smooth', '0', '--mesh', ply, '--out', csv, '--quiet'];
+  if (o.rings !== undefined || o.radius === undefined) args.push('--rings', String(o.rings ?? 2));
   if (o.radius !== undefined) args.push('--radius', String(o.radius));
   if (o.order !== undefined) args.push('--order', String(o.order));
   if (o.fit !== undefined) args.push('--fit', o.fit);
   if (points) args.push('--extremal-points', pts);
   const run = spawnSync(cli, args, { encoding: 'utf8' });
   assert.equal(run.status, 0, `native curvature failed: ${run.stderr}`);
-  const [header, ...rows] = fs.readFileSync(csv, 'utf8').trim().split('\n');
+  const [header, ...rows] = fs
+    .readFileSync(csv, 'utf8')
+    .trim()
+    .split('\n')
+    .filter((line) => !line.startsWith('#'));
   const columns = header.split(',');
   const table = Object.fromEntries(columns.map((c) => [c, []]));
   for (const row of rows) row.split(',').forEach((x, c) => table[columns[c]].push(x));
