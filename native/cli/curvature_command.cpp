@@ -44,7 +44,7 @@ const char* kCurvatureUsage =
     "term, the vertex one data point (order 2 only): more accurate with noise; auto chooses for the mesh\n"
     "between order 4 interpolating and order 2 approximating from the fits' residuals (leave --order out).\n"
     "Scale: by default, as build, the features of the folds rather than of the 0.7 mm terraces of a\n"
-    "section-based reconstruction: a Taubin-smoothed copy (--smooth 20) and --radius 2. --smooth ITER sets\n"
+    "section-based reconstruction: a Taubin-smoothed copy (--smooth 100) and --radius 2. --smooth ITER sets\n"
     "the lambda|mu pairs (0..1000; 0: the input itself), --rings K or --radius R the neighbourhood; every\n"
     "output still indexes (and the CSV / glb positions are) the input's vertices. The raw 2-ring fit of the\n"
     "thesis: --smooth 0 --rings 2.\n"

@@ -36,11 +36,14 @@ namespace bf {
 // interpolating order-2 fit over the vertices within kFeatureRadiusMm.  Why both:
 // uniform-weight Taubin smoothing of an irregular mesh leaves micrometre bumps
 // that a 2-ring fit turns into curvature noise (10K sphere, H p95 0.26 % raw ->
-// 20 % after 20 pairs), which a 2 mm disc averages out (3.4 %); the disc alone
-// keeps half of the terraces' striping that the smoothing takes out (terraced
-// sphere, H p95: 2 rings 79 %, 2 mm 8.4 %, both 4.5 %).  On Colin27 the pair
-// agrees best with an independent marching-cubes peer (docs/formats.md).
-constexpr int kFeatureSmoothingIterations = 20;
+// 20 % after 20 pairs), which a 2 mm disc averages out (5.6 % after 100 pairs);
+// the disc alone keeps half of the terraces' error that the smoothing takes out
+// (terraced sphere, H p95: 2 rings 79 %, 2 mm 8.4 %, both 5.8 %).  100 pairs, not
+// 20: on Colin27's white surface 20 leave a striping at the section frequency
+// (|correlation| with the section phase 0.065; 100: 0.008, the peer's 0.003), and
+// the agreement with an independent marching-cubes peer grows a little
+// (docs/formats.md "Curvature outputs").
+constexpr int kFeatureSmoothingIterations = 100;
 constexpr double kFeatureRadiusMm = 2.0;
 
 struct SurfaceFeatureOptions {

@@ -154,7 +154,7 @@ TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
 // CSV's '#' line and the summary say so, the rows are still the input's vertices
 // (positions exactly), and --smoothed-mesh writes the copy the fit saw.  On a
 // terraced sphere (10 um every 0.7 mm) the default's H is the sphere's (median
-// error measured 1.3 %) where the raw 2-ring fit's is not (27 %).
+// error measured 1.9 %) where the raw 2-ring fit's is not (27 %).
 TEST(FeatureCli, DefaultScaleIsTheBuildsAndSaysSo) {
   const auto dir = scratchDir("feature_cli_scale");
   test::TestSurface s = test::sphereSurface(10, 41);
@@ -165,7 +165,7 @@ TEST(FeatureCli, DefaultScaleIsTheBuildsAndSaysSo) {
                       " --smoothed-mesh " + q(dir / "smoothed.obj"),
                   dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"smoothing_iterations\":20"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"smoothing_iterations\":100"), std::string::npos) << r.out;
   auto raw = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "terraced.obj") + " --out " + q(dir / "r.csv"), dir);
   ASSERT_EQ(raw.code, 0) << raw.err;
   EXPECT_NE(raw.out.find("\"smoothing_iterations\":0"), std::string::npos) << raw.out;
@@ -184,7 +184,7 @@ TEST(FeatureCli, DefaultScaleIsTheBuildsAndSaysSo) {
   };
   std::string scale;
   const double defaultError = medianError("d.csv", &scale), rawError = medianError("r.csv", nullptr);
-  EXPECT_EQ(scale, "# smoothing: taubin iterations 20 lambda 0.5 mu -0.53; radius_mm 2");
+  EXPECT_EQ(scale, "# smoothing: taubin iterations 100 lambda 0.5 mu -0.53; radius_mm 2");
   std::printf("terraced sphere, H median error: default %.2f %%, raw 2 rings %.2f %%\n", 1000 * defaultError,
               1000 * rawError);
   EXPECT_LT(defaultError, 0.003);

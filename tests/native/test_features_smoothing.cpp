@@ -45,12 +45,12 @@ void addTerraces(TestSurface& s, double amplitude, double period) {
 }
 
 // Noise-free sphere (R 10 mm, ~10K vertices, edge 0.38 mm) and torus (10 / 3 mm,
-// 17K): the build's features (Taubin 20 pairs, 2 mm discs) at the input's
+// 17K): the build's features (Taubin 100 pairs, 2 mm discs) at the input's
 // vertices against the analytic curvatures there.  Measured H p95 (% of the
-// curvature scale): sphere 0.26 raw 2-ring, 20 after Taubin with 2 rings (the
-// uniform weights' micrometre bumps), 3.4 with the 2 mm disc; torus 0.83, 11.5,
-// 4.2.  The torus's is mostly the disc's bias on its 3 mm tube (k1 p50 7.6 %, the
-// raw 2 mm fit's 7.8 %): at the millimetre scale a fold of radius r reads about
+// curvature scale): sphere 0.26 raw 2-ring, 20 after 20 Taubin pairs with 2 rings
+// (the uniform weights' micrometre bumps), 5.6 after 100 pairs with the 2 mm disc
+// (3.4 after 20); torus 0.83, 11.5, 4.4 (4.2).  The torus's is mostly the disc's
+// bias on its 3 mm tube (k1 p50 7.0 %, the raw 2 mm fit's 7.8 %): at the millimetre scale a fold of radius r reads about
 // (1 - 0.08 (2 / r)^2 ...) of its curvature, which is the point of the scale.
 TEST(FeatureSmoothing, AnalyticShapesKeepTheirCurvature) {
   struct Case {
@@ -59,13 +59,13 @@ TEST(FeatureSmoothing, AnalyticShapesKeepTheirCurvature) {
     double hp95, k1p95, kp95;  // bounds, fraction of the curvature scale
   };
   std::vector<Case> cases;
-  cases.push_back({"sphere 10K", sphereSurface(10, 41), 0.05, 0.05, 0.09});
+  cases.push_back({"sphere 10K", sphereSurface(10, 41), 0.07, 0.08, 0.13});
   cases.push_back({"torus 17K", torusSurface(10, 3, 240, 72), 0.06, 0.11, 0.07});
   for (Case& c : cases) {
     printErrorRow(std::string(c.name) + ", raw 2 rings", errorsOf(c.s, featuresOf(c.s.mesh, 0)));
     printErrorRow(std::string(c.name) + ", Taubin 20, 2 rings", errorsOf(c.s, featuresOf(c.s.mesh, 20)));
     const ErrorStats e = errorsOf(c.s, featuresOf(c.s.mesh, -1));
-    printErrorRow(std::string(c.name) + ", build (Taubin 20, 2 mm)", e);
+    printErrorRow(std::string(c.name) + ", build (Taubin 100, 2 mm)", e);
     EXPECT_LE(e.hp95, c.hp95) << c.name;
     EXPECT_LE(e.k1p95, c.k1p95) << c.name;
     EXPECT_LE(e.kp95, c.kp95) << c.name;
@@ -75,7 +75,7 @@ TEST(FeatureSmoothing, AnalyticShapesKeepTheirCurvature) {
 // A sphere with terraces of amplitude 10 um every 0.7 mm (~2 edges, as on the
 // build's surfaces): the raw 2-ring fit sees curvatures of up to a (2 pi / 0.7)^2
 // = 0.8 /mm over the sphere's 0.1 (H p95 79 %); a 2 mm disc alone 8.4 %; the
-// build's smoothed copy and disc 4.5 %, about what it has without terraces.
+// build's smoothed copy and disc 5.8 %, about what it has without terraces (5.6).
 TEST(FeatureSmoothing, TerracesOneSectionApartAreTakenOut) {
   TestSurface s = sphereSurface(10, 41);
   addTerraces(s, 0.01, 0.7);
@@ -83,7 +83,7 @@ TEST(FeatureSmoothing, TerracesOneSectionApartAreTakenOut) {
   printErrorRow("terraced sphere, raw 2 rings", raw);
   printErrorRow("terraced sphere, build", build);
   EXPECT_GT(raw.hp95, 0.5);  // the premise: the terraces dominate the raw fit
-  EXPECT_LE(build.hp95, 0.06);
+  EXPECT_LE(build.hp95, 0.07);
   EXPECT_LE(build.hp50, 0.02);
 }
 

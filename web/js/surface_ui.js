@@ -44,12 +44,20 @@ export class SurfacePanel {
   }
 
   setSurfaces(models) {
+    // The scale the file's metrics were measured at (mesh.extras, docs/formats.md "Surface glb"):
+    // rings or radius, and the smoothing of the copy they were measured on, e.g. "2 mm, Taubin 20".
+    const scaleOf = (m) => {
+      const radius = m.extras?.radius_mm;
+      const neighbourhood = m.rings ?? (Number.isFinite(radius) ? `${radius} mm` : '–');
+      const smoothing = m.extras?.smoothing;
+      return smoothing?.method === 'taubin' ? `${neighbourhood}, Taubin ${smoothing.iterations}` : neighbourhood;
+    };
     this.panel.hidden = models.length === 0;
     this.legend.hidden = models.length === 0;
     this.body.replaceChildren(
       ...models.map((m) => {
         const tr = document.createElement('tr');
-        for (const x of [m.name, m.vertexCount, m.triangleCount, m.rings ?? '–']) {
+        for (const x of [m.name, m.vertexCount, m.triangleCount, scaleOf(m)]) {
           const td = document.createElement('td');
           td.textContent = typeof x === 'number' ? x.toLocaleString('en-US') : String(x);
           tr.append(td);
