@@ -224,7 +224,7 @@ std::vector<Eigen::Vector3d> vertexNormals(const TriangleMesh& m) {
 // The field and the per-cell masks the tracer reads.
 struct Field {
   Grid g;
-  std::vector<float> u;
+  std::vector<float> grad3;  // per voxel: central-difference gradient of u, x y z interleaved, per voxel spacing
   std::vector<std::uint8_t> near;  // per cell (lower corner voxel): bit 1 within a step of a white triangle, 2 pial
 
   // Cell of p, or -1 outside the grid's interior.
@@ -236,22 +236,26 @@ struct Field {
     frac = s - Eigen::Vector3d(i, j, k);
     return g.index(i, j, k);
   }
-  // Gradient of the trilinear interpolant (per mm); false outside the grid.
+  // The gradient (per mm) interpolated trilinearly from central differences at the voxels: a continuous field,
+  // whose streamlines neither merge nor cross, unlike those of the trilinear interpolant's own gradient, which
+  // jumps across cell faces.  False outside the grid.
   bool gradient(const Eigen::Vector3d& p, Eigen::Vector3d& grad) const {
     Eigen::Vector3d f;
     const long c = cell(p, f);
     if (c < 0) return false;
-    const long sx = 1, sy = g.nx, sz = static_cast<long>(g.nx) * g.ny;
-    const double c000 = u[c], c100 = u[c + sx], c010 = u[c + sy], c110 = u[c + sx + sy], c001 = u[c + sz],
-                 c101 = u[c + sx + sz], c011 = u[c + sy + sz], c111 = u[c + sx + sy + sz];
+    const long sy = g.nx, sz = static_cast<long>(g.nx) * g.ny;
     const double x = f.x(), y = f.y(), z = f.z();
-    const double gx = (1 - y) * (1 - z) * (c100 - c000) + y * (1 - z) * (c110 - c010) + (1 - y) * z * (c101 - c001) +
-                      y * z * (c111 - c011);
-    const double gy = (1 - x) * (1 - z) * (c010 - c000) + x * (1 - z) * (c110 - c100) + (1 - x) * z * (c011 - c001) +
-                      x * z * (c111 - c101);
-    const double gz = (1 - x) * (1 - y) * (c001 - c000) + x * (1 - y) * (c101 - c100) + (1 - x) * y * (c011 - c010) +
-                      x * y * (c111 - c110);
-    grad = Eigen::Vector3d(gx, gy, gz) / g.h;
+    const long corner[8] = {c, c + 1, c + sy, c + 1 + sy, c + sz, c + 1 + sz, c + sy + sz, c + 1 + sy + sz};
+    const double w[8] = {(1 - x) * (1 - y) * (1 - z), x * (1 - y) * (1 - z), (1 - x) * y * (1 - z), x * y * (1 - z),
+                         (1 - x) * (1 - y) * z,       x * (1 - y) * z,       (1 - x) * y * z,       x * y * z};
+    double gx = 0, gy = 0, gz = 0;
+    for (int i = 0; i < 8; ++i) {
+      const float* v = &grad3[3 * corner[i]];
+      gx += w[i] * v[0];
+      gy += w[i] * v[1];
+      gz += w[i] * v[2];
+    }
+    grad = {gx, gy, gz};
     return true;
   }
   std::uint8_t nearMask(const Eigen::Vector3d& p) const {
@@ -461,10 +465,22 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   neighbours = {};
   out.iterations = solve.iterations;
   out.relativeResidual = solve.relativeResidual;
-  field.u.assign(size, 1.0f);
-  for (long i = 0; i < size; ++i) {
-    if (unknownOf[i] >= 0) field.u[i] = static_cast<float>(solve.u[unknownOf[i]]);
-    else if (inWhite[i]) field.u[i] = 0;
+  {
+    std::vector<float> u(size, 1.0f);
+    for (long i = 0; i < size; ++i) {
+      if (unknownOf[i] >= 0) u[i] = static_cast<float>(solve.u[unknownOf[i]]);
+      else if (inWhite[i]) u[i] = 0;
+    }
+    // Central differences; the grid's outer layer (all outside, u = 1) keeps a zero gradient.
+    field.grad3.assign(3 * size, 0.0f);
+    const long stride[3] = {1, g.nx, static_cast<long>(g.nx) * g.ny};
+    const float scale = static_cast<float>(0.5 / g.h);
+    for (int k = 1; k < g.nz - 1; ++k)
+      for (int j = 1; j < g.ny - 1; ++j)
+        for (int i = 1; i < g.nx - 1; ++i) {
+          const long v = g.index(i, j, k);
+          for (int a = 0; a < 3; ++a) field.grad3[3 * v + a] = scale * (u[v + stride[a]] - u[v - stride[a]]);
+        }
   }
   unknownOf = {};
   inWhite = {};

@@ -59,9 +59,9 @@ TEST(CorticalColumns, ConcentricSpheresGiveRadialColumns) {
   std::printf("  angle to the radius p95 %.3f max %.3f deg; |length - 3| p95 %.3f max %.3f mm\n",
               percentile(angles, 0.95), percentile(angles, 1), percentile(lengthErrors, 0.95),
               percentile(lengthErrors, 1));
-  EXPECT_LT(percentile(angles, 0.95), 2.0);
-  EXPECT_LT(percentile(angles, 1), 5.0);
-  EXPECT_LT(percentile(lengthErrors, 1), 0.15);  // the facets sit up to 0.06 mm inside the spheres
+  EXPECT_LT(percentile(angles, 0.95), 1.5);
+  EXPECT_LT(percentile(angles, 1), 3.0);
+  EXPECT_LT(percentile(lengthErrors, 1), 0.1);  // the facets sit up to 0.06 mm inside the spheres
   EXPECT_LT(k.maxEndDistanceMm, 1e-6);
   EXPECT_EQ(k.crossingWhite, 0);
   EXPECT_EQ(k.crossingPial, 0);
@@ -87,7 +87,7 @@ TEST(CorticalColumns, FoldedShellColumnsFollowTheNormals) {
   std::printf("  chord angle to the normal p50 %.2f p95 %.2f max %.2f deg; length p05 %.3f p50 %.3f p95 %.3f mm\n",
               percentile(angles, 0.5), percentile(angles, 0.95), percentile(angles, 1), percentile(lengths, 0.05),
               percentile(lengths, 0.5), percentile(lengths, 0.95));
-  EXPECT_LT(percentile(angles, 0.95), 10.0);
+  EXPECT_LT(percentile(angles, 0.95), 8.0);
   EXPECT_NEAR(percentile(lengths, 0.5), d, 0.1);
   EXPECT_LT(k.maxEndDistanceMm, 1e-6);
   EXPECT_EQ(k.crossingWhite, 0);

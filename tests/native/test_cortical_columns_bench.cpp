@@ -45,6 +45,15 @@ TEST(ColumnsBench, RealSurfaces) {
     std::vector<Eigen::Vector3d> q(1000000);
     for (size_t i = 0; i < q.size(); ++i)
       q[i] = white->vertices[i % white->vertices.size()] + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    // And 1 M near the pial: its vertices (mesh order) moved by up to 0.5 mm.
+    std::vector<Eigen::Vector3d> nearPial(1000000);
+    for (size_t i = 0; i < nearPial.size(); ++i)
+      nearPial[i] = pial->vertices[i % pial->vertices.size()] + 0.5 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    auto n0 = Clock::now();
+    double sumNear = 0;
+    for (const auto& x : nearPial) sumNear += bvh.closestPoint(x).distance;
+    std::printf("bvh: 1M closestPoint within 0.5 mm of pial vertices %.3f s (mean distance %.3f mm)\n",
+                s(n0, Clock::now()), sumNear / nearPial.size());
     auto t2 = Clock::now();
     double sum = 0;
     for (const auto& x : q) sum += bvh.closestPoint(x).distance;
@@ -73,6 +82,22 @@ TEST(ColumnsBench, RealSurfaces) {
   auto t2 = Clock::now();
   const ColumnCheck k = checkColumns(*white, *pial, *c);
   auto t3 = Clock::now();
+  std::printf("fallbacks by cause: crossed start %d, too long %d, left grid %d, no gradient %d\n",
+              c->fallbackCrossedStart, c->fallbackTooLong, c->fallbackLeftGrid, c->fallbackNoGradient);
+  // Folds among triangles whose three columns were all traced by the field.
+  int tracedTriangles = 0, tracedFolded = 0;
+  {
+    CorticalColumns only = *c;
+    TriangleMesh w2 = *white;
+    w2.triangles.clear();
+    for (const auto& t : white->triangles)
+      if (!c->whiteFellBack[t[0]] && !c->whiteFellBack[t[1]] && !c->whiteFellBack[t[2]]) w2.triangles.push_back(t);
+    tracedTriangles = static_cast<int>(w2.triangles.size());
+    only.pialToWhite.clear();
+    only.pialToWhiteTriangle.clear();
+    tracedFolded = checkColumns(w2, *pial, only).foldedTriangles;
+  }
+  std::printf("white triangles with 3 traced columns: %d, of them folded %d\n", tracedTriangles, tracedFolded);
   std::vector<double> traced;
   for (size_t v = 0; v < c->whiteLengthMm.size(); ++v)
     if (!c->whiteFellBack[v]) traced.push_back(c->whiteLengthMm[v]);
