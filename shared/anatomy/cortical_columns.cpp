@@ -9,10 +9,9 @@
 // simulation of simplicity, first order), so a line through an edge or a
 // vertex crosses a closed mesh an even number of times.  Solve: conjugate
 // gradients on the 7-point Laplacian of the shell voxels.  Trace: RK2
-// (midpoint) on the unit gradient of the trilinear interpolant; a step's
-// segment is tested against a surface only when a cell within a step of that
-// surface's triangles holds one of its ends, which skips most tests in the
-// middle of the shell.
+// (midpoint) on the unit vector of the central-difference gradient,
+// interpolated trilinearly (continuous, so streamlines do not merge); crossings
+// are tested on path chords, only where a surface's triangles are near.
 #include "anatomy/cortical_columns.h"
 
 #include <algorithm>
@@ -21,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -301,7 +301,7 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
             std::uint8_t fromBit, std::uint8_t toBit, const ColumnOptions& o) {
   Trace out;
   const double h = o.stepMm;
-  const int chunk = std::max(1, static_cast<int>(std::floor(o.checkEveryMm / h + 1e-9)));
+  const int chunk = std::max(1, static_cast<int>(std::ceil(o.checkEveryMm / h)));
   const std::vector<int> skip(fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v],
                               fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v + 1]);
   static const std::vector<int> none;
@@ -357,7 +357,7 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
     out.why = why;
   };
   const int maxSteps = static_cast<int>(std::ceil(o.maxLengthMm / h));
-  for (int step = 0; step < maxSteps; ++step) {
+  for (int step = 0; step < maxSteps && lengthAtChord + chordPath < o.maxLengthMm; ++step) {
     Eigen::Vector3d g1, g2;
     if (!field.gradient(p, g1)) {
       giveUp(kLeftGrid);
@@ -373,14 +373,17 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
       g1 = normal;  // both surfaces face the rising u
       n1 = 1;
     }
+    // Away from both surfaces (no triangle within a chord) the field is smooth and nothing can be crossed:
+    // longer steps there.
+    const double hs = field.nearMask(p) == 0 ? std::max(h, o.farStepMm) : h;
     const Eigen::Vector3d d1 = sign * g1 / n1;
-    const Eigen::Vector3d mid = p + 0.5 * h * d1;
+    const Eigen::Vector3d mid = p + 0.5 * hs * d1;
     Eigen::Vector3d d2 = d1;
     if (field.gradient(mid, g2) && g2.norm() > 1e-9) d2 = sign * g2.normalized();
-    p += h * d2;
-    chordPath += h;
+    p += hs * d2;
+    chordPath += hs;
     points.push_back(p);
-    if ((step + 1) % chunk == 0) {
+    if (chordPath >= o.checkEveryMm - 1e-9) {
       const int r = testChord(p);
       if (r == 1) return out;
       if (r == -1) {
@@ -436,6 +439,28 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   progress.report("columns: rasterize", 0);
   std::vector<std::uint8_t> inWhite, inPial;
   parallelInvoke({[&] { inWhite = rasterizeInside(white, g); }, [&] { inPial = rasterizeInside(pial, g); }});
+  // The pial sheet itself made u = 1: where the two banks of a sulcus touch, no voxel centre lies between their
+  // pial surfaces, and without it the field would join the banks into one slab and lead columns along the sulcus.
+  std::unique_ptr<TriangleBvh> whiteTree, pialTree;
+  parallelInvoke({[&] { whiteTree = std::make_unique<TriangleBvh>(white); },
+                  [&] { pialTree = std::make_unique<TriangleBvh>(pial); }});
+  const TriangleBvh &whiteBvh = *whiteTree, &pialBvh = *pialTree;
+  if (options.pialSheetVoxels > 0) {
+    const double radius = options.pialSheetVoxels * g.h;
+    const long size = g.size();
+    const int pieces = std::max(1, options.threads);
+    std::vector<std::function<void()>> tasks;
+    for (int t = 0; t < pieces; ++t)
+      tasks.push_back([&, t] {
+        for (long i = size * t / pieces; i < size * (t + 1) / pieces; ++i) {
+          if (!inPial[i] || inWhite[i]) continue;
+          const long k = i / (static_cast<long>(g.nx) * g.ny), j = (i / g.nx) % g.ny, x = i % g.nx;
+          const Eigen::Vector3d c = g.origin + g.h * Eigen::Vector3d(x, j, k);
+          if (pialBvh.closestPoint(c, radius).triangle >= 0) inPial[i] = 0;
+        }
+      });
+    parallelInvoke(tasks);
+  }
   out.rasterizeSeconds = since(t0);
 
   // Unknowns: inside the pial, outside the white.  A white voxel outside the pial (the surfaces not nested)
@@ -491,10 +516,10 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   t0 = Clock::now();
   progress.report("columns: trace", 0);
   field.near.assign(size, 0);
-  const double pad = std::max(options.checkEveryMm, options.stepMm) + 1e-6;  // a chord is no longer
+  // A chord is shorter than checkEveryMm plus one step.
+  const double pad = options.checkEveryMm + std::max(options.stepMm, options.farStepMm) + 1e-6;
   markNear(white, field, pad, 1);
   markNear(pial, field, pad, 2);
-  const TriangleBvh whiteBvh(white), pialBvh(pial);
   const MeshAdjacency whiteAdj = buildMeshAdjacency(white), pialAdj = buildMeshAdjacency(pial);
   const std::vector<Eigen::Vector3d> whiteNormals = vertexNormals(white), pialNormals = vertexNormals(pial);
 

@@ -9,7 +9,7 @@
 // closed surfaces are rasterized on a grid; Laplace's equation is solved on
 // the shell voxels (u = 0 inside the white, u = 1 outside the pial) by
 // conjugate gradients, and each column follows the normalized gradient of u
-// (trilinear, RK2 midpoint steps) from its vertex until its segment crosses
+// (central differences interpolated trilinearly, RK2 midpoint steps) from its vertex until its segment crosses
 // the other surface (TriangleBvh::firstHit).  Streamlines of a gradient field
 // never cross each other, so neighbouring columns do not.
 #pragma once
@@ -27,7 +27,11 @@ namespace bf {
 struct ColumnOptions {
   double voxelMm = 0.5;        // grid spacing of the Laplace solve
   double stepMm = 0.1;         // streamline step
-  double checkEveryMm = 0.4;   // path length between tests for crossing a surface (rounded down to whole steps)
+  // Shell voxels nearer the pial than this many voxels are set u = 1, to part the banks of closed sulci.  Off:
+  // on Colin27 0.5 gave more folds (7.6 % -> 9.2 % of traced triangles), not fewer.
+  double pialSheetVoxels = 0;
+  double farStepMm = 0.4;      // streamline step where no triangle of either surface is within a chord
+  double checkEveryMm = 0.4;   // path length between tests for crossing a surface
   double tolerance = 1e-5;     // conjugate gradients stop at |r| <= tolerance |b|
   int maxIterations = 1000;    // of conjugate gradients
   double maxLengthMm = 12;     // a column not ending on the other surface within this is a fallback

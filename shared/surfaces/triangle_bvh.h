@@ -58,7 +58,8 @@ class TriangleBvh {
   bool inside(const Eigen::Vector3d& p) const;
 
   // The generalized winding number itself: 1 inside a closed outward-oriented mesh, 0 outside, fractional near
-  // holes.  Accurate to ~1e-3 away from the surface.  The first call builds the expansion (thread-safe).
+  // holes.  Within 0.05 of 0 or 1 at 1e-3 mm and more from the test surfaces (tests/native/test_triangle_bvh.cpp);
+  // the first call builds the expansion (thread-safe).
   double windingNumber(const Eigen::Vector3d& p) const;
 
   const TriangleMesh& mesh() const { return mesh_; }

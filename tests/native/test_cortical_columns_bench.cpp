@@ -70,6 +70,8 @@ TEST(ColumnsBench, RealSurfaces) {
   }
   ColumnOptions o;
   if (const char* v = std::getenv("BF_COLUMNS_VOXEL")) o.voxelMm = std::atof(v);
+  if (const char* v = std::getenv("BF_COLUMNS_SHEET")) o.pialSheetVoxels = std::atof(v);
+  if (const char* v = std::getenv("BF_COLUMNS_FARSTEP")) o.farStepMm = std::atof(v);
   auto t0 = Clock::now();
   auto c = corticalColumns(*white, *pial, o);
   auto t1 = Clock::now();
