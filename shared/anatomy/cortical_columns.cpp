@@ -9,10 +9,9 @@
 // simulation of simplicity, first order), so a line through an edge or a
 // vertex crosses a closed mesh an even number of times.  Solve: conjugate
 // gradients on the 7-point Laplacian of the shell voxels.  Trace: RK2
-// (midpoint) on the unit gradient of the trilinear interpolant; a step's
-// segment is tested against a surface only when a cell within a step of that
-// surface's triangles holds one of its ends, which skips most tests in the
-// middle of the shell.
+// (midpoint) on the unit vector of the central-difference gradient,
+// interpolated trilinearly (continuous, so streamlines do not merge); crossings
+// are tested on path chords, only where a surface's triangles are near.
 #include "anatomy/cortical_columns.h"
 
 #include <algorithm>
@@ -21,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -224,7 +224,7 @@ std::vector<Eigen::Vector3d> vertexNormals(const TriangleMesh& m) {
 // The field and the per-cell masks the tracer reads.
 struct Field {
   Grid g;
-  std::vector<float> u;
+  std::vector<float> grad3;  // per voxel: central-difference gradient of u, x y z interleaved, per voxel spacing
   std::vector<std::uint8_t> near;  // per cell (lower corner voxel): bit 1 within a step of a white triangle, 2 pial
 
   // Cell of p, or -1 outside the grid's interior.
@@ -236,22 +236,26 @@ struct Field {
     frac = s - Eigen::Vector3d(i, j, k);
     return g.index(i, j, k);
   }
-  // Gradient of the trilinear interpolant (per mm); false outside the grid.
+  // The gradient (per mm) interpolated trilinearly from central differences at the voxels: a continuous field,
+  // whose streamlines neither merge nor cross, unlike those of the trilinear interpolant's own gradient, which
+  // jumps across cell faces.  False outside the grid.
   bool gradient(const Eigen::Vector3d& p, Eigen::Vector3d& grad) const {
     Eigen::Vector3d f;
     const long c = cell(p, f);
     if (c < 0) return false;
-    const long sx = 1, sy = g.nx, sz = static_cast<long>(g.nx) * g.ny;
-    const double c000 = u[c], c100 = u[c + sx], c010 = u[c + sy], c110 = u[c + sx + sy], c001 = u[c + sz],
-                 c101 = u[c + sx + sz], c011 = u[c + sy + sz], c111 = u[c + sx + sy + sz];
+    const long sy = g.nx, sz = static_cast<long>(g.nx) * g.ny;
     const double x = f.x(), y = f.y(), z = f.z();
-    const double gx = (1 - y) * (1 - z) * (c100 - c000) + y * (1 - z) * (c110 - c010) + (1 - y) * z * (c101 - c001) +
-                      y * z * (c111 - c011);
-    const double gy = (1 - x) * (1 - z) * (c010 - c000) + x * (1 - z) * (c110 - c100) + (1 - x) * z * (c011 - c001) +
-                      x * z * (c111 - c101);
-    const double gz = (1 - x) * (1 - y) * (c001 - c000) + x * (1 - y) * (c101 - c100) + (1 - x) * y * (c011 - c010) +
-                      x * y * (c111 - c110);
-    grad = Eigen::Vector3d(gx, gy, gz) / g.h;
+    const long corner[8] = {c, c + 1, c + sy, c + 1 + sy, c + sz, c + 1 + sz, c + sy + sz, c + 1 + sy + sz};
+    const double w[8] = {(1 - x) * (1 - y) * (1 - z), x * (1 - y) * (1 - z), (1 - x) * y * (1 - z), x * y * (1 - z),
+                         (1 - x) * (1 - y) * z,       x * (1 - y) * z,       (1 - x) * y * z,       x * y * z};
+    double gx = 0, gy = 0, gz = 0;
+    for (int i = 0; i < 8; ++i) {
+      const float* v = &grad3[3 * corner[i]];
+      gx += w[i] * v[0];
+      gy += w[i] * v[1];
+      gz += w[i] * v[2];
+    }
+    grad = {gx, gy, gz};
     return true;
   }
   std::uint8_t nearMask(const Eigen::Vector3d& p) const {
@@ -297,7 +301,7 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
             std::uint8_t fromBit, std::uint8_t toBit, const ColumnOptions& o) {
   Trace out;
   const double h = o.stepMm;
-  const int chunk = std::max(1, static_cast<int>(std::floor(o.checkEveryMm / h + 1e-9)));
+  const int chunk = std::max(1, static_cast<int>(std::ceil(o.checkEveryMm / h)));
   const std::vector<int> skip(fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v],
                               fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v + 1]);
   static const std::vector<int> none;
@@ -353,7 +357,7 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
     out.why = why;
   };
   const int maxSteps = static_cast<int>(std::ceil(o.maxLengthMm / h));
-  for (int step = 0; step < maxSteps; ++step) {
+  for (int step = 0; step < maxSteps && lengthAtChord + chordPath < o.maxLengthMm; ++step) {
     Eigen::Vector3d g1, g2;
     if (!field.gradient(p, g1)) {
       giveUp(kLeftGrid);
@@ -369,14 +373,17 @@ Trace trace(const Field& field, int v, const TriangleMesh& from, const TriangleB
       g1 = normal;  // both surfaces face the rising u
       n1 = 1;
     }
+    // Away from both surfaces (no triangle within a chord) the field is smooth and nothing can be crossed:
+    // longer steps there.
+    const double hs = field.nearMask(p) == 0 ? std::max(h, o.farStepMm) : h;
     const Eigen::Vector3d d1 = sign * g1 / n1;
-    const Eigen::Vector3d mid = p + 0.5 * h * d1;
+    const Eigen::Vector3d mid = p + 0.5 * hs * d1;
     Eigen::Vector3d d2 = d1;
     if (field.gradient(mid, g2) && g2.norm() > 1e-9) d2 = sign * g2.normalized();
-    p += h * d2;
-    chordPath += h;
+    p += hs * d2;
+    chordPath += hs;
     points.push_back(p);
-    if ((step + 1) % chunk == 0) {
+    if (chordPath >= o.checkEveryMm - 1e-9) {
       const int r = testChord(p);
       if (r == 1) return out;
       if (r == -1) {
@@ -432,6 +439,28 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   progress.report("columns: rasterize", 0);
   std::vector<std::uint8_t> inWhite, inPial;
   parallelInvoke({[&] { inWhite = rasterizeInside(white, g); }, [&] { inPial = rasterizeInside(pial, g); }});
+  // The pial sheet itself made u = 1: where the two banks of a sulcus touch, no voxel centre lies between their
+  // pial surfaces, and without it the field would join the banks into one slab and lead columns along the sulcus.
+  std::unique_ptr<TriangleBvh> whiteTree, pialTree;
+  parallelInvoke({[&] { whiteTree = std::make_unique<TriangleBvh>(white); },
+                  [&] { pialTree = std::make_unique<TriangleBvh>(pial); }});
+  const TriangleBvh &whiteBvh = *whiteTree, &pialBvh = *pialTree;
+  if (options.pialSheetVoxels > 0) {
+    const double radius = options.pialSheetVoxels * g.h;
+    const long size = g.size();
+    const int pieces = std::max(1, options.threads);
+    std::vector<std::function<void()>> tasks;
+    for (int t = 0; t < pieces; ++t)
+      tasks.push_back([&, t] {
+        for (long i = size * t / pieces; i < size * (t + 1) / pieces; ++i) {
+          if (!inPial[i] || inWhite[i]) continue;
+          const long k = i / (static_cast<long>(g.nx) * g.ny), j = (i / g.nx) % g.ny, x = i % g.nx;
+          const Eigen::Vector3d c = g.origin + g.h * Eigen::Vector3d(x, j, k);
+          if (pialBvh.closestPoint(c, radius).triangle >= 0) inPial[i] = 0;
+        }
+      });
+    parallelInvoke(tasks);
+  }
   out.rasterizeSeconds = since(t0);
 
   // Unknowns: inside the pial, outside the white.  A white voxel outside the pial (the surfaces not nested)
@@ -461,10 +490,22 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   neighbours = {};
   out.iterations = solve.iterations;
   out.relativeResidual = solve.relativeResidual;
-  field.u.assign(size, 1.0f);
-  for (long i = 0; i < size; ++i) {
-    if (unknownOf[i] >= 0) field.u[i] = static_cast<float>(solve.u[unknownOf[i]]);
-    else if (inWhite[i]) field.u[i] = 0;
+  {
+    std::vector<float> u(size, 1.0f);
+    for (long i = 0; i < size; ++i) {
+      if (unknownOf[i] >= 0) u[i] = static_cast<float>(solve.u[unknownOf[i]]);
+      else if (inWhite[i]) u[i] = 0;
+    }
+    // Central differences; the grid's outer layer (all outside, u = 1) keeps a zero gradient.
+    field.grad3.assign(3 * size, 0.0f);
+    const long stride[3] = {1, g.nx, static_cast<long>(g.nx) * g.ny};
+    const float scale = static_cast<float>(0.5 / g.h);
+    for (int k = 1; k < g.nz - 1; ++k)
+      for (int j = 1; j < g.ny - 1; ++j)
+        for (int i = 1; i < g.nx - 1; ++i) {
+          const long v = g.index(i, j, k);
+          for (int a = 0; a < 3; ++a) field.grad3[3 * v + a] = scale * (u[v + stride[a]] - u[v - stride[a]]);
+        }
   }
   unknownOf = {};
   inWhite = {};
@@ -475,10 +516,10 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   t0 = Clock::now();
   progress.report("columns: trace", 0);
   field.near.assign(size, 0);
-  const double pad = std::max(options.checkEveryMm, options.stepMm) + 1e-6;  // a chord is no longer
+  // A chord is shorter than checkEveryMm plus one step.
+  const double pad = options.checkEveryMm + std::max(options.stepMm, options.farStepMm) + 1e-6;
   markNear(white, field, pad, 1);
   markNear(pial, field, pad, 2);
-  const TriangleBvh whiteBvh(white), pialBvh(pial);
   const MeshAdjacency whiteAdj = buildMeshAdjacency(white), pialAdj = buildMeshAdjacency(pial);
   const std::vector<Eigen::Vector3d> whiteNormals = vertexNormals(white), pialNormals = vertexNormals(pial);
 
