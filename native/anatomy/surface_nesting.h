@@ -5,9 +5,11 @@
 // `brainforest build` (report `surfaces.nesting`).
 //
 // Per inner vertex: the distance to the outer surface (closest point on an
-// AABB tree of its triangles), signed by CGAL's Side_of_triangle_mesh
-// (vertical ray casting with exact predicates, a random ray when the first
-// is degenerate): positive inside, negative outside, zero on it.  Crossing:
+// AABB tree of its triangles), signed by the ray casting of CGAL's
+// Side_of_triangle_mesh (a vertical ray counted with exact predicates, a
+// random ray when the first is degenerate; cast only from vertices whose side
+// does not follow from a neighbour's distance ball): positive inside,
+// negative outside, zero on it.  Crossing:
 // does any inner triangle meet an outer one (CGAL's exact Triangle_3
 // intersection predicate on the same tree, the pairwise test of
 // PMP::do_intersect)?  Only triangles whose vertices lie nearer the outer
@@ -32,17 +34,24 @@ struct SurfaceNesting {
   double minMm = 0, p1Mm = 0, medianMm = 0;
   bool surfacesIntersect = false;  // some tested inner triangle meets an outer triangle
   int crossingTriangles = 0;       // tested inner triangles that meet the outer surface
+  // Per inner vertex (#V, 0 where not counted): the signed distance, and 1 on a triangle that meets the outer
+  // surface; filled only when asked for (the nesting repair needs them).
+  std::vector<double> signedDistanceMm;
+  std::vector<uint8_t> onCrossingTriangle;
 };
 
-// `inner`, `outer`: closed triangle meshes (outer: a closed 2-manifold, as
-// Side_of_triangle_mesh needs), world mm.  `innerMask`: #V(inner) flags, or
+// `inner`, `outer`: triangle meshes, world mm; `outer` closed and oriented
+// (every edge in two triangles, once each way), as ray casting needs.  `innerMask`: #V(inner) flags, or
 // empty for all: only vertices with flag 1 are counted and only triangles
 // whose three vertices are flagged are tested for crossing.  A vertex within
 // `onToleranceMm` of the outer surface counts as on it, not outside.
-// Fails when a mesh is invalid (triangle_mesh.h), the outer one is not a
-// closed manifold, or the mask has the wrong size.  Runs on all cores.
+// Touching counts as meeting (`surfacesIntersect`).  Fails when a mesh is
+// invalid (triangle_mesh.h), the outer one is not closed and oriented, or the
+// mask has the wrong size.  The distances run on all cores; Colin27 (1.07 M
+// white vertices against 1 M pial ones) takes about 9 s on two.
 Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleMesh& outer,
-                                      const std::vector<uint8_t>& innerMask = {}, double onToleranceMm = 1e-4);
+                                      const std::vector<uint8_t>& innerMask = {}, double onToleranceMm = 1e-4,
+                                      bool perVertex = false);
 
 // {"vertices", "outside", "on", "min_mm", "p1_mm", "median_mm", "surfaces_intersect",
 //  "crossing_triangles"}.
