@@ -17,20 +17,78 @@ int findRoot(std::vector<int>& parent, int x) {
 
 }  // namespace
 
+namespace {
+
+// The piece and its border loops for the vertex set `inGyrus`.
+template <class InGyrus>
+Result<GyralRegion> regionOf(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& seeds,
+                             const InGyrus& inGyrus, const std::string& name,
+                             std::vector<std::vector<int>>* holeLoops);
+
+}  // namespace
+
 Result<GyralRegion> gyralRegion(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
                                 const std::vector<int>& labels, int gyrus) {
   const std::string name = "gyrus " + std::to_string(gyrus);
   if (labels.size() != mesh.vertices.size())
     return Result<GyralRegion>::fail(name + ": " + std::to_string(labels.size()) + " labels for " +
                                      std::to_string(mesh.vertices.size()) + " vertices");
+  std::vector<int> seeds;
+  for (int v = 0; v < static_cast<int>(labels.size()); ++v)
+    if (labels[v] == gyrus) seeds.push_back(v);
+  std::vector<std::vector<int>> holes;
+  Result<GyralRegion> region =
+      regionOf(mesh, adjacency, seeds, [&](int v) { return labels[v] == gyrus; }, name, &holes);
+  if (!region || holes.empty()) return region;
+  // Islands of other labels inside the gyrus would cut its crest into
+  // pieces; the lines are traced over them.  An island is what a search
+  // through non-gyrus vertices from a hole's border reaches before it grows
+  // larger than the gyrus (the outside is larger).
+  std::unordered_map<int, char> island;
+  const size_t cap = region->toGlobal.size();
+  for (const auto& loop : holes) {
+    std::vector<int> found, stack;
+    std::unordered_map<int, char> seen;
+    for (int local : loop) {
+      const int v = region->toGlobal[local];
+      for (const int* w = adjacency.neighboursBegin(v); w != adjacency.neighboursEnd(v); ++w)
+        if (labels[*w] != gyrus && !island.count(*w) && seen.emplace(*w, 1).second) stack.push_back(*w);
+    }
+    bool bounded = true;
+    while (!stack.empty() && bounded) {
+      const int v = stack.back();
+      stack.pop_back();
+      found.push_back(v);
+      if (found.size() > cap) bounded = false;
+      for (const int* w = adjacency.neighboursBegin(v); w != adjacency.neighboursEnd(v); ++w)
+        if (labels[*w] != gyrus && !island.count(*w) && seen.emplace(*w, 1).second) stack.push_back(*w);
+    }
+    if (bounded)
+      for (int v : found) island[v] = 1;
+  }
+  if (island.empty()) return region;
+  for (const auto& kv : island) seeds.push_back(kv.first);
+  std::sort(seeds.begin(), seeds.end());
+  const int filled = static_cast<int>(island.size());
+  Result<GyralRegion> whole = regionOf(
+      mesh, adjacency, seeds, [&](int v) { return labels[v] == gyrus || island.count(v) > 0; }, name, nullptr);
+  if (whole) whole->islandVertices = filled;
+  return whole;
+}
+
+namespace {
+
+template <class InGyrus>
+Result<GyralRegion> regionOf(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& seeds,
+                             const InGyrus& inGyrus, const std::string& name,
+                             std::vector<std::vector<int>>* holeLoops) {
   // A triangle is collected once, from its smallest vertex.
   std::vector<std::array<int, 3>> tris;
-  for (int v = 0; v < static_cast<int>(labels.size()); ++v) {
-    if (labels[v] != gyrus) continue;
+  for (int v : seeds) {
     for (int k = adjacency.triangleOffsets[v]; k < adjacency.triangleOffsets[v + 1]; ++k) {
       const auto& t = mesh.triangles[adjacency.vertexTriangles[k]];
       if (std::min({t[0], t[1], t[2]}) != v) continue;
-      if (labels[t[0]] == gyrus && labels[t[1]] == gyrus && labels[t[2]] == gyrus) tris.push_back(t);
+      if (inGyrus(t[0]) && inGyrus(t[1]) && inGyrus(t[2])) tris.push_back(t);
     }
   }
   if (tris.empty()) return Result<GyralRegion>::fail(name + ": no triangle has all three vertices in the gyrus");
@@ -104,7 +162,10 @@ Result<GyralRegion> gyralRegion(const TriangleMesh& mesh, const MeshAdjacency& a
   std::sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
   region.border = std::move(loops.front());
   region.holeCount = static_cast<int>(loops.size()) - 1;
+  if (holeLoops) holeLoops->assign(loops.begin() + 1, loops.end());
   return region;
 }
+
+}  // namespace
 
 }  // namespace bf

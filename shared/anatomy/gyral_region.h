@@ -20,11 +20,14 @@ struct GyralRegion {
   // The outer border loop, local ids in order (the last joins the first);
   // with the interior on the left, seen from outside (counter-clockwise).
   std::vector<int> border;
-  int holeCount = 0;  // further border loops (a gyrus is a disk: normally 0)
+  int holeCount = 0;       // further border loops (a gyrus is a disk: normally 0)
+  int islandVertices = 0;  // vertices of other labels enclosed by the gyrus, included in the piece
 };
 
-// `labels` is per vertex of `mesh` (#V).  Fails when the gyrus has no
-// triangle or no border (a closed piece).
+// `labels` is per vertex of `mesh` (#V).  Islands of other labels that the
+// gyrus encloses are included (their vertices keep their labels; holeCount
+// then counts the holes left).  Fails when the gyrus has no triangle or no
+// border (a closed piece).
 Result<GyralRegion> gyralRegion(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
                                 const std::vector<int>& labels, int gyrus);
 

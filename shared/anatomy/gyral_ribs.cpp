@@ -178,6 +178,9 @@ Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adj
   out.lengthMm = symmetry->lengthMm;
   out.endsRefined = symmetry->endsRefined;
   out.regionVertices = static_cast<int>(region->toGlobal.size());
+  out.holeCount = region->holeCount;
+  out.islandVertices = region->islandVertices;
+  out.farthestPair = {region->toGlobal[symmetry->farthestPair[0]], region->toGlobal[symmetry->farthestPair[1]]};
   return out;
 }
 

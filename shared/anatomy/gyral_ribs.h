@@ -20,6 +20,7 @@
 // gyralLines() runs the whole of it for one gyrus of a labelled surface.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "anatomy/gyral_line_of_symmetry.h"
@@ -58,7 +59,8 @@ struct GyralLines {
   std::vector<GyralRibLine> ribs;      // the surface's vertex ids; in order along the line of symmetry
   double widthMm = 0, lengthMm = 0;    // see GyralSymmetry
   bool endsRefined = false;
-  int regionVertices = 0;
+  std::array<int, 2> farthestPair{{-1, -1}};  // the surface's vertex ids: the double sweep's border pair
+  int regionVertices = 0, holeCount = 0, islandVertices = 0;  // see GyralRegion
 };
 
 // The line of symmetry and the ribs of gyrus `gyrus` of `mesh` (the white

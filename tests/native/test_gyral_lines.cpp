@@ -21,6 +21,7 @@
 #include "io/mesh_reader.h"
 #include "surfaces/heat_geodesics.h"
 #include "surfaces/mesh_adjacency.h"
+#include "surfaces/taubin_smoothing.h"
 
 namespace bf {
 namespace {
@@ -257,6 +258,15 @@ TEST(GyralLinesColin27, EveryGyrus) {
   for (int l; in >> l;) labels.push_back(l);
   ASSERT_EQ(labels.size(), mesh->vertices.size());
   const MeshAdjacency adjacency = buildMeshAdjacency(*mesh);
+  // BF_GYRAL_SMOOTH=n: the lines are traced on a Taubin-smoothed copy (n
+  // passes; same connectivity, so the points on edges carry over) and
+  // printed and dumped on the surface as read.
+  TriangleMesh traced = *mesh;
+  if (const char* smooth = std::getenv("BF_GYRAL_SMOOTH")) {
+    TaubinOptions taubin;
+    taubin.iterations = std::atoi(smooth);
+    traced.vertices = taubinSmoothing(*mesh, adjacency, taubin);
+  }
   std::vector<int> gyri;
   for (int l : labels)
     if (l > 0 && std::find(gyri.begin(), gyri.end(), l) == gyri.end()) gyri.push_back(l);
@@ -275,7 +285,9 @@ TEST(GyralLinesColin27, EveryGyrus) {
         g = nextGyrus++;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      results[g] = gyralLines(*mesh, adjacency, labels, gyri[g], {});
+      GyralLinesOptions options;
+      if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
+      results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
       ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };
@@ -289,9 +301,13 @@ TEST(GyralLinesColin27, EveryGyrus) {
     }
     const GyralLines& r = *results[g];
     vertices += r.regionVertices;
-    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f width %5.1f refined %d  ribs", gyri[g],
-                r.regionVertices, ms[g], r.lengthMm, r.widthMm, r.endsRefined);
+    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f (as read %6.1f) width %5.1f refined %d  ribs",
+                gyri[g], r.regionVertices, ms[g], r.lengthMm, polylineLength(positionsOf(r.symmetry, mesh->vertices)),
+                r.widthMm, r.endsRefined);
     for (const auto& rib : r.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
+    const Eigen::Vector3d e0 = mesh->vertices[r.farthestPair[0]], e1 = mesh->vertices[r.farthestPair[1]];
+    std::printf("  islands %d holes %d pair (%.0f %.0f %.0f) (%.0f %.0f %.0f)", r.islandVertices, r.holeCount, e0.x(), e0.y(), e0.z(), e1.x(), e1.y(),
+                e1.z());
     std::printf("\n");
   }
   std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads\n", gyri.size(), vertices, total);
