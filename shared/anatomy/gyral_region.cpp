@@ -144,21 +144,32 @@ Result<GyralRegion> regionOf(const TriangleMesh& mesh, const MeshAdjacency& adja
       }
     }
   if (borderEdges == 0) return Result<GyralRegion>::fail(name + ": the gyrus is a closed surface (no border)");
+  // Where the border touches itself at a vertex (two triangles of the piece
+  // meet there only), the vertex has two outgoing border edges; Hierholzer's
+  // algorithm splices the sub-loops into one closed walk, so that a pinched
+  // outer border stays one loop (visiting the vertex twice) instead of
+  // falling apart into pieces that no side would own.
   std::vector<std::vector<int>> loops;
   for (int start = 0; start < n; ++start) {
-    while (!next[start].empty()) {
-      std::vector<int> loop;
-      int v = start;
-      while (!next[v].empty()) {
-        loop.push_back(v);
-        const int w = next[v].back();
+    if (next[start].empty()) continue;
+    std::vector<int> stack{start}, circuit;
+    while (!stack.empty()) {
+      const int v = stack.back();
+      if (!next[v].empty()) {
+        stack.push_back(next[v].back());
         next[v].pop_back();
-        v = w;
-        if (v == start) break;
+      } else {
+        circuit.push_back(v);
+        stack.pop_back();
       }
-      loops.push_back(std::move(loop));
     }
+    std::reverse(circuit.begin(), circuit.end());
+    circuit.pop_back();  // the walk ends where it started
+    // Two vertices only: an interior edge between two triangles of opposite
+    // orientation (a mesh that is not consistently oriented there), not a hole.
+    if (circuit.size() >= 3) loops.push_back(std::move(circuit));
   }
+  if (loops.empty()) return Result<GyralRegion>::fail(name + ": the gyrus is a closed surface (no border loop)");
   std::sort(loops.begin(), loops.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
   region.border = std::move(loops.front());
   region.holeCount = static_cast<int>(loops.size()) - 1;

@@ -157,6 +157,32 @@ TEST(GyralLines, FoldedStripCrestAndNoRib) {
   EXPECT_TRUE(lines.ribs.empty());
 }
 
+// An island of another label on the crest (radius 2 mm at y = 30): the
+// region takes it in, and the crest runs over it from end to end.
+TEST(GyralLines, IslandOnTheCrestIsTracedOver) {
+  const double A = 4, L = 16;
+  const test::TestSurface s = test::heightFieldSurface(
+      [=](double x, double) { return A * std::cos(2 * M_PI * x / L); }, -16, 16, -6, 66, 44, 90, 0.4, 12);
+  std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= 60;
+  });
+  int island = 0;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (std::hypot(s.mesh.vertices[v].x(), s.mesh.vertices[v].y() - 30) < 2) labels[v] = 2, ++island;
+  const GyralLines lines = linesOf(s.mesh, labels);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  ASSERT_GT(line.size(), 10u);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const double y0 = std::min(line.front().y(), line.back().y()), y1 = std::max(line.front().y(), line.back().y());
+  std::printf("island: %d of %d island vertices taken in, holes left %d; crest p95 %.3f mm, ends at y %.2f, %.2f\n",
+              lines.islandVertices, island, lines.holeCount, percentile(err, 0.95), y0, y1);
+  EXPECT_EQ(lines.islandVertices, island);
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT(y0, 1.5);
+  EXPECT_GT(y1, 58.5);
+}
+
 // Two arms of width 10 meeting at a right angle: the crest runs along the
 // arms' middles (y = 5, x = 5) and rounds the corner through (5.86, 5.86)
 // (equidistant from the inner corner and the outer sides); the rib is the
