@@ -21,6 +21,7 @@
 #include "io/mesh_reader.h"
 #include "surfaces/heat_geodesics.h"
 #include "surfaces/mesh_adjacency.h"
+#include "surfaces/taubin_smoothing.h"
 
 namespace bf {
 namespace {
@@ -156,6 +157,32 @@ TEST(GyralLines, FoldedStripCrestAndNoRib) {
   EXPECT_TRUE(lines.ribs.empty());
 }
 
+// An island of another label on the crest (radius 2 mm at y = 30): the
+// region takes it in, and the crest runs over it from end to end.
+TEST(GyralLines, IslandOnTheCrestIsTracedOver) {
+  const double A = 4, L = 16;
+  const test::TestSurface s = test::heightFieldSurface(
+      [=](double x, double) { return A * std::cos(2 * M_PI * x / L); }, -16, 16, -6, 66, 44, 90, 0.4, 12);
+  std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= 60;
+  });
+  int island = 0;
+  for (size_t v = 0; v < labels.size(); ++v)
+    if (std::hypot(s.mesh.vertices[v].x(), s.mesh.vertices[v].y() - 30) < 2) labels[v] = 2, ++island;
+  const GyralLines lines = linesOf(s.mesh, labels);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  ASSERT_GT(line.size(), 10u);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const double y0 = std::min(line.front().y(), line.back().y()), y1 = std::max(line.front().y(), line.back().y());
+  std::printf("island: %d of %d island vertices taken in, holes left %d; crest p95 %.3f mm, ends at y %.2f, %.2f\n",
+              lines.islandVertices, island, lines.holeCount, percentile(err, 0.95), y0, y1);
+  EXPECT_EQ(lines.islandVertices, island);
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT(y0, 1.5);
+  EXPECT_GT(y1, 58.5);
+}
+
 // Two arms of width 10 meeting at a right angle: the crest runs along the
 // arms' middles (y = 5, x = 5) and rounds the corner through (5.86, 5.86)
 // (equidistant from the inner corner and the outer sides); the rib is the
@@ -257,6 +284,15 @@ TEST(GyralLinesColin27, EveryGyrus) {
   for (int l; in >> l;) labels.push_back(l);
   ASSERT_EQ(labels.size(), mesh->vertices.size());
   const MeshAdjacency adjacency = buildMeshAdjacency(*mesh);
+  // BF_GYRAL_SMOOTH=n: the lines are traced on a Taubin-smoothed copy (n
+  // passes; same connectivity, so the points on edges carry over) and
+  // printed and dumped on the surface as read.
+  TriangleMesh traced = *mesh;
+  if (const char* smooth = std::getenv("BF_GYRAL_SMOOTH")) {
+    TaubinOptions taubin;
+    taubin.iterations = std::atoi(smooth);
+    traced.vertices = taubinSmoothing(*mesh, adjacency, taubin);
+  }
   std::vector<int> gyri;
   for (int l : labels)
     if (l > 0 && std::find(gyri.begin(), gyri.end(), l) == gyri.end()) gyri.push_back(l);
@@ -275,7 +311,9 @@ TEST(GyralLinesColin27, EveryGyrus) {
         g = nextGyrus++;
       }
       const auto t0 = std::chrono::steady_clock::now();
-      results[g] = gyralLines(*mesh, adjacency, labels, gyri[g], {});
+      GyralLinesOptions options;
+      if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
+      results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
       ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };
@@ -289,9 +327,13 @@ TEST(GyralLinesColin27, EveryGyrus) {
     }
     const GyralLines& r = *results[g];
     vertices += r.regionVertices;
-    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f width %5.1f refined %d  ribs", gyri[g],
-                r.regionVertices, ms[g], r.lengthMm, r.widthMm, r.endsRefined);
+    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f (as read %6.1f) width %5.1f refined %d  ribs",
+                gyri[g], r.regionVertices, ms[g], r.lengthMm, polylineLength(positionsOf(r.symmetry, mesh->vertices)),
+                r.widthMm, r.endsRefined);
     for (const auto& rib : r.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
+    const Eigen::Vector3d e0 = mesh->vertices[r.farthestPair[0]], e1 = mesh->vertices[r.farthestPair[1]];
+    std::printf("  islands %d holes %d pair (%.0f %.0f %.0f) (%.0f %.0f %.0f)", r.islandVertices, r.holeCount, e0.x(), e0.y(), e0.z(), e1.x(), e1.y(),
+                e1.z());
     std::printf("\n");
   }
   std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads\n", gyri.size(), vertices, total);
