@@ -16,6 +16,7 @@
 #include "anatomy/gyral_labelling.h"
 #include "anatomy/gyral_ribs.h"
 #include "anatomy/neocortex_mask.h"
+#include "anatomy/nesting_repair.h"
 #include "anatomy/sulcal_depth.h"
 #include "anatomy/surface_atlas_labels.h"
 #include "anatomy/surface_nesting.h"
@@ -166,45 +167,64 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   }
   timed("atlas_labels_s", t0);
 
-  // ---- Nesting over the neocortex -----------------------------------------
+  // ---- Nesting over the neocortex, repaired where the surfaces weave ------
   t0 = Clock::now();
   progress.report("anatomy: nesting", 0.3);
   std::vector<uint8_t> neocortexMask(whiteAtlas.size());
   for (size_t v = 0; v < whiteAtlas.size(); ++v) neocortexMask[v] = whiteAtlas[v] > 0;
-  auto nesting = measureNesting(in.white, in.pial, neocortexMask);
-  if (!nesting) return R::fail("nesting check: " + nesting.message());
-  if (nesting->outside > 0 || nesting->surfacesIntersect) {
-    char buf[400];
+  AnatomyResult result;
+  result.white = in.white;
+  TriangleMesh& white = result.white;
+  auto before = measureNesting(white, in.pial, neocortexMask);
+  if (!before) return R::fail("nesting check: " + before.message());
+  auto notNested = [&](const SurfaceNesting& n, const std::string& why) {
+    char buf[500];
     std::snprintf(buf, sizeof buf,
                   "%s: the white surface is not inside the pial surface %s over the neocortex: %d of %d white vertices "
-                  "outside (min distance %.3f mm)%s",
-                  in.whitePath.c_str(), in.pialPath.c_str(), nesting->outside, nesting->vertices, nesting->minMm,
-                  nesting->surfacesIntersect ? ", and the surfaces intersect" : "");
+                  "outside (min distance %.3f mm)%s%s",
+                  in.whitePath.c_str(), in.pialPath.c_str(), n.outside, n.vertices, n.minMm,
+                  n.surfacesIntersect ? ", and the surfaces intersect" : "", why.c_str());
     return R::fail(buf);
-  }
-  AnatomyResult result;
-  result.nesting = nestingJson(*nesting);
+  };
+  // Most of the neocortex outside: the wrong surfaces (swapped, another subject's), not a seam to repair.
+  if (before->outside > 0.1 * before->vertices) return notNested(*before, " (swapped?)");
+  Json nestingReport = Json::object();
+  nestingReport.set("before", nestingJson(*before));
+  auto repair = repairNesting(white, in.pial);
+  if (!repair) return notNested(*before, "; " + repair.message());
+  auto after = measureNesting(white, in.pial, neocortexMask);
+  if (!after) return R::fail("nesting check: " + after.message());
+  if (after->outside > 0 || after->surfacesIntersect) return notNested(*after, " after the repair");
+  nestingReport.set("after", nestingJson(*after))
+      .set("repair", Json::object()
+                         .set("rounds", repair->rounds)
+                         .set("vertices_moved", repair->verticesMoved)
+                         .set("max_displacement_mm", repair->maxDisplacementMm)
+                         .set("whole_surface_before", nestingJson(repair->before))
+                         .set("whole_surface_after", nestingJson(repair->after))
+                         .set("self_intersection_free", repair->selfIntersectionFree));
+  result.nesting = nestingReport;
   timed("nesting_s", t0);
 
   // ---- Columns ------------------------------------------------------------
   t0 = Clock::now();
   progress.report("anatomy: columns", 0.4);
-  auto columns = corticalColumns(in.white, in.pial);
+  auto columns = corticalColumns(white, in.pial);
   if (!columns) return R::fail("columns: " + columns.message());
-  const ColumnCheck columnCheck = checkColumns(in.white, in.pial, *columns);
+  const ColumnCheck columnCheck = checkColumns(white, in.pial, *columns);
   timed("columns_s", t0);
 
   // ---- Gyri on the white surface, carried to the pial ---------------------
   t0 = Clock::now();
   progress.report("anatomy: gyri", 0.6);
-  const std::vector<double> whiteArea = vertexAreas(in.white, in.white.vertices);
+  const std::vector<double> whiteArea = vertexAreas(white, white.vertices);
   const std::vector<double> pialArea = vertexAreas(in.pial, in.pial.vertices);
   GyralLabellingOptions labelling;
   labelling.seedErosionMm = options.seedErosionMm;
   // The atlas at the middle of each column, where the grey matter it was drawn on is; the neocortex mask
   // smoothed over the surface (anatomy/neocortex_mask.h).
-  std::vector<Eigen::Vector3d> midpoints(in.white.vertices.size());
-  for (size_t v = 0; v < midpoints.size(); ++v) midpoints[v] = 0.5 * (in.white.vertices[v] + columns->whiteToPial[v]);
+  std::vector<Eigen::Vector3d> midpoints(white.vertices.size());
+  for (size_t v = 0; v < midpoints.size(); ++v) midpoints[v] = 0.5 * (white.vertices[v] + columns->whiteToPial[v]);
   const std::vector<int> direct = atlasLabelsAt(midpoints, in.atlas, in.atlasShift);
   std::vector<uint8_t> inside(direct.size());
   for (size_t v = 0; v < direct.size(); ++v)
@@ -213,8 +233,8 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   std::vector<int> columnAtlas = nearestAtlasLabels(midpoints, in.atlas, in.atlasShift, cortical, options.labelRadiusMm);
   for (size_t v = 0; v < columnAtlas.size(); ++v)
     if (!neocortex[v]) columnAtlas[v] = 0;
-  GyralLabelling gyri = labelGyri(in.white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, columnAtlas, labelling);
-  std::vector<int> pialAtlasLabels = labelsAlongColumns(in.white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
+  GyralLabelling gyri = labelGyri(white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, columnAtlas, labelling);
+  std::vector<int> pialAtlasLabels = labelsAlongColumns(white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
   DiskCleaning pialCleaning = makeGyriDisks(in.pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
   timed("gyri_s", t0);
 
@@ -276,7 +296,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
     const int x = idOf[gyri.borders[i].a], y = idOf[gyri.borders[i].b];
     verdictOf[{std::min(x, y), std::max(x, y)}] = i;
   }
-  const std::vector<LabelBorder> whiteBorders = labelBorders(in.white, in.white.vertices, a.whiteLabels);
+  const std::vector<LabelBorder> whiteBorders = labelBorders(white, white.vertices, a.whiteLabels);
   const std::vector<LabelBorder> pialBorders = labelBorders(in.pial, in.pial.vertices, a.pialLabels);
   std::map<std::pair<int, int>, const LabelBorder*> pialOf;
   for (const auto& b : pialBorders) pialOf[{b.a, b.b}] = &b;
@@ -314,7 +334,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   {
     auto range = [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i)
-        lines[i] = gyralLines(in.white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
+        lines[i] = gyralLines(white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
     };
     const size_t half = a.gyri.size() / 2;
     parallelInvoke({[&] { range(0, half); }, [&] { range(half, a.gyri.size()); }});
@@ -327,11 +347,11 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
       lineProblems.push(g.name + ": " + lines[i].message());
       continue;
     }
-    g.symmetryWhite = positionsOf(lines[i]->symmetry, in.white.vertices);
+    g.symmetryWhite = positionsOf(lines[i]->symmetry, white.vertices);
     g.symmetryPial = positionsOf(lines[i]->symmetry, columns->whiteToPial);
     for (const auto& r : lines[i]->ribs) {
       GyralRib rib;
-      rib.white = positionsOf(r.line, in.white.vertices);
+      rib.white = positionsOf(r.line, white.vertices);
       rib.pial = positionsOf(r.line, columns->whiteToPial);
       rib.bendDeg = r.bendDeg;
       g.ribs.push_back(std::move(rib));
@@ -370,7 +390,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
                                                    .set("median", percentile(deepestOffsets, 0.5))
                                                    .set("p95", percentile(deepestOffsets, 0.95)))
       .set("seeds", gyri.seeds)
-      .set("disks", Json::object().set("white", gyriAreDisks(in.white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(in.pial, pialAdjacency, a.pialLabels)))
+      .set("disks", Json::object().set("white", gyriAreDisks(white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(in.pial, pialAdjacency, a.pialLabels)))
       .set("cleaning", Json::object()
                            .set("white", Json::object()
                                              .set("fragments_merged", gyri.cleaning.fragmentsMerged)
@@ -418,7 +438,7 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
   };
   const char* structure = in.rightHemisphere ? "CortexRight" : "CortexLeft";
   if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", in.pial, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", in.white, structure); !s) return fail(s);
+  if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return fail(s);
   const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
   if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return fail(s);
   if (auto s = io::writeGiftiLabels(tmp + "/white.gyri.label.gii", a.whiteLabels, table, structure); !s) return fail(s);

@@ -44,8 +44,11 @@ struct AnatomyOptions {
 
 struct AnatomyResult {
   GyralAnatomy anatomy;
+  // The white surface the labels index: the input's, with the vertices that were outside the pial surface (or on
+  // it) pulled inside it (anatomy/nesting_repair.h); same vertices, same triangles.
+  TriangleMesh white;
   Json report;  // steps, times, counts, checks (anatomy.json "report")
-  Json nesting;  // anatomy.json "nesting"
+  Json nesting;  // anatomy.json "nesting": before and after the repair, over the neocortex
 };
 
 Result<AnatomyResult> computeAnatomy(const AnatomyInputs& inputs, const AnatomyOptions& options = {},

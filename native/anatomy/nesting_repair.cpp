@@ -57,6 +57,8 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, const TriangleMesh& pia
       Eigen::Vector3d normal = (pial.vertices[t[1]] - pial.vertices[t[0]]).cross(pial.vertices[t[2]] - pial.vertices[t[0]]);
       if (!(normal.norm() > 0)) continue;
       normal.normalize();
+      // Outside, on or near the pial: to `depth` inside it; deeper inside but on a triangle that crosses it
+      // (a fold of the pial through the white): `depth` further in.
       const Eigen::Vector3d target =
           n->signedDistanceMm[v] < marginMm ? Eigen::Vector3d(cp.point - depth * normal)
                                             : Eigen::Vector3d(white.vertices[v] - marginMm * normal);

@@ -4,17 +4,21 @@
 //   out/segment/{white,pial,ribbon}.nii.gz, out/segment/segment.json
 //   out/contours/{pial,white}.json     (brainforest-contours v1)
 //   out/surfaces/{pial,white}.ply, .surf.gii (Delaunay reconstruction, when every guarantee holds)
+//   out/anatomy/                       (lobes, gyri, lines, columns: docs/formats.md "Gyral anatomy")
 //   out/{pial,white}.glb               (each written surface with its features, for the viewer)
 //   out/report.json                    (the whole run, stage by stage)
 // A surface that fails a guarantee has none of its .ply, .surf.gii, .glb: an earlier run's are
 // removed (the report's surfaces.NAME.removed_stale lists them), so that nothing stale looks current.
-// Later stages (surfaces, features, patches, elements, web model) extend it.
+// Later stages (macro elements, elements, web model) extend it.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <vector>
 
+#include <optional>
+
+#include "anatomy/anatomy_stage.h"
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/progress_printer.h"
@@ -26,6 +30,8 @@
 #include "io/file_io.h"
 #include "io/gltf_writer.h"
 #include "io/mesh_writers.h"
+#include "io/nifti_io.h"
+#include "volume/label_table.h"
 #include "reconstruct/checked_reconstruction.h"
 
 namespace bf::cli {
@@ -35,7 +41,7 @@ const char* kBuildUsage =
     "usage: brainforest build [--t1 T1.nii.gz] [--atlas LABELS.nii.gz] [--atlas-table TABLE.txt]\n"
     "                         [--hemisphere left|right] [--atlas-shift DX,DY,DZ]\n"
     "                         [--spacing MM] [--point-spacing MM] [--out DIR] [--quiet]\n"
-    "Runs segment -> contours -> surfaces (pial and white) -> features and writes DIR (default out/) with\n"
+    "Runs segment -> contours -> surfaces (pial and white) -> anatomy -> features and writes DIR (default out/) with\n"
     "report.json; each surface that meets every guarantee also as DIR/NAME.glb for the viewer.\n"
     "Defaults: Colin27 ch2better + AAL (Debian mricron-data), right hemisphere, 0.7 mm coronal sections.\n";
 
@@ -194,6 +200,55 @@ int runBuild(const Argv& argv) {
         if (const Json* ml = ribbon->find("volume_ml")) surfacesJson.set("ribbon_volume_ml", *ml);
     surfacesJson.set("all_guarantees_met", allMet);
 
+    // ---- Stage 4: anatomy of both surfaces -> out/anatomy/ ----------------
+    // Lobes, gyri on the sulcal fundi, lines of symmetry, ribs, columns
+    // (native/anatomy/anatomy_stage.h); it also pulls the white surface inside
+    // the pial one where the two reconstructions weave (nesting_repair.h), and
+    // the viewer's white glb is that surface.  A failure is reported and
+    // warned about, and an earlier run's anatomy is removed.
+    std::optional<AnatomyResult> anatomy;
+    if (allMet) {
+      const auto a0 = std::chrono::steady_clock::now();
+      ProgressPrinter printer("anatomy", quiet);
+      AnatomyInputs in;
+      in.pial = surfaceJobs[0].result->reconstruction.surface;
+      in.white = surfaceJobs[1].result->reconstruction.surface;
+      in.pialPath = out + "/surfaces/pial.ply";
+      in.whitePath = out + "/surfaces/white.ply";
+      in.atlasPath = request->atlas;
+      in.tablePath = request->atlasTable;
+      in.atlasShift = request->options.atlasShift;
+      in.rightHemisphere = request->options.hemisphere == Hemisphere::Right;
+      Status status = Status::ok();
+      auto atlas = io::readLabelVolume(request->atlas);
+      auto tableText = io::readTextFile(request->atlasTable);
+      if (!atlas) status = atlas.status();
+      else if (!tableText) status = tableText.status();
+      else if (auto table = parseLabelTable(*tableText); !table) status = Status::fail(request->atlasTable + ": " + table.message());
+      else {
+        in.atlas = std::move(*atlas);
+        in.table = std::move(*table);
+        auto result = computeAnatomy(in, {}, printer.progress());
+        if (!result) status = result.status();
+        else if (auto s = writeAnatomy(out + "/anatomy", in, *result); !s) status = s;
+        else anatomy = std::move(*result);
+      }
+      Json anatomyJson = Json::object();
+      if (anatomy) {
+        anatomyJson = anatomy->report;
+        anatomyJson.set("nesting", anatomy->nesting).set("dir", out + "/anatomy");
+      } else {
+        std::fprintf(stderr, "brainforest: build: anatomy not written: %s\n", status.message().c_str());
+        anatomyJson.set("error", status.message());
+        auto removed = io::removeIfPresent({out + "/anatomy/anatomy.json", out + "/anatomy/pial.gyri.label.gii",
+                                            out + "/anatomy/white.gyri.label.gii", out + "/anatomy/white.columns.func.gii",
+                                            out + "/anatomy/pial.surf.gii", out + "/anatomy/white.surf.gii"});
+        if (!removed) return fail("build: stale output of an earlier run: " + removed.message());
+      }
+      anatomyJson.set("written", anatomy.has_value()).set("time_s", secondsSince(a0));
+      report.set("anatomy", anatomyJson);
+    }
+
     // ---- Stage 4: features of each written surface -> out/<name>.glb ----
     // The feature stage at the millimetre scale (a Taubin-smoothed copy, 2 mm
     // neighbourhoods: the folds' curvatures, not the 0.7 mm terraces'; regions,
@@ -209,7 +264,10 @@ int runBuild(const Argv& argv) {
     std::vector<GlbJob> glbJobs;
     for (SurfaceJob& job : surfaceJobs)
       if (job.result->guarantees.firstFailure().empty())
-        glbJobs.push_back({job.stack->name, &job.result->reconstruction.surface, out + "/" + job.stack->name + ".glb",
+        glbJobs.push_back({job.stack->name,
+                           anatomy && job.stack->name == std::string("white") ? &anatomy->white
+                                                                              : &job.result->reconstruction.surface,
+                           out + "/" + job.stack->name + ".glb",
                            Status::ok(), 0, 0});
     std::vector<std::function<void()>> glbTasks;
     for (GlbJob& job : glbJobs)

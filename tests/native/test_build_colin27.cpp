@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "cli_runner.h"
+#include "colin27_anatomy_checks.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
 #include "io/file_io.h"
@@ -93,6 +94,23 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     EXPECT_EQ(bad, 0) << name << ": edges not used once each way";
     const double voxelMl = seg.find(name)->find("volume_ml")->asNumber();
     EXPECT_NEAR(volume / 1000.0, voxelMl, 0.01 * voxelMl) << name;
+  }
+
+  // Anatomy: either written, and then checked from its files alone, or refused with the guarantee it could not
+  // meet named (the nesting of the white in the pial surface), with the nesting measured.
+  const Json* anatomy = report->find("anatomy");
+  ASSERT_NE(anatomy, nullptr);
+  if (anatomy->find("written")->asBool()) {
+    const Json* nesting = anatomy->find("nesting");
+    ASSERT_NE(nesting, nullptr);
+    EXPECT_EQ(nesting->find("after")->find("outside")->asNumber(), 0);
+    EXPECT_FALSE(nesting->find("after")->find("surfaces_intersect")->asBool());
+    test::checkColin27Anatomy(dir / "out" / "anatomy");
+  } else {
+    const std::string error = anatomy->find("error")->asString();
+    std::printf("colin27 anatomy refused: %s\n", error.c_str());
+    EXPECT_NE(error.find("the white surface is not inside the pial surface"), std::string::npos) << error;
+    EXPECT_FALSE(fs::exists(dir / "out" / "anatomy" / "anatomy.json"));
   }
 }
 
