@@ -29,13 +29,14 @@ const char* kCurvatureUsage =
     "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
     "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
     "                             [--order 2|3|4] [--fit interpolate|approximate|auto]\n"
-    "                             [--extremal-points POINTS.csv] [--quiet]\n"
+    "                             [--extremal-points POINTS.csv] [--gyri LABELS.label.gii] [--quiet]\n"
     "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4,\n"
     "default 2) or the vertices within R mm, shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
     "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n"
     ".glb: Draco-compressed glTF with the metrics as vertex attributes; NAME names its node and mesh\n"
-    "(default: the input file name without its extension).\n"
+    "(default: the input file name without its extension); --gyri adds the vertices' gyrus ids (the keys of\n"
+    "`brainforest anatomy`'s *.gyri.label.gii for this mesh) as _GYRUS_ID.\n"
     "--order 3|4 adds cubic (and quartic) terms to the paraboloid (default 2): more accurate on smooth,\n"
     "noise-free meshes, where a vertex has >= 9 / 14 neighbours (others fall back to a lower order),\n"
     "less accurate on noisy ones.\n"
@@ -126,7 +127,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points", "gyri"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -189,9 +190,20 @@ int runCurvature(const Argv& argv) {
     return fail("curvature: --fit " + fit + " fits order 2 (auto: 2 or 4 itself); leave --order out (got --order " +
                 args->get("order") + ")");
 
+  if (args->has("gyri") && format != OutFormat::kGlb) return fail("curvature: --gyri needs a .glb output");
+
   const auto start = std::chrono::steady_clock::now();
   auto mesh = io::readMesh(meshPath);
   if (!mesh) return fail("curvature: " + mesh.message());
+  io::GiftiLabelFile gyri;
+  if (args->has("gyri")) {
+    auto labels = io::readGiftiLabels(args->get("gyri"));
+    if (!labels) return fail("curvature: " + labels.message());
+    if (labels->keys.size() != mesh->vertices.size())
+      return fail("curvature: " + args->get("gyri") + ": " + std::to_string(labels->keys.size()) +
+                  " labels, but " + meshPath + " has " + std::to_string(mesh->vertices.size()) + " vertices");
+    gyri = std::move(*labels);
+  }
   ProgressPrinter printer("curvature", args->has("quiet"));
   auto features = surfaceFeatures(*mesh, options, printer.progress());
   if (!features) return fail("curvature: " + meshPath + ": " + features.message());
@@ -200,7 +212,11 @@ int runCurvature(const Argv& argv) {
   if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features));
   else if (format == OutFormat::kPly) written = io::writePlyWithVertexData(outPath, *mesh, vertexArrays(*features));
   else if (format == OutFormat::kGifti) written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
-  else written = io::writeSurfaceGlb(outPath, {io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood)});
+  else {
+    io::GlbSurface glb = io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood);
+    if (args->has("gyri")) glb.gyrusIds = &gyri.keys;
+    written = io::writeSurfaceGlb(outPath, {glb});
+  }
   if (!written) return fail("curvature: " + written.message());
   if (args->has("extremal-points"))
     if (Status s = io::writeFileAtomic(args->get("extremal-points"), extremalCsv(*features)); !s)

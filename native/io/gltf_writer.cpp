@@ -40,9 +40,10 @@ struct ScalarAttribute {
   bool exact;  // region type / id: integers on a grid of step 1
 };
 
-std::vector<ScalarAttribute> scalarAttributes(const SurfaceFeatures& f) {
+std::vector<ScalarAttribute> scalarAttributes(const GlbSurface& s) {
+  const SurfaceFeatures& f = *s.features;
   const auto& r = f.regions;
-  return {
+  std::vector<ScalarAttribute> out = {
       {"_SHAPE_INDEX", f.metrics.shapeIndex, false},
       {"_CURVEDNESS", f.metrics.curvedness, false},
       {"_MEAN", f.metrics.mean, false},
@@ -54,6 +55,8 @@ std::vector<ScalarAttribute> scalarAttributes(const SurfaceFeatures& f) {
       {"_REGION_TYPE", std::vector<double>(r.vertexType.begin(), r.vertexType.end()), true},
       {"_REGION_ID", std::vector<double>(r.vertexRegion.begin(), r.vertexRegion.end()), true},
   };
+  if (s.gyrusIds) out.push_back({"_GYRUS_ID", std::vector<double>(s.gyrusIds->begin(), s.gyrusIds->end()), true});
+  return out;
 }
 
 // Bits b with 2^b - 1 >= maxValue (at least 1): the grid 0, 1, ..., 2^b - 1 of step 1.
@@ -88,7 +91,7 @@ Status checkSurface(const GlbSurface& s) {
   const size_t regions = r.regionType.size();
   if (r.regionVertexCount.size() != regions || r.regionArea.size() != regions)
     return Status::fail(where + "region arrays differ in size");
-  for (const ScalarAttribute& a : scalarAttributes(f)) {
+  for (const ScalarAttribute& a : scalarAttributes(s)) {
     if (a.values.size() != n)
       return Status::fail(where + a.semantic + " has " + std::to_string(a.values.size()) +
                           " values, expected " + std::to_string(n) + " (one per vertex)");
@@ -105,6 +108,10 @@ Status checkSurface(const GlbSurface& s) {
   }
   if (regions > (1u << 24))
     return Status::fail(where + "more than 2^24 regions (float32 ids would not be exact)");
+  if (s.gyrusIds)
+    for (size_t v = 0; v < s.gyrusIds->size(); ++v)
+      if ((*s.gyrusIds)[v] < 0 || (*s.gyrusIds)[v] >= (1 << 24))
+        return Status::fail(where + "gyrus id of vertex " + std::to_string(v) + " is not in 0..2^24 - 1");
   const ExtremalPoints& e = f.extremalPoints;
   if (e.kind.size() != e.vertex.size()) return Status::fail(where + "extremal point arrays differ in size");
   for (int v : e.vertex)
@@ -234,7 +241,7 @@ Result<EncodedSurface> encodeInOrder(const GlbSurface& s, const GlbOptions& opti
   }
   const int normalAtt = addAttribute(mesh, draco::GeometryAttribute::NORMAL, draco::DT_FLOAT32, 3, buf);
 
-  const std::vector<ScalarAttribute> scalars = scalarAttributes(*s.features);
+  const std::vector<ScalarAttribute> scalars = scalarAttributes(s);
   std::vector<int> scalarAtts;
   std::vector<std::array<double, 2>> ranges;
   buf.resize(n);
@@ -437,6 +444,7 @@ tinygltf::Value meshExtras(const GlbSurface& s, const EncodedSurface& e) {
   for (const auto& [name, b] : e.bits) bits[name] = Value(b);
   extras["quantization_bits"] = Value(std::move(bits));
   extras["draco_method"] = Value(std::string(e.edgebreaker ? "edgebreaker" : "sequential"));
+  if (s.gyrusIds) extras["gyri"] = Value(true);
   return Value(std::move(extras));
 }
 

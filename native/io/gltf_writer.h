@@ -14,7 +14,7 @@
 // Quantization (Draco stores integers, so every float attribute is quantized
 // on a grid over its own range): positions on 2^positionBits - 1 steps of the
 // bounding cube, normals octahedral with normalBits per coordinate, metrics on
-// 2^metricBits - 1 steps of [min, max]; _REGION_TYPE and _REGION_ID on a grid
+// 2^metricBits - 1 steps of [min, max]; _REGION_TYPE, _REGION_ID (and _GYRUS_ID) on a grid
 // of step exactly 1 from 0, so they decode exactly.  The writer decodes what
 // it encoded before writing and fails if any bound below is not met.
 #pragma once
@@ -36,6 +36,9 @@ struct GlbSurface {
   const SurfaceFeatures* features = nullptr;     // surfaceFeatures() of *mesh
   int rings = 2;        // neighbourhood rings used (extras.rings); <= 0 with radiusMm > 0
   double radiusMm = 0;  // neighbourhood radius used instead of rings (extras.radius_mm)
+  // #V gyrus ids (anatomy's *.gyri.label.gii keys, 0 = non-neocortex) or null: when set, a _GYRUS_ID
+  // attribute (exact, like _REGION_ID) and extras.gyri = true.
+  const std::vector<int>* gyrusIds = nullptr;
 };
 
 struct GlbOptions {

@@ -24,6 +24,7 @@
 #include "feature_meshes.h"
 #include "features/surface_features.h"
 #include "io/file_io.h"
+#include "io/gifti_io.h"
 #include "io/gltf_writer.h"
 #include "io/mesh_writers.h"
 #include "io/nifti_io.h"
@@ -475,6 +476,162 @@ TEST(GltfWriterCli, CurvatureGlbPassesTheKhronosValidator) {
   EXPECT_EQ(at(extras, "crest_points").size(), at(*summary, "crest_points").asNumber());
 
   validatorVerdict(glb, dir);
+}
+
+// The decoded vertices of mesh 0's Draco buffer, and its scalar attribute `semantic` (null if absent).
+struct DecodedGlb {
+  std::unique_ptr<draco::Mesh> mesh;
+  std::vector<Eigen::Vector3d> positions;
+  const draco::PointAttribute* attribute(const Json& json, const char* semantic) const {
+    const Json& prim = at(at(json, "meshes")[0], "primitives")[0];
+    const Json* id = at(at(at(prim, "extensions"), "KHR_draco_mesh_compression"), "attributes").find(semantic);
+    return id ? mesh->GetAttributeByUniqueId(static_cast<uint32_t>(id->asNumber())) : nullptr;
+  }
+};
+
+DecodedGlb decodeFirstMesh(const Glb& g) {
+  DecodedGlb d;
+  const Json& prim = at(at(g.json, "meshes")[0], "primitives")[0];
+  const Json& draco = at(at(prim, "extensions"), "KHR_draco_mesh_compression");
+  const Json& view = at(g.json, "bufferViews")[static_cast<size_t>(at(draco, "bufferView").asNumber())];
+  const size_t offset =
+      view.find("byteOffset") ? static_cast<size_t>(view.find("byteOffset")->asNumber()) : 0;
+  draco::DecoderBuffer in;
+  in.Init(g.bin.data() + offset, static_cast<size_t>(at(view, "byteLength").asNumber()));
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&in);
+  EXPECT_TRUE(decoded.ok());
+  if (!decoded.ok()) return d;
+  d.mesh = std::move(decoded).value();
+  const draco::PointAttribute* pos = d.attribute(g.json, "POSITION");
+  EXPECT_NE(pos, nullptr);
+  for (uint32_t i = 0; pos && i < d.mesh->num_points(); ++i) {
+    float p[3];
+    pos->GetMappedValue(draco::PointIndex(i), p);
+    d.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  return d;
+}
+
+// Gyrus ids on a sphere: 0 (non-neocortex) on a cap, elsewhere 1..45 by longitude, plus a few random ones so
+// that neighbouring vertices differ.
+std::vector<int> sphereGyri(const TriangleMesh& m) {
+  std::vector<int> ids(m.vertices.size());
+  std::mt19937 rng(5);
+  for (size_t v = 0; v < ids.size(); ++v) {
+    const Eigen::Vector3d& p = m.vertices[v];
+    const double lon = std::atan2(p.y(), p.x()) + 3.14159265358979323846;
+    ids[v] = p.z() > 0.8 * p.norm() ? 0 : 1 + static_cast<int>(lon / (2 * 3.14159265358979323846) * 45) % 45;
+    if (rng() % 10 == 0) ids[v] = static_cast<int>(rng() % 46);
+  }
+  ids[1] = 45;
+  return ids;
+}
+
+// _GYRUS_ID decodes to the input's ids in the decoded vertex order; extras.gyri says it is there.
+TEST(GltfWriter, GyrusIdsDecodeExactlyInTheDecodedVertexOrder) {
+  const test::TestSurface torus = test::torusSurface(30, 10, 60, 24);  // closed, manifold: edgebreaker
+  const TriangleMesh& mesh = torus.mesh;
+  auto features = surfaceFeatures(mesh);
+  ASSERT_TRUE(features.isOk()) << features.message();
+  const std::vector<int> ids = sphereGyri(mesh);
+  io::GlbSurface s = io::glbSurfaceOf("white", mesh, *features, NeighbourhoodOptions{});
+  const auto without = io::encodeSurfaceGlb({s});
+  ASSERT_TRUE(without.isOk()) << without.message();
+  EXPECT_EQ(at(at(parseGlb(*without).json, "meshes")[0], "extras").find("gyri"), nullptr);
+  s.gyrusIds = &ids;
+  auto bytes = io::encodeSurfaceGlb({s});
+  ASSERT_TRUE(bytes.isOk()) << bytes.message();
+  Glb g = parseGlb(*bytes);
+  const Json& extras = at(at(g.json, "meshes")[0], "extras");
+  ASSERT_NE(extras.find("gyri"), nullptr);
+  EXPECT_TRUE(extras.find("gyri")->asBool());
+  EXPECT_EQ(at(at(extras, "metric_ranges"), "_GYRUS_ID")[1].asNumber(), 45);
+  EXPECT_EQ(at(at(extras, "quantization_bits"), "_GYRUS_ID").asNumber(), 6);  // 2^6 - 1 >= 45
+  const Json& prim = at(at(g.json, "meshes")[0], "primitives")[0];
+  const Json& accessor =
+      at(g.json, "accessors")[static_cast<size_t>(at(at(prim, "attributes"), "_GYRUS_ID").asNumber())];
+  EXPECT_EQ(at(accessor, "type").asString(), "SCALAR");
+  EXPECT_EQ(at(accessor, "componentType").asNumber(), 5126);
+  EXPECT_EQ(at(accessor, "count").asNumber(), static_cast<double>(mesh.vertices.size()));
+
+  DecodedGlb d = decodeFirstMesh(g);
+  ASSERT_EQ(d.positions.size(), mesh.vertices.size());
+  const std::vector<int> match = matchPoints(d.positions, mesh.vertices, 1e-3);
+  const draco::PointAttribute* gyrus = d.attribute(g.json, "_GYRUS_ID");
+  ASSERT_NE(gyrus, nullptr);
+  std::map<int, int> counts;
+  size_t moved = 0;
+  for (uint32_t i = 0; i < d.positions.size(); ++i) {
+    ASSERT_GE(match[i], 0) << "decoded vertex " << i << " matches no input vertex";
+    float x;
+    gyrus->GetMappedValue(draco::PointIndex(i), &x);
+    ASSERT_EQ(x, static_cast<float>(ids[match[i]])) << "decoded vertex " << i << " = input vertex " << match[i];
+    ++counts[static_cast<int>(x)];
+    moved += match[i] != static_cast<int>(i);
+  }
+  std::printf("_GYRUS_ID: %s, %zu of %zu vertices renumbered\n", at(extras, "draco_method").asString().c_str(),
+              moved, d.positions.size());
+  EXPECT_EQ(counts.size(), 46u);
+
+  // Out of range or of the wrong size: rejected, naming the surface.
+  std::vector<int> negative = ids;
+  negative[7] = -1;
+  s.gyrusIds = &negative;
+  auto r = io::encodeSurfaceGlb({s});
+  ASSERT_FALSE(r.isOk());
+  EXPECT_NE(r.message().find("surface \"white\": gyrus id of vertex 7"), std::string::npos) << r.message();
+  std::vector<int> shortIds(ids.begin(), ids.end() - 1);
+  s.gyrusIds = &shortIds;
+  r = io::encodeSurfaceGlb({s});
+  ASSERT_FALSE(r.isOk());
+  EXPECT_NE(r.message().find("_GYRUS_ID has"), std::string::npos) << r.message();
+}
+
+// `curvature --gyri LABELS.label.gii`: the label file's keys become _GYRUS_ID, validator-clean; a label file
+// of another size is refused in one line naming it, leaving no glb.
+TEST(GltfWriterCli, CurvatureGyriFromALabelFile) {
+  const fs::path dir = test::scratchDir("gltf_gyri");
+  test::TestSurface s = test::sphereSurface(40, 20, 0.3, 3);
+  const std::string ply = (dir / "white.ply").string();
+  ASSERT_TRUE(io::writeSurfaceByExtension(ply, s.mesh).isOk());
+  const std::vector<int> ids = sphereGyri(s.mesh);
+  std::vector<io::GiftiLabel> table;
+  for (int k = 0; k <= 45; ++k) table.push_back(io::labelWithColour(k, k ? "G" + std::to_string(k) : "non-neocortex"));
+  const std::string labels = (dir / "white.gyri.label.gii").string();
+  ASSERT_TRUE(io::writeGiftiLabels(labels, ids, table).isOk());
+  const fs::path glb = dir / "white.glb";
+  test::CliRun r = test::runCli(
+      "curvature --quiet --mesh '" + ply + "' --gyri '" + labels + "' --out '" + glb.string() + "'", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto text = io::readTextFile(glb.string());
+  ASSERT_TRUE(text.isOk());
+  Glb g = parseGlb(*text);
+  DecodedGlb d = decodeFirstMesh(g);
+  const std::vector<int> match = matchPoints(d.positions, s.mesh.vertices, 1e-3);
+  const draco::PointAttribute* gyrus = d.attribute(g.json, "_GYRUS_ID");
+  ASSERT_NE(gyrus, nullptr);
+  ASSERT_EQ(d.positions.size(), ids.size());
+  for (uint32_t i = 0; i < d.positions.size(); ++i) {
+    ASSERT_GE(match[i], 0);
+    float x;
+    gyrus->GetMappedValue(draco::PointIndex(i), &x);
+    ASSERT_EQ(x, static_cast<float>(ids[match[i]])) << i;
+  }
+  validatorVerdict(glb, dir);
+
+  test::TestSurface other = test::sphereSurface(40, 12, 0.3, 3);
+  const std::string otherPly = (dir / "other.ply").string();
+  ASSERT_TRUE(io::writeSurfaceByExtension(otherPly, other.mesh).isOk());
+  const fs::path none = dir / "other.glb";
+  r = test::runCli(
+      "curvature --quiet --mesh '" + otherPly + "' --gyri '" + labels + "' --out '" + none.string() + "'", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.find("brainforest: curvature: " + labels + ": " + std::to_string(ids.size()) + " labels, but"),
+            0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(none));
 }
 
 // `brainforest build` on a small synthetic brain (two ellipsoidal hemispheres:
