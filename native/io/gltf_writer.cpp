@@ -55,7 +55,8 @@ std::vector<ScalarAttribute> scalarAttributes(const GlbSurface& s) {
       {"_REGION_TYPE", std::vector<double>(r.vertexType.begin(), r.vertexType.end()), true},
       {"_REGION_ID", std::vector<double>(r.vertexRegion.begin(), r.vertexRegion.end()), true},
   };
-  if (s.gyrusIds) out.push_back({"_GYRUS_ID", std::vector<double>(s.gyrusIds->begin(), s.gyrusIds->end()), true});
+  if (s.gyrusIds)
+    out.push_back({"_GYRUS_ID", std::vector<double>(s.gyrusIds->begin(), s.gyrusIds->end()), true});
   return out;
 }
 

@@ -484,7 +484,8 @@ struct DecodedGlb {
   std::vector<Eigen::Vector3d> positions;
   const draco::PointAttribute* attribute(const Json& json, const char* semantic) const {
     const Json& prim = at(at(json, "meshes")[0], "primitives")[0];
-    const Json* id = at(at(at(prim, "extensions"), "KHR_draco_mesh_compression"), "attributes").find(semantic);
+    const Json* id =
+        at(at(at(prim, "extensions"), "KHR_draco_mesh_compression"), "attributes").find(semantic);
     return id ? mesh->GetAttributeByUniqueId(static_cast<uint32_t>(id->asNumber())) : nullptr;
   }
 };
@@ -566,12 +567,13 @@ TEST(GltfWriter, GyrusIdsDecodeExactlyInTheDecodedVertexOrder) {
     ASSERT_GE(match[i], 0) << "decoded vertex " << i << " matches no input vertex";
     float x;
     gyrus->GetMappedValue(draco::PointIndex(i), &x);
-    ASSERT_EQ(x, static_cast<float>(ids[match[i]])) << "decoded vertex " << i << " = input vertex " << match[i];
+    ASSERT_EQ(x, static_cast<float>(ids[match[i]]))
+        << "decoded vertex " << i << " = input vertex " << match[i];
     ++counts[static_cast<int>(x)];
     moved += match[i] != static_cast<int>(i);
   }
-  std::printf("_GYRUS_ID: %s, %zu of %zu vertices renumbered\n", at(extras, "draco_method").asString().c_str(),
-              moved, d.positions.size());
+  std::printf("_GYRUS_ID: %s, %zu of %zu vertices renumbered\n",
+              at(extras, "draco_method").asString().c_str(), moved, d.positions.size());
   EXPECT_EQ(counts.size(), 46u);
 
   // Out of range or of the wrong size: rejected, naming the surface.
@@ -597,7 +599,8 @@ TEST(GltfWriterCli, CurvatureGyriFromALabelFile) {
   ASSERT_TRUE(io::writeSurfaceByExtension(ply, s.mesh).isOk());
   const std::vector<int> ids = sphereGyri(s.mesh);
   std::vector<io::GiftiLabel> table;
-  for (int k = 0; k <= 45; ++k) table.push_back(io::labelWithColour(k, k ? "G" + std::to_string(k) : "non-neocortex"));
+  for (int k = 0; k <= 45; ++k)
+    table.push_back(io::labelWithColour(k, k ? "G" + std::to_string(k) : "non-neocortex"));
   const std::string labels = (dir / "white.gyri.label.gii").string();
   ASSERT_TRUE(io::writeGiftiLabels(labels, ids, table).isOk());
   const fs::path glb = dir / "white.glb";
@@ -625,10 +628,12 @@ TEST(GltfWriterCli, CurvatureGyriFromALabelFile) {
   ASSERT_TRUE(io::writeSurfaceByExtension(otherPly, other.mesh).isOk());
   const fs::path none = dir / "other.glb";
   r = test::runCli(
-      "curvature --quiet --mesh '" + otherPly + "' --gyri '" + labels + "' --out '" + none.string() + "'", dir);
+      "curvature --quiet --mesh '" + otherPly + "' --gyri '" + labels + "' --out '" + none.string() + "'",
+      dir);
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.err.find("brainforest: curvature: " + labels + ": " + std::to_string(ids.size()) + " labels, but"),
-            0u)
+  EXPECT_EQ(
+      r.err.find("brainforest: curvature: " + labels + ": " + std::to_string(ids.size()) + " labels, but"),
+      0u)
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(none));

@@ -93,7 +93,9 @@ export async function openViewer(context, url) {
     const { pathname } = new URL(r.url());
     const probe =
       r.request().method() === 'HEAD' &&
-      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb)$/.test(pathname);
+      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb|(.+\/)?anatomy\/anatomy\.json)$/.test(
+        pathname,
+      );
     if (r.status() >= 400 && !probe) problems.push(`HTTP ${r.status()}: ${pathname}`);
   });
   const t0 = Date.now();
