@@ -84,6 +84,10 @@ export class AnatomyController {
       this.lobeById = new Map(this.data.lobes.map((l) => [l.id, l]));
       this.hidden.clear();
       this.show();
+      // Crest glyphs sit on the crowns, right on the lines of symmetry: off while the lines are drawn
+      // (the checkbox turns them back on).
+      this.surfaces.layer?.setGlyphsVisible(false);
+      if (this.surfaces.panel?.glyphToggle) this.surfaces.panel.glyphToggle.checked = false;
       return this.anatomy();
     });
   }
