@@ -136,7 +136,7 @@ describe(
       );
       const s = await page.evaluate(() => window.brainforest.stats());
       assert.equal(s.colorMap.map, 'gyri');
-    assert.equal(s.glyphs.visible, false); // crest glyphs would cover the lines of symmetry
+      assert.equal(s.glyphs.visible, false); // crest glyphs would cover the lines of symmetry
       // The list: every gyrus once, under its lobe.
       const listed = await page.$$eval('#anatomy-lobes details', (ds) =>
         ds.map((d) => [d.dataset.lobe, [...d.querySelectorAll('li')].map((li) => Number(li.dataset.gyrus))]),
