@@ -246,6 +246,36 @@ describe(
       assert.equal(shown.surfaces.find((x) => x.name === 'pial').visibleVertices, labels.pial.length);
     });
 
+    test('clicking a gyrus name in the list frames it', async () => {
+      const g = anatomyJson.gyri[4];
+      const camera = () => page.evaluate(() => window.brainforest.project([0, 0, 0]));
+      const before = await camera();
+      await page.click(`#anatomy-lobes li[data-gyrus="${g.id}"] .gyrus-name`);
+      await frames(page);
+      assert.equal(await page.$eval('#anatomy-lobes li.found', (li) => Number(li.dataset.gyrus)), g.id);
+      const after = await camera();
+      assert.ok(Math.hypot(after.x - before.x, after.y - before.y) > 5, JSON.stringify({ before, after }));
+      // The framed gyrus is in the middle of the view: its nearest vertex projects inside the canvas.
+      const inside = await page.evaluate((id) => {
+        const d = window.brainforest.meshData('pial');
+        const r = document.getElementById('canvas3d').getBoundingClientRect();
+        let n = 0;
+        let total = 0;
+        for (let v = 0; v < d.gyrusIds.length; ++v) {
+          if (d.gyrusIds[v] !== id) continue;
+          ++total;
+          const p = window.brainforest.project([
+            d.positions[3 * v],
+            d.positions[3 * v + 1],
+            d.positions[3 * v + 2],
+          ]);
+          n += p.x >= r.left && p.x <= r.right && p.y >= r.top && p.y <= r.bottom;
+        }
+        return n / total;
+      }, g.id);
+      assert.ok(inside > 0.95, `${inside} of the gyrus in view`);
+    });
+
     test('screenshot: the phantom coloured by gyrus with its lines; no page error', async () => {
       await page.evaluate(() => window.brainforest.view([1, -0.6, 0.5]));
       await frames(page);
