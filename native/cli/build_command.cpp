@@ -256,6 +256,7 @@ int runBuild(const Argv& argv) {
     struct GlbJob {
       std::string name;
       const TriangleMesh* mesh;
+      const std::vector<int>* gyri;  // the anatomy's gyrus per vertex, or null
       std::string path;
       Status status;
       std::size_t bytes = 0;
@@ -267,8 +268,10 @@ int runBuild(const Argv& argv) {
         glbJobs.push_back({job.stack->name,
                            anatomy && job.stack->name == std::string("white") ? &anatomy->white
                                                                               : &job.result->reconstruction.surface,
-                           out + "/" + job.stack->name + ".glb",
-                           Status::ok(), 0, 0});
+                           anatomy ? (job.stack->name == std::string("white") ? &anatomy->anatomy.whiteLabels
+                                                                              : &anatomy->anatomy.pialLabels)
+                                   : nullptr,
+                           out + "/" + job.stack->name + ".glb", Status::ok(), 0, 0});
     std::vector<std::function<void()>> glbTasks;
     for (GlbJob& job : glbJobs)
       glbTasks.push_back([&job, quiet] {
@@ -281,8 +284,9 @@ int runBuild(const Argv& argv) {
           return;
         }
         io::GlbStats stats;
-        job.status = io::writeSurfaceGlb(
-            job.path, {io::glbSurfaceOf(job.name, *job.mesh, *features, options.curvature.neighbourhood)}, {}, &stats);
+        io::GlbSurface surface = io::glbSurfaceOf(job.name, *job.mesh, *features, options.curvature.neighbourhood);
+        surface.gyrusIds = job.gyri;
+        job.status = io::writeSurfaceGlb(job.path, {surface}, {}, &stats);
         job.bytes = stats.bytes;
         job.seconds = secondsSince(g0);
       });

@@ -30,13 +30,15 @@ const char* kCurvatureUsage =
     "usage: brainforest curvature --mesh IN.(ply|obj|surf.gii) [--rings K | --radius R] --out OUT.(csv|ply|func.gii|glb)\n"
     "                             [--name NAME] [--flatness T] [--normals angle|area] [--refine graph|refit|none]\n"
     "                             [--order 2|3|4] [--fit interpolate|approximate|auto]\n"
-    "                             [--smooth ITER] [--smoothed-mesh SMOOTH.ply] [--extremal-points POINTS.csv] [--quiet]\n"
+    "                             [--smooth ITER] [--smoothed-mesh SMOOTH.ply] [--extremal-points POINTS.csv]\n"
+    "                             [--gyri LABELS.label.gii] [--quiet]\n"
     "Principal curvatures by Hamann's osculating paraboloid over K-ring neighbourhoods (K = 1..4)\n"
     "or the vertices within R mm (default 2), shape metrics, extremality, topological regions\n"
     "(Table 1; plain below curvedness T 1/mm, default 0.25 x median curvedness) and crest/valley points.\n"
     "Curvatures are 1/mm, positive where the surface bends away from the outward normal (gyral crowns).\n"
     ".glb: Draco-compressed glTF with the metrics as vertex attributes; NAME names its node and mesh\n"
-    "(default: the input file name without its extension).\n"
+    "(default: the input file name without its extension); --gyri adds the vertices' gyrus ids (the keys of\n"
+    "`brainforest anatomy`'s *.gyri.label.gii for this mesh) as _GYRUS_ID.\n"
     "--order 3|4 adds cubic (and quartic) terms to the paraboloid (default 2): more accurate on smooth,\n"
     "noise-free meshes, where a vertex has >= 9 / 14 neighbours (others fall back to a lower order),\n"
     "less accurate on noisy ones.\n"
@@ -141,7 +143,7 @@ std::string extremalCsv(const SurfaceFeatures& f) {
 }  // namespace
 
 int runCurvature(const Argv& argv) {
-  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points", "smooth", "smoothed-mesh"},
+  auto args = Args::parse(argv, {"mesh", "out", "name", "rings", "radius", "flatness", "normals", "refine", "order", "fit", "extremal-points", "smooth", "smoothed-mesh", "gyri"},
                           {"help", "quiet"});
   if (!args) return fail("curvature: " + args.message() + "\n" + kCurvatureUsage);
   if (args->has("help")) {
@@ -213,10 +215,20 @@ int runCurvature(const Argv& argv) {
                   std::to_string(kMaxFeatureSmoothingIterations) + " (got " + args->get("smooth") + ")");
     options.smoothing.iterations = static_cast<int>(*smooth);
   }
+  if (args->has("gyri") && format != OutFormat::kGlb) return fail("curvature: --gyri needs a .glb output");
 
   const auto start = std::chrono::steady_clock::now();
   auto mesh = io::readMesh(meshPath);
   if (!mesh) return fail("curvature: " + mesh.message());
+  io::GiftiLabelFile gyri;
+  if (args->has("gyri")) {
+    auto labels = io::readGiftiLabels(args->get("gyri"));
+    if (!labels) return fail("curvature: " + labels.message());
+    if (labels->keys.size() != mesh->vertices.size())
+      return fail("curvature: " + args->get("gyri") + ": " + std::to_string(labels->keys.size()) +
+                  " labels, but " + meshPath + " has " + std::to_string(mesh->vertices.size()) + " vertices");
+    gyri = std::move(*labels);
+  }
   ProgressPrinter printer("curvature", args->has("quiet"));
   auto features = surfaceFeatures(*mesh, options, printer.progress());
   if (!features) return fail("curvature: " + meshPath + ": " + features.message());
@@ -225,7 +237,11 @@ int runCurvature(const Argv& argv) {
   if (format == OutFormat::kCsv) written = io::writeFileAtomic(outPath, csvTable(*mesh, *features, options.curvature.neighbourhood));
   else if (format == OutFormat::kPly) written = io::writePlyWithVertexData(outPath, *mesh, vertexArrays(*features));
   else if (format == OutFormat::kGifti) written = io::writeGiftiMetrics(outPath, vertexArrays(*features));
-  else written = io::writeSurfaceGlb(outPath, {io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood)});
+  else {
+    io::GlbSurface glb = io::glbSurfaceOf(surfaceName, *mesh, *features, options.curvature.neighbourhood);
+    if (args->has("gyri")) glb.gyrusIds = &gyri.keys;
+    written = io::writeSurfaceGlb(outPath, {glb});
+  }
   if (!written) return fail("curvature: " + written.message());
   if (args->has("extremal-points"))
     if (Status s = io::writeFileAtomic(args->get("extremal-points"), extremalCsv(*features)); !s)

@@ -66,7 +66,10 @@ std::vector<LabelBorder> labelBorders(const TriangleMesh& mesh, const std::vecto
   }
 
   std::vector<LabelBorder> borders;
-  for (auto& [pair, g] : graphs) {
+  for (auto& entry : graphs) {
+    // Named, not a structured binding: the lambdas below capture it (C++17 forbids capturing bindings).
+    const std::pair<int, int>& pair = entry.first;
+    PairGraph& g = entry.second;
     LabelBorder border;
     border.a = pair.first;
     border.b = pair.second;
