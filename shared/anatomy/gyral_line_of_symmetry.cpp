@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/LU>
+
 #include "anatomy/level_set_polylines.h"
 
 namespace bf {
@@ -27,7 +29,8 @@ std::vector<int> borderArc(const std::vector<int>& loop, int from, int to) {
 }
 
 // The longest open chain with both ends on the border; failing that the longest open chain.
-const LevelSetChain* spanningChain(const std::vector<LevelSetChain>& chains, const std::vector<Eigen::Vector3d>& pos) {
+const LevelSetChain* spanningChain(const std::vector<LevelSetChain>& chains,
+                                   const std::vector<Eigen::Vector3d>& pos) {
   const LevelSetChain* best = nullptr;
   double bestScore = -1;
   for (const LevelSetChain& c : chains) {
@@ -40,6 +43,93 @@ const LevelSetChain* spanningChain(const std::vector<LevelSetChain>& chains, con
 }
 
 int nearerVertex(const SurfacePoint& p) { return p.b < 0 || p.t < 0.5 ? p.a : p.b; }
+
+// The unit chord of a side over 1.5 mm either way of arc[k]: its direction there, jags averaged out.
+Eigen::Vector3d sideDirection(const std::vector<int>& arc, const std::vector<Eigen::Vector3d>& pos,
+                              const std::vector<double>& along, int k) {
+  const int n = static_cast<int>(arc.size());
+  int lo = k, hi = k;
+  while (lo > 0 && along[k] - along[lo] < 1.5) --lo;
+  while (hi + 1 < n && along[hi] - along[k] < 1.5) ++hi;
+  return (pos[arc[hi]] - pos[arc[lo]]).normalized();
+}
+
+std::vector<double> arcLengths(const std::vector<int>& arc, const std::vector<Eigen::Vector3d>& pos) {
+  std::vector<double> along(arc.size(), 0.0);
+  for (size_t k = 1; k < arc.size(); ++k) along[k] = along[k - 1] + (pos[arc[k]] - pos[arc[k - 1]]).norm();
+  return along;
+}
+
+const double kCosCornerTurn = std::cos(45 * 3.14159265358979323846 / 180);
+
+// From a foot, the side goes on towards the end of the gyrus along it (it
+// still faces the other side across the crest) until it turns into the cap
+// (by more than 45 degrees from its direction at the foot: the corner of a
+// cut) or for at most maxMm.  Keeping that stretch in the side keeps the zero
+// set on the crest up to the cap: without it, past the feet the zero set is
+// the geodesic bisector of the two feet, which leaves a crest that is not a
+// geodesic (gyral_line_of_symmetry.h).
+int cornerPastFoot(const std::vector<int>& arc, const std::vector<Eigen::Vector3d>& pos, int foot, int step,
+                   double maxMm) {
+  const int n = static_cast<int>(arc.size());
+  const std::vector<double> along = arcLengths(arc, pos);
+  const Eigen::Vector3d footDirection = sideDirection(arc, pos, along, foot);
+  int k = foot;
+  while (k + step >= 0 && k + step < n && std::abs(along[k + step] - along[foot]) <= maxMm &&
+         sideDirection(arc, pos, along, k + step).dot(footDirection) >= kCosCornerTurn)
+    k += step;
+  return k;
+}
+
+// The foot of the geodesic perpendicular from q to a side: the minimum of
+// the distance from q along the side, from a parabola fitted by least squares
+// to it over `halfWindowMm` of the side either way of `start` (the side's
+// vertex nearest the cross-section plane), recentred twice.  The plane alone
+// tilts with the line it is taken across, and near an end, where that line
+// bends, the two feet then land at different places along the gyrus and their
+// bisector bends further (the line drifts off the crest); the nearest vertex
+// alone is wherever a jag of the border sticks out.  The window stops where
+// the side has turned by more than 45 degrees from its direction at `start`,
+// so that it does not run round a corner onto a cap nearer q than the side.
+int footOfPerpendicular(const std::vector<int>& arc, const std::vector<Eigen::Vector3d>& pos,
+                        const std::vector<double>& dq, int start, double halfWindowMm) {
+  const int n = static_cast<int>(arc.size());
+  if (n < 3) return start;
+  const std::vector<double> along = arcLengths(arc, pos);
+  auto direction = [&](int k) { return sideDirection(arc, pos, along, k); };
+  const double cosMaxTurn = kCosCornerTurn;
+  const Eigen::Vector3d startDirection = direction(start);
+  int lo = start, hi = start;
+  while (lo > 0 && along[start] - along[lo - 1] <= halfWindowMm &&
+         direction(lo - 1).dot(startDirection) >= cosMaxTurn)
+    --lo;
+  while (hi + 1 < n && along[hi + 1] - along[start] <= halfWindowMm &&
+         direction(hi + 1).dot(startDirection) >= cosMaxTurn)
+    ++hi;
+  int centre = start;
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    const double s0 = along[centre];
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int k = lo; k <= hi; ++k) {
+      const double s = along[k] - s0;
+      if (std::abs(s) > halfWindowMm) continue;
+      const Eigen::Vector3d basis(s * s, s, 1);
+      normal += basis * basis.transpose(), rhs += basis * dq[arc[k]], ++count;
+    }
+    if (count < 3) break;
+    const Eigen::Vector3d c = normal.inverse() * rhs;
+    if (!(c[0] > 0)) break;
+    const double best = std::clamp(s0 - c[1] / (2 * c[0]), along[lo], along[hi]);
+    int next = lo;
+    for (int k = lo; k <= hi; ++k)
+      if (std::abs(along[k] - best) < std::abs(along[next] - best)) next = k;
+    if (next == centre) break;
+    centre = next;
+  }
+  return centre;
+}
 
 }  // namespace
 
@@ -67,7 +157,8 @@ Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatG
   std::vector<double> dA = geodesics.distance(sideA), dB = geodesics.distance(sideB);
 
   // The zero set of a - b from border to border, from the end nearer the first of the farthest pair.
-  auto zeroSetOf = [&](const std::vector<double>& a, const std::vector<double>& b) -> std::optional<LevelSetChain> {
+  auto zeroSetOf = [&](const std::vector<double>& a,
+                       const std::vector<double>& b) -> std::optional<LevelSetChain> {
     std::vector<double> f(a.size());
     for (size_t i = 0; i < f.size(); ++i) f[i] = a[i] - b[i];
     const std::vector<LevelSetChain> chains = levelSetPolylines(region.mesh, f);
@@ -75,7 +166,8 @@ Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatG
     if (!c) return std::nullopt;
     LevelSetChain chain = *c;
     const Eigen::Vector3d& first = pos[out.farthestPair[0]];
-    if ((positionOf(chain.points.back(), pos) - first).norm() < (positionOf(chain.points.front(), pos) - first).norm()) {
+    if ((positionOf(chain.points.back(), pos) - first).norm() <
+        (positionOf(chain.points.front(), pos) - first).norm()) {
       std::reverse(chain.points.begin(), chain.points.end());
       std::swap(chain.startOnBorder, chain.endOnBorder);
     }
@@ -126,22 +218,30 @@ Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatG
           // Only the side's stretch across from q: a curved gyrus's side
           // crosses the plane again far away.
           if (dq[arc[a]] > 1.5 * out.widthMm) continue;
-          if (best < 0 || std::abs((pos[arc[a]] - q).dot(tangent)) < std::abs((pos[arc[best]] - q).dot(tangent)))
+          if (best < 0 ||
+              std::abs((pos[arc[a]] - q).dot(tangent)) < std::abs((pos[arc[best]] - q).dot(tangent)))
             best = a;
         }
-        footIndex[end][side] = best < 0 ? nearest : best;
+        footIndex[end][side] =
+            footOfPerpendicular(arc, pos, dq, best < 0 ? nearest : best, 0.15 * out.widthMm);
       }
     }
-    std::vector<int> trimmedA(sideA.begin() + std::min(footIndex[0][0], footIndex[1][0]),
-                              sideA.begin() + std::max(footIndex[0][0], footIndex[1][0]) + 1);
-    std::vector<int> trimmedB(sideB.begin() + std::min(footIndex[0][1], footIndex[1][1]),
-                              sideB.begin() + std::max(footIndex[0][1], footIndex[1][1]) + 1);
+    auto trimmed = [&](const std::vector<int>& arc, int footAtStart, int footAtEnd) {
+      const int lo = std::min(footAtStart, footAtEnd), hi = std::max(footAtStart, footAtEnd);
+      const int from = cornerPastFoot(arc, pos, lo, -1, 2 * trim),
+                to = cornerPastFoot(arc, pos, hi, +1, 2 * trim);
+      return std::vector<int>(arc.begin() + from, arc.begin() + to + 1);
+    };
+    const std::vector<int> trimmedA = trimmed(sideA, footIndex[0][0], footIndex[1][0]);
+    const std::vector<int> trimmedB = trimmed(sideB, footIndex[0][1], footIndex[1][1]);
     if (trimmedA.size() < 2 || trimmedB.size() < 2) return false;
-    const std::optional<LevelSetChain> fine = zeroSetOf(geodesics.distance(trimmedA), geodesics.distance(trimmedB));
+    const std::optional<LevelSetChain> fine =
+        zeroSetOf(geodesics.distance(trimmedA), geodesics.distance(trimmedB));
     if (!fine || !fine->startOnBorder || !fine->endOnBorder) return false;
     line = fine->points;
     for (int end = 0; end < 2; ++end)
-      for (int side = 0; side < 2; ++side) out.feet[end][side] = (side == 0 ? sideA : sideB)[footIndex[end][side]];
+      for (int side = 0; side < 2; ++side)
+        out.feet[end][side] = (side == 0 ? sideA : sideB)[footIndex[end][side]];
     return true;
   };
   const double coarseLength = polylineLength(positionsOf(line, pos));

@@ -16,17 +16,23 @@
 //     gyrus ends in a cut across it (an atlas border, the medial wedge), the
 //     farthest pair are corners of the cut, and near the ends this first line
 //     runs diagonally into a corner.
-//  2. fine: from the first line's point one gyral width in from each end,
-//     the cross-section of the gyrus there (the plane through it across the
-//     line) meets each side at a foot; the sides trimmed to the part between
-//     their feet face each other across the gyrus, and the caps between the
-//     feet belong to neither side.  The zero set of d_A' - d_B' is the crest
-//     in the middle and, past the feet, the geodesic bisector of the two
-//     feet: it leaves through the middle of the cap instead of a corner.
-//     Then once more from the new line's points 0.4 width from its ends, so
-//     that the bisector part is short (where the crest is not a geodesic, as
-//     on a surface of revolution, the bisector leaves it by about
-//     k_g l^2 / 2 over its length l).  A rounded end is unchanged.
+//  2. fine: from the first line's point q one gyral width in from each end,
+//     each side has a foot: the foot of the geodesic perpendicular from q
+//     (the minimum of the distance from q along the side, fitted over a few
+//     mm of it, searched from where the cross-section plane through q meets
+//     the side; the plane alone tilts with a line that bends, and the two
+//     feet then land at different places along the gyrus).  Each side is kept
+//     from its foot on towards the end as far as it goes along the gyrus (to
+//     the corner where it turns into the cap by more than 45 degrees, at most
+//     2 trims); the caps past that belong to neither side.  The zero set of
+//     d_A' - d_B' is the crest up to the caps and, in a cap, the geodesic
+//     bisector of the sides' last points: it leaves through the middle of the
+//     cap instead of a corner.  Then once more from the new line's points 0.4
+//     width from its ends.  Without keeping the sides past the feet, the
+//     bisector of the feet runs from the feet to the end, and where the crest
+//     is not a geodesic (near the poles of a surface of revolution) it leaves
+//     the crest by about k_g l^2 / 2 over its length l (4-7 mm at the ends of
+//     the phantom's polar bands).  A rounded end is unchanged.
 // A gyrus shorter than (2 trims + 0.5) widths keeps the coarse line.
 #pragma once
 
@@ -49,7 +55,7 @@ struct GyralLinesOptions {
   // the zig-zag of a line traced on mesh edges and small wiggles of the crest
   // do not count as bends.
   double bendWindowMm = 16;
-  // Step 2 above: the feet are taken this many gyral widths from each end.
+  // Step 2 above: the feet are taken this many gyral widths from each end (first, second pass).
   double endTrimWidths = 1.0, finalTrimWidths = 0.4;
   HeatGeodesicsOptions heat;
 };
@@ -57,7 +63,8 @@ struct GyralLinesOptions {
 struct GyralSymmetry {
   std::vector<SurfacePoint> line;  // region-local vertex ids, end to end, from the end nearer farthestPair[0]
   std::array<int, 2> farthestPair{{-1, -1}};  // border vertices (local) of the double sweep
-  // Feet of step 2, local vertex ids: feet[end][side] (end 0 = line's start, side 0 = A); -1 when not refined.
+  // Feet of step 2, local vertex ids: feet[end][side] (end 0 = line's start, side 0 = A);
+  // -1 when not refined.
   std::array<std::array<int, 2>, 2> feet{{{{-1, -1}}, {{-1, -1}}}};
   double widthMm = 0;   // median over the line of d_A + d_B (coarse pass): the gyrus's width across its crest
   double lengthMm = 0;  // length of the line (region's positions)
