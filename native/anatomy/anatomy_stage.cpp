@@ -22,6 +22,7 @@
 #include "anatomy/surface_nesting.h"
 #include "anatomy/surface_point.h"
 #include "core/parallel.h"
+#include "core/union_find.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
 #include "io/mesh_writers.h"
@@ -174,9 +175,9 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   for (size_t v = 0; v < whiteAtlas.size(); ++v) neocortexMask[v] = whiteAtlas[v] > 0;
   AnatomyResult result;
   result.white = in.white;
+  result.pial = in.pial;
   TriangleMesh& white = result.white;
-  auto before = measureNesting(white, in.pial, neocortexMask);
-  if (!before) return R::fail("nesting check: " + before.message());
+  TriangleMesh& pial = result.pial;
   auto notNested = [&](const SurfaceNesting& n, const std::string& why) {
     char buf[500];
     std::snprintf(buf, sizeof buf,
@@ -186,39 +187,83 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
                   n.surfacesIntersect ? ", and the surfaces intersect" : "", why.c_str());
     return R::fail(buf);
   };
-  // Most of the neocortex outside: the wrong surfaces (swapped, another subject's), not a seam to repair.
-  if (before->outside > 0.1 * before->vertices) return notNested(*before, " (swapped?)");
+  auto repair = repairNesting(white, pial, neocortexMask);
+  if (!repair) {
+    // Most of the neocortex outside: the wrong surfaces (swapped, another subject's), not a seam to repair.
+    auto before = measureNesting(in.white, in.pial, neocortexMask);
+    if (!before) return R::fail("nesting check: " + before.message());
+    return notNested(*before, (before->outside > 0.1 * before->vertices ? " (swapped?); " : "; ") + repair.message());
+  }
+  const SurfaceNesting before = restrictNesting(repair->before, in.white, neocortexMask);
+  const SurfaceNesting after = restrictNesting(repair->after, white, neocortexMask);
+  // What the repair could not clear over the neocortex: the nesting defects, white vertices on or outside the
+  // pial surface or on a triangle crossing it.  On Colin27 they are ~0.05 % of the neocortex, where a pial
+  // sulcus left a tiling spike through the white between two sections or along the medial wall's edge; they are
+  // reported (anatomy.json nesting.defects), and the rest of the neocortex must be strictly nested.  More than
+  // maxNestingDefectFraction of the neocortex's area is not a seam but the wrong surfaces.
+  std::vector<int> defects;
+  std::vector<uint8_t> nestedMask = neocortexMask;
+  for (size_t v = 0; v < white.vertices.size(); ++v)
+    if (neocortexMask[v] && (repair->after.signedDistanceMm[v] <= 1e-4 || repair->after.onCrossingTriangle[v]))
+      defects.push_back(static_cast<int>(v)), nestedMask[v] = 0;
+  const std::vector<double> whiteArea = vertexAreas(white, white.vertices);
+  double defectArea = 0, neocortexArea = 0;
+  for (size_t v = 0; v < white.vertices.size(); ++v)
+    if (neocortexMask[v]) neocortexArea += whiteArea[v];
+  for (int v : defects) defectArea += whiteArea[v];
+  if (defectArea > options.maxNestingDefectFraction * neocortexArea) return notNested(after, " after the repair");
+  const SurfaceNesting nested = restrictNesting(repair->after, white, nestedMask);
+  if (nested.outside > 0 || nested.on > 0 || nested.surfacesIntersect)
+    return notNested(nested, " after the repair, outside its defects");
+  int defectClusters = 0;
+  {
+    UnionFind sets(static_cast<int>(white.vertices.size()));
+    std::vector<uint8_t> isDefect(white.vertices.size(), 0);
+    for (int v : defects) isDefect[v] = 1;
+    for (int v : defects)
+      for (const int* w = whiteAdjacency.neighboursBegin(v); w != whiteAdjacency.neighboursEnd(v); ++w)
+        if (isDefect[*w]) sets.unite(v, *w);
+    for (int v : defects) defectClusters += sets.find(v) == v;
+  }
+  result.nestingDefects = defects;
   Json nestingReport = Json::object();
-  nestingReport.set("before", nestingJson(*before));
-  auto repair = repairNesting(white, in.pial);
-  if (!repair) return notNested(*before, "; " + repair.message());
-  auto after = measureNesting(white, in.pial, neocortexMask);
-  if (!after) return R::fail("nesting check: " + after.message());
-  if (after->outside > 0 || after->surfacesIntersect) return notNested(*after, " after the repair");
-  nestingReport.set("after", nestingJson(*after))
+  nestingReport.set("before", nestingJson(before))
+      .set("after", nestingJson(after))
+      .set("after_outside_defects", nestingJson(nested))
+      .set("defects", Json::object()
+                          .set("vertices", static_cast<int>(defects.size()))
+                          .set("clusters", defectClusters)
+                          .set("area_mm2", defectArea)
+                          .set("fraction_of_neocortex", neocortexArea > 0 ? defectArea / neocortexArea : 0.0))
       .set("repair", Json::object()
                          .set("rounds", repair->rounds)
-                         .set("vertices_moved", repair->verticesMoved)
-                         .set("max_displacement_mm", repair->maxDisplacementMm)
-                         .set("whole_surface_before", nestingJson(repair->before))
-                         .set("whole_surface_after", nestingJson(repair->after))
-                         .set("self_intersection_free", repair->selfIntersectionFree));
+                         .set("white_vertices_moved", repair->whiteVerticesMoved)
+                         .set("pial_vertices_moved", repair->pialVerticesMoved)
+                         .set("max_white_displacement_mm", repair->maxWhiteDisplacementMm)
+                         .set("max_pial_displacement_mm", repair->maxPialDisplacementMm)
+                         .set("pial_vertices_inside_white_before", repair->pialInsideBefore)
+                         .set("whole_surface_before", nestingJson(restrictNesting(repair->before, in.white)))
+                         .set("whole_surface_after", nestingJson(restrictNesting(repair->after, white)))
+                         .set("self_intersection_free", repair->selfIntersectionFree)
+                         .set("seconds", Json::object()
+                                             .set("measure", repair->measureSeconds)
+                                             .set("move", repair->moveSeconds)
+                                             .set("folds", repair->foldSeconds)));
   result.nesting = nestingReport;
   timed("nesting_s", t0);
 
   // ---- Columns ------------------------------------------------------------
   t0 = Clock::now();
   progress.report("anatomy: columns", 0.4);
-  auto columns = corticalColumns(white, in.pial);
+  auto columns = corticalColumns(white, pial);
   if (!columns) return R::fail("columns: " + columns.message());
-  const ColumnCheck columnCheck = checkColumns(white, in.pial, *columns);
+  const ColumnCheck columnCheck = checkColumns(white, pial, *columns);
   timed("columns_s", t0);
 
   // ---- Gyri on the white surface, carried to the pial ---------------------
   t0 = Clock::now();
   progress.report("anatomy: gyri", 0.6);
-  const std::vector<double> whiteArea = vertexAreas(white, white.vertices);
-  const std::vector<double> pialArea = vertexAreas(in.pial, in.pial.vertices);
+  const std::vector<double> pialArea = vertexAreas(pial, pial.vertices);
   GyralLabellingOptions labelling;
   labelling.seedErosionMm = options.seedErosionMm;
   // The atlas at the middle of each column, where the grey matter it was drawn on is; the neocortex mask
@@ -235,7 +280,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
     if (!neocortex[v]) columnAtlas[v] = 0;
   GyralLabelling gyri = labelGyri(white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, columnAtlas, labelling);
   std::vector<int> pialAtlasLabels = labelsAlongColumns(white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
-  DiskCleaning pialCleaning = makeGyriDisks(in.pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
+  DiskCleaning pialCleaning = makeGyriDisks(pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
   timed("gyri_s", t0);
 
   // Gyrus ids 1..G in atlas-index order, lobes in AAL group order.
@@ -271,6 +316,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
       a.gyri.push_back(g);
     }
   }
+  auto idToName = [&](int id) { return a.gyri[id - 1].name; };
   auto toIds = [&](const std::vector<int>& labels) {
     std::vector<int> ids(labels.size(), 0);
     for (size_t v = 0; v < labels.size(); ++v) ids[v] = labels[v] > 0 ? idOf[labels[v]] : 0;
@@ -279,6 +325,15 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   a.whiteLabels = toIds(gyri.labels);
   a.pialLabels = toIds(pialAtlasLabels);
   a.columnEnds = columns->whiteToPial;
+  // The nesting defects by the gyrus they fell in, for the elements stage to know where the ribbon is missing.
+  if (Json* defectsJson = result.nesting.find("defects")) {
+    std::map<std::string, int> byGyrus;
+    for (int v : result.nestingDefects) ++byGyrus[a.whiteLabels[v] > 0 ? idToName(a.whiteLabels[v]) : "(excluded)"];
+    Json counts = Json::object();
+    for (const auto& [name, count] : byGyrus) counts.set(name, count);
+    defectsJson->set("by_gyrus", counts)
+        .set("white_vertices", Json::numbers(result.nestingDefects.begin(), result.nestingDefects.end()));
+  }
   for (size_t v = 0; v < a.whiteLabels.size(); ++v) {
     if (a.whiteLabels[v] > 0) a.gyri[a.whiteLabels[v] - 1].areaWhiteMm2 += whiteArea[v];
     else a.nonNeocortexWhiteMm2 += whiteArea[v];
@@ -297,7 +352,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
     verdictOf[{std::min(x, y), std::max(x, y)}] = i;
   }
   const std::vector<LabelBorder> whiteBorders = labelBorders(white, white.vertices, a.whiteLabels);
-  const std::vector<LabelBorder> pialBorders = labelBorders(in.pial, in.pial.vertices, a.pialLabels);
+  const std::vector<LabelBorder> pialBorders = labelBorders(pial, pial.vertices, a.pialLabels);
   std::map<std::pair<int, int>, const LabelBorder*> pialOf;
   for (const auto& b : pialBorders) pialOf[{b.a, b.b}] = &b;
   double fundusLength = 0, borderLength = 0;
@@ -390,7 +445,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
                                                    .set("median", percentile(deepestOffsets, 0.5))
                                                    .set("p95", percentile(deepestOffsets, 0.95)))
       .set("seeds", gyri.seeds)
-      .set("disks", Json::object().set("white", gyriAreDisks(white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(in.pial, pialAdjacency, a.pialLabels)))
+      .set("disks", Json::object().set("white", gyriAreDisks(white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(pial, pialAdjacency, a.pialLabels)))
       .set("cleaning", Json::object()
                            .set("white", Json::object()
                                              .set("fragments_merged", gyri.cleaning.fragmentsMerged)
@@ -437,7 +492,7 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
     return s;
   };
   const char* structure = in.rightHemisphere ? "CortexRight" : "CortexLeft";
-  if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", in.pial, structure); !s) return fail(s);
+  if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", result.pial, structure); !s) return fail(s);
   if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return fail(s);
   const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
   if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return fail(s);

@@ -40,13 +40,18 @@ struct AnatomyOptions {
   double labelRadiusMm = 3.0;    // the gyrus of a vertex: the nearest cortical atlas voxel this near its column's middle
   int maskSmoothingIterations = 10;  // of the neocortex mask over the surface (about 1.5 mm; neocortex_mask.h)
   double seedErosionMm = 3.0;
+  // Of the neocortex's white area, at most this much may stay unnested after the repair (its defects).
+  double maxNestingDefectFraction = 0.005;
 };
 
 struct AnatomyResult {
   GyralAnatomy anatomy;
-  // The white surface the labels index: the input's, with the vertices that were outside the pial surface (or on
-  // it) pulled inside it (anatomy/nesting_repair.h); same vertices, same triangles.
-  TriangleMesh white;
+  // The surfaces the labels index: the inputs, with the vertices where the two crossed or touched pushed apart
+  // (anatomy/nesting_repair.h: the white inwards, the pial outwards); same vertices, same triangles.
+  TriangleMesh white, pial;
+  // White vertices of the neocortex the repair left on or outside the pial surface or on a triangle crossing it,
+  // ascending (anatomy.json nesting.defects); the rest of the neocortex is strictly inside.
+  std::vector<int> nestingDefects;
   Json report;  // steps, times, counts, checks (anatomy.json "report")
   Json nesting;  // anatomy.json "nesting": before and after the repair, over the neocortex
 };

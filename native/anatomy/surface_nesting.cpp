@@ -27,9 +27,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <string>
-#include <thread>
 
 #include "core/parallel.h"
 #include "surfaces/mesh_adjacency.h"
@@ -108,19 +106,25 @@ Status checkClosedOriented(const TriangleMesh& m) {
   return Status::ok();
 }
 
-// Splits [0, n) into one range per core and runs `body(begin, end, part)` on each.
-void forRanges(size_t n, unsigned parts, const std::function<void(size_t, size_t, unsigned)>& body) {
-  std::vector<std::function<void()>> tasks;
-  for (unsigned p = 0; p < parts; ++p)
-    tasks.push_back([&, p] { body(n * p / parts, n * (p + 1) / parts, p); });
-  parallelInvoke(tasks);
-}
-
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   const size_t k = static_cast<size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
   return v[k];
+}
+
+// Counts, smallest, 1st percentile and median of the counted signed distances.
+void summarizeDistances(SurfaceNesting& n, std::vector<double>& distances, double onToleranceMm) {
+  n.vertices = static_cast<int>(distances.size());
+  for (double d : distances) {
+    if (std::abs(d) <= onToleranceMm) ++n.on;
+    else if (d < 0) ++n.outside;
+  }
+  if (!distances.empty()) {
+    n.minMm = *std::min_element(distances.begin(), distances.end());
+    n.p1Mm = percentile(distances, 0.01);
+    n.medianMm = percentile(distances, 0.5);
+  }
 }
 
 }  // namespace
@@ -143,10 +147,10 @@ Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleM
   const SideOfTree side(tree);
   auto counted = [&](size_t v) { return innerMask.empty() || innerMask[v] == 1; };
 
-  const unsigned parts = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  const unsigned parts = parallelParts();
   const size_t nv = inner.vertices.size();
   std::vector<double> signedMm(nv, 0.0);
-  forRanges(nv, parts, [&](size_t begin, size_t end, unsigned) {
+  parallelRanges(nv, [&](size_t begin, size_t end, unsigned) {
     for (size_t v = begin; v < end; ++v)
       if (counted(v)) signedMm[v] = std::sqrt(tree.squared_distance(toPoint(inner.vertices[v])));
   });
@@ -180,20 +184,12 @@ Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleM
   for (size_t v = 0; v < nv; ++v)
     if (counted(v)) signedMm[v] *= sign[v];
   SurfaceNesting n;
-  std::vector<double> distances;
-  distances.reserve(nv);
-  for (size_t v = 0; v < nv; ++v) {
-    if (!counted(v)) continue;
-    ++n.vertices;
-    const double d = signedMm[v];
-    distances.push_back(d);
-    if (std::abs(d) <= onToleranceMm) ++n.on;
-    else if (d < 0) ++n.outside;
-  }
-  if (!distances.empty()) {
-    n.minMm = *std::min_element(distances.begin(), distances.end());
-    n.p1Mm = percentile(distances, 0.01);
-    n.medianMm = percentile(distances, 0.5);
+  {
+    std::vector<double> distances;
+    distances.reserve(nv);
+    for (size_t v = 0; v < nv; ++v)
+      if (counted(v)) distances.push_back(signedMm[v]);
+    summarizeDistances(n, distances, onToleranceMm);
   }
 
   // Any point of a triangle is within its longest edge of each of its
@@ -201,7 +197,7 @@ Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleM
   // the outer surface cannot meet it.
   std::vector<int> crossings(parts, 0);
   std::vector<uint8_t> crossingTriangle(perVertex ? inner.triangles.size() : 0, 0);
-  forRanges(inner.triangles.size(), parts, [&](size_t begin, size_t end, unsigned part) {
+  parallelRanges(inner.triangles.size(), [&](size_t begin, size_t end, unsigned part) {
     for (size_t t = begin; t < end; ++t) {
       const auto& f = inner.triangles[t];
       if (!counted(f[0]) || !counted(f[1]) || !counted(f[2])) continue;
@@ -225,7 +221,24 @@ Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleM
     for (size_t t = 0; t < inner.triangles.size(); ++t)
       if (crossingTriangle[t])
         for (int c = 0; c < 3; ++c) n.onCrossingTriangle[inner.triangles[t][c]] = 1;
+    n.crossingTriangle = std::move(crossingTriangle);
   }
+  return n;
+}
+
+SurfaceNesting restrictNesting(const SurfaceNesting& perVertex, const TriangleMesh& inner,
+                               const std::vector<uint8_t>& mask, double onToleranceMm) {
+  auto counted = [&](size_t v) { return mask.empty() || mask[v] == 1; };
+  SurfaceNesting n;
+  std::vector<double> distances;
+  for (size_t v = 0; v < perVertex.signedDistanceMm.size(); ++v)
+    if (counted(v)) distances.push_back(perVertex.signedDistanceMm[v]);
+  summarizeDistances(n, distances, onToleranceMm);
+  for (size_t t = 0; t < perVertex.crossingTriangle.size(); ++t) {
+    const auto& f = inner.triangles[t];
+    if (perVertex.crossingTriangle[t] && counted(f[0]) && counted(f[1]) && counted(f[2])) ++n.crossingTriangles;
+  }
+  n.surfacesIntersect = n.crossingTriangles > 0;
   return n;
 }
 

@@ -38,6 +38,7 @@ struct SurfaceNesting {
   // surface; filled only when asked for (the nesting repair needs them).
   std::vector<double> signedDistanceMm;
   std::vector<uint8_t> onCrossingTriangle;
+  std::vector<uint8_t> crossingTriangle;  // per inner triangle (#T): 1 where it meets the outer surface
 };
 
 // `inner`, `outer`: triangle meshes, world mm; `outer` closed and oriented
@@ -52,6 +53,12 @@ struct SurfaceNesting {
 Result<SurfaceNesting> measureNesting(const TriangleMesh& inner, const TriangleMesh& outer,
                                       const std::vector<uint8_t>& innerMask = {}, double onToleranceMm = 1e-4,
                                       bool perVertex = false);
+
+// The summary of a per-vertex measurement (perVertex = true) over the vertices flagged in `mask` (#V, or empty
+// for all) and the triangles whose three vertices are flagged: what measureNesting with that mask gives, without
+// measuring again.  The per-vertex arrays are not copied.
+SurfaceNesting restrictNesting(const SurfaceNesting& perVertex, const TriangleMesh& inner,
+                               const std::vector<uint8_t>& mask = {}, double onToleranceMm = 1e-4);
 
 // {"vertices", "outside", "on", "min_mm", "p1_mm", "median_mm", "surfaces_intersect",
 //  "crossing_triangles"}.

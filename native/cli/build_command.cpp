@@ -202,9 +202,9 @@ int runBuild(const Argv& argv) {
 
     // ---- Stage 4: anatomy of both surfaces -> out/anatomy/ ----------------
     // Lobes, gyri on the sulcal fundi, lines of symmetry, ribs, columns
-    // (native/anatomy/anatomy_stage.h); it also pulls the white surface inside
-    // the pial one where the two reconstructions weave (nesting_repair.h), and
-    // the viewer's white glb is that surface.  A failure is reported and
+    // (native/anatomy/anatomy_stage.h); it also pushes the two surfaces apart
+    // where the two reconstructions weave (nesting_repair.h), and the
+    // viewer's glbs are those surfaces.  A failure is reported and
     // warned about, and an earlier run's anatomy is removed.
     std::optional<AnatomyResult> anatomy;
     if (allMet) {
@@ -266,8 +266,9 @@ int runBuild(const Argv& argv) {
     for (SurfaceJob& job : surfaceJobs)
       if (job.result->guarantees.firstFailure().empty())
         glbJobs.push_back({job.stack->name,
-                           anatomy && job.stack->name == std::string("white") ? &anatomy->white
-                                                                              : &job.result->reconstruction.surface,
+                           !anatomy ? &job.result->reconstruction.surface
+                           : job.stack->name == std::string("white") ? &anatomy->white
+                                                                     : &anatomy->pial,
                            anatomy ? (job.stack->name == std::string("white") ? &anatomy->anatomy.whiteLabels
                                                                               : &anatomy->anatomy.pialLabels)
                                    : nullptr,

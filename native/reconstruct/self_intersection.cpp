@@ -42,6 +42,7 @@
 #include <functional>
 #include <string>
 #include <thread>
+#include <unordered_set>
 #include <vector>
 
 #include "core/parallel.h"
@@ -230,6 +231,68 @@ Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
   });
   parallelInvoke(workers);
   return found.load();
+}
+
+Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, const std::vector<uint8_t>& flagged,
+                                                   const std::vector<uint8_t>& others) {
+  using R = Result<std::vector<int>>;
+  if (flagged.size() != mesh.triangles.size() || (!others.empty() && others.size() != mesh.triangles.size()))
+    return R::fail("self-intersection: " + std::to_string(flagged.size()) + " flags for " +
+                   std::to_string(mesh.triangles.size()) + " triangles");
+  const int nv = static_cast<int>(mesh.vertices.size());
+  std::vector<Point> p;
+  p.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) p.emplace_back(v.x(), v.y(), v.z());
+  std::vector<CGAL::Bbox_3> box(mesh.triangles.size());
+  std::vector<TriangleBox> all, some;
+  std::vector<int> hits;
+  double cell = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    for (int c = 0; c < 3; ++c)
+      if (tri[c] < 0 || tri[c] >= nv) return R::fail("triangle " + std::to_string(t) + " has a vertex index out of range");
+    if (!flagged[t] && !others.empty() && !others[t]) continue;
+    box[t] = p[tri[0]].bbox() + p[tri[1]].bbox() + p[tri[2]].bbox();
+    if (!flagged[t]) continue;
+    some.emplace_back(box[t], static_cast<int>(t));
+    for (int d = 0; d < 3; ++d) cell = std::max(cell, box[t].max(d) - box[t].min(d));
+    if (CGAL::collinear(p[tri[0]], p[tri[1]], p[tri[2]])) hits.push_back(static_cast<int>(t));
+  }
+  // The others: only those whose boxes reach a grid cell (no smaller than any flagged box) that a flagged box
+  // reaches; any box meeting a flagged one does.
+  cell = std::max(cell, 1e-6);
+  std::unordered_set<uint64_t> cells;
+  auto forCells = [&](const CGAL::Bbox_3& b, const auto& f) {
+    const int64_t lo[3] = {static_cast<int64_t>(std::floor(b.xmin() / cell)), static_cast<int64_t>(std::floor(b.ymin() / cell)),
+                           static_cast<int64_t>(std::floor(b.zmin() / cell))};
+    const int64_t hi[3] = {static_cast<int64_t>(std::floor(b.xmax() / cell)), static_cast<int64_t>(std::floor(b.ymax() / cell)),
+                           static_cast<int64_t>(std::floor(b.zmax() / cell))};
+    for (int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (int64_t z = lo[2]; z <= hi[2]; ++z)
+          if (f((static_cast<uint64_t>(x & 0x1fffff) << 42) | (static_cast<uint64_t>(y & 0x1fffff) << 21) |
+                static_cast<uint64_t>(z & 0x1fffff)))
+            return;
+  };
+  for (const auto& b : some) forCells(b.bbox(), [&](uint64_t k) { cells.insert(k); return false; });
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (!flagged[t] && !others.empty() && !others[t]) continue;
+    bool near = false;
+    forCells(box[t], [&](uint64_t k) { return near = cells.count(k) > 0; });
+    if (near) all.emplace_back(box[t], static_cast<int>(t));
+  }
+  if (!some.empty())
+    CGAL::box_intersection_d<CGAL::Sequential_tag>(
+        some.begin(), some.end(), all.begin(), all.end(), [&](const TriangleBox& a, const TriangleBox& b) {
+          if (a.triangle() == b.triangle()) return;
+          if (trianglesIntersect(mesh.triangles[a.triangle()], mesh.triangles[b.triangle()], p)) {
+            hits.push_back(a.triangle());
+            hits.push_back(b.triangle());
+          }
+        });
+  std::sort(hits.begin(), hits.end());
+  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+  return hits;
 }
 
 }  // namespace bf

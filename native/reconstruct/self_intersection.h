@@ -4,6 +4,9 @@
 // on a box-intersection sweep split over the cores (self_intersection.cpp).
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "core/result.h"
 #include "surfaces/triangle_mesh.h"
 
@@ -14,5 +17,14 @@ namespace bf {
 // vertices are treated as sharing that edge, which is what they do in a
 // 2-manifold (the caller runs it once the surface is known to be one).
 Result<bool> meshSelfIntersects(const TriangleMesh& mesh);
+
+// The triangles that intersect improperly (same rule), among the pairs with at least one triangle flagged in
+// `flagged` (#T), sorted, each once (degenerate flagged triangles included): on a mesh that was free of
+// self-intersections before some vertices moved, the triangles of the moved vertices are the only ones that can
+// meet anything new, so flagging them finds every new intersection at the cost of those few.
+// `others` (#T flags, or empty for all): the triangles the flagged ones are tested against, when the caller knows
+// which can be near them.
+Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, const std::vector<uint8_t>& flagged,
+                                                   const std::vector<uint8_t>& others = {});
 
 }  // namespace bf

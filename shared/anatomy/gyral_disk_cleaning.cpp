@@ -67,15 +67,19 @@ int mergeFragments(const MeshAdjacency& adjacency, const std::vector<double>& ve
     if (c.label[id] > 0) fragment[id] = largest[c.label[id]] != id;
     else fragment[id] = c.area[id] < minExcludedAreaMm2;
   }
-  // Votes per fragment: the labels across its boundary edges (from the labels before this pass).
-  std::vector<std::map<int, int>> votes(c.label.size());
+  // Votes per fragment: the labels across its boundary edges (from the labels before this pass), from the
+  // components that stay, where there are any: two touching fragments voting for each other would swap labels
+  // every pass and never merge.
+  std::vector<std::map<int, int>> votes(c.label.size()), fragmentVotes(c.label.size());
   const int n = static_cast<int>(labels.size());
   for (int v = 0; v < n; ++v) {
     const int id = c.of[v];
     if (!fragment[id]) continue;
     for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u)
-      if (labels[*u] != labels[v]) ++votes[id][labels[*u]];
+      if (labels[*u] != labels[v]) ++(fragment[c.of[*u]] ? fragmentVotes : votes)[id][labels[*u]];
   }
+  for (size_t id = 0; id < c.label.size(); ++id)
+    if (votes[id].empty()) votes[id].swap(fragmentVotes[id]);
   std::vector<int> target(c.label.size(), -1);
   int merged = 0;
   for (size_t id = 0; id < c.label.size(); ++id) {

@@ -27,4 +27,29 @@ inline void parallelInvoke(const std::vector<std::function<void()>>& tasks) {
   for (const auto& t : tasks) t();
 }
 
+// How many pieces parallelRanges splits work into: the cores (at most 8), 1 without threads.
+inline unsigned parallelParts() {
+#ifdef BF_HAVE_THREADS
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores < 1 ? 1 : cores > 8 ? 8 : cores;
+#else
+  return 1;
+#endif
+}
+
+// Splits [0, n) into parallelParts() contiguous ranges and runs body(begin, end, part) on each at once.
+inline void parallelRanges(size_t n, const std::function<void(size_t, size_t, unsigned)>& body) {
+  const unsigned parts = parallelParts();
+  std::vector<std::function<void()>> tasks;
+  for (unsigned p = 0; p < parts; ++p) tasks.push_back([&, p] { body(n * p / parts, n * (p + 1) / parts, p); });
+  parallelInvoke(tasks);
+}
+
+// body(i) for every i in [0, n), the range split over the cores; body must be safe to run concurrently.
+inline void parallelFor(size_t n, const std::function<void(size_t)>& body) {
+  parallelRanges(n, [&](size_t begin, size_t end, unsigned) {
+    for (size_t i = begin; i < end; ++i) body(i);
+  });
+}
+
 }  // namespace bf

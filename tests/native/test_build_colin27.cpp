@@ -96,22 +96,17 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     EXPECT_NEAR(volume / 1000.0, voxelMl, 0.01 * voxelMl) << name;
   }
 
-  // Anatomy: either written, and then checked from its files alone, or refused with the guarantee it could not
-  // meet named (the nesting of the white in the pial surface), with the nesting measured.
+  // Anatomy: written, and checked from its files alone; its own nesting summary strict outside the defects it
+  // reports.
   const Json* anatomy = report->find("anatomy");
   ASSERT_NE(anatomy, nullptr);
-  if (anatomy->find("written")->asBool()) {
-    const Json* nesting = anatomy->find("nesting");
-    ASSERT_NE(nesting, nullptr);
-    EXPECT_EQ(nesting->find("after")->find("outside")->asNumber(), 0);
-    EXPECT_FALSE(nesting->find("after")->find("surfaces_intersect")->asBool());
-    test::checkColin27Anatomy(dir / "out" / "anatomy");
-  } else {
-    const std::string error = anatomy->find("error")->asString();
-    std::printf("colin27 anatomy refused: %s\n", error.c_str());
-    EXPECT_NE(error.find("the white surface is not inside the pial surface"), std::string::npos) << error;
-    EXPECT_FALSE(fs::exists(dir / "out" / "anatomy" / "anatomy.json"));
-  }
+  ASSERT_TRUE(anatomy->find("written")->asBool()) << anatomy->find("error")->asString();
+  const Json* nested = anatomy->find("nesting")->find("after_outside_defects");
+  ASSERT_NE(nested, nullptr);
+  EXPECT_EQ(nested->find("outside")->asNumber(), 0);
+  EXPECT_EQ(nested->find("on")->asNumber(), 0);
+  EXPECT_FALSE(nested->find("surfaces_intersect")->asBool());
+  test::checkColin27Anatomy(dir / "out" / "anatomy");
 }
 
 }  // namespace

@@ -30,6 +30,23 @@ bool peerSelfIntersects(const TriangleMesh& mesh) {
   return CGAL::Polygon_mesh_processing::does_self_intersect(sm);
 }
 
+// The faces in some intersecting pair by PMP::self_intersections, sorted.
+std::vector<int> peerIntersectingFaces(const TriangleMesh& mesh) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Mesh = CGAL::Surface_mesh<K::Point_3>;
+  Mesh sm;
+  std::vector<Mesh::Vertex_index> v;
+  for (const auto& p : mesh.vertices) v.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+  for (const auto& t : mesh.triangles) sm.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs));
+  std::vector<int> faces;
+  for (const auto& [a, b] : pairs) faces.push_back(static_cast<int>(a)), faces.push_back(static_cast<int>(b));
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
 // An octahedron split `levels` times (each triangle into four), on the unit sphere.
 TriangleMesh sphere(int levels) {
   TriangleMesh m;
@@ -131,6 +148,34 @@ TEST(SelfIntersection, AgreesWithPmpOnJitteredSpheres) {
   // Both kinds occur, so the agreement means something.
   EXPECT_GT(intersecting, 10);
   EXPECT_LT(intersecting, 140);
+}
+
+// The listing variant: with every triangle flagged, the same faces as PMP's self_intersections; with only the
+// triangles of some vertices flagged, exactly the listed faces in a pair with one of them.
+TEST(SelfIntersection, ListsTheFacesPmpLists) {
+  std::mt19937 rng(5);
+  int listed = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    TriangleMesh m = sphere(2 + trial % 2);
+    std::normal_distribution<double> noise(0.0, 0.02 + 0.003 * trial);
+    for (auto& p : m.vertices) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const std::vector<int> peer = peerIntersectingFaces(m);
+    auto all = selfIntersectingTriangles(m, std::vector<uint8_t>(m.triangles.size(), 1));
+    ASSERT_TRUE(all.isOk());
+    EXPECT_EQ(*all, peer) << "trial " << trial;
+    listed += !peer.empty();
+    // Flag the upper half: every listed face must be in a pair with a flagged face, and every peer face of
+    // such a pair must be listed (checked through the flagged ones themselves).
+    std::vector<uint8_t> upper(m.triangles.size(), 0);
+    for (size_t t = 0; t < m.triangles.size(); ++t) upper[t] = m.vertices[m.triangles[t][0]].z() > 0;
+    auto some = selfIntersectingTriangles(m, upper);
+    ASSERT_TRUE(some.isOk());
+    for (int t : *some) EXPECT_TRUE(std::binary_search(peer.begin(), peer.end(), t)) << "trial " << trial;
+    for (int t : peer)
+      if (upper[t]) EXPECT_TRUE(std::binary_search(some->begin(), some->end(), t)) << "trial " << trial;
+  }
+  EXPECT_GT(listed, 5);
+  EXPECT_LT(listed, 40);
 }
 
 TEST(SelfIntersection, AgreesWithPmpWhenSplitIntoParts) {
