@@ -13,7 +13,9 @@ target_compile_definitions(brainforest_tests PRIVATE
   BF_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   BF_ANATOMY_PHANTOM="$<TARGET_FILE:bf_anatomy_phantom>")
 add_dependencies(brainforest_tests brainforest bf_anatomy_phantom)
-gtest_discover_tests(brainforest_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# 1800 s: BuildColin27 runs the whole pipeline on Colin27 (about 7 min alone with the anatomy stage, past 10 min
+# beside the other tests on two cores); the others take seconds.
+gtest_discover_tests(brainforest_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 
 # Peer test of the spline fits: `brainforest fit-surface` / `fit-curve` against
 # Dierckx's FITPACK in Debian's scipy (needs /usr/bin/python3 with python3-scipy).
