@@ -63,7 +63,37 @@ export const kColorMaps = {
     kind: 'diverging',
   },
   region: { attribute: '_region_type', key: 'region', label: 'region type', units: '', kind: 'categorical' },
+  // The anatomy stage's gyri (optional _GYRUS_ID of the glb): a colour per gyrus id, grey for 0.
+  gyri: { attribute: '_gyrus_id', key: 'gyrusId', label: 'gyrus', units: '', kind: 'gyri' },
 };
+
+// The colour of gyrus `id`, as the label files give it (native/io/gifti_io.h labelWithColour):
+// 0 (non-neocortex) grey; else hue id x 137.508 degrees (the golden angle), saturation 0.7, value
+// 0.95, 0.75, 0.85, 0.65 by id mod 4, so a gyrus has the same colour here and in Workbench.
+export function gyrusColor(id, out = [0, 0, 0], o = 0) {
+  if (!(id > 0)) {
+    out[o] = out[o + 1] = out[o + 2] = 0.6;
+    return out;
+  }
+  const h = ((id * 137.508) % 360) / 60;
+  const s = 0.7;
+  const v = [0.95, 0.75, 0.85, 0.65][id % 4];
+  const i = Math.floor(h);
+  const f = h - i;
+  const [p, q, t] = [v * (1 - s), v * (1 - s * f), v * (1 - s * (1 - f))];
+  const rgb = [
+    [v, t, p],
+    [q, v, p],
+    [p, v, t],
+    [p, q, v],
+    [t, p, v],
+    [v, p, q],
+  ][i % 6];
+  out[o] = rgb[0];
+  out[o + 1] = rgb[1];
+  out[o + 2] = rgb[2];
+  return out;
+}
 
 // Every per-vertex value the viewer keeps: glb attribute -> computeCurvature field.
 export const kMetricAttributes = {
@@ -96,6 +126,10 @@ function interpolate(stops, t, out, o) {
 // Writes the colour of `value` (RGB in 0..1) at out[o..o+2].
 export function colorOf(map, value, [min, max], out, o = 0) {
   const kind = kColorMaps[map].kind;
+  if (kind === 'gyri') {
+    gyrusColor(Math.round(value), out, o);
+    return;
+  }
   if (kind === 'categorical') {
     const c = kRegionTypes[value | 0]?.color ?? [1, 0, 1];
     out[o] = c[0];

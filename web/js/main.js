@@ -20,9 +20,16 @@
 //     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
 //   setGlyphs(visible), view([dx, dy, dz]), project([x, y, z]) -> client {x, y}, meshData(name)
 //     (meshData(name).glyphs: {crest, valley} vertex indices the glyphs are drawn at)
+// Gyral anatomy (anatomy.js; surfaces with _GYRUS_ID are coloured by gyrus by default):
+//   loadAnatomy(url) -> anatomy();  anatomy() -> {gyri: [{id, name, lobe, area_mm2: {pial, white},
+//     neighbours, visible}], lobes: [{id, name, gyri}]} | null;  setGyrusVisible(id | name, visible)
+//     -> stats().anatomy;  findGyrus(id | name) -> {id, name, lobe, surface, vertices, center};
+//   setAnatomyLines(visible); stats().anatomy: {gyri, hidden, surfaces: [{name, vertices,
+//     visibleVertices, triangles}], lines / shown: {pial: {symmetry, ribs, fundus, border}} points}
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
-// else out/pial.glb and out/white.glb when present) were tried.
+// else out/pial.glb and out/white.glb when present) were tried, and anatomy/anatomy.json next to
+// those glbs (?anatomy=URL, else out/anatomy/anatomy.json when present).
 import { loadCore } from './core.js';
 import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack } from './loading.js';
 import { ContourScene } from './scene.js';
@@ -33,6 +40,8 @@ import { findDefaultModels } from './surface_loading.js';
 import { SurfaceLayer } from './surface_view.js';
 import { SurfacePanel } from './surface_ui.js';
 import { SurfaceController } from './surfaces.js';
+import { AnatomyController, findAnatomyNextTo } from './anatomy.js';
+import { AnatomyPanel } from './anatomy_ui.js';
 
 const ui = new Ui();
 let core = null;
@@ -44,6 +53,7 @@ let lastError = null;
 let patch = null;
 let patchLayer = null;
 let surfaces = null;
+let anatomy = null;
 const timings = {};
 let queue = Promise.resolve();
 
@@ -108,6 +118,7 @@ function stats() {
       : { index: -1, offset: null, contours: 0, count: 0, perStack: [] },
     patch: patch ? { ...patch.summary(), drawn: patchLayer?.drawn() ?? null } : null,
     ...(surfaces?.stats() ?? { surfaces: [] }),
+    anatomy: anatomy?.stats() ?? null,
     error: lastError,
     timings: { ...timings },
   };
@@ -282,6 +293,13 @@ function wireSurfaces(surfaceLayer) {
     cutting = false;
   });
   panel.onModelFiles((files) => surfaces.loadModel(files).catch(() => {}));
+  const anatomyPanel = new AnatomyPanel();
+  anatomy = new AnatomyController({ surfaces, panel: anatomyPanel, runQueued });
+  anatomyPanel.wire({
+    toggle: (id, visible) => anatomy.setGyrusVisible(id, visible),
+    find: (id) => anatomy.findGyrus(id),
+    lines: (visible) => anatomy.setLinesVisible(visible),
+  });
   const canvas = document.getElementById('canvas3d');
   canvas.addEventListener('pointermove', (e) => {
     if (e.buttons === 0) surfaces.hover(e.clientX, e.clientY);
@@ -334,6 +352,10 @@ async function boot() {
     );
   const models = await initialModels();
   if (models.length) await surfaces.loadModel(models).catch(() => {});
+  const anatomySource =
+    new URLSearchParams(location.search).get('anatomy') ??
+    (models.length ? await findAnatomyNextTo(models) : null);
+  if (anatomySource) await anatomy.loadAnatomy(anatomySource).catch(() => {});
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
 }
@@ -354,6 +376,11 @@ window.brainforest = {
   project: (point) => surfaces.layer?.project(point) ?? null,
   view: (direction) => surfaces.layer?.view(direction),
   meshData: (name) => surfaces.meshData(name),
+  loadAnatomy: (url) => anatomy.loadAnatomy(url),
+  anatomy: () => anatomy.anatomy(),
+  setGyrusVisible: (id, visible) => anatomy.setGyrusVisible(id, visible),
+  findGyrus: (id) => anatomy.findGyrus(id),
+  setAnatomyLines: (visible) => anatomy.setLinesVisible(visible),
   ready: null,
 };
 window.brainforest.ready = boot();

@@ -43,13 +43,14 @@ export async function findDefaultModels() {
 
 // One surface of a glb: flat arrays the core and the views share.
 export class SurfaceModel {
-  constructor({ name, positions, indices, normals, metrics, extras, source }) {
+  constructor({ name, positions, indices, normals, metrics, gyrusIds = null, extras, source }) {
     this.name = name;
     this.positions = positions; // Float32Array 3 #V, mm (world: node transforms applied)
     this.indices = indices; // Uint32Array 3 #T
     this.normals = normals; // Float32Array 3 #V or null
     this.metrics = metrics; // glb attribute (lower case) -> Float32Array #V, as in the file
     this.extras = extras; // mesh.extras of the file
+    this.gyrusIds = gyrusIds; // Int32Array #V of the optional _GYRUS_ID (0 = non-neocortex), or null
     this.source = source;
     this.values = null; // computeCurvature's result after recompute(), else null
     this.rings = extras?.rings ?? null;
@@ -63,6 +64,7 @@ export class SurfaceModel {
   // The per-vertex value `key` (computeCurvature's field name) now shown: recomputed if a
   // recompute happened, else the file's attribute.
   value(key) {
+    if (key === 'gyrusId') return this.gyrusIds;
     if (this.values) return this.values[key];
     const attribute = Object.keys(kMetricAttributes).find((a) => kMetricAttributes[a] === key);
     return this.metrics[attribute] ?? null;
@@ -158,12 +160,27 @@ function surfacesOf(gltf, label) {
       metrics[attribute] = a.array instanceof Float32Array ? a.array.slice(0, n) : Float32Array.from(a.array);
     }
     if (missing.length) throw new Error(`${where}: missing attribute(s) ${missing.join(', ')}`);
+    // Optional _GYRUS_ID (extras.gyri): integers, exact in the file.
+    const gyrus = g.getAttribute('_gyrus_id');
+    let gyrusIds = null;
+    if (gyrus) {
+      if (gyrus.itemSize !== 1 || gyrus.count !== n)
+        throw new Error(`${where}: _GYRUS_ID must be one float per vertex`);
+      gyrusIds = new Int32Array(n);
+      for (let v = 0; v < n; ++v) {
+        const id = gyrus.array[v];
+        if (!Number.isInteger(id) || id < 0)
+          throw new Error(`${where}: _GYRUS_ID of vertex ${v} is ${id}, not a gyrus id (integer >= 0)`);
+        gyrusIds[v] = id;
+      }
+    }
     return new SurfaceModel({
       name,
       positions,
       indices,
       normals: normal ? Float32Array.from(normal.array) : null,
       metrics,
+      gyrusIds,
       extras,
       source: label,
     });

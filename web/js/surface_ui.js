@@ -107,8 +107,9 @@ export class SurfacePanel {
     $('legend-title').textContent =
       `${def.label}${def.units || note ? ` (${[def.units, note.slice(2)].filter(Boolean).join(', ')})` : ''}`;
     const categorical = def.kind === 'categorical';
-    $('legend-bar').hidden = categorical;
-    $('legend-ticks').hidden = categorical;
+    // Gyri: their colours are in the gyrus list (anatomy_ui.js).
+    $('legend-bar').hidden = categorical || def.kind === 'gyri';
+    $('legend-ticks').hidden = categorical || def.kind === 'gyri';
     const list = $('legend-categories');
     list.hidden = !categorical;
     if (categorical) {
@@ -126,7 +127,7 @@ export class SurfacePanel {
           return li;
         }),
       );
-    } else {
+    } else if (def.kind !== 'gyri') {
       $('legend-bar').style.background = gradientCss(map, range);
       $('legend-min').textContent = formatValue(range[0]);
       $('legend-max').textContent = formatValue(range[1]);

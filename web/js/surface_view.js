@@ -183,6 +183,14 @@ export class SurfaceLayer {
   rangeFor(map) {
     const def = kColorMaps[map];
     if (def.kind === 'categorical') return [0, 3];
+    if (def.kind === 'gyri') {
+      let hi = 0;
+      for (const { model } of this.entries) {
+        if (!model.gyrusIds) throw new Error(`${model.name}: no gyrus ids (the glb has no _GYRUS_ID)`);
+        hi = Math.max(hi, rangeOf(model.gyrusIds)[1]);
+      }
+      return [0, hi];
+    }
     if (Array.isArray(this.rangeMode)) return [...this.rangeMode];
     if (this.rangeMode === 'robust') return this.percentiles(def, 0.02, 0.98);
     let [lo, hi] = [Infinity, -Infinity];

@@ -200,9 +200,14 @@ export class SurfaceController {
       this.panel.setSurfaces(models);
       this.panel.setGlyphSource(null);
       this.panel.glyphToggle.checked = this.layer.glyphsVisible;
+      // Gyri when every surface has them (and by default then), else not the gyri map.
+      const gyri = models.every((m) => m.gyrusIds);
+      if (gyri && !this.chosenMap) this.map = 'gyri';
+      else if (!gyri && this.map === 'gyri') this.map = 'shape_index';
       this.applyColorMap(this.map);
       this.initSliceRange();
       this.panel.setPick('Click the surface to pick a region.');
+      this.onSurfacesShown?.(models);
       this.timings.lastModelShowMs = performance.now() - t0;
       const v = models.reduce((n, m) => n + m.vertexCount, 0);
       this.ui.setStatus(
@@ -262,6 +267,7 @@ export class SurfaceController {
           `setColorMap: range must be 'full', 'robust' or [lo, hi] with lo < hi, got ${JSON.stringify(range)}`,
         );
       const legend = this.applyColorMap(map, range ?? this.rangeMode ?? 'full');
+      this.chosenMap = map;
       this.ui.clearError();
       return legend;
     } catch (e) {
@@ -496,13 +502,20 @@ export class SurfaceController {
     const model = hit.entry.model;
     const value = model.value(def.key)[hit.vertex];
     const info = this.describeVertex(model, hit.vertex);
+    // The gyrus and its lobe (anatomy.js), when the surface has gyrus ids and anatomy.json is loaded.
+    const gyrus = this.describeGyrus?.(model, hit.vertex) ?? null;
     const shown =
       def.kind === 'categorical'
         ? info.regionTypeName
-        : `${formatValue(value)}${def.units ? ` ${def.units}` : ''}`;
-    this.lastHover = { surface: model.name, vertex: hit.vertex, map: this.map, value };
+        : def.kind === 'gyri'
+          ? (gyrus?.name ?? String(value))
+          : `${formatValue(value)}${def.units ? ` ${def.units}` : ''}`;
+    this.lastHover = { surface: model.name, vertex: hit.vertex, map: this.map, value, gyrus };
+    const anatomy = gyrus ? `${gyrus.name}, ${gyrus.lobe} · ` : '';
     this.panel.setHover(
-      `${def.label} ${shown} · ${model.name} vertex ${hit.vertex} · ${info.regionTypeName}`,
+      def.kind === 'gyri'
+        ? `${anatomy || `gyrus ${shown} · `}${model.name} vertex ${hit.vertex}`
+        : `${def.label} ${shown} · ${anatomy}${model.name} vertex ${hit.vertex} · ${info.regionTypeName}`,
     );
   }
 
@@ -517,6 +530,7 @@ export class SurfaceController {
       metrics: m.metrics,
       values: m.values,
       extras: m.extras,
+      gyrusIds: m.gyrusIds, // Int32Array of _GYRUS_ID or null
       glyphs: this.layer?.glyphVertices(m.name) ?? null, // {crest, valley}: vertices drawn as glyphs
     };
   }

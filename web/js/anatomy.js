@@ -1,0 +1,173 @@
+// The gyral anatomy behind window.brainforest (main.js): loadAnatomy(url), anatomy(),
+// setGyrusVisible(id, visible), findGyrus(id | name), and the gyrus / lobe of a vertex for the
+// hover readout.  anatomy.json (docs/formats.md "Gyral anatomy", written by `brainforest anatomy`
+// and by `build` as out/anatomy/anatomy.json) gives names, lobes, areas and lines; the surfaces'
+// own _GYRUS_ID attribute (surface_loading.js) says which vertex is in which gyrus.
+import { AnatomyLayer } from './anatomy_view.js';
+
+export const kDefaultAnatomySource = '/out/anatomy/anatomy.json';
+
+// anatomy.json next to the glbs `urls` (a directory's anatomy/anatomy.json), if the server has it.
+export async function findAnatomyNextTo(urls) {
+  const dirs = [...new Set(urls.filter((u) => typeof u === 'string').map((u) => u.replace(/[^/]*$/, '')))];
+  for (const dir of dirs) {
+    const url = `${dir}anatomy/anatomy.json`;
+    try {
+      const r = await fetch(url, { method: 'HEAD', cache: 'no-cache' });
+      if (r.ok) return url;
+    } catch {
+      // unreachable: no anatomy
+    }
+  }
+  return null;
+}
+
+// The keys the viewer uses, checked so that a wrong file fails with a message naming the place
+// (shared/anatomy/anatomy_json.h checks the whole contract; this is the viewer's part of it).
+function checkAnatomy(a, label) {
+  const fail = (what) => {
+    throw new Error(`${label}: ${what}`);
+  };
+  if (!a || typeof a !== 'object') fail('not a JSON object');
+  if (a.format !== 'brainforest-anatomy')
+    fail(`format: expected "brainforest-anatomy", got ${JSON.stringify(a.format)}`);
+  if (a.version !== 1) fail(`version: ${a.version} is not supported (this viewer reads version 1)`);
+  for (const key of ['lobes', 'gyri', 'sulcal_boundaries'])
+    if (!Array.isArray(a[key])) fail(`missing array "${key}"`);
+  const lobes = new Map(a.lobes.map((l) => [l.id, l]));
+  a.gyri.forEach((g, i) => {
+    if (!Number.isInteger(g.id) || g.id < 1) fail(`gyri[${i}].id: expected an integer >= 1`);
+    if (typeof g.name !== 'string') fail(`gyri[${i}]: missing "name"`);
+    if (!lobes.has(g.lobe)) fail(`gyri[${i}].lobe: lobe ${g.lobe} does not exist`);
+    if (!g.area_mm2 || !Number.isFinite(g.area_mm2.pial) || !Number.isFinite(g.area_mm2.white))
+      fail(`gyri[${i}].area_mm2: expected {pial, white}`);
+  });
+  return a;
+}
+
+export class AnatomyController {
+  constructor({ surfaces, panel, runQueued }) {
+    this.surfaces = surfaces; // SurfaceController
+    this.layer = surfaces.layer ? new AnatomyLayer(surfaces.layer) : null;
+    this.panel = panel; // AnatomyPanel or null
+    this.runQueued = runQueued;
+    this.data = null; // parsed anatomy.json
+    this.source = null;
+    this.gyrusById = new Map();
+    this.lobeById = new Map();
+    this.hidden = new Set();
+    surfaces.describeGyrus = (model, vertex) => this.describe(model, vertex);
+    // New surfaces: draw the lines on them again and keep the hidden gyri hidden.
+    surfaces.onSurfacesShown = () => this.show();
+  }
+
+  loadAnatomy(url) {
+    return this.runQueued(async () => {
+      if (typeof url !== 'string') throw new Error('loadAnatomy: expected the URL of anatomy.json');
+      let text;
+      try {
+        const r = await fetch(url, { cache: 'no-cache' });
+        if (!r.ok) throw new Error(`HTTP ${r.status}`);
+        text = await r.text();
+      } catch (e) {
+        throw new Error(`${url}: could not fetch (${e.message})`);
+      }
+      let parsed;
+      try {
+        parsed = JSON.parse(text);
+      } catch (e) {
+        throw new Error(`${url}: not JSON (${e.message})`);
+      }
+      this.data = checkAnatomy(parsed, url);
+      this.source = url;
+      this.gyrusById = new Map(this.data.gyri.map((g) => [g.id, g]));
+      this.lobeById = new Map(this.data.lobes.map((l) => [l.id, l]));
+      this.hidden.clear();
+      this.show();
+      // Crest glyphs sit on the crowns, right on the lines of symmetry: off while the lines are drawn
+      // (the checkbox turns them back on).
+      this.surfaces.layer?.setGlyphsVisible(false);
+      if (this.surfaces.panel?.glyphToggle) this.surfaces.panel.glyphToggle.checked = false;
+      return this.anatomy();
+    });
+  }
+
+  show() {
+    this.layer?.setAnatomy(this.data);
+    this.layer?.setHidden(this.hidden);
+    this.panel?.setAnatomy(this.anatomy(), this.hidden);
+  }
+
+  // {gyri: [{id, name, lobe, lobeId, area_mm2: {pial, white}, neighbours}], lobes: [{id, name,
+  // gyri}], source} or null before an anatomy.json was loaded.
+  anatomy() {
+    if (!this.data) return null;
+    return {
+      source: this.source,
+      hemisphere: this.data.hemisphere,
+      gyri: this.data.gyri.map((g) => ({
+        id: g.id,
+        name: g.name,
+        lobe: this.lobeById.get(g.lobe)?.name ?? null,
+        lobeId: g.lobe,
+        area_mm2: { pial: g.area_mm2.pial, white: g.area_mm2.white },
+        neighbours: [...(g.neighbours ?? [])],
+        visible: !this.hidden.has(g.id),
+      })),
+      lobes: this.data.lobes.map((l) => ({ id: l.id, name: l.name, gyri: [...l.gyri] })),
+    };
+  }
+
+  gyrusOf(idOrName) {
+    const g =
+      typeof idOrName === 'string'
+        ? this.data?.gyri.find((x) => x.name === idOrName)
+        : this.gyrusById.get(idOrName);
+    if (!g)
+      throw new Error(`no gyrus ${JSON.stringify(idOrName)}${this.data ? '' : ' (no anatomy.json loaded)'}`);
+    return g;
+  }
+
+  setGyrusVisible(idOrName, visible) {
+    const g = this.gyrusOf(idOrName);
+    if (visible) this.hidden.delete(g.id);
+    else this.hidden.add(g.id);
+    this.layer?.setHidden(this.hidden);
+    this.panel?.setVisible(g.id, Boolean(visible));
+    return this.stats();
+  }
+
+  // Frame the gyrus in the 3D view: {id, name, lobe, surface, vertices, center}.
+  findGyrus(idOrName) {
+    const g = this.gyrusOf(idOrName);
+    const framed = this.layer?.frame(g.id) ?? null;
+    this.panel?.setFound(g.id);
+    return { id: g.id, name: g.name, lobe: this.lobeById.get(g.lobe)?.name ?? null, ...(framed ?? {}) };
+  }
+
+  // The gyrus of a vertex for the hover readout: {id, name, lobe} (id 0: non-neocortex).
+  describe(model, vertex) {
+    const id = model.gyrusIds?.[vertex];
+    if (id === undefined) return null;
+    if (id === 0) return { id: 0, name: 'non-neocortex', lobe: '–' };
+    const g = this.gyrusById.get(id);
+    return g
+      ? { id, name: g.name, lobe: this.lobeById.get(g.lobe)?.name ?? '?' }
+      : { id, name: `gyrus ${id}`, lobe: '?' };
+  }
+
+  setLinesVisible(visible) {
+    this.layer?.setLinesVisible(visible);
+  }
+
+  stats() {
+    if (!this.data) return null;
+    return {
+      source: this.source,
+      gyri: this.data.gyri.length,
+      hidden: [...this.hidden].sort((a, b) => a - b),
+      linesVisible: this.layer?.linesVisible ?? false,
+      ...(this.layer?.counts() ?? {}),
+    };
+  }
+}

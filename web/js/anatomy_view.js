@@ -1,0 +1,212 @@
+// The gyral anatomy in the 3D view (thesis V-B/C/D, VI-A/B; docs/formats.md "Gyral anatomy"): per
+// surface, each gyrus's line of symmetry and ribs, and the sulcal boundaries between gyri (fundus
+// borders solid white, borders kept from the atlas where no sulcus runs dashed-looking orange), as
+// line overlays; hidden gyri drop their triangles from the surface mesh (and so from raycasts) and
+// their lines.  Draws on SurfaceLayer's meshes (surface_view.js); knows nothing of the page.
+import * as THREE from 'three';
+
+const kSymmetryColor = 0x111111;
+const kRibColor = 0x3b2bd9;
+const kFundusColor = 0xffffff;
+const kBorderColor = 0xff9a1f;
+
+// A polyline (array of [x, y, z]) as line segments.  `split`: break where a step is far longer than
+// the polyline's median step (sulcal boundaries concatenate their pieces; docs/formats.md).
+function appendPolyline(points, split, positions, pairs) {
+  const base = positions.length / 3;
+  for (const p of points) positions.push(p[0], p[1], p[2]);
+  let limit = Infinity;
+  if (split && points.length > 2) {
+    const steps = [];
+    for (let i = 1; i < points.length; ++i)
+      steps.push(Math.hypot(...points[i].map((c, k) => c - points[i - 1][k])));
+    steps.sort((a, b) => a - b);
+    limit = 5 * steps[Math.floor(steps.length / 2)];
+  }
+  for (let i = 1; i < points.length; ++i) {
+    if (Math.hypot(...points[i].map((c, k) => c - points[i - 1][k])) > limit) continue;
+    pairs.push(base + i - 1, base + i);
+  }
+}
+
+function lineObject(polylines, color, name, split = false) {
+  const positions = [];
+  const pairs = [];
+  for (const p of polylines) appendPolyline(p, split, positions, pairs);
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  g.setIndex(pairs);
+  const line = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color }));
+  line.name = name;
+  line.renderOrder = 2;
+  line.userData.points = positions.length / 3;
+  return line;
+}
+
+export class AnatomyLayer {
+  constructor(surfaceLayer) {
+    this.surfaceLayer = surfaceLayer;
+    this.scene = surfaceLayer.scene;
+    this.group = new THREE.Group();
+    this.group.name = 'anatomy';
+    this.scene.scene.add(this.group);
+    this.perGyrus = new Map(); // gyrus id -> [LineSegments] (symmetry and ribs on every surface)
+    this.boundaries = []; // LineSegments of the sulcal boundaries, {userData: {surface, fundus}}
+    this.hidden = new Set();
+    this.linesVisible = true;
+  }
+
+  clear() {
+    this.group.traverse((o) => {
+      o.geometry?.dispose();
+      o.material?.dispose();
+    });
+    this.group.clear();
+    this.perGyrus.clear();
+    this.boundaries = [];
+  }
+
+  // The lines of `anatomy` (parsed anatomy.json) on the surfaces shown whose name is a surface of
+  // the file (pial, white).
+  setAnatomy(anatomy) {
+    this.clear();
+    this.hidden.clear();
+    if (!anatomy) return this.applyHidden();
+    const names = this.surfaceLayer.entries
+      .map((e) => e.model.name)
+      .filter((n) => n === 'pial' || n === 'white');
+    for (const gyrus of anatomy.gyri) {
+      const lines = [];
+      for (const s of names) {
+        const symmetry = gyrus.line_of_symmetry?.[s] ?? [];
+        const l = lineObject([symmetry], kSymmetryColor, `symmetry:${s}:${gyrus.id}`);
+        Object.assign(l.userData, { surface: s, kind: 'symmetry', gyrus: gyrus.id });
+        const ribs = lineObject(
+          (gyrus.ribs ?? []).map((r) => r[s] ?? []),
+          kRibColor,
+          `ribs:${s}:${gyrus.id}`,
+        );
+        Object.assign(ribs.userData, { surface: s, kind: 'ribs', gyrus: gyrus.id });
+        lines.push(l, ribs);
+      }
+      this.perGyrus.set(gyrus.id, lines);
+      this.group.add(...lines);
+    }
+    for (const s of names)
+      for (const fundus of [true, false]) {
+        const list = anatomy.sulcal_boundaries.filter((b) => Boolean(b.on_fundus) === fundus);
+        const l = lineObject(
+          list.map((b) => b[s] ?? []),
+          fundus ? kFundusColor : kBorderColor,
+          `${fundus ? 'fundus' : 'border'}:${s}`,
+          true,
+        );
+        Object.assign(l.userData, {
+          surface: s,
+          kind: fundus ? 'fundus' : 'border',
+          pairs: list.map((b) => b.gyri),
+        });
+        this.boundaries.push(l);
+        this.group.add(l);
+      }
+    this.applyHidden();
+  }
+
+  setLinesVisible(visible) {
+    this.linesVisible = Boolean(visible);
+    this.applyHidden();
+  }
+
+  // Hide (or show) the gyri of `ids`.
+  setHidden(ids) {
+    this.hidden = new Set(ids);
+    this.applyHidden();
+  }
+
+  // Triangles with a vertex in a hidden gyrus leave the index buffer; lines of hidden gyri go, and a
+  // sulcal boundary goes when both of its gyri are hidden.
+  applyHidden() {
+    for (const entry of this.surfaceLayer.entries) {
+      const { model, mesh } = entry;
+      const ids = model.gyrusIds;
+      let index = model.indices;
+      if (ids && this.hidden.size) {
+        const keep = [];
+        const t = model.indices;
+        for (let i = 0; i < t.length; i += 3)
+          if (
+            !this.hidden.has(ids[t[i]]) &&
+            !this.hidden.has(ids[t[i + 1]]) &&
+            !this.hidden.has(ids[t[i + 2]])
+          )
+            keep.push(t[i], t[i + 1], t[i + 2]);
+        index = Uint32Array.from(keep);
+      }
+      if (mesh.geometry.getIndex().array !== index)
+        mesh.geometry.setIndex(new THREE.BufferAttribute(index, 1));
+    }
+    for (const [id, lines] of this.perGyrus)
+      for (const l of lines) l.visible = this.linesVisible && !this.hidden.has(id);
+    for (const l of this.boundaries) l.visible = this.linesVisible;
+    this.scene.render();
+  }
+
+  // Vertices and triangles drawn per surface (a vertex is drawn unless its gyrus is hidden), and the
+  // points of the line overlays per surface and kind ({symmetry, ribs, fundus, border}, all lines,
+  // shown or not; `shown`: of those visible).
+  counts() {
+    const surfaces = this.surfaceLayer.entries.map(({ model, mesh }) => {
+      let visible = model.vertexCount;
+      if (model.gyrusIds && this.hidden.size) {
+        visible = 0;
+        for (const id of model.gyrusIds) if (!this.hidden.has(id)) ++visible;
+      }
+      return {
+        name: model.name,
+        vertices: model.vertexCount,
+        visibleVertices: visible,
+        triangles: mesh.geometry.getIndex().count / 3,
+      };
+    });
+    const lines = {};
+    const shown = {};
+    this.group.traverse((o) => {
+      if (!o.isLineSegments) return;
+      const { surface, kind, points } = o.userData;
+      lines[surface] ??= { symmetry: 0, ribs: 0, fundus: 0, border: 0 };
+      shown[surface] ??= { symmetry: 0, ribs: 0, fundus: 0, border: 0 };
+      lines[surface][kind] += points;
+      if (o.visible) shown[surface][kind] += points;
+    });
+    return { surfaces, lines, shown };
+  }
+
+  // Look at gyrus `id` on the first surface that has it: the camera fits its vertices' box, from
+  // the side its centroid lies on.  Returns {surface, vertices, center} or null.
+  frame(id) {
+    for (const { model } of this.surfaceLayer.entries) {
+      const ids = model.gyrusIds;
+      if (!ids) continue;
+      const box = new THREE.Box3();
+      const p = model.positions;
+      const c = new THREE.Vector3();
+      const v3 = new THREE.Vector3();
+      let n = 0;
+      for (let v = 0; v < ids.length; ++v)
+        if (ids[v] === id) {
+          v3.set(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
+          box.expandByPoint(v3);
+          c.add(v3);
+          ++n;
+        }
+      if (!n) continue;
+      c.divideScalar(n);
+      const direction = c.clone().sub(this.surfaceLayer.box.getCenter(new THREE.Vector3()));
+      if (direction.lengthSq() === 0) direction.set(1, -0.9, 0.6);
+      this.scene.fit(box, direction.normalize().toArray());
+      this.scene.render();
+      return { surface: model.name, vertices: n, center: c.toArray() };
+    }
+    return null;
+  }
+}
