@@ -108,6 +108,10 @@ describe(
         assert.equal(v.warnings, 0, JSON.stringify(v));
       }
       anatomyJson = JSON.parse(fs.readFileSync(path.join(out, 'anatomy', 'anatomy.json'), 'utf8'));
+      // The same glbs with no anatomy/ next to them, for a start without anatomy.json.
+      fs.mkdirSync(path.join(out, 'bare'));
+      for (const s of ['pial', 'white'])
+        fs.copyFileSync(path.join(out, `${s}.glb`), path.join(out, 'bare', `${s}.glb`));
       [server, browser] = await Promise.all([startServer({ outDir: out }), launchBrowser()]);
       ({ page, problems } = await openViewer(browser.context, server.url));
     });
@@ -274,6 +278,54 @@ describe(
         return n / total;
       }, g.id);
       assert.ok(inside > 0.95, `${inside} of the gyrus in view`);
+    });
+
+    // Each frame of a cortex costs seconds on SwiftShader: loading anatomy.json (lines, list, glyphs
+    // off), every change, and new surfaces under a loaded anatomy draw one frame each.
+    // The gyrus list scrolls in the side panel: it neither grows the page nor resizes the 3D view
+    // (a resize is one more frame, of more pixels).
+    test('anatomy.json costs no frame at start: the surfaces frame draws the lines', async () => {
+      const start = async (query) => {
+        const { page: p } = await openViewer(browser.context, server.url + query);
+        const s = await p.evaluate(() => ({
+          ...window.brainforest.stats(),
+          canvas: ((c) => [c.clientWidth, c.clientHeight])(document.getElementById('canvas3d')),
+          page: [document.documentElement.scrollWidth, document.documentElement.scrollHeight],
+          viewport: [innerWidth, innerHeight],
+        }));
+        await p.close();
+        return s;
+      };
+      const bare = await start('?model=/out/bare/pial.glb,/out/bare/white.glb');
+      assert.equal(bare.anatomy, null);
+      const withAnatomy = await start('');
+      assert.equal(withAnatomy.anatomy.gyri, anatomyJson.gyri.length);
+      assert.ok(withAnatomy.anatomy.shown.pial.symmetry > 0, JSON.stringify(withAnatomy.anatomy.shown));
+      assert.equal(withAnatomy.frames, bare.frames);
+      assert.deepEqual(withAnatomy.canvas, bare.canvas);
+      assert.deepEqual(withAnatomy.page, withAnatomy.viewport);
+    });
+
+    test('loading anatomy.json, each change and new surfaces draw one frame each', async () => {
+      const drawn = async (action, arg) => {
+        const before = await page.evaluate(() => window.brainforest.stats().frames);
+        await page.evaluate(action, arg);
+        return (await page.evaluate(() => window.brainforest.stats().frames)) - before;
+      };
+      const { source, lines } = await page.evaluate(() => window.brainforest.stats().anatomy);
+      const id = anatomyJson.gyri[1].id;
+      assert.equal(await drawn((u) => window.brainforest.loadAnatomy(u), source), 1, 'loadAnatomy');
+      assert.equal(await drawn((g) => window.brainforest.setGyrusVisible(g, false), id), 1, 'hide');
+      assert.equal(await drawn((g) => window.brainforest.setGyrusVisible(g, true), id), 1, 'show');
+      assert.equal(await drawn(() => window.brainforest.setAnatomyLines(false)), 1, 'lines off');
+      assert.equal(await drawn(() => window.brainforest.setAnatomyLines(true)), 1, 'lines on');
+      assert.equal(await drawn((g) => window.brainforest.findGyrus(g), id), 1, 'findGyrus');
+      const reload = () => window.brainforest.loadModel(['/out/pial.glb', '/out/white.glb']);
+      assert.equal(await drawn(reload), 1, 'loadModel');
+      // The lines are drawn again on the new surfaces.
+      const s = await page.evaluate(() => window.brainforest.stats().anatomy);
+      assert.deepEqual(s.lines, lines);
+      assert.deepEqual(s.shown, lines);
     });
 
     test('screenshot: the phantom coloured by gyrus with its lines; no page error', async () => {

@@ -122,6 +122,7 @@ describe('viewer: surfaces', () => {
     };
     browser.context.on('request', watch);
     const { page, problems } = await openViewer(browser.context, server.url);
+    const framesBefore = await page.evaluate(() => window.brainforest.stats().frames);
     const r = await page.evaluate(() => window.brainforest.loadModel('/out/sphere.glb'));
     browser.context.off('request', watch);
     assert.deepEqual(foreign, []);
@@ -133,6 +134,10 @@ describe('viewer: surfaces', () => {
     );
     assert.equal(s.surfaces[0].rings, 2);
     assert.equal(s.error, null);
+    // One frame per load: the camera fit and the colours each ask for one, and a frame of a cortex
+    // costs seconds on SwiftShader.  No anatomy.json here, so no anatomy either.
+    assert.equal(s.frames - framesBefore, 1);
+    assert.equal(s.anatomy, null);
     const mesh = await readMesh(page, 'sphere');
     let worst = 0;
     for (let i = 0; i < mesh.positions.length; i += 3)
@@ -834,6 +839,9 @@ describe('viewer: out/pial.glb and out/white.glb by default', () => {
       ],
     );
     assert.deepEqual(problems, []);
+    // No anatomy/anatomy.json next to them: no gyri, no gyrus list.
+    assert.equal(s.anatomy, null);
+    assert.equal(await page.isHidden('#anatomy-panel'), true);
     // Two concentric spheres: the coronal cut at y = 0 gives two circles, 2 pi 30 and 2 pi 25.
     const cut = await page.evaluate(() =>
       window.brainforest

@@ -48,7 +48,7 @@ function checkAnatomy(a, label) {
 export class AnatomyController {
   constructor({ surfaces, panel, runQueued }) {
     this.surfaces = surfaces; // SurfaceController
-    this.layer = surfaces.layer ? new AnatomyLayer(surfaces.layer) : null;
+    this.layer = null; // AnatomyLayer, made by the first anatomy.json (none without a 3D view)
     this.panel = panel; // AnatomyPanel or null
     this.runQueued = runQueued;
     this.data = null; // parsed anatomy.json
@@ -56,9 +56,12 @@ export class AnatomyController {
     this.gyrusById = new Map();
     this.lobeById = new Map();
     this.hidden = new Set();
+    this.linesVisible = true;
     surfaces.describeGyrus = (model, vertex) => this.describe(model, vertex);
     // New surfaces: draw the lines on them again and keep the hidden gyri hidden.
-    surfaces.onSurfacesShown = () => this.show();
+    surfaces.onSurfacesShown = () => {
+      if (this.data) this.show();
+    };
   }
 
   loadAnatomy(url) {
@@ -84,17 +87,30 @@ export class AnatomyController {
       this.lobeById = new Map(this.data.lobes.map((l) => [l.id, l]));
       this.hidden.clear();
       this.show();
-      // Crest glyphs sit on the crowns, right on the lines of symmetry: off while the lines are drawn
-      // (the checkbox turns them back on).
-      this.surfaces.layer?.setGlyphsVisible(false);
-      if (this.surfaces.panel?.glyphToggle) this.surfaces.panel.glyphToggle.checked = false;
       return this.anatomy();
     });
   }
 
+  // The lines of the loaded anatomy.json on the surfaces shown, the hidden gyri hidden, and the
+  // list; one frame, none while no surface is shown (main.js loads anatomy.json before the
+  // surfaces, whose one frame then has the lines too).
   show() {
-    this.layer?.setAnatomy(this.data);
-    this.layer?.setHidden(this.hidden);
+    const surfaceLayer = this.surfaces.layer;
+    if (surfaceLayer) {
+      if (!this.layer) {
+        this.layer = new AnatomyLayer(surfaceLayer);
+        this.layer.linesVisible = this.linesVisible;
+      }
+      surfaceLayer.scene.batch(() => {
+        this.layer.setAnatomy(this.data, this.hidden);
+        // Crest glyphs sit on the crowns, right on the lines of symmetry: off while the lines are
+        // drawn (the checkbox turns them back on).
+        if (surfaceLayer.entries.length && surfaceLayer.glyphsVisible) {
+          surfaceLayer.setGlyphsVisible(false);
+          if (this.surfaces.panel?.glyphToggle) this.surfaces.panel.glyphToggle.checked = false;
+        }
+      });
+    }
     this.panel?.setAnatomy(this.anatomy(), this.hidden);
   }
 
@@ -157,6 +173,7 @@ export class AnatomyController {
   }
 
   setLinesVisible(visible) {
+    this.linesVisible = Boolean(visible);
     this.layer?.setLinesVisible(visible);
   }
 
@@ -166,7 +183,7 @@ export class AnatomyController {
       source: this.source,
       gyri: this.data.gyri.length,
       hidden: [...this.hidden].sort((a, b) => a - b),
-      linesVisible: this.layer?.linesVisible ?? false,
+      linesVisible: this.linesVisible,
       ...(this.layer?.counts() ?? {}),
     };
   }

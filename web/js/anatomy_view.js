@@ -67,14 +67,22 @@ export class AnatomyLayer {
   }
 
   // The lines of `anatomy` (parsed anatomy.json) on the surfaces shown whose name is a surface of
-  // the file (pial, white).
-  setAnatomy(anatomy) {
+  // the file (pial, white), with the gyri of `hidden` hidden; one redraw, none if no line was or is
+  // drawn and no triangle changes (no surfaces shown yet).
+  setAnatomy(anatomy, hidden = []) {
+    const drawn = this.group.children.length > 0;
     this.clear();
-    this.hidden.clear();
-    if (!anatomy) return this.applyHidden();
+    this.hidden = new Set(hidden);
+    if (anatomy) this.addLines(anatomy);
+    const triangles = this.applyTriangles();
+    if (drawn || this.group.children.length || triangles) this.redraw({ triangles: false });
+  }
+
+  addLines(anatomy) {
     const names = this.surfaceLayer.entries
       .map((e) => e.model.name)
       .filter((n) => n === 'pial' || n === 'white');
+    if (!names.length) return;
     for (const gyrus of anatomy.gyri) {
       const lines = [];
       for (const s of names) {
@@ -109,46 +117,59 @@ export class AnatomyLayer {
         this.boundaries.push(l);
         this.group.add(l);
       }
-    this.applyHidden();
   }
 
   setLinesVisible(visible) {
     this.linesVisible = Boolean(visible);
-    this.applyHidden();
+    this.redraw({ triangles: false });
   }
 
   // Hide (or show) the gyri of `ids`.
   setHidden(ids) {
     this.hidden = new Set(ids);
-    this.applyHidden();
+    this.redraw({ triangles: true });
   }
 
-  // Triangles with a vertex in a hidden gyrus leave the index buffer; lines of hidden gyri go, and a
-  // sulcal boundary goes when both of its gyri are hidden.
-  applyHidden() {
+  // One frame after a change: lines of hidden gyri go (the sulcal boundaries, one object per surface
+  // and kind, stay while the lines are on), and with `triangles` the surfaces drop the triangles
+  // with a vertex in a hidden gyrus.
+  redraw({ triangles }) {
+    if (triangles) this.applyTriangles();
+    for (const [id, lines] of this.perGyrus)
+      for (const l of lines) l.visible = this.linesVisible && !this.hidden.has(id);
+    for (const l of this.boundaries) l.visible = this.linesVisible;
+    this.scene.render();
+  }
+
+  // The index buffer of each surface without the triangles of hidden gyri.  Replaced (so uploaded
+  // again: 25 MB for a Colin27 surface) only when the triangles to draw change; says whether one was.
+  applyTriangles() {
+    let changed = false;
     for (const entry of this.surfaceLayer.entries) {
       const { model, mesh } = entry;
       const ids = model.gyrusIds;
       let index = model.indices;
       if (ids && this.hidden.size) {
-        const keep = [];
         const t = model.indices;
+        const keep = new Uint32Array(t.length);
+        let k = 0;
         for (let i = 0; i < t.length; i += 3)
           if (
             !this.hidden.has(ids[t[i]]) &&
             !this.hidden.has(ids[t[i + 1]]) &&
             !this.hidden.has(ids[t[i + 2]])
-          )
-            keep.push(t[i], t[i + 1], t[i + 2]);
-        index = Uint32Array.from(keep);
+          ) {
+            keep[k++] = t[i];
+            keep[k++] = t[i + 1];
+            keep[k++] = t[i + 2];
+          }
+        index = keep.subarray(0, k);
       }
-      if (mesh.geometry.getIndex().array !== index)
-        mesh.geometry.setIndex(new THREE.BufferAttribute(index, 1));
+      if (mesh.geometry.getIndex().array === index) continue;
+      mesh.geometry.setIndex(new THREE.BufferAttribute(index, 1));
+      changed = true;
     }
-    for (const [id, lines] of this.perGyrus)
-      for (const l of lines) l.visible = this.linesVisible && !this.hidden.has(id);
-    for (const l of this.boundaries) l.visible = this.linesVisible;
-    this.scene.render();
+    return changed;
   }
 
   // Vertices and triangles drawn per surface (a vertex is drawn unless its gyrus is hidden), and the
@@ -203,8 +224,11 @@ export class AnatomyLayer {
       c.divideScalar(n);
       const direction = c.clone().sub(this.surfaceLayer.box.getCenter(new THREE.Vector3()));
       if (direction.lengthSq() === 0) direction.set(1, -0.9, 0.6);
-      this.scene.fit(box, direction.normalize().toArray());
-      this.scene.render();
+      // fit() redraws through the orbit controls' change event; one frame for both.
+      this.scene.batch(() => {
+        this.scene.fit(box, direction.normalize().toArray());
+        this.scene.render();
+      });
       return { surface: model.name, vertices: n, center: c.toArray() };
     }
     return null;

@@ -26,6 +26,7 @@
 //     -> stats().anatomy;  findGyrus(id | name) -> {id, name, lobe, surface, vertices, center};
 //   setAnatomyLines(visible); stats().anatomy: {gyri, hidden, surfaces: [{name, vertices,
 //     visibleVertices, triangles}], lines / shown: {pial: {symmetry, ribs, fundus, border}} points}
+// stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
 // else out/pial.glb and out/white.glb when present) were tried, and anatomy/anatomy.json next to
@@ -119,6 +120,9 @@ function stats() {
     patch: patch ? { ...patch.summary(), drawn: patchLayer?.drawn() ?? null } : null,
     ...(surfaces?.stats() ?? { surfaces: [] }),
     anatomy: anatomy?.stats() ?? null,
+    // Frames the 3D view drew so far: it renders on demand, one frame per load or change, since on
+    // a software GPU each frame of a cortex costs seconds.
+    frames: scene?.renderer.info.render.frame ?? 0,
     error: lastError,
     timings: { ...timings },
   };
@@ -351,11 +355,13 @@ async function boot() {
       `WASM core ${core.version()} ready. No out/contours/ yet: run brainforest build, or open a file.`,
     );
   const models = await initialModels();
-  if (models.length) await surfaces.loadModel(models).catch(() => {});
+  // anatomy.json before the surfaces (it is small, they are not): their one frame then draws the
+  // lines too, instead of a second frame of the whole cortex for the lines.
   const anatomySource =
     new URLSearchParams(location.search).get('anatomy') ??
     (models.length ? await findAnatomyNextTo(models) : null);
   if (anatomySource) await anatomy.loadAnatomy(anatomySource).catch(() => {});
+  if (models.length) await surfaces.loadModel(models).catch(() => {});
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
 }

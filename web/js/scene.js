@@ -170,7 +170,26 @@ export class ContourScene {
     this.render();
   }
 
+  // Runs fn() with render() calls held, then draws one frame if any was asked for.  Several changes
+  // that each redraw (a camera fit, lines added, glyphs turned off) then cost one frame: on a
+  // software GPU one frame of the two Colin27 surfaces (4 M triangles) costs seconds.  Nests.
+  batch(fn) {
+    this.held = (this.held ?? 0) + 1;
+    try {
+      return fn();
+    } finally {
+      if (--this.held === 0 && this.renderWanted) {
+        this.renderWanted = false;
+        this.render();
+      }
+    }
+  }
+
   render() {
+    if (this.held) {
+      this.renderWanted = true;
+      return;
+    }
     this.renderer.render(this.scene, this.camera);
   }
 }

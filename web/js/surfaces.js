@@ -196,18 +196,22 @@ export class SurfaceController {
           )
           .catch(quiet);
       }
-      this.layer.setSurfaces(models);
-      this.panel.setSurfaces(models);
-      this.panel.setGlyphSource(null);
-      this.panel.glyphToggle.checked = this.layer.glyphsVisible;
-      // Gyri when every surface has them (and by default then), else not the gyri map.
-      const gyri = models.every((m) => m.gyrusIds);
-      if (gyri && !this.chosenMap) this.map = 'gyri';
-      else if (!gyri && this.map === 'gyri') this.map = 'shape_index';
-      this.applyColorMap(this.map);
-      this.initSliceRange();
-      this.panel.setPick('Click the surface to pick a region.');
-      this.onSurfacesShown?.(models);
+      // One frame for the new surfaces: the camera fit, the colours and the anatomy's lines each
+      // ask for one, and on a software GPU a frame of two Colin27 surfaces costs seconds.
+      this.layer.scene.batch(() => {
+        this.layer.setSurfaces(models);
+        this.panel.setSurfaces(models);
+        this.panel.setGlyphSource(null);
+        this.panel.glyphToggle.checked = this.layer.glyphsVisible;
+        // Gyri when every surface has them (and by default then), else not the gyri map.
+        const gyri = models.every((m) => m.gyrusIds);
+        if (gyri && !this.chosenMap) this.map = 'gyri';
+        else if (!gyri && this.map === 'gyri') this.map = 'shape_index';
+        this.applyColorMap(this.map);
+        this.initSliceRange();
+        this.panel.setPick('Click the surface to pick a region.');
+        this.onSurfacesShown?.(models);
+      });
       this.timings.lastModelShowMs = performance.now() - t0;
       const v = models.reduce((n, m) => n + m.vertexCount, 0);
       this.ui.setStatus(
