@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include "column_meshes.h"
 #include "reconstruct/self_intersection.h"
 
 namespace bf {
@@ -47,32 +48,8 @@ std::vector<int> peerIntersectingFaces(const TriangleMesh& mesh) {
   return faces;
 }
 
-// An octahedron split `levels` times (each triangle into four), on the unit sphere.
-TriangleMesh sphere(int levels) {
-  TriangleMesh m;
-  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.vertices.push_back((0.5 * (m.vertices[a] + m.vertices[b])).normalized());
-      return mid[key] = static_cast<int>(m.vertices.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (const auto& t : m.triangles) {
-      const int a = midpoint(t[0], t[1]), b = midpoint(t[1], t[2]), c = midpoint(t[2], t[0]);
-      next.push_back({t[0], a, c});
-      next.push_back({a, t[1], b});
-      next.push_back({c, b, t[2]});
-      next.push_back({a, b, c});
-    }
-    m.triangles = std::move(next);
-  }
-  return m;
-}
+// An octahedron split `levels` times, on the unit sphere (column_meshes.h).
+TriangleMesh sphere(int levels) { return test::octaSphere(levels); }
 
 bool ours(const TriangleMesh& m) {
   auto r = meshSelfIntersects(m);
