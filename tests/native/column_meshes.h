@@ -18,11 +18,9 @@
 
 namespace bf::test {
 
-// An octahedron split `levels` times (each triangle into four), on the sphere of `radius`; outward oriented.
-inline TriangleMesh octaSphere(int levels, double radius = 1) {
-  TriangleMesh m;
-  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+// Each triangle split into four `levels` times, the new vertices projected onto the unit sphere (the vertices
+// must be on it); orientation kept.
+inline void subdivideOnUnitSphere(TriangleMesh& m, int levels) {
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto midpoint = [&](int a, int b) {
@@ -43,7 +41,33 @@ inline TriangleMesh octaSphere(int levels, double radius = 1) {
     }
     m.triangles = std::move(next);
   }
+}
+
+// An octahedron split `levels` times (each triangle into four), on the sphere of `radius`; outward oriented.
+inline TriangleMesh octaSphere(int levels, double radius = 1) {
+  TriangleMesh m;
+  m.vertices = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  subdivideOnUnitSphere(m, levels);
   for (auto& v : m.vertices) v *= radius;
+  return m;
+}
+
+// Icosphere: the icosahedron split `levels` times, on the sphere of radius `r` about `centre`, turned by
+// `rotation` (so that two spheres' vertices do not line up).  Closed, oriented outward, every vertex exactly on
+// the sphere.
+inline TriangleMesh icosphere(double r, int levels, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(),
+                              const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity()) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriangleMesh m;
+  m.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : m.vertices) p.normalize();
+  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9},  {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6},  {3, 6, 8},
+                 {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  subdivideOnUnitSphere(m, levels);
+  for (auto& p : m.vertices) p = centre + r * (rotation * p);
   return m;
 }
 

@@ -10,10 +10,12 @@
 
 #include "anatomy/nesting_repair.h"
 #include "reconstruct/self_intersection.h"
-#include "sphere_meshes.h"
+#include "column_meshes.h"
 
 namespace bf {
 namespace {
+
+using test::icosphere;
 
 const Eigen::Matrix3d kTurn =
     (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX())).toRotationMatrix();
