@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "anatomy/anatomy_json.h"
@@ -29,6 +30,7 @@
 #include "surfaces/mesh_adjacency.h"
 #include "surfaces/surface_guarantees.h"
 #include "surfaces/taubin_smoothing.h"
+#include "surfaces/triangle_bvh.h"
 
 namespace bf {
 namespace {
@@ -255,9 +257,10 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   // ---- Columns ------------------------------------------------------------
   t0 = Clock::now();
   progress.report("anatomy: columns", 0.4);
-  auto columns = corticalColumns(white, pial);
+  const SurfaceTrees trees{repair->whiteTree.get(), repair->pialTree.get()};  // of the repaired surfaces
+  auto columns = corticalColumns(white, pial, {}, {}, trees);
   if (!columns) return R::fail("columns: " + columns.message());
-  const ColumnCheck columnCheck = checkColumns(white, pial, *columns);
+  const ColumnCheck columnCheck = checkColumns(white, pial, *columns, trees);
   timed("columns_s", t0);
 
   // ---- Gyri on the white surface, carried to the pial ---------------------
@@ -386,14 +389,9 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   t0 = Clock::now();
   progress.report("anatomy: lines of symmetry", 0.8);
   std::vector<Result<GyralLines>> lines(a.gyri.size(), Result<GyralLines>::fail("not run"));
-  {
-    auto range = [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i)
-        lines[i] = gyralLines(white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
-    };
-    const size_t half = a.gyri.size() / 2;
-    parallelInvoke({[&] { range(0, half); }, [&] { range(half, a.gyri.size()); }});
-  }
+  parallelForDynamic(a.gyri.size(), [&](size_t i) {
+    lines[i] = gyralLines(white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
+  });
   Json lineProblems = Json::array();
   int ribs = 0;
   for (size_t i = 0; i < a.gyri.size(); ++i) {
@@ -492,12 +490,15 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
     return s;
   };
   const char* structure = in.rightHemisphere ? "CortexRight" : "CortexLeft";
-  if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", result.pial, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return fail(s);
-  const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
-  if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiLabels(tmp + "/white.gyri.label.gii", a.whiteLabels, table, structure); !s) return fail(s);
-  {
+  // The JSON text (10 MB on Colin27) is built while the GIFTI files are written (libgiftiio is not thread-safe,
+  // so those go one after the other).
+  std::string jsonText;
+  auto writeGifti = [&]() -> Status {
+    if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", result.pial, structure); !s) return s;
+    if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return s;
+    const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
+    if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return s;
+    if (auto s = io::writeGiftiLabels(tmp + "/white.gyri.label.gii", a.whiteLabels, table, structure); !s) return s;
     std::vector<io::NamedVertexArray> xyz(3);
     const char* names[3] = {"x", "y", "z"};
     for (int c = 0; c < 3; ++c) {
@@ -505,12 +506,17 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
       xyz[c].values.resize(a.columnEnds.size());
       for (size_t v = 0; v < a.columnEnds.size(); ++v) xyz[c].values[v] = a.columnEnds[v][c];
     }
-    if (auto s = io::writeGiftiMetrics(tmp + "/white.columns.func.gii", xyz); !s) return fail(s);
-  }
-  Json extra = Json::object();
-  extra.set("nesting", result.nesting).set("report", result.report);
-  const Json json = anatomyJson(a, in.rightHemisphere ? "right" : "left", extra);
-  if (auto s = io::writeFileAtomic(tmp + "/anatomy.json", json.dump(1) + "\n"); !s) return fail(s);
+    return io::writeGiftiMetrics(tmp + "/white.columns.func.gii", xyz);
+  };
+  Status gifti = Status::ok();
+  parallelInvoke({[&] { gifti = writeGifti(); },
+                  [&] {
+                    Json extra = Json::object();
+                    extra.set("nesting", result.nesting).set("report", result.report);
+                    jsonText = anatomyJson(a, in.rightHemisphere ? "right" : "left", extra).dump(1) + "\n";
+                  }});
+  if (!gifti) return fail(gifti);
+  if (auto s = io::writeFileAtomic(tmp + "/anatomy.json", jsonText); !s) return fail(s);
   for (const char* name : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
                            "white.columns.func.gii", "anatomy.json"}) {
     fs::rename(tmp + "/" + name, dir + "/" + name, ec);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "core/parallel.h"
 #include "reconstruct/self_intersection.h"
 #include "surfaces/mesh_adjacency.h"
+#include "surfaces/pseudo_normal_side.h"
 #include "surfaces/triangle_bvh.h"
 
 namespace bf {
@@ -109,7 +111,9 @@ VertexTriangles vertexTriangles(const TriangleMesh& m) {
 
 // Moves `vertices` to `targets`, keeping the mesh free of self-intersections (it is on entry): where a moved
 // triangle meets another, its moved vertices go half way back, up to four times, then all the way (a vertex
-// that could not move offends again next round, at a greater depth).
+// that could not move offends again next round, at a greater depth).  The first check lists the triangles near
+// the moved ones, within their moves (`near`); each later check, of fewer vertices moving back inside that
+// reach, tests against the last one's list only.
 Status applyWithoutFolds(TriangleMesh& m, const VertexTriangles& vt, const std::vector<int>& vertices,
                          const std::vector<Eigen::Vector3d>& targets, const std::vector<uint8_t>& nearVertices) {
   // The triangles that can meet a moved one: those with a vertex near a move.
@@ -125,12 +129,20 @@ Status applyWithoutFolds(TriangleMesh& m, const VertexTriangles& vt, const std::
   }
   std::vector<int> active(vertices.size());
   for (size_t i = 0; i < vertices.size(); ++i) active[i] = static_cast<int>(i);
+  std::vector<int> near;
   // Halving four times, then all the way back until nothing meets: the start was free of intersections.
   for (int attempt = 0; !active.empty(); ++attempt) {
     std::vector<uint8_t> flagged(m.triangles.size(), 0);
     for (int i : active)
       for (int k = vt.offsets[vertices[i]]; k < vt.offsets[vertices[i] + 1]; ++k) flagged[vt.triangles[k]] = 1;
-    auto hits = selfIntersectingTriangles(m, flagged, others);
+    if (attempt > 0) {
+      std::fill(others.begin(), others.end(), 0);
+      for (int t : near) others[t] = 1;
+    }
+    // Where the active vertices can still go: back towards their starts, no farther than they are from them.
+    double reach = 0;
+    for (int i : active) reach = std::max(reach, (m.vertices[vertices[i]] - start[i]).norm());
+    auto hits = selfIntersectingTriangles(m, flagged, others, &near, reach);
     if (!hits) return Status::fail("nesting repair: self-intersection check: " + hits.message());
     active.clear();
     for (int t : *hits)
@@ -173,42 +185,89 @@ void addFollowers(const TriangleMesh& m, const MeshAdjacency& adjacency, const s
   for (size_t k = 0; k < sum.size(); ++k) targets.push_back(m.vertices[vertices[leaders + k]] + 0.5 * sum[k] / count[k]);
 }
 
-// Distances of the counted vertices of `m` (#V flags) to the other surface, signed positive inside it: by the
-// winding number where the last distance was within `keep` of it, else by the last sign (nothing moved farther).
-void measureAgainst(const TriangleMesh& m, const std::vector<uint8_t>& counted, const TriangleBvh& other,
-                    std::vector<double>& distance, double keep) {
-  parallelFor(m.vertices.size(), [&](size_t v) {
-    if (!counted[v]) return;
-    const double d = other.closestPoint(m.vertices[v]).distance;
-    const bool inside = std::abs(distance[v]) < keep ? other.inside(m.vertices[v]) : distance[v] > 0;
-    distance[v] = inside ? d : -d;
+// The other surface as the measurements see it: its tree and its pseudo-normals, refitted as it moves.
+struct Other {
+  const TriangleBvh& tree;
+  const PseudoNormalSide& side;
+};
+
+// Distances of the counted vertices of `m` (#V flags, empty for all) to the other surface, signed positive inside
+// it: the closest point's pseudo-normal side, the winding number where that cannot tell (on an edge nearly
+// tangent to the way to the point; rare).
+// The previous vertex's distance plus the way to this one bounds this one's (a mesh's vertex order is mostly
+// local), which prunes most of the tree's descent.
+void measureDistances(const TriangleMesh& m, const std::vector<uint8_t>& counted, const Other& other,
+                      std::vector<double>& distance) {
+  parallelRanges(m.vertices.size(), [&](size_t begin, size_t end, unsigned) {
+    int previous = -1;
+    double previousDistance = 0;
+    for (size_t v = begin; v < end; ++v) {
+      if (!counted.empty() && !counted[v]) continue;
+      const Eigen::Vector3d& p = m.vertices[v];
+      ClosestPoint c;
+      if (previous >= 0) {
+        const double bound = previousDistance + (p - m.vertices[previous]).norm();
+        c = other.tree.closestPoint(p, bound * (1 + 1e-9) + 1e-9);
+      }
+      if (c.triangle < 0) c = other.tree.closestPoint(p);
+      previous = static_cast<int>(v);
+      previousDistance = c.distance;
+      // On it (the solids' shared boundary, outside the neocortex): no side to ask for.
+      if (c.distance <= 1e-6) {
+        distance[v] = 0;
+        continue;
+      }
+      int side = other.side.side(p, c);
+      if (side == 0) side = other.tree.inside(p) ? 1 : -1;
+      distance[v] = side * c.distance;
+    }
   });
 }
 
-// Marks the vertices of the counted edges of `m` that cross the other surface, and the corners of the other's
-// triangle they cross (touching counts).  Two triangles that meet have an edge of one through the other, so
-// with the edges of both surfaces tested every crossing pair is found (each edge reports its first crossing;
-// the rounds find the rest).
-void markCrossings(const TriangleMesh& m, const std::vector<uint8_t>& counted, const TriangleBvh& other,
-                   std::vector<uint8_t>& mine, std::vector<uint8_t>& theirs) {
+// The crossings of the two surfaces (touching counts): every edge of `m` with both ends counted (#V flags, empty
+// for all) against the other's triangles.  Two triangles that meet have an edge of one through the other, so
+// with the edges of both surfaces tested every crossing pair is found.  Marks the edge's ends and its two
+// triangles in `mine`, the corners and the triangle it crosses in `theirs` (their vertices and triangles; the
+// triangle flags may be empty, not kept).
+struct CrossingFlags {
+  std::vector<uint8_t>& vertices;
+  std::vector<uint8_t>& triangles;
+};
+// An edge both of whose ends are farther from the other surface than the edge is long cannot reach it
+// (`distance`: m's signed distances, +-1e300 where not measured, which are tested).  Edges longer than
+// `pruneBelowMm` are always tested: the distances are fresh within the repair's reach of every move, and an
+// edge longer than that could pass a move beyond it.
+void markCrossings(const TriangleMesh& m, const VertexTriangles& vt, const std::vector<uint8_t>& counted,
+                   const std::vector<double>& distance, double pruneBelowMm, const TriangleBvh& other,
+                   CrossingFlags mine, CrossingFlags theirs) {
   const TriangleMesh& o = other.mesh();
   std::vector<std::array<int, 3>> hits;  // (a, b, other triangle)
   std::mutex lock;
   parallelRanges(m.triangles.size(), [&](size_t begin, size_t end, unsigned) {
     std::vector<std::array<int, 3>> local;
+    std::vector<int> crossed;
     for (size_t t = begin; t < end; ++t)
       for (int c = 0; c < 3; ++c) {
         const int a = m.triangles[t][c], b = m.triangles[t][(c + 1) % 3];
         if (a > b || (!counted.empty() && (!counted[a] || !counted[b]))) continue;  // each edge once (closed mesh)
-        const SegmentHit hit = other.firstHit(m.vertices[a], m.vertices[b]);
-        if (hit.triangle >= 0) local.push_back({a, b, hit.triangle});
+        const double nearer = std::min(std::abs(distance[a]), std::abs(distance[b]));
+        const double length = (m.vertices[a] - m.vertices[b]).norm();
+        if (nearer < 1e299 && nearer > length && length < pruneBelowMm) continue;
+        other.allHits(m.vertices[a], m.vertices[b], crossed);
+        for (int u : crossed) local.push_back({a, b, u});
       }
     std::lock_guard<std::mutex> guard(lock);
     hits.insert(hits.end(), local.begin(), local.end());
   });
-  for (const auto& [a, b, t] : hits) {
-    mine[a] = mine[b] = 1;
-    for (int c = 0; c < 3; ++c) theirs[o.triangles[t][c]] = 1;
+  for (const auto& [a, b, u] : hits) {
+    mine.vertices[a] = mine.vertices[b] = 1;
+    if (!mine.triangles.empty())
+      for (int k = vt.offsets[a]; k < vt.offsets[a + 1]; ++k) {
+        const auto& f = m.triangles[vt.triangles[k]];
+        if (f[0] == b || f[1] == b || f[2] == b) mine.triangles[vt.triangles[k]] = 1;
+      }
+    for (int c = 0; c < 3; ++c) theirs.vertices[o.triangles[u][c]] = 1;
+    if (!theirs.triangles.empty()) theirs.triangles[u] = 1;
   }
 }
 
@@ -218,6 +277,9 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
                                     double marginMm, int maxRounds, double maxOffendingFraction) {
   using R = Result<NestingRepair>;
   NestingRepair repair;
+  if (auto s = validateTriangleMesh(white); !s) return R::fail("white surface: " + s.message());
+  if (auto s = validateTriangleMesh(pial); !s) return R::fail("pial surface: " + s.message());
+  if (white.triangles.empty() || pial.triangles.empty()) return R::fail("nesting repair: a surface has no triangle");
   const TriangleMesh originalWhite = white, originalPial = pial;
   const MeshAdjacency whiteAdjacency = buildMeshAdjacency(white), pialAdjacency = buildMeshAdjacency(pial);
   const VertexTriangles whiteTriangles = vertexTriangles(white), pialTriangles = vertexTriangles(pial);
@@ -244,42 +306,67 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
       if (whiteMovable[v]) nearRegion.add(white.vertices[v]);
     parallelFor(pial.vertices.size(), [&](size_t v) { pialMovable[v] = nearRegion.near(pial.vertices[v]); });
   }
-  std::vector<uint8_t> whiteCounted, pialCounted;  // empty: every vertex (the first round)
-  std::vector<double> whiteDistance(white.vertices.size(), 1e300), pialDistance(pial.vertices.size(), -1e300);
+  // One tree and one set of pseudo-normals per surface, refitted after each round's moves.
+  auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<TriangleBvh> pialTreeOwner, whiteTreeOwner;
+  parallelInvoke({[&] { pialTreeOwner = std::make_unique<TriangleBvh>(pial); },
+                  [&] { whiteTreeOwner = std::make_unique<TriangleBvh>(white); }});
+  TriangleBvh &pialTree = *pialTreeOwner, &whiteTree = *whiteTreeOwner;
+  PseudoNormalSide pialSide(pial, pialAdjacency), whiteSide(white, whiteAdjacency);
+  const Other pialOther{pialTree, pialSide}, whiteOther{whiteTree, whiteSide};
+  std::vector<uint8_t> whiteCounted, pialCounted = pialMovable;  // the first round: the white whole
+  std::vector<double> whiteDistance(white.vertices.size(), 0.0), pialDistance(pial.vertices.size(), -1e300);
   std::vector<uint8_t> whiteCrossing(white.vertices.size(), 0), pialCrossing(pial.vertices.size(), 0);
+  std::vector<uint8_t> noTriangles;
   auto restore = [&] {
     white = originalWhite;
     pial = originalPial;
   };
+  // Distances and crossings of the counted vertices, both ways (the last values elsewhere), and the white's
+  // crossing triangles when asked for (#T, zeros; whole surfaces only).
+  auto measure = [&](std::vector<uint8_t>& whiteCrossingTriangles) {
+    measureDistances(white, whiteCounted, pialOther, whiteDistance);
+    measureDistances(pial, pialCounted, whiteOther, pialDistance);
+    for (size_t v = 0; v < white.vertices.size(); ++v)
+      if (whiteCounted.empty() || whiteCounted[v]) whiteCrossing[v] = 0;
+    for (size_t v = 0; v < pial.vertices.size(); ++v)
+      if (pialCounted.empty() || pialCounted[v]) pialCrossing[v] = 0;
+    markCrossings(white, whiteTriangles, whiteCounted, whiteDistance, reach, pialTree,
+                  {whiteCrossing, whiteCrossingTriangles}, {pialCrossing, noTriangles});
+    markCrossings(pial, pialTriangles, pialCounted, pialDistance, reach, whiteTree, {pialCrossing, noTriangles},
+                  {whiteCrossing, whiteCrossingTriangles});
+  };
+  // The white against the pial, whole, per vertex and per triangle (the report's before and after): a vertex is
+  // on a crossing triangle when any of its triangles crosses.
+  auto wholeWhite = [&](std::vector<uint8_t>&& crossingTriangles) {
+    SurfaceNesting n;
+    n.signedDistanceMm = whiteDistance;
+    n.onCrossingTriangle.assign(white.vertices.size(), 0);
+    for (size_t t = 0; t < white.triangles.size(); ++t)
+      if (crossingTriangles[t])
+        for (int c = 0; c < 3; ++c) n.onCrossingTriangle[white.triangles[t][c]] = 1;
+    n.crossingTriangle = std::move(crossingTriangles);
+    SurfaceNesting summary = restrictNesting(n, white);
+    summary.signedDistanceMm = std::move(n.signedDistanceMm);
+    summary.onCrossingTriangle = std::move(n.onCrossingTriangle);
+    summary.crossingTriangle = std::move(n.crossingTriangle);
+    return summary;
+  };
   for (int round = 0;; ++round) {
-    // Measure both ways where anything may have changed; keep the last value elsewhere.  The first round
-    // measures both with CGAL (the white whole: the report's `before`), the later ones with this round's trees.
-    auto t0 = std::chrono::steady_clock::now();
-    const TriangleBvh pialTree(pial), whiteTree(white);
+    // Measure both ways where anything may have changed (everywhere in the first round).
+    if (round > 0) {
+        pialTree.refit();
+      whiteTree.refit();
+      pialSide.update();
+      whiteSide.update();
+      measure(noTriangles);
+    }
     if (round == 0) {
-      auto w = measureNesting(white, pial, {}, 1e-4, true);
-      if (!w) return restore(), R::failFrom(*&w);
-      auto p = measureNesting(pial, white, pialMovable, 1e-4, true);
-      if (!p) return restore(), R::failFrom(*&p);
-      whiteDistance = w->signedDistanceMm;
-      whiteCrossing = w->onCrossingTriangle;
-      pialDistance = p->signedDistanceMm;
-      pialCrossing = p->onCrossingTriangle;
+      std::vector<uint8_t> crossingTriangles(white.triangles.size(), 0);
+      measure(crossingTriangles);
+      repair.before = wholeWhite(std::move(crossingTriangles));
       for (size_t v = 0; v < pial.vertices.size(); ++v)
         if (!pialMovable[v]) pialDistance[v] = -1e300;
-      repair.before = std::move(*w);
-    } else {
-      // Nothing moved by more than a step each, so a vertex farther than two steps from the other surface kept
-      // its side; only the nearer ones ask the winding number.
-      const double keep = 2 * maxStepMm + marginMm;
-      measureAgainst(white, whiteCounted, pialTree, whiteDistance, keep);
-      measureAgainst(pial, pialCounted, whiteTree, pialDistance, keep);
-      for (size_t v = 0; v < white.vertices.size(); ++v)
-        if (whiteCounted[v]) whiteCrossing[v] = 0;
-      for (size_t v = 0; v < pial.vertices.size(); ++v)
-        if (pialCounted[v]) pialCrossing[v] = 0;
-      markCrossings(white, whiteCounted, pialTree, whiteCrossing, pialCrossing);
-      markCrossings(pial, pialCounted, whiteTree, pialCrossing, whiteCrossing);
     }
     repair.measureSeconds += secondsSince(t0);
     std::vector<int> whiteOffending, pialOffending;
@@ -352,6 +439,7 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
     folds = applyWithoutFolds(pial, pialTriangles, pialOffending, pialTarget, pialCounted);
     if (!folds) return restore(), R::failFrom(folds);
     repair.foldSeconds += secondsSince(t0);
+    t0 = std::chrono::steady_clock::now();
   }
   for (size_t v = 0; v < white.vertices.size(); ++v) {
     const double d = (white.vertices[v] - originalWhite.vertices[v]).norm();
@@ -361,14 +449,22 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
     const double d = (pial.vertices[v] - originalPial.vertices[v]).norm();
     if (d > 0) ++repair.pialVerticesMoved, repair.maxPialDisplacementMm = std::max(repair.maxPialDisplacementMm, d);
   }
-  // The final state, measured whole: the caller's region summary comes from it.
+  // The final state: the last round measured every vertex near a move since the first; the crossings once more
+  // whole, for the white's crossing triangles.  (A vertex farther than `reach` from every move keeps its first
+  // distance: its side cannot have changed, its distance only where moved triangles came nearer than that.)
+  t0 = std::chrono::steady_clock::now();
   if (repair.rounds == 0) {
     repair.after = repair.before;
   } else {
-    auto w = measureNesting(white, pial, {}, 1e-4, true);
-    if (!w) return restore(), R::failFrom(*&w);
-    repair.after = std::move(*w);
+    std::vector<uint8_t> crossingTriangles(white.triangles.size(), 0), none;
+    std::vector<uint8_t> pialVertices(pial.vertices.size(), 0), whiteVertices(white.vertices.size(), 0);
+    markCrossings(white, whiteTriangles, {}, whiteDistance, reach, pialTree, {whiteVertices, crossingTriangles},
+                  {pialVertices, none});
+    markCrossings(pial, pialTriangles, {}, pialDistance, reach, whiteTree, {pialVertices, none},
+                  {whiteVertices, crossingTriangles});
+    repair.after = wholeWhite(std::move(crossingTriangles));
   }
+  repair.measureSeconds += secondsSince(t0);
   // Every move was kept free of intersections by applyWithoutFolds; checked once more over the triangles of the
   // moved vertices (the rest is the input, which a file's float rounding may already have crossed).
   for (auto [mesh, original, name] : {std::tuple{&white, &originalWhite, "white"}, std::tuple{&pial, &originalPial, "pial"}}) {
@@ -385,6 +481,8 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
                                 " surface would intersect itself (guarantee self_intersection_free)");
   }
   repair.selfIntersectionFree = true;
+  repair.whiteTree = std::move(whiteTreeOwner);
+  repair.pialTree = std::move(pialTreeOwner);
   return repair;
 }
 

@@ -19,15 +19,24 @@
 // undone (CGAL's exact triangle predicates, reconstruct/self_intersection.h),
 // so the reconstruction's guarantees (closed, manifold, self-intersection
 // free) still hold; what the rounds cannot clear is left for the caller to
-// report.  The rounds after the first re-measure only the vertices near
-// something that moved: a distance to a surface changes only where it moved.
+// report.  Measured on one TriangleBvh per surface, refitted after each
+// round's moves: distances by closest point, the side by the closest
+// feature's angle-weighted pseudo-normal (surfaces/pseudo_normal_side.h; a
+// winding number where it cannot tell), crossings by every edge of either
+// surface against the other's triangles (two triangles that meet have an edge
+// of one through the other).  The rounds after the first re-measure only the
+// vertices near something that moved: a distance to a surface changes only
+// where it moved.  On Colin27 the repair takes ~18 s on two cores (CGAL's
+// ray casting and a tree rebuilt per round took ~85 s).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "anatomy/surface_nesting.h"
 #include "core/result.h"
+#include "surfaces/triangle_bvh.h"
 #include "surfaces/triangle_mesh.h"
 
 namespace bf {
@@ -42,6 +51,9 @@ struct NestingRepair {
   double maxWhiteDisplacementMm = 0, maxPialDisplacementMm = 0;
   bool selfIntersectionFree = false;  // both surfaces, after
   double measureSeconds = 0, moveSeconds = 0, foldSeconds = 0;  // where the time went (the rounds)
+  // The trees of the two surfaces as repaired (refitted after the last moves; they refer to the caller's meshes,
+  // which must outlive them), for the caller's next queries.
+  std::shared_ptr<const TriangleBvh> whiteTree, pialTree;
 };
 
 // Moves vertices of both surfaces (in place) until no white vertex is outside, on or within marginMm of the pial

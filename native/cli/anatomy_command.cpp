@@ -3,6 +3,7 @@
 // bounded by sulcal fundi, the non-neocortex left out, lines of symmetry,
 // ribs and columns (docs/formats.md "Gyral anatomy").  A JSON summary goes to
 // stdout, progress to stderr; on any error nothing is written.
+#include <chrono>
 #include <cstdio>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/progress_printer.h"
+#include "core/parallel.h"
 #include "io/file_io.h"
 #include "io/mesh_reader.h"
 #include "io/nifti_io.h"
@@ -63,9 +65,20 @@ int runAnatomy(const Argv& argv) {
     if (!shift) return fail("anatomy: " + shift.message());
     in.atlasShift = *shift;
   }
-  auto pial = io::readMesh(in.pialPath);
+  const auto readStart = std::chrono::steady_clock::now();
+  auto seconds = [](std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  };
+  // The two surfaces at once, unless one is GIFTI (libgiftiio keeps global state).
+  Result<TriangleMesh> pial = Result<TriangleMesh>::fail("not read"), white = pial;
+  auto isGifti = [](const std::string& path) { return path.size() >= 4 && path.compare(path.size() - 4, 4, ".gii") == 0; };
+  if (isGifti(in.pialPath) || isGifti(in.whitePath)) {
+    pial = io::readMesh(in.pialPath);
+    white = io::readMesh(in.whitePath);
+  } else {
+    parallelInvoke({[&] { pial = io::readMesh(in.pialPath); }, [&] { white = io::readMesh(in.whitePath); }});
+  }
   if (!pial) return fail(pial.message());
-  auto white = io::readMesh(in.whitePath);
   if (!white) return fail(white.message());
   auto atlas = io::readLabelVolume(in.atlasPath);
   if (!atlas) return fail(atlas.message());
@@ -78,12 +91,16 @@ int runAnatomy(const Argv& argv) {
   in.atlas = std::move(*atlas);
   in.table = std::move(*table);
 
+  const double readSeconds = seconds(readStart);
   ProgressPrinter printer("anatomy", args->has("quiet"));
   auto result = computeAnatomy(in, {}, printer.progress());
   if (!result) return fail(result.message());
   const std::string out = args->get("out");
+  const auto writeStart = std::chrono::steady_clock::now();
   if (auto s = writeAnatomy(out, in, *result); !s) return fail(s.message());
   Json summary = result->report;
+  // The stage's steps and, around them, reading the inputs and writing the outputs (tools/bench/anatomy.py).
+  if (Json* steps = summary.find("steps_s")) steps->set("read_s", readSeconds).set("write_s", seconds(writeStart));
   summary.set("out", out);
   std::printf("%s\n", summary.dump().c_str());
   return 0;

@@ -234,7 +234,8 @@ Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
 }
 
 Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, const std::vector<uint8_t>& flagged,
-                                                   const std::vector<uint8_t>& others) {
+                                                   const std::vector<uint8_t>& others, std::vector<int>* near,
+                                                   double reachMm) {
   using R = Result<std::vector<int>>;
   if (flagged.size() != mesh.triangles.size() || (!others.empty() && others.size() != mesh.triangles.size()))
     return R::fail("self-intersection: " + std::to_string(flagged.size()) + " flags for " +
@@ -243,19 +244,24 @@ Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, con
   std::vector<Point> p;
   p.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) p.emplace_back(v.x(), v.y(), v.z());
-  std::vector<CGAL::Bbox_3> box(mesh.triangles.size());
+  // Boxes computed where needed: an array of #T of them costs more to allocate than a check of a few moved
+  // vertices' triangles (the nesting repair's).
+  auto box = [&](size_t t) {
+    const auto& tri = mesh.triangles[t];
+    return p[tri[0]].bbox() + p[tri[1]].bbox() + p[tri[2]].bbox();
+  };
   std::vector<TriangleBox> all, some;
   std::vector<int> hits;
   double cell = 0;
+  const double grow = near ? std::max(reachMm, 0.0) : 0.0;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     for (int c = 0; c < 3; ++c)
       if (tri[c] < 0 || tri[c] >= nv) return R::fail("triangle " + std::to_string(t) + " has a vertex index out of range");
-    if (!flagged[t] && !others.empty() && !others[t]) continue;
-    box[t] = p[tri[0]].bbox() + p[tri[1]].bbox() + p[tri[2]].bbox();
     if (!flagged[t]) continue;
-    some.emplace_back(box[t], static_cast<int>(t));
-    for (int d = 0; d < 3; ++d) cell = std::max(cell, box[t].max(d) - box[t].min(d));
+    const CGAL::Bbox_3 b = box(t);
+    some.emplace_back(b, static_cast<int>(t));
+    for (int d = 0; d < 3; ++d) cell = std::max(cell, b.max(d) - b.min(d) + 2 * grow);
     if (CGAL::collinear(p[tri[0]], p[tri[1]], p[tri[2]])) hits.push_back(static_cast<int>(t));
   }
   // The others: only those whose boxes reach a grid cell (no smaller than any flagged box) that a flagged box
@@ -274,22 +280,50 @@ Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, con
                 static_cast<uint64_t>(z & 0x1fffff)))
             return;
   };
-  for (const auto& b : some) forCells(b.bbox(), [&](uint64_t k) { cells.insert(k); return false; });
+  for (const auto& b : some) {
+    const CGAL::Bbox_3 reached(b.min_coord(0) - grow, b.min_coord(1) - grow, b.min_coord(2) - grow,
+                               b.max_coord(0) + grow, b.max_coord(1) + grow, b.max_coord(2) + grow);
+    forCells(reached, [&](uint64_t k) { cells.insert(k); return false; });
+  }
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     if (!flagged[t] && !others.empty() && !others[t]) continue;
-    bool near = false;
-    forCells(box[t], [&](uint64_t k) { return near = cells.count(k) > 0; });
-    if (near) all.emplace_back(box[t], static_cast<int>(t));
+    const CGAL::Bbox_3 b = box(t);
+    bool reaches = false;
+    forCells(b, [&](uint64_t k) { return reaches = cells.count(k) > 0; });
+    if (reaches) all.emplace_back(b, static_cast<int>(t));
   }
-  if (!some.empty())
-    CGAL::box_intersection_d<CGAL::Sequential_tag>(
-        some.begin(), some.end(), all.begin(), all.end(), [&](const TriangleBox& a, const TriangleBox& b) {
-          if (a.triangle() == b.triangle()) return;
-          if (trianglesIntersect(mesh.triangles[a.triangle()], mesh.triangles[b.triangle()], p)) {
-            hits.push_back(a.triangle());
-            hits.push_back(b.triangle());
-          }
-        });
+  if (near) {
+    near->clear();
+    for (const auto& b : all) near->push_back(b.triangle());
+  }
+  // The flagged boxes in slabs along x, one per core, each swept against the boxes that reach its slab (the
+  // sweep sorts its ranges in place, so each has its own copy).
+  const unsigned parts = some.size() >= 4096 ? parallelParts() : 1;
+  std::sort(some.begin(), some.end(),
+            [](const TriangleBox& a, const TriangleBox& b) { return a.min_coord(0) < b.min_coord(0); });
+  std::vector<std::vector<int>> partHits(parts);
+  std::vector<std::function<void()>> sweeps;
+  for (unsigned k = 0; k < parts; ++k)
+    sweeps.push_back([&, k] {
+      const size_t begin = some.size() * k / parts, end = some.size() * (k + 1) / parts;
+      if (begin == end) return;
+      double lo = some[begin].min_coord(0), hi = lo;
+      for (size_t i = begin; i < end; ++i) hi = std::max(hi, some[i].max_coord(0));
+      std::vector<TriangleBox> mine(some.begin() + static_cast<long>(begin), some.begin() + static_cast<long>(end));
+      std::vector<TriangleBox> theirs;
+      for (const auto& b : all)
+        if (b.max_coord(0) >= lo && b.min_coord(0) <= hi) theirs.push_back(b);
+      CGAL::box_intersection_d<CGAL::Sequential_tag>(
+          mine.begin(), mine.end(), theirs.begin(), theirs.end(), [&](const TriangleBox& a, const TriangleBox& b) {
+            if (a.triangle() == b.triangle()) return;
+            if (trianglesIntersect(mesh.triangles[a.triangle()], mesh.triangles[b.triangle()], p)) {
+              partHits[k].push_back(a.triangle());
+              partHits[k].push_back(b.triangle());
+            }
+          });
+    });
+  parallelInvoke(sweeps);
+  for (const auto& h : partHits) hits.insert(hits.end(), h.begin(), h.end());
   std::sort(hits.begin(), hits.end());
   hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
   return hits;

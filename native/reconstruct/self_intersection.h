@@ -24,7 +24,11 @@ Result<bool> meshSelfIntersects(const TriangleMesh& mesh);
 // meet anything new, so flagging them finds every new intersection at the cost of those few.
 // `others` (#T flags, or empty for all): the triangles the flagged ones are tested against, when the caller knows
 // which can be near them.
+// `near` (optional): set to the triangles whose boxes come near (share a grid cell with) a flagged triangle's box
+// grown by `reachMm`: the only ones a later call needs as `others` while the flagged triangles' vertices stay
+// within `reachMm` of where they are now (the nesting repair moving vertices back step by step).
 Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, const std::vector<uint8_t>& flagged,
-                                                   const std::vector<uint8_t>& others = {});
+                                                   const std::vector<uint8_t>& others = {},
+                                                   std::vector<int>* near = nullptr, double reachMm = 0);
 
 }  // namespace bf

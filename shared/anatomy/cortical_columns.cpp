@@ -406,7 +406,7 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const TriangleMesh& pial,
-                                        const ColumnOptions& options, const Progress& progress) {
+                                        const ColumnOptions& options, const Progress& progress, SurfaceTrees trees) {
   if (Status s = validateTriangleMesh(white); !s) return Result<CorticalColumns>::fail("white surface: " + s.message());
   if (Status s = validateTriangleMesh(pial); !s) return Result<CorticalColumns>::fail("pial surface: " + s.message());
   if (white.triangles.empty() || pial.triangles.empty())
@@ -442,9 +442,10 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   // The pial sheet itself made u = 1: where the two banks of a sulcus touch, no voxel centre lies between their
   // pial surfaces, and without it the field would join the banks into one slab and lead columns along the sulcus.
   std::unique_ptr<TriangleBvh> whiteTree, pialTree;
-  parallelInvoke({[&] { whiteTree = std::make_unique<TriangleBvh>(white); },
-                  [&] { pialTree = std::make_unique<TriangleBvh>(pial); }});
-  const TriangleBvh &whiteBvh = *whiteTree, &pialBvh = *pialTree;
+  parallelInvoke({[&] { if (!trees.white) whiteTree = std::make_unique<TriangleBvh>(white); },
+                  [&] { if (!trees.pial) pialTree = std::make_unique<TriangleBvh>(pial); }});
+  const TriangleBvh &whiteBvh = trees.white ? *trees.white : *whiteTree,
+                    &pialBvh = trees.pial ? *trees.pial : *pialTree;
   if (options.pialSheetVoxels > 0) {
     const double radius = options.pialSheetVoxels * g.h;
     const long size = g.size();
@@ -534,23 +535,28 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
     fell.assign(nv, 0);
     const int pieces = std::max(1, options.threads);
     std::array<std::atomic<int>, 5> why{};
+    // Blocks of vertices handed out as the threads finish theirs: the columns' cost varies along the surface
+    // (a fallback runs its whole maxLengthMm), so halves of the vertex list take unequal times.
+    constexpr int kBlock = 2048;
+    std::atomic<int> nextBlock{0};
     std::vector<std::function<void()>> tasks;
     for (int t = 0; t < pieces; ++t)
-      tasks.push_back([&, t] {
-        for (int v = static_cast<int>(static_cast<long>(nv) * t / pieces);
-             v < static_cast<int>(static_cast<long>(nv) * (t + 1) / pieces); ++v) {
-          Trace r = trace(field, v, from, fromBvh, fromAdj, normals[v], toBvh, sign, fromBit, toBit, options);
-          if (!r.ok) {
-            const ClosestPoint c = toBvh.closestPoint(from.vertices[v]);
-            r.end = c.point;
-            r.triangle = c.triangle;
-            r.length = c.distance;
-            fell[v] = 1;
+      tasks.push_back([&] {
+        for (int block; (block = nextBlock.fetch_add(kBlock)) < nv;) {
+          for (int v = block; v < std::min(nv, block + kBlock); ++v) {
+            Trace r = trace(field, v, from, fromBvh, fromAdj, normals[v], toBvh, sign, fromBit, toBit, options);
+            if (!r.ok) {
+              const ClosestPoint c = toBvh.closestPoint(from.vertices[v]);
+              r.end = c.point;
+              r.triangle = c.triangle;
+              r.length = c.distance;
+              fell[v] = 1;
+            }
+            why[r.why].fetch_add(1, std::memory_order_relaxed);
+            ends[v] = r.end;
+            triangles[v] = r.triangle;
+            lengths[v] = r.length;
           }
-          why[r.why].fetch_add(1, std::memory_order_relaxed);
-          ends[v] = r.end;
-          triangles[v] = r.triangle;
-          lengths[v] = r.length;
         }
       });
     parallelInvoke(tasks);
@@ -572,9 +578,14 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
   return out;
 }
 
-ColumnCheck checkColumns(const TriangleMesh& white, const TriangleMesh& pial, const CorticalColumns& columns) {
+ColumnCheck checkColumns(const TriangleMesh& white, const TriangleMesh& pial, const CorticalColumns& columns,
+                         SurfaceTrees trees) {
   ColumnCheck check;
-  const TriangleBvh whiteBvh(white), pialBvh(pial);
+  std::unique_ptr<TriangleBvh> whiteTree, pialTree;
+  parallelInvoke({[&] { if (!trees.white) whiteTree = std::make_unique<TriangleBvh>(white); },
+                  [&] { if (!trees.pial) pialTree = std::make_unique<TriangleBvh>(pial); }});
+  const TriangleBvh &whiteBvh = trees.white ? *trees.white : *whiteTree,
+                    &pialBvh = trees.pial ? *trees.pial : *pialTree;
   const MeshAdjacency whiteAdj = buildMeshAdjacency(white), pialAdj = buildMeshAdjacency(pial);
   std::vector<double> distances;
   auto triangleNormal = [](const TriangleMesh& m, int t) {
@@ -591,29 +602,40 @@ ColumnCheck checkColumns(const TriangleMesh& white, const TriangleMesh& pial, co
       folded = static_cast<int>(from.triangles.size());
       return;
     }
-    for (int v = 0; v < nv; ++v) {
-      distances.push_back(toBvh.closestPoint(ends[v]).distance);
-      const Eigen::Vector3d a = from.vertices[v], b = ends[v];
-      const double len = (b - a).norm();
-      if (len < 1e-9) continue;
-      const std::vector<int> own(fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v],
-                                 fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v + 1]);
-      // Crossing its own surface after leaving the vertex (hits within a micrometre of the start are the start).
-      const SegmentHit hf = fromBvh.firstHit(a, b, own);
-      if (hf.triangle >= 0 && hf.t * len > 1e-3) ++crossFrom;
-      // Crossing the other surface before the end: the end's own triangle and hits within a micrometre of the
-      // end do not count.
-      const Eigen::Vector3d stop = a + (b - a) * std::max(0.0, 1 - 1e-3 / len);
-      const SegmentHit ht = toBvh.firstHit(a, stop, {endTriangles[v]});
-      if (ht.triangle >= 0) ++crossTo;
-    }
-    for (const auto& t : from.triangles) {
-      const Eigen::Vector3d image = (ends[t[1]] - ends[t[0]]).cross(ends[t[2]] - ends[t[0]]);
-      Eigen::Vector3d reference = Eigen::Vector3d::Zero();
-      for (int c = 0; c < 3; ++c)
-        if (endTriangles[t[c]] >= 0) reference += triangleNormal(to, endTriangles[t[c]]);
-      if (!(image.dot(reference) > 0)) ++folded;
-    }
+    const size_t first = distances.size();
+    distances.resize(first + nv);
+    const unsigned parts = parallelParts();
+    std::vector<int> partFrom(parts, 0), partTo(parts, 0), partFolded(parts, 0);
+    parallelRanges(static_cast<size_t>(nv), [&](size_t begin, size_t end, unsigned part) {
+      std::vector<int> own;
+      for (size_t v = begin; v < end; ++v) {
+        distances[first + v] = toBvh.closestPoint(ends[v]).distance;
+        const Eigen::Vector3d a = from.vertices[v], b = ends[v];
+        const double len = (b - a).norm();
+        if (len < 1e-9) continue;
+        own.assign(fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v],
+                   fromAdj.vertexTriangles.begin() + fromAdj.triangleOffsets[v + 1]);
+        // Crossing its own surface after leaving the vertex (hits within a micrometre of the start are the start).
+        const SegmentHit hf = fromBvh.firstHit(a, b, own);
+        if (hf.triangle >= 0 && hf.t * len > 1e-3) ++partFrom[part];
+        // Crossing the other surface before the end: the end's own triangle and hits within a micrometre of the
+        // end do not count.
+        const Eigen::Vector3d stop = a + (b - a) * std::max(0.0, 1 - 1e-3 / len);
+        const SegmentHit ht = toBvh.firstHit(a, stop, {endTriangles[v]});
+        if (ht.triangle >= 0) ++partTo[part];
+      }
+    });
+    parallelRanges(from.triangles.size(), [&](size_t begin, size_t end, unsigned part) {
+      for (size_t i = begin; i < end; ++i) {
+        const auto& t = from.triangles[i];
+        const Eigen::Vector3d image = (ends[t[1]] - ends[t[0]]).cross(ends[t[2]] - ends[t[0]]);
+        Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+        for (int c = 0; c < 3; ++c)
+          if (endTriangles[t[c]] >= 0) reference += triangleNormal(to, endTriangles[t[c]]);
+        if (!(image.dot(reference) > 0)) ++partFolded[part];
+      }
+    });
+    for (unsigned k = 0; k < parts; ++k) crossFrom += partFrom[k], crossTo += partTo[k], folded += partFolded[k];
   };
   int whiteCrossWhite = 0, whiteCrossPial = 0, pialCrossPial = 0, pialCrossWhite = 0;
   one(white, whiteBvh, whiteAdj, pial, pialBvh, columns.whiteToPial, columns.whiteToPialTriangle, whiteCrossWhite,

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "core/result.h"
+#include "surfaces/triangle_bvh.h"
 #include "surfaces/triangle_mesh.h"
 
 namespace bf {
@@ -66,8 +67,15 @@ struct CorticalColumns {
 
 // Both surfaces closed and outward oriented (TriangleMesh's convention), the white inside the pial where the
 // columns are wanted.  Fails (naming the surface) on an invalid mesh, or when the grid would exceed 2^31 voxels.
+// `trees` (optional): TriangleBvh's of the two surfaces as they are, when the caller has them (a million-triangle
+// tree takes a second and a half to build; the check below can use the same ones).
+struct SurfaceTrees {
+  const TriangleBvh* white = nullptr;
+  const TriangleBvh* pial = nullptr;
+};
 Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const TriangleMesh& pial,
-                                        const ColumnOptions& options = {}, const Progress& progress = {});
+                                        const ColumnOptions& options = {}, const Progress& progress = {},
+                                        SurfaceTrees trees = {});
 
 // An independent check of columns, from the surfaces and the ends alone.
 struct ColumnCheck {
@@ -82,6 +90,7 @@ struct ColumnCheck {
   double lengthP50Mm = 0, lengthP95Mm = 0;  // of white columns
 };
 
-ColumnCheck checkColumns(const TriangleMesh& white, const TriangleMesh& pial, const CorticalColumns& columns);
+ColumnCheck checkColumns(const TriangleMesh& white, const TriangleMesh& pial, const CorticalColumns& columns,
+                         SurfaceTrees trees = {});
 
 }  // namespace bf

@@ -49,13 +49,10 @@ void measureBorders(const TriangleMesh& mesh, const MeshAdjacency& adjacency, co
                     const std::vector<double>& depth, const GyralLabellingOptions& options, GyralLabelling& out) {
   out.borders = labelBorders(mesh, positions, out.labels);
   out.verdicts.assign(out.borders.size(), {});
-  // Borders are independent: half on each core.
-  auto range = [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i)
-      out.verdicts[i] = fundusVerdict(adjacency, positions, out.labels, depth, out.borders[i], options.fundus);
-  };
-  const size_t n = out.borders.size();
-  parallelInvoke({[&] { range(0, n / 2); }, [&] { range(n / 2, n); }});
+  // Borders are independent: each core takes the next one (their lengths differ a hundredfold).
+  parallelForDynamic(out.borders.size(), [&](size_t i) {
+    out.verdicts[i] = fundusVerdict(adjacency, positions, out.labels, depth, out.borders[i], options.fundus);
+  });
 }
 
 }  // namespace

@@ -16,7 +16,13 @@ namespace {
 // the geodesic by a few per cent, which only narrows the search slightly).  Reuses its arrays across calls.
 class BallSearch {
  public:
-  explicit BallSearch(size_t n) : best_(n, std::numeric_limits<double>::infinity()) {}
+  // Sized for a mesh of n vertices; keeps its arrays when already so (one search per thread serves every border
+  // of a surface, where a fresh array of a million distances per border cost more than the searches).
+  void resize(size_t n) {
+    if (best_.size() == n) return;
+    best_.assign(n, std::numeric_limits<double>::infinity());
+    touched_.clear();
+  }
   void collect(const MeshAdjacency& adjacency, const std::vector<Eigen::Vector3d>& positions, int source, double radius,
                std::vector<std::pair<int, double>>& out) {
     out.clear();
@@ -60,7 +66,8 @@ FundusVerdict fundusVerdict(const MeshAdjacency& adjacency, const std::vector<Ei
                             const LabelBorder& border, const FundusOptions& options) {
   FundusVerdict verdict;
   std::vector<std::pair<int, double>> ball;
-  BallSearch search(positions.size());
+  thread_local BallSearch search;
+  search.resize(positions.size());
   std::vector<double> rises;
   int valleys = 0, samples = 0;
   const double reach = std::max(options.radiusMm, options.deepestRadiusMm);

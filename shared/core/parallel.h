@@ -4,6 +4,7 @@
 // other, so the core stays portable and results are identical either way.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <vector>
 
@@ -50,6 +51,16 @@ inline void parallelFor(size_t n, const std::function<void(size_t)>& body) {
   parallelRanges(n, [&](size_t begin, size_t end, unsigned) {
     for (size_t i = begin; i < end; ++i) body(i);
   });
+}
+
+// body(i) for every i in [0, n), each core taking the next index as it finishes one: for few items of very
+// unequal cost (gyri, borders), where equal ranges leave one core idle.
+inline void parallelForDynamic(size_t n, const std::function<void(size_t)>& body) {
+  std::atomic<size_t> next{0};
+  std::vector<std::function<void()>> tasks(parallelParts(), [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n;) body(i);
+  });
+  parallelInvoke(tasks);
 }
 
 }  // namespace bf

@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 
+#include "core/parallel.h"
+
 namespace bf {
 namespace {
 
@@ -101,6 +103,24 @@ double solidAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return 2 * std::atan2(num, den);
 }
 
+// Moller and Trumbore 1997: does segment a + t d, t in [0, 1], meet the triangle (inclusive bounds, so that a
+// segment through an edge meets both triangles; one in the triangle's plane does not), and at which t.
+template <class Tri>
+bool segmentMeets(const Tri& tri, const Eigen::Vector3d& a, const Eigen::Vector3d& d, double& t) {
+  const Eigen::Vector3d pv = d.cross(tri.ac);
+  const double det = tri.ab.dot(pv);
+  if (det == 0) return false;
+  const double invDet = 1 / det;
+  const Eigen::Vector3d tv = a - tri.a;
+  const double u = tv.dot(pv) * invDet;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d qv = tv.cross(tri.ab);
+  const double v = d.dot(qv) * invDet;
+  if (v < 0 || u + v > 1) return false;
+  t = tri.ac.dot(qv) * invDet;
+  return t >= 0 && t <= 1;
+}
+
 }  // namespace
 
 TriangleBvh::TriangleBvh(const TriangleMesh& mesh) : mesh_(mesh) {
@@ -162,6 +182,36 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) : mesh_(mesh) {
 }
 
 TriangleBvh::~TriangleBvh() = default;
+
+void TriangleBvh::refit() {
+  parallelFor(tris_.size(), [&](size_t i) {
+    const auto& tri = mesh_.triangles[order_[i]];
+    const Eigen::Vector3d& a = mesh_.vertices[tri[0]];
+    tris_[i] = {a, mesh_.vertices[tri[1]] - a, mesh_.vertices[tri[2]] - a};
+  });
+  // The leaves at once, then the inner nodes: children come after their parent (top-down build), so a reverse
+  // sweep sees them first.
+  parallelFor(nodes_.size(), [&](size_t id) {
+    Node& node = nodes_[id];
+    if (node.count == 0) return;
+    node.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    node.hi = -node.lo;
+    for (int i = node.first; i < node.first + node.count; ++i) {
+      const Tri& t = tris_[i];
+      for (const Eigen::Vector3d& v : {t.a, Eigen::Vector3d(t.a + t.ab), Eigen::Vector3d(t.a + t.ac)}) {
+        node.lo = node.lo.cwiseMin(v);
+        node.hi = node.hi.cwiseMax(v);
+      }
+    }
+  });
+  for (int id = static_cast<int>(nodes_.size()) - 1; id >= 0; --id) {
+    Node& node = nodes_[id];
+    if (node.count > 0) continue;
+    node.lo = nodes_[node.first].lo.cwiseMin(nodes_[node.first + 1].lo);
+    node.hi = nodes_[node.first].hi.cwiseMax(nodes_[node.first + 1].hi);
+  }
+  expansionsBuilt_.store(false, std::memory_order_release);
+}
 
 ClosestPoint TriangleBvh::closestPoint(const Eigen::Vector3d& p, double maxDistance) const {
   ClosestPoint best;
@@ -229,20 +279,8 @@ SegmentHit TriangleBvh::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d
     const Node& node = nodes_[id];
     if (node.count > 0) {
       for (int i = node.first; i < node.first + node.count; ++i) {
-        // Moller-Trumbore; inclusive bounds so that a segment through an edge hits both triangles.
-        const Tri& tri = tris_[i];
-        const Eigen::Vector3d pv = d.cross(tri.ac);
-        const double det = tri.ab.dot(pv);
-        if (det == 0) continue;
-        const double invDet = 1 / det;
-        const Eigen::Vector3d tv = a - tri.a;
-        const double u = tv.dot(pv) * invDet;
-        if (u < 0 || u > 1) continue;
-        const Eigen::Vector3d qv = tv.cross(tri.ab);
-        const double v = d.dot(qv) * invDet;
-        if (v < 0 || u + v > 1) continue;
-        const double t = tri.ac.dot(qv) * invDet;
-        if (t < 0 || t > bestT) continue;
+        double t;
+        if (!segmentMeets(tris_[i], a, d, t) || t > bestT) continue;
         if (t == bestT && bestI >= 0 && order_[i] > order_[bestI]) continue;  // ties: the lower id, for determinism
         if (!skip.empty() && std::find(skip.begin(), skip.end(), order_[i]) != skip.end()) continue;
         bestT = t;
@@ -322,7 +360,13 @@ void TriangleBvh::buildExpansions() const {
 
 double TriangleBvh::windingNumber(const Eigen::Vector3d& p) const {
   if (nodes_.empty()) return 0;
-  std::call_once(expansionsOnce_, [this] { buildExpansions(); });
+  if (!expansionsBuilt_.load(std::memory_order_acquire)) {
+    std::lock_guard<std::mutex> guard(expansionsLock_);
+    if (!expansionsBuilt_.load(std::memory_order_relaxed)) {
+      buildExpansions();
+      expansionsBuilt_.store(true, std::memory_order_release);
+    }
+  }
   constexpr double kBeta = 2;  // Barill et al.'s accuracy parameter: expand nodes farther than beta radii
   double omega = 0;
   int stack[kStackSize];
@@ -357,5 +401,30 @@ double TriangleBvh::windingNumber(const Eigen::Vector3d& p) const {
 }
 
 bool TriangleBvh::inside(const Eigen::Vector3d& p) const { return windingNumber(p) > 0.5; }
+
+void TriangleBvh::allHits(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::vector<int>& out) const {
+  out.clear();
+  if (nodes_.empty()) return;
+  const Eigen::Vector3d d = b - a;
+  const Eigen::Vector3d inv(1 / d.x(), 1 / d.y(), 1 / d.z());
+  int stack[kStackSize];
+  int top = 0;
+  double enter;
+  if (!slab(nodes_[0].lo, nodes_[0].hi, a, inv, 1, enter)) return;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (node.count > 0) {
+      for (int i = node.first; i < node.first + node.count; ++i) {
+        double t;
+        if (segmentMeets(tris_[i], a, d, t)) out.push_back(order_[i]);
+      }
+      continue;
+    }
+    for (int child = node.first; child < node.first + 2; ++child)
+      if (slab(nodes_[child].lo, nodes_[child].hi, a, inv, 1, enter)) stack[top++] = child;
+  }
+  std::sort(out.begin(), out.end());
+}
 
 }  // namespace bf

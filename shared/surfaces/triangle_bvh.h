@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -52,6 +53,8 @@ class TriangleBvh {
   // triangle -1 when none.  A segment touching a triangle's edge or vertex counts as crossing it; a segment
   // lying in a triangle's plane does not.
   SegmentHit firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::vector<int>& skip = {}) const;
+  // Every triangle the segment a -> b meets (same rule), sorted by id, into `out` (cleared first).
+  void allHits(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::vector<int>& out) const;
 
   // Inside a closed, consistently oriented mesh: the generalized winding number rounded (robust to a ray grazing
   // an edge).  Points on the surface are ambiguous; use closestPoint for a tolerance.
@@ -63,6 +66,12 @@ class TriangleBvh {
   double windingNumber(const Eigen::Vector3d& p) const;
 
   const TriangleMesh& mesh() const { return mesh_; }
+
+  // The mesh's vertices moved (same triangles): the boxes and triangles recomputed bottom-up in O(#T), the
+  // tree's split kept.  Queries stay exact; a tree refitted after large moves is slower than a rebuilt one
+  // (boxes overlap more), after the nesting repair's sub-millimetre steps it is not measurably.  Not
+  // concurrent with queries.
+  void refit();
 
  private:
   struct Node {
@@ -85,7 +94,8 @@ class TriangleBvh {
   std::vector<Node> nodes_;
   std::vector<int> order_;
   std::vector<Tri> tris_;  // indexed like order_
-  mutable std::once_flag expansionsOnce_;
+  mutable std::mutex expansionsLock_;
+  mutable std::atomic<bool> expansionsBuilt_{false};
   mutable std::vector<Expansion> expansions_;  // indexed like nodes_
 };
 

@@ -2,8 +2,9 @@
 // build`), made from the files alone with code independent of the stage: the
 // label files recounted into components (every gyrus one disk: connected, its
 // complement connected, on genus-0 surfaces), the nesting of the white in the
-// pial over the neocortex by our own BVH (winding number, closest points, and
-// every white and pial edge tested against the other surface's triangles),
+// pial over the neocortex by CGAL (ray casting and triangle intersection with
+// exact predicates, native/anatomy/surface_nesting.h; the stage measures with
+// its own BVH and pseudo-normals),
 // the atlas's cortical regions accounted for, Temporal_Mid_R's lines.
 #pragma once
 
@@ -17,11 +18,11 @@
 #include <set>
 
 #include "anatomy/anatomy_json.h"
+#include "anatomy/surface_nesting.h"
 #include "core/json.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
 #include "io/mesh_reader.h"
-#include "surfaces/triangle_bvh.h"
 #include "volume/label_table.h"
 
 namespace bf::test {
@@ -45,12 +46,6 @@ inline int componentsWhere(const TriangleMesh& mesh, const std::vector<std::vect
     }
   }
   return count;
-}
-
-inline double percentileOf(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
 }
 
 inline void checkColin27Anatomy(const std::filesystem::path& dir) {
@@ -117,9 +112,10 @@ inline void checkColin27Anatomy(const std::filesystem::path& dir) {
               report.find("fundus_offset_to_deepest_line_mm")->find("median")->asNumber(),
               report.find("fundus_offset_to_deepest_line_mm")->find("p95")->asNumber());
 
-  // Nesting over the neocortex, by our own BVH: every labelled white vertex inside the pial and off it, but the
-  // nesting defects the stage reports (where the repair could not clear a crossing), which must stay a small
-  // fraction of the neocortex.
+  // Nesting over the neocortex, by CGAL (the stage measures with its own BVH and pseudo-normals): every labelled
+  // white vertex inside the pial and off it (ray casting with exact predicates), no labelled white triangle meeting
+  // a pial one (exact triangle intersection), but the nesting defects the stage reports (where the repair could
+  // not clear a crossing), which must stay a small fraction of the neocortex.
   const TriangleMesh& white = meshes["white"];
   const TriangleMesh& pial = meshes["pial"];
   const Json* defectsJson = doc->find("nesting")->find("defects");
@@ -131,41 +127,18 @@ inline void checkColin27Anatomy(const std::filesystem::path& dir) {
               static_cast<int>(defectsJson->find("vertices")->asNumber()),
               static_cast<int>(defectsJson->find("clusters")->asNumber()), defectsJson->find("area_mm2")->asNumber(),
               100 * defectsJson->find("fraction_of_neocortex")->asNumber());
-  const TriangleBvh pialTree(pial), whiteTree(white);
-  std::vector<double> distance;
-  int outside = 0;
-  for (size_t v = 0; v < white.vertices.size(); ++v) {
-    if (keys["white"][v] == 0 || defect[v]) continue;
-    const bool in = pialTree.inside(white.vertices[v]);
-    const double d = pialTree.closestPoint(white.vertices[v]).distance;
-    if (!in || d <= 0) ++outside;
-    distance.push_back(in ? d : -d);
-  }
-  EXPECT_EQ(outside, 0);
-  // Edges of either surface (over the neocortex) crossing the other's triangles.
-  int crossings = 0;
-  // (A white edge with a defect end, or a pial edge through a white triangle with a defect corner, is a defect's.)
-  auto defectTriangle = [&](int t) {
-    const auto& f = white.triangles[t];
-    return defect[f[0]] || defect[f[1]] || defect[f[2]];
-  };
-  auto edgesCross = [&](const TriangleMesh& mesh, const std::vector<int>& k, const TriangleBvh& other, bool isWhite) {
-    for (const auto& t : mesh.triangles)
-      for (int c = 0; c < 3; ++c) {
-        const int a = t[c], b = t[(c + 1) % 3];
-        if (a > b || k[a] == 0 || k[b] == 0) continue;
-        if (isWhite && (defect[a] || defect[b])) continue;
-        const SegmentHit hit = other.firstHit(mesh.vertices[a], mesh.vertices[b]);
-        if (hit.triangle >= 0 && !(!isWhite && defectTriangle(hit.triangle))) ++crossings;
-      }
-  };
-  edgesCross(white, keys["white"], pialTree, true);
-  edgesCross(pial, keys["pial"], whiteTree, false);
-  EXPECT_EQ(crossings, 0);
-  std::printf("colin27 nesting over the neocortex (own BVH): %zu white vertices, %d outside, white-to-pial min %.3f "
-              "p1 %.3f median %.3f mm, %d crossing edges\n",
-              distance.size(), outside, percentileOf(distance, 0), percentileOf(distance, 0.01),
-              percentileOf(distance, 0.5), crossings);
+  std::vector<uint8_t> neocortex(white.vertices.size(), 0);
+  for (size_t v = 0; v < white.vertices.size(); ++v) neocortex[v] = keys["white"][v] != 0 && !defect[v];
+  Result<SurfaceNesting> nesting = measureNesting(white, pial, neocortex);
+  ASSERT_TRUE(nesting.isOk()) << nesting.message();
+  EXPECT_EQ(nesting->outside, 0);
+  EXPECT_EQ(nesting->on, 0);
+  EXPECT_GT(nesting->minMm, 0);
+  EXPECT_FALSE(nesting->surfacesIntersect) << nesting->crossingTriangles << " white triangles meet the pial surface";
+  std::printf("colin27 nesting over the neocortex (CGAL): %d white vertices, %d outside, %d on, white-to-pial min %.3f "
+              "p1 %.3f median %.3f mm, %d crossing triangles\n",
+              nesting->vertices, nesting->outside, nesting->on, nesting->minMm, nesting->p1Mm, nesting->medianMm,
+              nesting->crossingTriangles);
 
   // Temporal_Mid_R (the thesis's gyrus: 3 segments, i.e. 2 ribs): its line of symmetry and ribs.
   const Gyrus* mid = nullptr;

@@ -2,7 +2,9 @@
 // against AABB_tree::closest_point_and_primitive, first segment hits against
 // the intersections of every primitive AABB_tree reports, inside against
 // Side_of_triangle_mesh; on a sphere, a jittered sphere and a folded bumpy
-// sphere.  Plus brute force for maxDistance and skip lists.
+// sphere.  Plus brute force for maxDistance and skip lists, every hit of a
+// segment, a refitted tree after the vertices moved, and the pseudo-normal
+// side (shared/surfaces/pseudo_normal_side.h) against Side_of_triangle_mesh.
 #include <gtest/gtest.h>
 
 #include <CGAL/AABB_traits.h>
@@ -17,6 +19,8 @@
 #include <random>
 
 #include "column_meshes.h"
+#include "surfaces/mesh_adjacency.h"
+#include "surfaces/pseudo_normal_side.h"
 #include "surfaces/triangle_bvh.h"
 
 namespace bf {
@@ -175,6 +179,100 @@ TEST(TriangleBvh, InsideMatchesCgalSideOfTriangleMesh) {
     EXPECT_LT(worstWinding, 0.05);
     std::printf("%s: winding number within %.2g of 0/1 over %d points\n", c.name, worstWinding, tested);
   }
+}
+
+TEST(TriangleBvh, AllHitsMatchCgalIntersections) {
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.name);
+    const TriangleBvh bvh(c.mesh);
+    const Peer peer(c.mesh);
+    std::mt19937 rng(5);
+    int multiple = 0;
+    std::vector<int> ours;
+    for (int q = 0; q < 2000; ++q) {
+      const Eigen::Vector3d a = randomPoint(rng, 25), b = q % 2 ? randomPoint(rng, 25) : Eigen::Vector3d(a + randomPoint(rng, 3));
+      std::vector<int> theirs;
+      for (const auto& [t, id] : peer.crossings(a, b)) theirs.push_back(id);
+      std::sort(theirs.begin(), theirs.end());
+      bvh.allHits(a, b, ours);
+      ASSERT_EQ(ours, theirs) << q;
+      multiple += theirs.size() > 1;
+    }
+    EXPECT_GT(multiple, 150);
+  }
+}
+
+TEST(TriangleBvh, RefitAfterTheVerticesMoveAnswersForTheMovedMesh) {
+  test::BumpySphere bumpy;
+  TriangleMesh m = bumpy.mesh(5);
+  TriangleBvh bvh(m);
+  // Every vertex moved by up to 0.3 mm (a tenth of an edge or more), then the tree refitted, not rebuilt.
+  std::mt19937 rng(6);
+  for (auto& v : m.vertices) v += randomPoint(rng, 0.3);
+  bvh.refit();
+  const Peer peer(m);
+  const CGAL::Side_of_triangle_mesh<CGAL::Surface_mesh<K::Point_3>, K> side(peer.sm);
+  for (int q = 0; q < 2000; ++q) {
+    const Eigen::Vector3d p = m.vertices[rng() % m.vertices.size()] + randomPoint(rng, 1);
+    const auto [cp, id] = peer.tree.closest_point_and_primitive(P(p));
+    EXPECT_NEAR(bvh.closestPoint(p).distance, std::sqrt(CGAL::to_double(CGAL::squared_distance(cp, P(p)))), 1e-10);
+    const Eigen::Vector3d b = p + randomPoint(rng, 3);
+    const auto truth = peer.crossings(p, b);
+    const SegmentHit hit = bvh.firstHit(p, b);
+    ASSERT_EQ(hit.triangle >= 0, !truth.empty()) << q;
+    if (!truth.empty()) EXPECT_NEAR(hit.t, truth[0].first, 1e-9);
+    if (bvh.closestPoint(p).distance > 1e-3) EXPECT_EQ(bvh.inside(p), side(P(p)) == CGAL::ON_BOUNDED_SIDE) << q;
+  }
+}
+
+// The side from the closest point's feature: the face, an edge (the points near a vertex reach many edges and
+// the vertex itself) or a vertex, each against CGAL's ray casting; undecided only on the surface.
+TEST(PseudoNormalSide, MatchesCgalSideOfTriangleMesh) {
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.name);
+    const TriangleBvh bvh(c.mesh);
+    const MeshAdjacency adjacency = buildMeshAdjacency(c.mesh);
+    const PseudoNormalSide sides(c.mesh, adjacency);
+    const Peer peer(c.mesh);
+    const CGAL::Side_of_triangle_mesh<CGAL::Surface_mesh<K::Point_3>, K> side(peer.sm);
+    std::mt19937 rng(7);
+    int features[3] = {0, 0, 0}, undecided = 0, tested = 0;
+    for (int q = 0; q < 6000; ++q) {
+      Eigen::Vector3d p = randomPoint(rng, 25);
+      if (q % 3) p = c.mesh.vertices[rng() % c.mesh.vertices.size()] + randomPoint(rng, q % 3 == 1 ? 0.5 : 0.02);
+      const ClosestPoint cp = bvh.closestPoint(p);
+      if (cp.distance < 1e-6) continue;
+      ++tested;
+      int zeros = 0;
+      for (int k = 0; k < 3; ++k) zeros += cp.barycentric[k] == 0;
+      ++features[zeros];
+      const int ours = sides.side(p, cp);
+      if (ours == 0) {
+        ++undecided;
+        continue;
+      }
+      EXPECT_EQ(ours == 1, side(P(p)) == CGAL::ON_BOUNDED_SIDE) << q << " feature " << zeros;
+    }
+    EXPECT_GT(features[0], 500);
+    EXPECT_GT(features[1], 300);
+    EXPECT_GT(features[2], 100);
+    EXPECT_LT(undecided, tested / 1000 + 1);
+  }
+}
+
+// The normals follow the vertices: a sphere turned upside down (its bottom triangles, whose normals pointed down,
+// now on top) is judged as it now is once updated.
+TEST(PseudoNormalSide, UpdateFollowsMovedVertices) {
+  TriangleMesh m = test::octaSphere(4, 10);
+  const MeshAdjacency adjacency = buildMeshAdjacency(m);
+  PseudoNormalSide sides(m, adjacency);
+  for (auto& v : m.vertices) v = Eigen::Vector3d(v.x(), -v.y(), -v.z());  // half a turn about x
+  sides.update();
+  const TriangleBvh bvh(m);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.2, 12), Eigen::Vector3d(0.1, -0.4, -11)})
+    EXPECT_EQ(sides.side(p, bvh.closestPoint(p)), -1) << p.transpose();
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, 0.2, 8), Eigen::Vector3d(0.1, -0.4, -9)})
+    EXPECT_EQ(sides.side(p, bvh.closestPoint(p)), 1) << p.transpose();
 }
 
 // Speed on a 524 288-triangle sphere: not asserted (the machine is shared), printed for the record.

@@ -63,13 +63,14 @@ def main():
     print("|---|---|---|---|")
     print("| %.1f | %.1f | %.0f | %s |" % (result["wall_s"], result["cpu_s"], result["peak_mib"],
                                           "met" if all(result["goals_met"].values()) else "not met"))
-    print("\n| step | s (median) | share of the stage |")
+    print("\n| step | s (median) | share of the wall time |")
     print("|---|---|---|")
+    wall = result["wall_s"]
+    accounted = total + steps.get("read_s", 0) + steps.get("write_s", 0)
     for k, v in steps.items():
         if k != "total_s":
-            print("| %s | %.2f | %.1f %% |" % (k[:-2], v, 100.0 * v / total if total else 0))
-    print("| reading and writing files | %.2f | %.1f %% |" % (result["wall_s"] - total,
-                                                             100.0 * (result["wall_s"] - total) / result["wall_s"]))
+            print("| %s | %.2f | %.1f %% |" % (k[:-2], v, 100.0 * v / wall if wall else 0))
+    print("| other (start, exit) | %.2f | %.1f %% |" % (wall - accounted, 100.0 * (wall - accounted) / wall if wall else 0))
 
 
 if __name__ == "__main__":
