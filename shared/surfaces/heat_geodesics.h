@@ -8,6 +8,12 @@
 // along the mesh's edge directions, which matters where a line is defined as
 // a set of points equidistant from two curves.
 //
+// On a mesh with obtuse triangles the cotangent heat operator is no
+// M-matrix and the heat step's tiny far values are round-off; there, by
+// default, it takes the direction from a heat step without the negative
+// weights (HeatGeodesicsOptions::monotoneHeat), which keeps the distance
+// right across a whole gyrus of a white surface.
+//
 // Boundary: natural (Neumann) conditions in both solves; the discrete
 // divergence sums to zero by construction, so the Neumann Poisson problem is
 // consistent.  Sources may be any vertex set (a point, a border arc).
@@ -25,6 +31,12 @@ struct HeatGeodesicsOptions {
   // Heat time t = timeFactor · h², h = mean edge length (Crane et al. §3.2.4
   // recommend m = 1; larger smooths the distance more).
   double timeFactor = 1.0;
+  // Far from the sources (where the cotangent heat solution is round-off),
+  // the heat step with the negative (obtuse-angle) cotangent weights set to
+  // 0: an M-matrix whose solution stays positive and accurate there
+  // (heat_geodesics.cpp).  A second factorisation, only on a mesh with
+  // obtuse angles.
+  bool monotoneHeat = true;
 };
 
 class HeatGeodesics {

@@ -14,6 +14,8 @@
 #include <fstream>
 #include <mutex>
 
+#include <Eigen/Eigenvalues>
+
 #include "anatomy/gyral_ribs.h"
 #include "anatomy/level_set_polylines.h"
 #include "core/parallel.h"
@@ -261,6 +263,69 @@ TEST(GyralLines, StripBentBySixtyDegreesHasOneRib) {
   EXPECT_LT((lines.ribs[0].at.head<2>() - b).norm(), 3.0);
 }
 
+// A height field over a sheared grid split along the long diagonal of each
+// cell, with no Delaunay flips: every triangle has an angle of ~120 degrees,
+// every diagonal edge a negative cotangent weight, as on a white surface
+// reconstructed from sections (Colin27: 8 % of the edges).  Shear s h along
+// x per row of height h; vertices jittered by up to jitter h.
+test::TestSurface shearedHeightField(const std::function<double(double, double)>& f, double x0, double y0, int nx,
+                                     int ny, double h, double shear, double jitter = 0.25, unsigned seed = 15) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-jitter * h, jitter * h);
+  test::TestSurface s;
+  s.implicit = [=](const Eigen::Vector3d& p) { return p.z() - f(p.x(), p.y()); };
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const double x = x0 + h * i + shear * h * (j % 2) + U(rng), y = y0 + h * j + U(rng);
+      s.mesh.vertices.push_back(Eigen::Vector3d(x, y, f(x, y)));
+    }
+  auto index = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+      // Rows alternate their offset, so the long diagonal alternates too.
+      if (j % 2 == 1) s.mesh.triangles.push_back({a, b, d}), s.mesh.triangles.push_back({b, c, d});
+      else s.mesh.triangles.push_back({a, b, c}), s.mesh.triangles.push_back({a, c, d});
+    }
+  test::orientByImplicit(s.mesh, s.implicit);
+  s.clean = s.mesh.vertices;
+  return s;
+}
+
+// A long fold (crest x = 0, fundi x = +-8, y in [0, 150]) meshed with obtuse
+// triangles: the heat method's far field must hold over the whole gyrus
+// (heat_geodesics.h), else the double sweep and the two sides are wrong and
+// the line does not run from one end to the other.
+TEST(GyralLines, LongFoldOnObtuseTrianglesSpansTheGyrus) {
+  const double A = 4, L = 16, length = 150;
+  const test::TestSurface s =
+      shearedHeightField([=](double x, double) { return A * std::cos(2 * M_PI * x / L); }, -12, -4, 60, 395, 0.4, 0.8);
+  int obtuse = 0;
+  for (const auto& t : s.mesh.triangles)
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d u = s.mesh.vertices[t[(c + 1) % 3]] - s.mesh.vertices[t[c]],
+                            w = s.mesh.vertices[t[(c + 2) % 3]] - s.mesh.vertices[t[c]];
+      obtuse += u.dot(w) < 0;
+    }
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= length;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const double y0 = std::min(line.front().y(), line.back().y()), y1 = std::max(line.front().y(), line.back().y());
+  std::printf("long fold on obtuse triangles (%d of %zu): crest error p50 %.3f p95 %.3f mm; ends at y %.2f, %.2f "
+              "(cuts 0, %.0f); length %.1f; ribs %zu\n",
+              obtuse, s.mesh.triangles.size(), percentile(err, 0.5), percentile(err, 0.95), y0, y1, length,
+              lines.lengthMm, lines.ribs.size());
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT(y0, 1.5);
+  EXPECT_GT(y1, length - 1.5);
+  EXPECT_TRUE(lines.ribs.empty());
+}
+
 TEST(GyralLines, MissingGyrusIsAnError) {
   const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, 0, 10, 0, 10, 10, 10);
   const std::vector<int> labels(s.mesh.vertices.size(), 0);
@@ -291,6 +356,7 @@ TEST(GyralLinesColin27, EveryGyrus) {
   if (const char* smooth = std::getenv("BF_GYRAL_SMOOTH")) {
     TaubinOptions taubin;
     taubin.iterations = std::atoi(smooth);
+    if (const char* mu = std::getenv("BF_GYRAL_SMOOTH_MU")) taubin.mu = std::atof(mu);
     traced.vertices = taubinSmoothing(*mesh, adjacency, taubin);
   }
   std::vector<int> gyri;
@@ -313,12 +379,32 @@ TEST(GyralLinesColin27, EveryGyrus) {
       const auto t0 = std::chrono::steady_clock::now();
       GyralLinesOptions options;
       if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
+      if (const char* t = std::getenv("BF_GYRAL_HEAT_T")) options.heat.timeFactor = std::atof(t);
+      if (std::getenv("BF_GYRAL_HEAT_COTAN")) options.heat.monotoneHeat = false;
       results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
       ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };
   parallelInvoke({worker, worker});
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // The extent of each gyrus along its principal axis (of its vertices' positions as read): what a line
+  // running from one end of the gyrus to the other along its long axis spans.
+  std::vector<double> extent(gyri.size(), 0.0);
+  for (size_t g = 0; g < gyri.size(); ++g) {
+    std::vector<Eigen::Vector3d> p;
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (labels[v] == gyri[g]) p.push_back(mesh->vertices[v]);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& x : p) mean += x;
+    mean /= std::max<size_t>(1, p.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& x : p) cov += (x - mean) * (x - mean).transpose();
+    const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    double lo = 0, hi = 0;
+    for (const auto& x : p) lo = std::min(lo, (x - mean).dot(axis)), hi = std::max(hi, (x - mean).dot(axis));
+    extent[g] = hi - lo;
+  }
+  std::vector<double> ratios;
   long vertices = 0;
   for (size_t g = 0; g < gyri.size(); ++g) {
     if (!results[g]) {
@@ -331,12 +417,19 @@ TEST(GyralLinesColin27, EveryGyrus) {
                 gyri[g], r.regionVertices, ms[g], r.lengthMm, polylineLength(positionsOf(r.symmetry, mesh->vertices)),
                 r.widthMm, r.endsRefined);
     for (const auto& rib : r.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
+    const Polyline3 asRead = positionsOf(r.symmetry, mesh->vertices);
+    const double chord = asRead.empty() ? 0 : (asRead.back() - asRead.front()).norm();
+    const double length = polylineLength(asRead);
+    ratios.push_back(length > 0 ? chord / length : 0);
+    std::printf("  chord %5.1f (/length %.2f) extent %5.1f (chord/extent %.2f)", chord, ratios.back(), extent[g],
+                extent[g] > 0 ? chord / extent[g] : 0);
     const Eigen::Vector3d e0 = mesh->vertices[r.farthestPair[0]], e1 = mesh->vertices[r.farthestPair[1]];
     std::printf("  islands %d holes %d pair (%.0f %.0f %.0f) (%.0f %.0f %.0f)", r.islandVertices, r.holeCount, e0.x(), e0.y(), e0.z(), e1.x(), e1.y(),
                 e1.z());
     std::printf("\n");
   }
-  std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads\n", gyri.size(), vertices, total);
+  std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads; chord/length median %.2f worst %.2f\n", gyri.size(),
+              vertices, total, ratios.empty() ? 0 : percentile(ratios, 0.5), ratios.empty() ? 0 : percentile(ratios, 0));
   if (const char* dump = std::getenv("BF_GYRAL_DUMP")) {
     std::ofstream out(dump);
     for (size_t g = 0; g < gyri.size(); ++g) {
