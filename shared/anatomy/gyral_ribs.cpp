@@ -61,12 +61,21 @@ TurningProfile turningProfile(const GyralRegion& region, const std::vector<Surfa
   if (line.size() < 2) return out;
   const ArcLength arc(positionsOf(line, region.mesh.vertices));
   const Polyline3 normals = positionsOf(line, vertexNormals(region.mesh));
+  // The plane the turning is measured in: the mean of the surface normals
+  // along the line over the whole window, not the normal at p(s).  On a
+  // terraced white surface (0.7 mm sections) one vertex normal can lie
+  // nearly along the line, and the tangents projected onto its plane then
+  // point anywhere: 180-degree "bends" on Colin27 where the line is straight.
+  Polyline3 normalSum(normals.size(), Eigen::Vector3d::Zero());
+  for (size_t i = 1; i < normals.size(); ++i)
+    normalSum[i] = normalSum[i - 1] + 0.5 * (arc.s[i] - arc.s[i - 1]) * (normals[i] + normals[i - 1]);
   const double half = windowMm / 2, delta = windowMm / 8;
   // Each tangent is a chord over 2 delta, which averages out the zig-zag of
   // a line traced through triangles.
   auto tangent = [&](double s) { return Eigen::Vector3d(arc.at(arc.points, s + delta) - arc.at(arc.points, s - delta)); };
   for (double s = half + delta; s <= arc.length() - half - delta + 1e-9; s += stepMm) {
-    const Eigen::Vector3d n = arc.at(normals, s).normalized();
+    Eigen::Vector3d n = arc.at(normalSum, s + half + delta) - arc.at(normalSum, s - half - delta);
+    n = n.norm() > 0 ? n.normalized() : arc.at(normals, s).normalized();
     Eigen::Vector3d in = tangent(s - half), outTangent = tangent(s + half);
     in -= n * n.dot(in);
     outTangent -= n * n.dot(outTangent);

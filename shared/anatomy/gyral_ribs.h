@@ -4,7 +4,9 @@
 //
 // Bend: the geodesic turning of the line of symmetry at arc length s is the
 // angle between its tangents at s - w/2 and s + w/2 (each a chord over w/4),
-// both projected onto the surface's tangent plane at p(s) (w =
+// both projected onto the plane normal to the mean of the surface normals
+// along the line over the window (a single vertex normal of a terraced
+// surface can lie nearly along the line) (w =
 // bendWindowMm); on a plane it is the full turn of any bend that lies within
 // the window.  A rib is cut at each local maximum of the turning above
 // bendThresholdDeg (at the middle of its plateau: a bend sharper than the
