@@ -133,6 +133,62 @@ int footOfPerpendicular(const std::vector<int>& arc, const std::vector<Eigen::Ve
 
 }  // namespace
 
+std::array<int, 2> gyralEnds(const GyralRegion& region, const HeatGeodesics& geodesics, double coreDepthFraction) {
+  const std::vector<int>& loop = region.border;
+  const int nb = static_cast<int>(loop.size()), n = static_cast<int>(region.mesh.vertices.size());
+  // The core: the vertices deeper inside the gyrus than `coreDepthFraction`
+  // of the median depth (distance from the border) over the gyrus.  On a
+  // strip of width w the median depth is w/4, so the core drops the strips
+  // narrower than w/2 (at 1) and keeps the body.
+  const std::vector<double> depth = geodesics.distance(loop);
+  std::vector<double> sorted = depth;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double minDepth = coreDepthFraction * sorted[n / 2];
+  std::vector<int> core;
+  for (int v = 0; v < n; ++v)
+    if (depth[v] >= minDepth && depth[v] > 0) core.push_back(v);
+  auto farthestOf = [](const std::vector<int>& among, const std::vector<double>& d) {
+    int best = among[0];
+    for (int v : among)
+      if (d[v] > d[best]) best = v;
+    return best;
+  };
+  std::array<int, 2> ends{};
+  if (core.size() < 2 || !(minDepth > 0)) {
+    // No body to speak of (a thin sliver): the double sweep over the border.
+    const int a = farthestOf(loop, geodesics.distance({loop[0]}));
+    const int b = farthestOf(loop, geodesics.distance({a}));
+    for (int k = 0; k < nb; ++k) {
+      if (loop[k] == a) ends[0] = k;
+      if (loop[k] == b) ends[1] = k;
+    }
+    return ends;
+  }
+  // The double sweep over the core finds its two extremities c1, c2 (the
+  // body's long axis, whatever its curvature); over the border itself it
+  // would find the tips of whatever narrow appendage the labelling left.
+  std::vector<int> deepest{core[0]};
+  for (int v : core)
+    if (depth[v] > depth[deepest[0]]) deepest[0] = v;
+  const std::vector<double> fromDeepest = geodesics.distance(deepest);
+  const int c1 = farthestOf(core, fromDeepest);
+  const std::vector<double> d1 = geodesics.distance({c1});
+  const int c2 = farthestOf(core, d1);
+  const std::vector<double> d2 = geodesics.distance({c2});
+  // Each end is the border point beyond its extremity as seen from the
+  // other: the maximum of d2 - d1 (of d1 - d2) over the border, the
+  // along-gyrus coordinate through c1 and c2.  It is flat (= |c1 c2|) along
+  // the geodesic from c2 through c1 and lower off it, so a side branch next
+  // to the end does not win over the cap straight ahead.
+  ends = {0, 0};
+  for (int k = 1; k < nb; ++k) {
+    const int v = loop[k];
+    if (d2[v] - d1[v] > d2[loop[ends[0]]] - d1[loop[ends[0]]]) ends[0] = k;
+    if (d1[v] - d2[v] > d1[loop[ends[1]]] - d2[loop[ends[1]]]) ends[1] = k;
+  }
+  return ends;
+}
+
 Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatGeodesics& geodesics,
                                           const GyralLinesOptions& options) {
   const auto& pos = region.mesh.vertices;
@@ -141,14 +197,7 @@ Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatG
   const std::string name = "line of symmetry (gyrus of " + std::to_string(pos.size()) + " vertices)";
   if (nb < 4) return Result<GyralSymmetry>::fail(name + ": border of " + std::to_string(nb) + " vertices");
 
-  auto farthestOnBorder = [&](const std::vector<double>& d) {
-    int best = 0;
-    for (int k = 1; k < nb; ++k)
-      if (d[loop[k]] > d[loop[best]]) best = k;
-    return best;
-  };
-  const int i1 = farthestOnBorder(geodesics.distance({loop[0]}));
-  const int i2 = farthestOnBorder(geodesics.distance({loop[i1]}));
+  const auto [i1, i2] = gyralEnds(region, geodesics, options.coreDepthFraction);
   if (i1 == i2) return Result<GyralSymmetry>::fail(name + ": the double sweep found a single border point");
 
   GyralSymmetry out;

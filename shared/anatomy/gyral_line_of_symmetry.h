@@ -57,6 +57,9 @@ struct GyralLinesOptions {
   double bendWindowMm = 16;
   // Step 2 above: the feet are taken this many gyral widths from each end (first, second pass).
   double endTrimWidths = 1.0, finalTrimWidths = 0.4;
+  // The ends are sought from the core of the gyrus: the vertices deeper (from
+  // the border) than this fraction of the median depth (gyralEnds).
+  double coreDepthFraction = 1.0;
   HeatGeodesicsOptions heat;
 };
 
@@ -73,6 +76,9 @@ struct GyralSymmetry {
 
 // Fails when the border has fewer than 4 vertices or no zero set runs from
 // border to border (message names the gyrus size).  Thread-safe.
+// The two ends of the gyrus: indices into region.border (gyralLineOfSymmetry's step 1).
+std::array<int, 2> gyralEnds(const GyralRegion& region, const HeatGeodesics& geodesics, double coreDepthFraction);
+
 Result<GyralSymmetry> gyralLineOfSymmetry(const GyralRegion& region, const HeatGeodesics& geodesics,
                                           const GyralLinesOptions& options = {});
 

@@ -326,6 +326,36 @@ TEST(GyralLines, LongFoldOnObtuseTrianglesSpansTheGyrus) {
   EXPECT_TRUE(lines.ribs.empty());
 }
 
+// The folded strip (crest x = 0, y in [0, 80]) with a narrow appendage of
+// the label along the fundus x = 8, from y = 20 down to y = -40 (2 mm wide):
+// the border's farthest pair is the appendage's tip and the far end, and a
+// line between them runs down the appendage.  The ends are those of the
+// gyrus's body: the middles of the cuts y = 0 and y = 80.
+TEST(GyralLines, NarrowAppendageDoesNotTakeAnEnd) {
+  const double A = 4, L = 16;
+  const test::TestSurface s = test::heightFieldSurface(
+      [=](double x, double) { return A * std::cos(2 * M_PI * x / L); }, -16, 16, -46, 86, 80, 330, 0.4, 16);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    const bool body = std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= 80;
+    const bool appendage = p.x() >= L / 2 - 0.5 && p.x() <= L / 2 + 1.5 && p.y() >= -40 && p.y() <= 20;
+    return body || appendage;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const Eigen::Vector3d& lo = line.front().y() < line.back().y() ? line.front() : line.back();
+  const Eigen::Vector3d& hi = line.front().y() < line.back().y() ? line.back() : line.front();
+  std::printf("appendage: crest error p50 %.3f p95 %.3f mm; ends at (%.2f, %.2f), (%.2f, %.2f) (true (0, 0), (0, 80)); "
+              "ribs %zu\n",
+              percentile(err, 0.5), percentile(err, 0.95), lo.x(), lo.y(), hi.x(), hi.y(), lines.ribs.size());
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT((lo - Eigen::Vector3d(0, 0, A)).head<2>().norm(), 1.5);
+  EXPECT_LT((hi - Eigen::Vector3d(0, 80, A)).head<2>().norm(), 1.5);
+  EXPECT_TRUE(lines.ribs.empty());
+}
+
 TEST(GyralLines, MissingGyrusIsAnError) {
   const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, 0, 10, 0, 10, 10, 10);
   const std::vector<int> labels(s.mesh.vertices.size(), 0);
@@ -381,6 +411,7 @@ TEST(GyralLinesColin27, EveryGyrus) {
       if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
       if (const char* t = std::getenv("BF_GYRAL_HEAT_T")) options.heat.timeFactor = std::atof(t);
       if (std::getenv("BF_GYRAL_HEAT_COTAN")) options.heat.monotoneHeat = false;
+      if (const char* c = std::getenv("BF_GYRAL_CORE")) options.coreDepthFraction = std::atof(c);
       results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
       ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
