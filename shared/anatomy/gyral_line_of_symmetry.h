@@ -51,10 +51,16 @@ struct GyralLinesOptions {
   // window (gyral_ribs.h).
   double bendThresholdDeg = 30;
   // Arc length of the line of symmetry over which its turning is measured,
-  // half before and half after the point, mm.  About a gyral width, so that
-  // the zig-zag of a line traced on mesh edges and small wiggles of the crest
-  // do not count as bends.
-  double bendWindowMm = 16;
+  // half before and half after the point: the larger of bendWindowMm and
+  // bendWindowWidths gyral widths (GyralSymmetry::widthMm; 25-35 mm on
+  // Colin27's white surface, banks included), so that the zig-zag of a line
+  // traced on mesh edges and the wiggles of the crest within the gyrus's own
+  // width do not count as bends.
+  double bendWindowMm = 16, bendWindowWidths = 1.0;
+  // The bends are measured on a copy of the gyrus diffused over this many
+  // gyral widths with its border kept (a membrane over the fundi and cuts;
+  // surface_diffusion.h, gyral_ribs.h); 0: on the surface itself.
+  double ribSmoothingWidths = 1.0;
   // Step 2 above: the feet are taken this many gyral widths from each end (first, second pass).
   double endTrimWidths = 1.0, finalTrimWidths = 0.4;
   // The ends are sought from the core of the gyrus: the vertices deeper (from

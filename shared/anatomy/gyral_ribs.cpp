@@ -3,12 +3,15 @@
 #include "anatomy/gyral_ribs.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <Eigen/Geometry>
 
 #include "anatomy/level_set_polylines.h"
+#include "surfaces/surface_diffusion.h"
 
 namespace bf {
 
@@ -53,6 +56,39 @@ SurfacePoint toGlobal(const SurfacePoint& p, const std::vector<int>& map) {
   return {map[p.a], p.b < 0 ? -1 : map[p.b], p.t};
 }
 
+
+// The coarse level for the bends (thesis VI-B: the sectional curves are cut
+// where the medial axis bends sharply, seen on a very smooth fit): the gyrus
+// diffused over `scaleMm`, so that the line's ups and downs over the
+// secondary folds and terraces of the white surface do not count as bends.
+// The border (the fundi and cuts) stays put: the gyrus relaxes into a smooth
+// membrane over it, and a flat gyrus is left as it is; with a free border
+// the diffusion would also shrink the gyrus's outline and round the bends of
+// a flat one.  Same connectivity, so the line's points carry over.
+Result<GyralRegion> membraneCopy(const GyralRegion& region, double scaleMm) {
+  std::vector<int> border;
+  std::vector<std::array<int, 2>> edges;
+  for (const auto& t : region.mesh.triangles)
+    for (int k = 0; k < 3; ++k) edges.push_back({std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])});
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) border.push_back(edges[i][0]), border.push_back(edges[i][1]);
+    i = j;
+  }
+  Result<SurfaceDiffusion> diffusion = SurfaceDiffusion::build(region.mesh, scaleMm * scaleMm, border);
+  if (!diffusion) return Result<GyralRegion>::failFrom(diffusion);
+  GyralRegion coarse = region;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> x(region.mesh.vertices.size());
+    for (size_t v = 0; v < x.size(); ++v) x[v] = region.mesh.vertices[v][axis];
+    x = diffusion->apply(x);
+    for (size_t v = 0; v < x.size(); ++v) coarse.mesh.vertices[v][axis] = x[v];
+  }
+  return coarse;
+}
+
 }  // namespace
 
 TurningProfile turningProfile(const GyralRegion& region, const std::vector<SurfacePoint>& line, double windowMm,
@@ -87,14 +123,25 @@ TurningProfile turningProfile(const GyralRegion& region, const std::vector<Surfa
 
 Result<std::vector<GyralRibLine>> gyralRibs(const GyralRegion& region, const HeatGeodesics& geodesics,
                                             const std::vector<SurfacePoint>& symmetry,
-                                            const GyralLinesOptions& options) {
+                                            const GyralLinesOptions& options, const GyralRegion* coarse, double widthMm) {
   const auto& pos = region.mesh.vertices;
-  const double w = options.bendWindowMm;
+  // The window is at least a gyral width: a bend of the gyrus, not a wiggle
+  // of its crest within its own width.
+  const double w = std::max(options.bendWindowMm, options.bendWindowWidths * widthMm);
   if (!(w > 0)) return Result<std::vector<GyralRibLine>>::fail("gyral ribs: bend window must be positive");
   std::vector<GyralRibLine> ribs;
   if (symmetry.size() < 2) return ribs;
   const double step = std::min(0.25, w / 16);
-  const TurningProfile profile = turningProfile(region, symmetry, w, step);
+  // The bends are those of the line on the coarse copy (when given); each
+  // profile position is carried to the line on the surface through the
+  // line's points, which both copies share.
+  const GyralRegion& bendRegion = coarse ? *coarse : region;
+  TurningProfile profile = turningProfile(bendRegion, symmetry, w, step);
+  if (coarse) {
+    const ArcLength onCoarse(positionsOf(symmetry, coarse->mesh.vertices));
+    const ArcLength onSurface(positionsOf(symmetry, region.mesh.vertices));
+    for (double& at : profile.atMm) at = onCoarse.at(onSurface.s, at);
+  }
   const std::vector<double>& th = profile.turningDeg;
   std::vector<size_t> peaks;
   for (size_t j = 0; j < th.size(); ++j) {
@@ -175,7 +222,14 @@ Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adj
   if (!geodesics) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + geodesics.message());
   Result<GyralSymmetry> symmetry = gyralLineOfSymmetry(*region, *geodesics, options);
   if (!symmetry) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + symmetry.message());
-  Result<std::vector<GyralRibLine>> ribs = gyralRibs(*region, *geodesics, symmetry->line, options);
+  std::optional<GyralRegion> coarse;
+  if (options.ribSmoothingWidths > 0 && symmetry->widthMm > 0) {
+    Result<GyralRegion> c = membraneCopy(*region, options.ribSmoothingWidths * symmetry->widthMm);
+    if (!c) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + c.message());
+    coarse.emplace(std::move(*c));
+  }
+  Result<std::vector<GyralRibLine>> ribs =
+      gyralRibs(*region, *geodesics, symmetry->line, options, coarse ? &*coarse : nullptr, symmetry->widthMm);
   if (!ribs) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + ribs.message());
   GyralLines out;
   for (const SurfacePoint& p : symmetry->line) out.symmetry.push_back(toGlobal(p, region->toGlobal));

@@ -2,16 +2,27 @@
 // at the sharp bends of its line of symmetry, so that the macro-element stage
 // can split a long curved gyrus into nearly straight segments.
 //
-// Bend: the geodesic turning of the line of symmetry at arc length s is the
-// angle between its tangents at s - w/2 and s + w/2 (each a chord over w/4),
-// both projected onto the plane normal to the mean of the surface normals
-// along the line over the window (a single vertex normal of a terraced
-// surface can lie nearly along the line) (w =
-// bendWindowMm); on a plane it is the full turn of any bend that lies within
-// the window.  A rib is cut at each local maximum of the turning above
-// bendThresholdDeg (at the middle of its plateau: a bend sharper than the
-// window turns the line by its full angle wherever the window spans it), no
-// two within w of each other, none within w/2 + w/8 of an end.
+// Bend: the turning of the line of symmetry at arc length s is the angle
+// between its tangents at s - w/2 and s + w/2 (each a chord over w/4), both
+// projected onto the plane normal to the mean of the surface normals along
+// the line over the window (a single vertex normal of a terraced surface can
+// lie nearly along the line); on a plane it is the full turn of any bend
+// that lies within the window.  w is the larger of bendWindowMm and
+// bendWindowWidths gyral widths: a bend of the gyrus, not a wiggle of its
+// crest within its own width.  Multi-resolution as in the thesis (VI-B: the
+// sectional curves are cut where the medial axis bends sharply, seen on a
+// very smooth fit): the turning is that of the line on a coarse copy of the
+// gyrus, its vertex positions diffused (surface_diffusion.h) over
+// ribSmoothingWidths gyral widths with the border kept: a smooth membrane
+// over the fundi and cuts, in which the secondary folds that the line runs
+// down and up again are flattened (on a fold's wall the line's tangent lies
+// nearly along the mean normal and its projection points anywhere: 180-degree
+// "bends" of a straight gyrus).  A flat gyrus is its own membrane.  The copy
+// has the same connectivity, so the line's points carry over; arc lengths are
+// reported on the surface.  A rib is cut at each local maximum of the turning
+// above bendThresholdDeg (at the middle of its plateau: a bend sharper than
+// the window turns the line by its full angle wherever the window spans it),
+// no two within w of each other, none within w/2 + w/8 of an end.
 //
 // Cut: the level set through the bend point of the along-gyrus coordinate
 // u = d(x1) - d(x2), x1, x2 the line's ends (heat-method distances).  Where
@@ -43,10 +54,14 @@ struct GyralRibLine {
 };
 
 // Ribs of the line of symmetry `symmetry` (region-local ids, end to end), in
-// order along it.  Thread-safe.
+// order along it.  `coarse`: when given, a smoothed copy of `region` (same
+// connectivity) on which the bends are measured; the cuts are on `region`.
+// `widthMm`: the gyrus's width (GyralSymmetry::widthMm), for the window.
+// Thread-safe.
 Result<std::vector<GyralRibLine>> gyralRibs(const GyralRegion& region, const HeatGeodesics& geodesics,
                                             const std::vector<SurfacePoint>& symmetry,
-                                            const GyralLinesOptions& options = {});
+                                            const GyralLinesOptions& options = {},
+                                            const GyralRegion* coarse = nullptr, double widthMm = 0);
 
 // The turning (signed, degrees, positive = to the left seen from outside) of
 // a line on the region at arc lengths w/2, w/2 + step, ... , length - w/2.
@@ -69,9 +84,7 @@ struct GyralLines {
 // surface).  `labels`: per-vertex gyrus id (0 = non-neocortex); the gyrus is a
 // topological disk (when it is several pieces, the largest is used).  `depth`:
 // per-vertex sulcal depth, mm (#V or empty); accepted for the interface and
-// not used: on the phantom and on Colin27's white surface the equidistant
-// crest already lies within the shallow crown.  Thread-safe: one call per gyrus
-// may run on every thread.
+// not used.  Thread-safe: one call per gyrus may run on every thread.
 Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const std::vector<int>& labels,
                               int gyrus, const std::vector<double>& depth, const GyralLinesOptions& options = {});
 

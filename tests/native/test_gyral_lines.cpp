@@ -356,6 +356,39 @@ TEST(GyralLines, NarrowAppendageDoesNotTakeAnEnd) {
   EXPECT_TRUE(lines.ribs.empty());
 }
 
+// A straight gyrus crossed by three deep, narrow secondary folds (transverse
+// sulci): z = A cos(2 pi x / L) - D sum_k exp(-((y - y_k) / sigma)^2), the
+// crest x = 0 by symmetry, straight in plan, running down each fold's walls
+// (up to 74 degrees steep) and up again.  No rib: the gyrus does not bend.
+// On a wall the line's tangent is nearly along the surface's mean normal, and
+// its projection onto the plane the turning is measured in points anywhere.
+TEST(GyralLines, DeepSecondaryFoldsAcrossTheCrestAreNoBends) {
+  const double A = 4, L = 16, D = 10, sigma = 2.5, length = 100;
+  auto height = [=](double x, double y) {
+    double z = A * std::cos(2 * M_PI * x / L);
+    for (double yk : {25.0, 50.0, 75.0}) z -= D * std::exp(-std::pow((y - yk) / sigma, 2));
+    return z;
+  };
+  const test::TestSurface s = test::heightFieldSurface(height, -16, 16, -6, length + 6, 80, 400, 0.4, 17);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    return std::abs(p.x()) <= L / 2 && p.y() >= 0 && p.y() <= length;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(p.x()));
+  const double y0 = std::min(line.front().y(), line.back().y()), y1 = std::max(line.front().y(), line.back().y());
+  std::printf("deep secondary folds: crest error p50 %.3f p95 %.3f mm; ends at y %.2f, %.2f (cuts 0, %.0f); ribs %zu",
+              percentile(err, 0.5), percentile(err, 0.95), y0, y1, length, lines.ribs.size());
+  for (const auto& rib : lines.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
+  std::printf("\n");
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_LT(y0, 1.5);
+  EXPECT_GT(y1, length - 1.5);
+  EXPECT_TRUE(lines.ribs.empty());
+}
+
 TEST(GyralLines, MissingGyrusIsAnError) {
   const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, 0, 10, 0, 10, 10, 10);
   const std::vector<int> labels(s.mesh.vertices.size(), 0);
@@ -411,6 +444,7 @@ TEST(GyralLinesColin27, EveryGyrus) {
       if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
       if (const char* t = std::getenv("BF_GYRAL_HEAT_T")) options.heat.timeFactor = std::atof(t);
       if (std::getenv("BF_GYRAL_HEAT_COTAN")) options.heat.monotoneHeat = false;
+      if (const char* c = std::getenv("BF_GYRAL_RIB_SMOOTH")) options.ribSmoothingWidths = std::atof(c);
       if (const char* c = std::getenv("BF_GYRAL_CORE")) options.coreDepthFraction = std::atof(c);
       results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
       ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
