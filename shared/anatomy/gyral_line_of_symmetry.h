@@ -10,12 +10,19 @@
 // Where the thesis goes from coarse to fine (a very smooth tensor fit finds
 // the crest, the detailed fit places it), this goes from the border to the
 // crest in two passes on the same mesh:
-//  1. coarse: the two ends of the gyrus are the border points farthest apart
-//     (a double sweep of geodesic distance); they split the border into two
-//     sides, and the zero set of d_A - d_B is the crest between them.  Where a
-//     gyrus ends in a cut across it (an atlas border, the medial wedge), the
-//     farthest pair are corners of the cut, and near the ends this first line
-//     runs diagonally into a corner.
+//  1. coarse: the two ends of the gyrus (gyralEnds).  A double sweep of
+//     geodesic distance over the gyrus's core, the vertices deeper (from the
+//     border) than the median depth, finds the extremities c1, c2 of its body
+//     along its long axis, whatever its curvature; each end is the border
+//     point beyond its extremity as seen from the other, the maximum of
+//     d(c2) - d(c1) over the border.  (The double sweep over the border itself
+//     finds the tips of whatever narrow appendage the labelling left: on a
+//     fold with a 2 mm wide strip of label running 40 mm down a fundus, an
+//     end at the strip's tip and the line down the strip.)  The ends split the
+//     border into two sides, and the zero set of d_A - d_B is the crest
+//     between them.  Where a gyrus ends in a cut across it (an atlas border,
+//     the medial wedge), the ends can be corners of the cut, and near the
+//     ends this first line runs diagonally into a corner.
 //  2. fine: from the first line's point q one gyral width in from each end,
 //     each side has a foot: the foot of the geodesic perpendicular from q
 //     (the minimum of the distance from q along the side, fitted over a few
@@ -34,6 +41,21 @@
 //     the crest by about k_g l^2 / 2 over its length l (4-7 mm at the ends of
 //     the phantom's polar bands).  A rounded end is unchanged.
 // A gyrus shorter than (2 trims + 0.5) widths keeps the coarse line.
+//
+// Every distance here spans up to the whole gyrus (the double sweep: 100-160
+// mm on Colin27), so the heat method's far field must hold; on a white
+// surface reconstructed from sections (8 % of the cotangent weights negative)
+// it holds only with HeatGeodesicsOptions::monotoneHeat (heat_geodesics.h):
+// with the plain cotangent heat step the distance 100 mm away came out 0.15 of
+// the edge-path length, the farthest pairs were neighbours and the lines
+// snaked (median chord / length 0.38 over Colin27's gyri).
+//
+// On Colin27 the line is nearly as straight as the white surface lets it
+// be: its length (resampled every 3 mm) is a median 1.14 times (30 of 39
+// gyri <= 1.25, at most 1.52) that of the shortest path on the gyrus between
+// its ends, which itself is 1.0-1.7 times their chord (the line runs down and
+// up the secondary folds across the crest).  The ribs measure bends on a
+// smoothed copy (gyral_ribs.h).
 #pragma once
 
 #include <array>
