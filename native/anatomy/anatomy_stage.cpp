@@ -98,8 +98,11 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
 
   // ---- Inputs -------------------------------------------------------------
   auto t0 = Clock::now();
-  if (auto s = checkSurface(in.pial, in.pialPath); !s) return R::failFrom(s);
-  if (auto s = checkSurface(in.white, in.whitePath); !s) return R::failFrom(s);
+  Status pialChecked = Status::ok(), whiteChecked = Status::ok();
+  parallelInvoke({[&] { pialChecked = checkSurface(in.pial, in.pialPath); },
+                  [&] { whiteChecked = checkSurface(in.white, in.whitePath); }});
+  if (!pialChecked) return R::failFrom(pialChecked);
+  if (!whiteChecked) return R::failFrom(whiteChecked);
   const int side = in.rightHemisphere ? 2 : 1, otherSide = 3 - side;
   // Every label of the atlas must be in the table.
   {

@@ -281,8 +281,10 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
   if (auto s = validateTriangleMesh(pial); !s) return R::fail("pial surface: " + s.message());
   if (white.triangles.empty() || pial.triangles.empty()) return R::fail("nesting repair: a surface has no triangle");
   const TriangleMesh originalWhite = white, originalPial = pial;
-  const MeshAdjacency whiteAdjacency = buildMeshAdjacency(white), pialAdjacency = buildMeshAdjacency(pial);
-  const VertexTriangles whiteTriangles = vertexTriangles(white), pialTriangles = vertexTriangles(pial);
+  MeshAdjacency whiteAdjacency, pialAdjacency;
+  VertexTriangles whiteTriangles, pialTriangles;
+  parallelInvoke({[&] { whiteAdjacency = buildMeshAdjacency(white), whiteTriangles = vertexTriangles(white); },
+                  [&] { pialAdjacency = buildMeshAdjacency(pial), pialTriangles = vertexTriangles(pial); }});
   // A vertex can start or stop offending only where the other surface, or a neighbour of its own, moved: within
   // the deepest move plus the margin plus a triangle's reach.
   const double maxStepMm = 0.25;

@@ -103,6 +103,13 @@ double solidAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return 2 * std::atan2(num, den);
 }
 
+// Do two axis-aligned boxes overlap (touching counts)?
+bool boxesMeet(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2,
+               const Eigen::Vector3d& hi2) {
+  return lo1.x() <= hi2.x() && lo2.x() <= hi1.x() && lo1.y() <= hi2.y() && lo2.y() <= hi1.y() && lo1.z() <= hi2.z() &&
+         lo2.z() <= hi1.z();
+}
+
 // Moller and Trumbore 1997: does segment a + t d, t in [0, 1], meet the triangle (inclusive bounds, so that a
 // segment through an edge meets both triangles; one in the triangle's plane does not), and at which t.
 template <class Tri>
@@ -266,6 +273,8 @@ SegmentHit TriangleBvh::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d
   if (nodes_.empty()) return best;
   const Eigen::Vector3d d = b - a;
   const Eigen::Vector3d inv(1 / d.x(), 1 / d.y(), 1 / d.z());
+  // The segment's own box rejects most nodes before the slab test (a column's chord is far shorter than a node).
+  const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
   double bestT = 1;
   int bestI = -1;
   std::pair<int, double> stack[kStackSize];
@@ -290,8 +299,8 @@ SegmentHit TriangleBvh::firstHit(const Eigen::Vector3d& a, const Eigen::Vector3d
     }
     const int l = node.first, r = node.first + 1;
     double tl, tr;
-    const bool hl = slab(nodes_[l].lo, nodes_[l].hi, a, inv, bestT, tl);
-    const bool hr = slab(nodes_[r].lo, nodes_[r].hi, a, inv, bestT, tr);
+    const bool hl = boxesMeet(nodes_[l].lo, nodes_[l].hi, lo, hi) && slab(nodes_[l].lo, nodes_[l].hi, a, inv, bestT, tl);
+    const bool hr = boxesMeet(nodes_[r].lo, nodes_[r].hi, lo, hi) && slab(nodes_[r].lo, nodes_[r].hi, a, inv, bestT, tr);
     if (hl && hr) {
       if (tl <= tr) {
         stack[top++] = {r, tr};
