@@ -149,12 +149,46 @@ int fillHoles(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const st
         adjacency, vertexArea, labels, [&](int v) { return labels[v] != g; }, [](int, int) { return true; });
     if (c.label.size() <= 1) continue;
     const int keep = static_cast<int>(std::max_element(c.area.begin(), c.area.end()) - c.area.begin());
+    // A hole that holds the whole of another gyrus (Heschl's gyrus inside the superior temporal one, where the
+    // fronts closed round it) is not filled, which would delete that gyrus: g is cut open instead, along the
+    // shortest path of its vertices from the hole to the rest, given to the enclosed gyrus.
+    std::map<int, int> total;
+    for (int l : labels) ++total[l];
+    std::vector<std::map<int, int>> inside(c.label.size());
     for (size_t v = 0; v < labels.size(); ++v)
-      if (c.of[v] >= 0 && c.of[v] != keep) {
-        labels[v] = g;
-        ++relabelled;
+      if (c.of[v] >= 0 && c.of[v] != keep) ++inside[c.of[v]][labels[v]];
+    for (int id = 0; id < static_cast<int>(c.label.size()); ++id) {
+      if (id == keep) continue;
+      int whole = 0, wholeCount = 0;
+      for (const auto& [l, k] : inside[id])
+        if (l > 0 && k == total[l] && k > wholeCount) whole = l, wholeCount = k;
+      if (whole == 0) {
+        for (size_t v = 0; v < labels.size(); ++v)
+          if (c.of[v] == id) labels[v] = g, ++relabelled;
+        ++filled;
+        continue;
       }
-    filled += static_cast<int>(c.label.size()) - 1;
+      // Breadth-first over g's vertices from those next to the hole to the first next to the kept complement.
+      std::vector<int> from(labels.size(), -2), queue;
+      auto touches = [&](int v, int component, int label) {
+        for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v); ++u)
+          if (c.of[*u] == component && (label < 0 || labels[*u] == label)) return true;
+        return false;
+      };
+      // From next to the enclosed gyrus itself, so that the path joins its region.
+      for (int v : members[g])
+        if (labels[v] == g && touches(v, id, whole)) from[v] = -1, queue.push_back(v);
+      int end = -1;
+      for (size_t head = 0; head < queue.size() && end < 0; ++head) {
+        const int v = queue[head];
+        if (touches(v, keep, -1)) end = v;
+        for (const int* u = adjacency.neighboursBegin(v); u != adjacency.neighboursEnd(v) && end < 0; ++u)
+          if (labels[*u] == g && from[*u] == -2) from[*u] = v, queue.push_back(*u);
+      }
+      if (end < 0) continue;  // g does not separate them after all (touching only at a vertex)
+      for (int v = end; v >= 0; v = from[v]) labels[v] = whole, ++relabelled;
+      ++filled;
+    }
   }
   return filled;
 }

@@ -20,7 +20,8 @@ namespace bf {
 
 struct DiskCleaning {
   int fragmentsMerged = 0;      // components moved into a neighbouring label
-  int holesFilled = 0;          // enclosed complement components given to the gyrus around them
+  int holesFilled = 0;          // enclosed complement components given to the gyrus around them (or, where one
+                                // holds a whole other gyrus, the gyrus around cut open to it along a shortest path)
   int verticesRelabelled = 0;
   int rounds = 0;
   std::vector<std::pair<int, int>> swallowed;  // (label, the label it vanished into): labels left with no vertex

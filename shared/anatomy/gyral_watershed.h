@@ -16,7 +16,8 @@ namespace bf {
 // seeds[v] > 0: a seed of that label (kept); 0: to be flooded; < 0: outside the domain (never flooded, never
 // floods).  height: the flooding order (sulcal depth, mm).  Returns the labels: seeds and flooded vertices
 // labelled; vertices outside the domain or unreachable from any seed 0.
-// Ties are broken by vertex index, so the result does not depend on threads or platform.
+// A vertex reached by two fronts goes to the one that reached it first (the offer from the lower vertex); an exact
+// tie (both from the same height) by a hash of vertex and label, unbiased and independent of threads or platform.
 std::vector<int> seededWatershed(const MeshAdjacency& adjacency, const std::vector<double>& height,
                                  const std::vector<int>& seeds);
 

@@ -93,11 +93,10 @@ TEST(AnatomyCli, PhantomBordersOnTheFundiLinesOnTheCrests) {
         d.push_back(ph.distanceToCircle(line[i], ph.crests[s][j]));
         if (along[i] > 8 && along.back() - along[i] > 8) interior.push_back(d.back());
       }
-      // The issue's bound, 1 mm p95 over the whole line, holds on the white; the pial line (the white one carried
-      // along the columns) inherits the borders' 0.44 mm bias towards larger theta, amplified about 1.45 times by
-      // the offset, and is up to 1.2 mm off (issue 14, open): bounded here as measured, not hidden.
-      EXPECT_LE(percentile(d, 0.95), s == 0 ? 1.0 : 1.25) << g.name << (s ? " pial" : " white");
-      EXPECT_LE(percentile(interior, 0.95), s == 0 ? 1.0 : 1.25) << g.name << (s ? " pial" : " white");
+      // The issue's bound, 1 mm p95 over the whole line, on both surfaces (the pial line is the white one carried
+      // along the columns, so a bias of the white borders would show on it amplified by the offset).
+      EXPECT_LE(percentile(d, 0.95), 1.0) << g.name << (s ? " pial" : " white");
+      EXPECT_LE(percentile(interior, 0.95), 1.0) << g.name << (s ? " pial" : " white");
       std::printf("phantom %s line of symmetry (%s) to crest: p50 %.3f p95 %.3f mm (away from the ends p95 %.3f)\n",
                   g.name.c_str(), s ? "pial" : "white", percentile(d, 0.5), percentile(d, 0.95),
                   percentile(interior, 0.95));

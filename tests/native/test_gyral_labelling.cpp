@@ -11,6 +11,7 @@
 
 #include "anatomy/convex_hull.h"
 #include "anatomy/gyral_labelling.h"
+#include "anatomy/gyral_watershed.h"
 #include "anatomy/sulcal_depth.h"
 #include "feature_meshes.h"
 
@@ -80,6 +81,35 @@ Labelled labelFolded(double amplitude, double shiftMm) {
   return l;
 }
 
+// Two fronts meeting on a fundus whose vertices lie exactly on it (a V valley along x = 0 on a regular grid, every
+// fundus vertex offered by both fronts at the same height): the border must lie on the fundus whichever side has
+// the smaller label, not half an edge into one gyrus (the tie once went to the smaller label, every time).
+TEST(GyralWatershed, ContestedFundusIsNotGivenToTheSmallerLabel) {
+  const test::TestSurface s = test::heightFieldSurface([](double x, double) { return -std::abs(x); }, -5, 5, 0, 10, 40, 40, 0.0);
+  const TriangleMesh& m = s.mesh;
+  const MeshAdjacency adjacency = buildMeshAdjacency(m);
+  std::vector<double> depth;
+  int onFundus = 0;
+  for (const auto& p : m.vertices) {
+    depth.push_back(5 - std::abs(p.x()));
+    onFundus += std::abs(p.x()) < 1e-9;
+  }
+  ASSERT_GT(onFundus, 20);
+  const double edge = 10.0 / 40;
+  for (const auto [left, right] : {std::pair{1, 2}, std::pair{2, 1}}) {
+    std::vector<int> seeds;
+    for (const auto& p : m.vertices) seeds.push_back(p.x() < -3 ? left : p.x() > 3 ? right : 0);
+    const std::vector<int> labels = seededWatershed(adjacency, depth, seeds);
+    double sum = 0;
+    int count = 0;
+    for (size_t v = 0; v < m.vertices.size(); ++v)
+      for (const int* u = adjacency.neighboursBegin(static_cast<int>(v)); u != adjacency.neighboursEnd(static_cast<int>(v)); ++u)
+        if (labels[v] > 0 && labels[*u] > 0 && labels[v] != labels[*u]) sum += 0.5 * (m.vertices[v].x() + m.vertices[*u].x()), ++count;
+    ASSERT_GT(count, 0);
+    EXPECT_LT(std::abs(sum / count), 0.25 * edge) << "left label " << left << ": mean border x " << sum / count;
+  }
+}
+
 TEST(GyralLabelling, BordersMoveFromTheAtlasOntoTheFundi) {
   const FoldedSphere sphere{3.0};
   const Labelled l = labelFolded(sphere.amplitude, 2.0);
@@ -130,7 +160,7 @@ TEST(GyralLabelling, WithoutAFoldTheAtlasBorderIsKept) {
 }
 
 TEST(GyralLabelling, FragmentsAndHolesBecomeDisks) {
-  // A band's label with an island of another label inside it and a detached speck of its own.
+  // A band's label with an island of another label inside it.
   const FoldedSphere sphere{3.0};
   TriangleMesh mesh = sphere.mesh(60).mesh;
   const MeshAdjacency adjacency = buildMeshAdjacency(mesh);
@@ -147,8 +177,20 @@ TEST(GyralLabelling, FragmentsAndHolesBecomeDisks) {
   EXPECT_TRUE(c.disks);
   EXPECT_TRUE(gyriAreDisks(mesh, adjacency, labels));
   EXPECT_GE(c.holesFilled, 1);
-  ASSERT_EQ(c.swallowed.size(), 1u);
-  EXPECT_EQ(c.swallowed[0].first, 3);
+  // The island is a whole gyrus: kept (not filled away), and the region around it cut open to the other region
+  // along a path of its vertices given to the island.
+  EXPECT_TRUE(c.swallowed.empty());
+  int kept = 0;
+  bool reachesOut = false;
+  const int around = FoldedSphere::atlasLabel(hole, 0) > 3 ? 2 : 1, other = 3 - around;
+  for (size_t v = 0; v < labels.size(); ++v) {
+    if (labels[v] != 3) continue;
+    ++kept;
+    for (const int* u = adjacency.neighboursBegin(static_cast<int>(v)); u != adjacency.neighboursEnd(static_cast<int>(v)); ++u)
+      reachesOut |= labels[*u] == other;
+  }
+  EXPECT_GE(kept, island);
+  EXPECT_TRUE(reachesOut);
 }
 
 }  // namespace
