@@ -11,8 +11,9 @@
 // border strategy is only a template argument, so FixedSquareBorder below puts
 // values computed here onto the border instead: the same per-side arc length
 // as CGAL's by default, or the given side parameters, through one code path.
-// The solver is Eigen's SparseLU (direct) in place of CGAL's default BiCGSTAB,
-// so that linear functions come back to rounding (the tests ask for 1e-9).
+// The solver is Eigen's SparseLU (direct, factored once for u and v) in place
+// of CGAL's default BiCGSTAB, so that linear functions come back to rounding
+// (the tests ask for 1e-9).
 //
 // CGAL does not check its inputs beyond preconditions, so the disk, the corners
 // and Floater's conditions are checked here first, with messages, and the map
@@ -69,9 +70,26 @@ struct FixedSquareBorder {
   bool is_border_convex() const { return true; }
 };
 
+// Eigen's SparseLU behind CGAL's solver interface.  CGAL solves A Xu = Bu and then A Xv = Bv through
+// linear_solver(A, B, X, D), which factors A each time; the matrix is the same object both times, so it is
+// factored once (half the time of a 50 K-vertex disk).
 using DirectSolver = CGAL::Eigen_solver_traits<
     Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::COLAMDOrdering<int>>>;
-using MeanValueParameterizer = SMP::Mean_value_coordinates_parameterizer_3<Mesh, FixedSquareBorder, DirectSolver>;
+class FactorOnceSolver : public DirectSolver {
+ public:
+  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
+    D = 1;
+    if (&A != factored_) {
+      if (!factor(A, D)) return false;
+      factored_ = &A;
+    }
+    return DirectSolver::linear_solver(B, X);
+  }
+
+ private:
+  const Matrix* factored_ = nullptr;
+};
+using MeanValueParameterizer = SMP::Mean_value_coordinates_parameterizer_3<Mesh, FixedSquareBorder, FactorOnceSolver>;
 
 // The disk's border: loop vertices in the triangles' orientation, and per
 // vertex its position in the loop (-1 inside).  Also the interior edges, for

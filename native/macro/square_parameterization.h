@@ -27,7 +27,8 @@
 //    point of side i at parameter t in [0, 1] goes to
 //    side 0: (t, 0), side 1: (1, t), side 2: (1 - t, 1), side 3: (0, 1 - t).
 //    A neighbouring macro element walks a shared side the other way, so it
-//    gives the reversed list of 1 - t to agree along it.
+//    gives the reversed list of 1 - t to agree along it (to the rounding of
+//    1 - (1 - t): at most half an ulp of 1).
 #pragma once
 
 #include <array>
@@ -75,7 +76,8 @@ struct SquareParameterization {
 // interior edge joins two vertices of one side, a mean value weight is not
 // positive and finite (a degenerate 3D triangle), the solver fails, or the
 // check of the map fails (a flipped or degenerate (u,v) triangle, a vertex
-// outside the square).  A 50 K-vertex disk takes about 0.3 s (see the test).
+// outside the square).  A 50 K-vertex disk takes about 0.7 s, 0.5 s of it
+// Eigen's SparseLU factorization (TimesA50KVertexDisk).
 Result<SquareParameterization> parameterizeOnSquare(const TriangleMesh& mesh, const std::array<int, 4>& corners,
                                                     const SquareSideParameters& sides = {});
 

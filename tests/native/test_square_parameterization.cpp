@@ -100,6 +100,30 @@ TEST(SquareParameterization, PlanarRectangleMapsByItsAffineMap) {
   checkOneToOne(g.mesh, *p, g.borderLoop(), g.gridCorners());
 }
 
+// The same rectangle with every triangle turned over: its border loop runs the other way, so the corners are
+// given as (0,0), (0,H), (W,H), (W,0), and the map is the transposed affine map (y / H, x / W), counter-clockwise
+// in the turned triangles' order.
+TEST(SquareParameterization, TurnedMeshTakesItsCornersTheOtherWayRound) {
+  const double W = 3.0, H = 2.0;
+  GridDisk g = test::planarRectangle(30, 20, W, H, 0.2, 8);
+  for (auto& f : g.mesh.triangles) std::swap(f[1], f[2]);
+  const auto c = g.gridCorners();
+  const std::array<int, 4> corners = {c[0], c[3], c[2], c[1]};
+  auto p = parameterizeOnSquare(g.mesh, corners);
+  ASSERT_TRUE(p.isOk()) << p.message();
+  double worst = 0;
+  for (size_t v = 0; v < g.mesh.vertices.size(); ++v) {
+    const Eigen::Vector2d truth(g.mesh.vertices[v].y() / H, g.mesh.vertices[v].x() / W);
+    worst = std::max(worst, (p->uv[v] - truth).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+  std::vector<int> loop = g.borderLoop();
+  std::reverse(loop.begin(), loop.end());
+  checkOneToOne(g.mesh, *p, loop, corners);
+  // The grid's own corner order now runs against the loop.
+  EXPECT_FALSE(parameterizeOnSquare(g.mesh, c).isOk());
+}
+
 // (2) Quarter cylinder, irregular columns, jittered heights: the unrolled affine map (s / S, z / L).
 TEST(SquareParameterization, DevelopableQuarterCylinderMapsByItsUnrolling) {
   const test::QuarterCylinder q = test::quarterCylinder(24, 16, 5.0, 7.0, 0.25, 11);
@@ -296,6 +320,21 @@ TEST(SquareParameterization, RejectsMeshesThatAreNotDisks) {
       bow.triangles.push_back(h);
     }
     expectError(parameterizeOnSquare(bow, corners), "starts two border edges");
+  }
+  // A sphere hanging from the disk by two interior vertices: one component, one border loop and Euler
+  // characteristic 1 + 2 - 2 = 1 like a disk, but those vertices' triangles form two fans.
+  {
+    TriangleMesh hung = g.mesh;
+    const TriangleMesh ball = test::octaSphere(1);
+    const int nv = static_cast<int>(hung.vertices.size()), a = g.id(2, 2), b = g.id(4, 3);
+    for (size_t v = 2; v < ball.vertices.size(); ++v) hung.vertices.push_back(ball.vertices[v] + Eigen::Vector3d(3, 2, 2));
+    for (const auto& f : ball.triangles) {
+      std::array<int, 3> h{};
+      for (int c = 0; c < 3; ++c) h[c] = f[c] == 0 ? a : f[c] == 1 ? b : f[c] + nv - 2;
+      hung.triangles.push_back(h);
+    }
+    expectError(parameterizeOnSquare(hung, corners),
+                "the triangles around vertex " + std::to_string(a) + " form more than one fan");
   }
   // An unused vertex.
   {
