@@ -116,6 +116,7 @@ TEST(SquareParameterization, TurnedMeshTakesItsCornersTheOtherWayRound) {
     const Eigen::Vector2d truth(g.mesh.vertices[v].y() / H, g.mesh.vertices[v].x() / W);
     worst = std::max(worst, (p->uv[v] - truth).cwiseAbs().maxCoeff());
   }
+  std::printf("turned rectangle: max |uv - (y/H, x/W)| = %.3g\n", worst);
   EXPECT_LT(worst, 1e-9);
   std::vector<int> loop = g.borderLoop();
   std::reverse(loop.begin(), loop.end());
@@ -251,6 +252,7 @@ TEST(SquareParameterization, NeighboursAgreeAlongASharedSide) {
     EXPECT_EQ(pr->uv[right.id(0, j)].x(), 0);
     EXPECT_EQ(pl->uv[left.id(n, j)].x(), 1);
   }
+  std::printf("neighbours: shared side's v differs by %.3g\n", worst);
   EXPECT_LE(worst, 0x1p-53);
   // The right element's own arc length on that side is another spacing: without the given parameters the
   // shared vertices would not agree.
@@ -371,6 +373,10 @@ TEST(SquareParameterization, RejectsBreaksOfFloatersConditions) {
   // Corners at loop positions 2, 6, 10, 14: side 3 runs from position 14 through 15, 0 (vertex (0,0)) to 2.
   expectError(parameterizeOnSquare(g.mesh, {loop[2], loop[6], loop[10], loop[14]}),
               "interior edge 1-5 joins two vertices of side 3");
+  // With the grid's own corners that edge joins side 0 to side 3, which Floater's theorem allows.
+  auto allowed = parameterizeOnSquare(g.mesh, g.gridCorners());
+  ASSERT_TRUE(allowed.isOk()) << allowed.message();
+  checkOneToOne(g.mesh, *allowed, loop, g.gridCorners());
   // A zero-area triangle at an interior vertex: (2,2) moved onto the segment from (1,1) to (2,1), so the
   // triangle of those three (cell (1,1)) has no area and its angle at (2,2) is pi.
   GridDisk flat = test::gridDisk(4, 4, [](int i, int j) { return Eigen::Vector3d(i, j, 0); });
