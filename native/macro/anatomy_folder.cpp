@@ -14,6 +14,7 @@
 #include "io/gifti_io.h"
 #include "io/mesh_reader.h"
 #include "surfaces/mesh_adjacency.h"
+#include "surfaces/surface_guarantees.h"
 #include "surfaces/triangle_bvh.h"
 
 namespace bf {
@@ -45,6 +46,27 @@ int countComponents(const MeshAdjacency& adjacency, int vertices, In in) {
     }
   }
   return count;
+}
+
+// What the anatomy stage required of its inputs and kept (its checkSurface), which the disk test below relies
+// on: a closed, manifold, oriented, outward surface of one component.
+Status checkSurface(const std::string& path, const TriangleMesh& mesh) {
+  const SurfaceGuarantees g = checkClosedSurface(mesh);
+  if (!g.closed)
+    return Status::fail(path + ": not a closed surface (" + std::to_string(g.boundaryEdges) +
+                        " boundary edges)");
+  if (!g.manifold)
+    return Status::fail(path + ": not a manifold surface (" + std::to_string(g.nonManifoldEdges) +
+                        " non-manifold edges, " + std::to_string(g.nonManifoldVertices) +
+                        " non-manifold vertices)");
+  if (!g.oriented)
+    return Status::fail(path + ": not consistently oriented (" + std::to_string(g.misorientedEdges) +
+                        " edges)");
+  if (!g.outward) return Status::fail(path + ": oriented inward (negative enclosed volume)");
+  if (g.components != 1)
+    return Status::fail(path + ": " + std::to_string(g.components) +
+                        " components, expected one hemisphere surface");
+  return Status::ok();
 }
 
 // Steps 3-4 of the header for one surface (its count already checked): keys, disks.
@@ -155,6 +177,8 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
   auto pial = io::readMesh(path(pialSurf));
   if (!pial) return R::failFrom(pial);
   folder.pial = std::move(*pial);
+  if (Status s = checkSurface(path(whiteSurf), folder.white); !s) return R::failFrom(s);
+  if (Status s = checkSurface(path(pialSurf), folder.pial); !s) return R::failFrom(s);
 
   auto whiteKeys = io::readGiftiLabels(path(whiteLabels));
   if (!whiteKeys) return R::failFrom(whiteKeys);

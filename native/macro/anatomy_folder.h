@@ -12,12 +12,16 @@
 //     folder)"), then each read by its reader (the reader's message, which
 //     names the path; anatomy.json's as "DIR/anatomy.json: invalid anatomy: ...",
 //     its reader having checked ids, lobes, neighbours and boundaries);
-//  2. each label file has one key per vertex of its surface, the columns file
+//  2. each surface closed, manifold, oriented outward and of one component
+//     (what the anatomy stage requires of its inputs and keeps); each label
+//     file has one key per vertex of its surface, the columns file
 //     arrays x, y, z of one value per white vertex, all finite;
 //  3. every label key is 0 or a gyrus id of anatomy.json;
 //  4. on each surface every gyrus that has vertices is one disk (connected,
 //     complement connected: gyral_disk_cleaning.h), else the first gyrus that
-//     is not is named with its component and hole counts;
+//     is not is named with its component and hole counts.  That is the disk
+//     test of a genus-0 surface (the build's are); on a surface with a handle
+//     a gyrus holding the handle would pass it;
 //  5. every column end within kColumnEndToleranceMm of the pial surface
 //     (the first white vertex farther off is named, with its distance);
 //  6. every point of a line of symmetry or rib of the white surface within

@@ -193,6 +193,11 @@ TEST(MacroAnatomyFolder, RefusesAnUnreadableFileWithItsReadersMessage) {
       });
 }
 
+TEST(MacroAnatomyFolder, RefusesASurfaceThatIsNotClosed) {
+  expectRefused("open", [](FolderParts& f) { f.pial.triangles.pop_back(); },
+                {"DIR/pial.surf.gii: not a closed surface (3 boundary edges)"});
+}
+
 TEST(MacroAnatomyFolder, RefusesAnInvalidAnatomyJsonWithItsReadersMessage) {
   expectRefused(
       "json", [](FolderParts& f) { f.anatomy.gyri[1].neighbours = {}; },
