@@ -92,29 +92,12 @@ double longEdgeMm(const TriangleMesh& m) {
   return lengths[k];
 }
 
-// The triangles around each vertex (CSR).
-struct VertexTriangles {
-  std::vector<int> offsets, triangles;
-};
-VertexTriangles vertexTriangles(const TriangleMesh& m) {
-  VertexTriangles vt;
-  vt.offsets.assign(m.vertices.size() + 1, 0);
-  for (const auto& f : m.triangles)
-    for (int c = 0; c < 3; ++c) ++vt.offsets[f[c] + 1];
-  for (size_t v = 0; v < m.vertices.size(); ++v) vt.offsets[v + 1] += vt.offsets[v];
-  vt.triangles.resize(vt.offsets.back());
-  std::vector<int> next(vt.offsets.begin(), vt.offsets.end() - 1);
-  for (size_t t = 0; t < m.triangles.size(); ++t)
-    for (int c = 0; c < 3; ++c) vt.triangles[next[m.triangles[t][c]]++] = static_cast<int>(t);
-  return vt;
-}
-
 // Moves `vertices` to `targets`, keeping the mesh free of self-intersections (it is on entry): where a moved
 // triangle meets another, its moved vertices go half way back, up to four times, then all the way (a vertex
 // that could not move offends again next round, at a greater depth).  The first check lists the triangles near
 // the moved ones, within their moves (`near`); each later check, of fewer vertices moving back inside that
 // reach, tests against the last one's list only.
-Status applyWithoutFolds(TriangleMesh& m, const VertexTriangles& vt, const std::vector<int>& vertices,
+Status applyWithoutFolds(TriangleMesh& m, const MeshAdjacency& vt, const std::vector<int>& vertices,
                          const std::vector<Eigen::Vector3d>& targets, const std::vector<uint8_t>& nearVertices) {
   // The triangles that can meet a moved one: those with a vertex near a move.
   std::vector<uint8_t> others(m.triangles.size(), 0);
@@ -134,7 +117,7 @@ Status applyWithoutFolds(TriangleMesh& m, const VertexTriangles& vt, const std::
   for (int attempt = 0; !active.empty(); ++attempt) {
     std::vector<uint8_t> flagged(m.triangles.size(), 0);
     for (int i : active)
-      for (int k = vt.offsets[vertices[i]]; k < vt.offsets[vertices[i] + 1]; ++k) flagged[vt.triangles[k]] = 1;
+      for (int k = vt.triangleOffsets[vertices[i]]; k < vt.triangleOffsets[vertices[i] + 1]; ++k) flagged[vt.vertexTriangles[k]] = 1;
     if (attempt > 0) {
       std::fill(others.begin(), others.end(), 0);
       for (int t : near) others[t] = 1;
@@ -237,7 +220,7 @@ struct CrossingFlags {
 // (`distance`: m's signed distances, +-1e300 where not measured, which are tested).  Edges longer than
 // `pruneBelowMm` are always tested: the distances are fresh within the repair's reach of every move, and an
 // edge longer than that could pass a move beyond it.
-void markCrossings(const TriangleMesh& m, const VertexTriangles& vt, const std::vector<uint8_t>& counted,
+void markCrossings(const TriangleMesh& m, const MeshAdjacency& vt, const std::vector<uint8_t>& counted,
                    const std::vector<double>& distance, double pruneBelowMm, const TriangleBvh& other,
                    CrossingFlags mine, CrossingFlags theirs) {
   const TriangleMesh& o = other.mesh();
@@ -262,9 +245,9 @@ void markCrossings(const TriangleMesh& m, const VertexTriangles& vt, const std::
   for (const auto& [a, b, u] : hits) {
     mine.vertices[a] = mine.vertices[b] = 1;
     if (!mine.triangles.empty())
-      for (int k = vt.offsets[a]; k < vt.offsets[a + 1]; ++k) {
-        const auto& f = m.triangles[vt.triangles[k]];
-        if (f[0] == b || f[1] == b || f[2] == b) mine.triangles[vt.triangles[k]] = 1;
+      for (int k = vt.triangleOffsets[a]; k < vt.triangleOffsets[a + 1]; ++k) {
+        const auto& f = m.triangles[vt.vertexTriangles[k]];
+        if (f[0] == b || f[1] == b || f[2] == b) mine.triangles[vt.vertexTriangles[k]] = 1;
       }
     for (int c = 0; c < 3; ++c) theirs.vertices[o.triangles[u][c]] = 1;
     if (!theirs.triangles.empty()) theirs.triangles[u] = 1;
@@ -281,10 +264,8 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
   if (auto s = validateTriangleMesh(pial); !s) return R::fail("pial surface: " + s.message());
   if (white.triangles.empty() || pial.triangles.empty()) return R::fail("nesting repair: a surface has no triangle");
   const TriangleMesh originalWhite = white, originalPial = pial;
-  MeshAdjacency whiteAdjacency, pialAdjacency;
-  VertexTriangles whiteTriangles, pialTriangles;
-  parallelInvoke({[&] { whiteAdjacency = buildMeshAdjacency(white), whiteTriangles = vertexTriangles(white); },
-                  [&] { pialAdjacency = buildMeshAdjacency(pial), pialTriangles = vertexTriangles(pial); }});
+  MeshAdjacency whiteAdjacency, pialAdjacency;  // neighbours and the triangles around each vertex
+  parallelInvoke({[&] { whiteAdjacency = buildMeshAdjacency(white); }, [&] { pialAdjacency = buildMeshAdjacency(pial); }});
   // A vertex can start or stop offending only where the other surface, or a neighbour of its own, moved: within
   // the deepest move plus the margin plus a triangle's reach.
   const double maxStepMm = 0.25;
@@ -333,9 +314,9 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
       if (whiteCounted.empty() || whiteCounted[v]) whiteCrossing[v] = 0;
     for (size_t v = 0; v < pial.vertices.size(); ++v)
       if (pialCounted.empty() || pialCounted[v]) pialCrossing[v] = 0;
-    markCrossings(white, whiteTriangles, whiteCounted, whiteDistance, reach, pialTree,
+    markCrossings(white, whiteAdjacency, whiteCounted, whiteDistance, reach, pialTree,
                   {whiteCrossing, whiteCrossingTriangles}, {pialCrossing, noTriangles});
-    markCrossings(pial, pialTriangles, pialCounted, pialDistance, reach, whiteTree, {pialCrossing, noTriangles},
+    markCrossings(pial, pialAdjacency, pialCounted, pialDistance, reach, whiteTree, {pialCrossing, noTriangles},
                   {whiteCrossing, whiteCrossingTriangles});
   };
   // The white against the pial, whole, per vertex and per triangle (the report's before and after): a vertex is
@@ -436,9 +417,9 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
     pialCounted = nearMoved(pial, pialAdjacency, moved);
     repair.moveSeconds += secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    auto folds = applyWithoutFolds(white, whiteTriangles, whiteOffending, whiteTarget, whiteCounted);
+    auto folds = applyWithoutFolds(white, whiteAdjacency, whiteOffending, whiteTarget, whiteCounted);
     if (!folds) return restore(), R::failFrom(folds);
-    folds = applyWithoutFolds(pial, pialTriangles, pialOffending, pialTarget, pialCounted);
+    folds = applyWithoutFolds(pial, pialAdjacency, pialOffending, pialTarget, pialCounted);
     if (!folds) return restore(), R::failFrom(folds);
     repair.foldSeconds += secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
@@ -460,9 +441,9 @@ Result<NestingRepair> repairNesting(TriangleMesh& white, TriangleMesh& pial, con
   } else {
     std::vector<uint8_t> crossingTriangles(white.triangles.size(), 0), none;
     std::vector<uint8_t> pialVertices(pial.vertices.size(), 0), whiteVertices(white.vertices.size(), 0);
-    markCrossings(white, whiteTriangles, {}, whiteDistance, reach, pialTree, {whiteVertices, crossingTriangles},
+    markCrossings(white, whiteAdjacency, {}, whiteDistance, reach, pialTree, {whiteVertices, crossingTriangles},
                   {pialVertices, none});
-    markCrossings(pial, pialTriangles, {}, pialDistance, reach, whiteTree, {pialVertices, none},
+    markCrossings(pial, pialAdjacency, {}, pialDistance, reach, whiteTree, {pialVertices, none},
                   {whiteVertices, crossingTriangles});
     repair.after = wholeWhite(std::move(crossingTriangles));
   }
