@@ -21,7 +21,11 @@ Result<SurfacePointInversion> invertPoint(const BSplineSurface& surface, const E
   const double u0 = surface.uBegin(), u1 = surface.uEnd(), v0 = surface.vBegin(), v1 = surface.vEnd();
   const int su = std::max(2, o.samplesU), sv = std::max(2, o.samplesV);
   double bestU = u0, bestV = v0, best = INFINITY;
-  for (int i = 0; i < su; ++i)
+  if (o.hasStart) {
+    bestU = std::clamp(o.startU, u0, u1);
+    bestV = std::clamp(o.startV, v0, v1);
+  }
+  for (int i = 0; i < (o.hasStart ? 0 : su); ++i)
     for (int j = 0; j < sv; ++j) {
       const double u = u0 + (u1 - u0) * i / (su - 1), v = v0 + (v1 - v0) * j / (sv - 1);
       const double d = (surfaceJet(surface, u, v).s - target).squaredNorm();

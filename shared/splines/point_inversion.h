@@ -16,6 +16,10 @@ struct PointInversionOptions {
   int samplesU = 16, samplesV = 16;  // coarse grid for the starting point
   int maxIterations = 50;
   double parameterTolerance = 1e-14; // relative to the domain size
+  // A known nearby parameter (the vertex's parameter of a parameterization) replaces the coarse
+  // grid search when given (hasStart), which then costs one evaluation instead of samplesU x samplesV.
+  bool hasStart = false;
+  double startU = 0, startV = 0;
 };
 
 struct SurfacePointInversion {

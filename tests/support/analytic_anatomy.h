@@ -1,0 +1,61 @@
+// The anatomy stage's answer on the anatomy phantom, analytically: gyri
+// labelled by the fundus circles (vertexGyri), each band's crest circle
+// outside the medial wedge as its line of symmetry (the caps' crests are
+// their poles: no line), no ribs, columns to the pial vertices (the exact
+// normal offsets).  The input of the macro-element tests, so that what they
+// measure is the macro-element stage alone.  Header-only, core types only.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "anatomy/gyral_anatomy.h"
+#include "support/anatomy_phantom.h"
+
+namespace bf::test {
+
+inline GyralAnatomy analyticAnatomy(const AnatomyPhantom& ph) {
+  GyralAnatomy a;
+  a.whiteLabels = ph.vertexGyri();
+  a.pialLabels = a.whiteLabels;
+  a.columnEnds = ph.pial.vertices;
+  Lobe lobe;
+  lobe.id = 1;
+  lobe.name = "frontal";
+  lobe.group = 2;
+  for (int g = 1; g <= ph.N() + 1; ++g) {
+    Gyrus gy;
+    gy.id = g;
+    gy.name = ph.gyri[g - 1].name;
+    gy.atlasIndex = ph.gyri[g - 1].atlasIndex;
+    gy.atlasCode = ph.gyri[g - 1].atlasCode;
+    gy.lobe = 1;
+    if (g > 1) gy.neighbours.push_back(g - 1);
+    if (g <= ph.N()) gy.neighbours.push_back(g + 1);
+    if (g > 1 && g <= ph.N()) {
+      // The crest circle, sampled every degree outside the wedge (a degree inside its edges).
+      for (int s = 0; s < 2; ++s) {
+        const PhantomCircle& c = (s == 0 ? ph.crests[0] : ph.crests[1])[g - 1];
+        Polyline3& line = s == 0 ? gy.symmetryWhite : gy.symmetryPial;
+        const double w = ph.options.wedgeHalfAngleDeg + 1;
+        for (double deg = 180 + w; deg <= 540 - w; deg += 1) {
+          const double phi = deg * M_PI / 180;
+          line.push_back(ph.options.centre + Eigen::Vector3d(c.rho * std::cos(phi), c.rho * std::sin(phi), c.z));
+        }
+      }
+    }
+    lobe.gyri.push_back(g);
+    a.gyri.push_back(gy);
+  }
+  a.lobes.push_back(lobe);
+  for (int g = 1; g <= ph.N(); ++g) {
+    SulcalBoundary b;
+    b.gyrusA = g;
+    b.gyrusB = g + 1;
+    b.onFundus = true;
+    a.boundaries.push_back(b);
+  }
+  return a;
+}
+
+}  // namespace bf::test
