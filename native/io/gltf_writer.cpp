@@ -57,6 +57,9 @@ std::vector<ScalarAttribute> scalarAttributes(const GlbSurface& s) {
   };
   if (s.gyrusIds)
     out.push_back({"_GYRUS_ID", std::vector<double>(s.gyrusIds->begin(), s.gyrusIds->end()), true});
+  if (s.macroElementIds)
+    out.push_back({"_MACRO_ELEMENT_ID",
+                   std::vector<double>(s.macroElementIds->begin(), s.macroElementIds->end()), true});
   return out;
 }
 
@@ -113,6 +116,11 @@ Status checkSurface(const GlbSurface& s) {
     for (size_t v = 0; v < s.gyrusIds->size(); ++v)
       if ((*s.gyrusIds)[v] < 0 || (*s.gyrusIds)[v] >= (1 << 24))
         return Status::fail(where + "gyrus id of vertex " + std::to_string(v) + " is not in 0..2^24 - 1");
+  if (s.macroElementIds)
+    for (size_t v = 0; v < s.macroElementIds->size(); ++v)
+      if ((*s.macroElementIds)[v] < 0 || (*s.macroElementIds)[v] >= (1 << 24))
+        return Status::fail(where + "macro element id of vertex " + std::to_string(v) +
+                            " is not in 0..2^24 - 1");
   const ExtremalPoints& e = f.extremalPoints;
   if (e.kind.size() != e.vertex.size()) return Status::fail(where + "extremal point arrays differ in size");
   for (int v : e.vertex)
@@ -459,6 +467,7 @@ tinygltf::Value meshExtras(const GlbSurface& s, const EncodedSurface& e) {
   extras["quantization_bits"] = Value(std::move(bits));
   extras["draco_method"] = Value(std::string(e.edgebreaker ? "edgebreaker" : "sequential"));
   if (s.gyrusIds) extras["gyri"] = Value(true);
+  if (s.macroElementIds) extras["macro_elements"] = Value(true);
   return Value(std::move(extras));
 }
 

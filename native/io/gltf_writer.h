@@ -14,7 +14,8 @@
 // Quantization (Draco stores integers, so every float attribute is quantized
 // on a grid over its own range): positions on 2^positionBits - 1 steps of the
 // bounding cube, normals octahedral with normalBits per coordinate, metrics on
-// 2^metricBits - 1 steps of [min, max]; _REGION_TYPE, _REGION_ID (and _GYRUS_ID) on a grid
+// 2^metricBits - 1 steps of [min, max]; _REGION_TYPE, _REGION_ID (and _GYRUS_ID,
+// _MACRO_ELEMENT_ID) on a grid
 // of step exactly 1 from 0, so they decode exactly.  The writer decodes what
 // it encoded before writing and fails if any bound below is not met.
 #pragma once
@@ -39,10 +40,14 @@ struct GlbSurface {
   // #V gyrus ids (anatomy's *.gyri.label.gii keys, 0 = non-neocortex) or null: when set, a _GYRUS_ID
   // attribute (exact, like _REGION_ID) and extras.gyri = true.
   const std::vector<int>* gyrusIds = nullptr;
+  // #V macro-element ids (the macro-element stage's *.macro_elements.label.gii keys, 0 = none) or null: when
+  // set, a _MACRO_ELEMENT_ID attribute (exact, like _GYRUS_ID) and extras.macro_elements = true.
+  const std::vector<int>* macroElementIds = nullptr;
 };
 
 struct GlbOptions {
-  // Position error <= extent / (2^bits - 1) / 2 per coordinate, extent = the largest side of the bounding box.
+  // Position error <= extent / (2^bits - 1) / 2 per coordinate, extent = the largest side of the bounding
+  // box.
   int positionBits = 16;
   // Octahedral; measured <= 1.1 mrad at 12 bits (tests/native/test_gltf_writer.cpp).
   int normalBits = 12;

@@ -590,6 +590,100 @@ TEST(GltfWriter, GyrusIdsDecodeExactlyInTheDecodedVertexOrder) {
   EXPECT_NE(r.message().find("_GYRUS_ID has"), std::string::npos) << r.message();
 }
 
+// Macro-element ids next to gyrus ids (what `build` writes after the macro-element stage) on a torus: 0
+// (none, non-neocortex) on a cap, elsewhere 1..135 by longitude and tube angle, each ME inside one gyrus as
+// the stage's contract has it, and one 300 (more than 8 bits).  _MACRO_ELEMENT_ID decodes exactly in the
+// decoded vertex order, _GYRUS_ID still does, extras.macro_elements says it is there, and the file is
+// validator-clean.
+TEST(GltfWriter, MacroElementIdsDecodeExactlyNextToGyrusIds) {
+  const fs::path dir = test::scratchDir("gltf_macro_elements");
+  const test::TestSurface torus = test::torusSurface(30, 10, 60, 24);
+  const TriangleMesh& mesh = torus.mesh;
+  auto features = surfaceFeatures(mesh);
+  ASSERT_TRUE(features.isOk()) << features.message();
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<int> gyri(mesh.vertices.size());
+  std::vector<int> elements(mesh.vertices.size());
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    const int lon = static_cast<int>((std::atan2(p.y(), p.x()) + kPi) / (2 * kPi) * 30) % 30;  // 0..29
+    const double tube = std::atan2(p.z(), std::hypot(p.x(), p.y()) - 30) + kPi;
+    const int lat = static_cast<int>(tube / (2 * kPi) * 5) % 5;  // 0..4
+    const bool cap = lon < 3;
+    gyri[v] = cap ? 0 : lon / 3;                      // 9 gyri of 3 ME columns
+    elements[v] = cap ? 0 : 1 + (lon - 3) * 5 + lat;  // 1..135
+  }
+  elements[3] = 300;
+  gyri[3] = 1;
+  io::GlbSurface s = io::glbSurfaceOf("pial", mesh, *features, NeighbourhoodOptions{});
+  s.gyrusIds = &gyri;
+  {
+    auto without = io::encodeSurfaceGlb({s});
+    ASSERT_TRUE(without.isOk()) << without.message();
+    const Glb g = parseGlb(*without);
+    EXPECT_EQ(at(at(g.json, "meshes")[0], "extras").find("macro_elements"), nullptr);
+    EXPECT_EQ(at(at(at(g.json, "meshes")[0], "primitives")[0], "attributes").find("_MACRO_ELEMENT_ID"),
+              nullptr);
+  }
+  s.macroElementIds = &elements;
+  const fs::path glb = dir / "pial.glb";
+  ASSERT_TRUE(io::writeSurfaceGlb(glb.string(), {s}).isOk());
+  auto text = io::readTextFile(glb.string());
+  ASSERT_TRUE(text.isOk());
+  const Glb g = parseGlb(*text);
+  const Json& extras = at(at(g.json, "meshes")[0], "extras");
+  ASSERT_NE(extras.find("macro_elements"), nullptr);
+  EXPECT_TRUE(extras.find("macro_elements")->asBool());
+  EXPECT_TRUE(extras.find("gyri")->asBool());
+  EXPECT_EQ(at(at(extras, "metric_ranges"), "_MACRO_ELEMENT_ID")[0].asNumber(), 0);
+  EXPECT_EQ(at(at(extras, "metric_ranges"), "_MACRO_ELEMENT_ID")[1].asNumber(), 300);
+  EXPECT_EQ(at(at(extras, "quantization_bits"), "_MACRO_ELEMENT_ID").asNumber(), 9);  // 2^9 - 1 >= 300
+  const Json& prim = at(at(g.json, "meshes")[0], "primitives")[0];
+  const Json& accessor = at(
+      g.json, "accessors")[static_cast<size_t>(at(at(prim, "attributes"), "_MACRO_ELEMENT_ID").asNumber())];
+  EXPECT_EQ(at(accessor, "type").asString(), "SCALAR");
+  EXPECT_EQ(at(accessor, "componentType").asNumber(), 5126);
+  EXPECT_EQ(at(accessor, "count").asNumber(), static_cast<double>(mesh.vertices.size()));
+
+  DecodedGlb d = decodeFirstMesh(g);
+  ASSERT_EQ(d.positions.size(), mesh.vertices.size());
+  const std::vector<int> match = matchPoints(d.positions, mesh.vertices, 1e-3);
+  const draco::PointAttribute* element = d.attribute(g.json, "_MACRO_ELEMENT_ID");
+  const draco::PointAttribute* gyrus = d.attribute(g.json, "_GYRUS_ID");
+  ASSERT_NE(element, nullptr);
+  ASSERT_NE(gyrus, nullptr);
+  std::set<int> seen;
+  for (uint32_t i = 0; i < d.positions.size(); ++i) {
+    ASSERT_GE(match[i], 0) << "decoded vertex " << i << " matches no input vertex";
+    float e;
+    float x;
+    element->GetMappedValue(draco::PointIndex(i), &e);
+    gyrus->GetMappedValue(draco::PointIndex(i), &x);
+    ASSERT_EQ(e, static_cast<float>(elements[match[i]])) << "decoded vertex " << i << " = input " << match[i];
+    ASSERT_EQ(x, static_cast<float>(gyri[match[i]])) << "decoded vertex " << i << " = input " << match[i];
+    seen.insert(static_cast<int>(e));
+  }
+  EXPECT_EQ(seen, std::set<int>(elements.begin(), elements.end()));
+  EXPECT_GT(seen.size(), 100u);
+  validatorVerdict(glb, dir);
+
+  // Out of range or of the wrong size: rejected, naming the surface; nothing written.
+  std::vector<int> negative = elements;
+  negative[11] = -2;
+  s.macroElementIds = &negative;
+  const fs::path bad = dir / "bad.glb";
+  Status w = io::writeSurfaceGlb(bad.string(), {s});
+  ASSERT_FALSE(w.isOk());
+  EXPECT_NE(w.message().find("surface \"pial\": macro element id of vertex 11"), std::string::npos)
+      << w.message();
+  EXPECT_FALSE(fs::exists(bad));
+  std::vector<int> shortIds(elements.begin(), elements.end() - 1);
+  s.macroElementIds = &shortIds;
+  auto r = io::encodeSurfaceGlb({s});
+  ASSERT_FALSE(r.isOk());
+  EXPECT_NE(r.message().find("_MACRO_ELEMENT_ID has"), std::string::npos) << r.message();
+}
+
 // `curvature --gyri LABELS.label.gii`: the label file's keys become _GYRUS_ID, validator-clean; a label file
 // of another size is refused in one line naming it, leaving no glb.
 TEST(GltfWriterCli, CurvatureGyriFromALabelFile) {
