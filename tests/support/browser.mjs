@@ -87,13 +87,13 @@ export async function openViewer(context, url) {
     if (m.type() === 'error' && !m.text().startsWith('Failed to load resource'))
       problems.push(`console: ${m.text()}`);
   });
-  // Probing for the default stacks and surfaces may 404 on an out/ without them; any other failure
-  // is a problem.
+  // Probing for the default stacks, surfaces, anatomy and macro elements may 404 on an out/ without
+  // them; any other failure is a problem.
   page.on('response', (r) => {
     const { pathname } = new URL(r.url());
     const probe =
       r.request().method() === 'HEAD' &&
-      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb|(.+\/)?anatomy\/anatomy\.json)$/.test(
+      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb|(.+\/)?anatomy\/anatomy\.json|(.+\/)?macro_elements\/macro_elements\.json)$/.test(
         pathname,
       );
     if (r.status() >= 400 && !probe) problems.push(`HTTP ${r.status()}: ${pathname}`);

@@ -26,11 +26,21 @@
 //     -> stats().anatomy;  findGyrus(id | name) -> {id, name, lobe, surface, vertices, center};
 //   setAnatomyLines(visible); stats().anatomy: {gyri, hidden, surfaces: [{name, vertices,
 //     visibleVertices, triangles}], lines / shown: {pial: {symmetry, ribs, fundus, border}} points}
+// Macro elements (macro_elements.js; surfaces with _MACRO_ELEMENT_ID, thesis V-C/D):
+//   loadMacroElements(url) -> macroElements();  macroElements() -> [{id, name, gyrus, gyrusName,
+//     lobe, lobeName, neighbours, fit: {pial, white: {p95_mm, max_mm, vertices}}, alignment_deg:
+//     {before, after}, corners: {pial, white}}] | null;  pickMacroElement(id | null) -> {..., the
+//     same keys, neighbourNames} | null (a click on the surface picks the ME of the vertex);
+//   setMacroElementSides(visible) -> stats().macroElements;  stats().macroElements: {source,
+//     macroElements, sides, sidesVisible, picked, segments / drawn / shown: {pial, white} line
+//     segments of the layout's sides (file / drawn / visible), highlighted: {pial, white} triangles}
 // stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
 // else out/pial.glb and out/white.glb when present) were tried, and anatomy/anatomy.json next to
-// those glbs (?anatomy=URL, else out/anatomy/anatomy.json when present).
+// those glbs (?anatomy=URL, else out/anatomy/anatomy.json when present), and likewise
+// macro_elements/macro_elements.json (?macroElements=URL).  Without that file the macro-element
+// panel is not offered.
 import { loadCore } from './core.js';
 import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack } from './loading.js';
 import { ContourScene } from './scene.js';
@@ -43,6 +53,9 @@ import { SurfacePanel } from './surface_ui.js';
 import { SurfaceController } from './surfaces.js';
 import { AnatomyController, findAnatomyNextTo } from './anatomy.js';
 import { AnatomyPanel } from './anatomy_ui.js';
+import { MacroElementController, findMacroElementsNextTo } from './macro_elements.js';
+import { MacroElementLayer } from './macro_elements_view.js';
+import { MacroElementPanel } from './macro_elements_ui.js';
 
 const ui = new Ui();
 let core = null;
@@ -55,6 +68,7 @@ let patch = null;
 let patchLayer = null;
 let surfaces = null;
 let anatomy = null;
+let macroElements = null;
 const timings = {};
 let queue = Promise.resolve();
 
@@ -120,6 +134,7 @@ function stats() {
     patch: patch ? { ...patch.summary(), drawn: patchLayer?.drawn() ?? null } : null,
     ...(surfaces?.stats() ?? { surfaces: [] }),
     anatomy: anatomy?.stats() ?? null,
+    macroElements: macroElements?.stats() ?? null,
     // Frames the 3D view drew so far: it renders on demand, one frame per load or change, since on
     // a software GPU each frame of a cortex costs seconds.
     frames: scene?.renderer.info.render.frame ?? 0,
@@ -304,6 +319,15 @@ function wireSurfaces(surfaceLayer) {
     find: (id) => anatomy.findGyrus(id),
     lines: (visible) => anatomy.setLinesVisible(visible),
   });
+  const macroPanel = new MacroElementPanel();
+  macroElements = new MacroElementController({
+    surfaces,
+    anatomy,
+    panel: macroPanel,
+    runQueued,
+    makeLayer: (layer) => new MacroElementLayer(layer),
+  });
+  macroPanel.wire({ sides: (visible) => macroElements.setSidesVisible(visible) });
   const canvas = document.getElementById('canvas3d');
   canvas.addEventListener('pointermove', (e) => {
     if (e.buttons === 0) surfaces.hover(e.clientX, e.clientY);
@@ -314,7 +338,7 @@ function wireSurfaces(surfaceLayer) {
   canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
   canvas.addEventListener('pointerup', (e) => {
     if (down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 4 && surfaces.models.length)
-      surfaces.pick(e.clientX, e.clientY);
+      macroElements.pickVertex(surfaces.pick(e.clientX, e.clientY));
     down = null;
   });
 }
@@ -361,6 +385,10 @@ async function boot() {
     new URLSearchParams(location.search).get('anatomy') ??
     (models.length ? await findAnatomyNextTo(models) : null);
   if (anatomySource) await anatomy.loadAnatomy(anatomySource).catch(() => {});
+  const macroSource =
+    new URLSearchParams(location.search).get('macroElements') ??
+    (models.length ? await findMacroElementsNextTo(models) : null);
+  if (macroSource) await macroElements.loadMacroElements(macroSource).catch(() => {});
   if (models.length) await surfaces.loadModel(models).catch(() => {});
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
@@ -387,6 +415,10 @@ window.brainforest = {
   setGyrusVisible: (id, visible) => anatomy.setGyrusVisible(id, visible),
   findGyrus: (id) => anatomy.findGyrus(id),
   setAnatomyLines: (visible) => anatomy.setLinesVisible(visible),
+  loadMacroElements: (url) => macroElements.loadMacroElements(url),
+  macroElements: () => macroElements.macroElements(),
+  pickMacroElement: (id) => macroElements.pickMacroElement(id),
+  setMacroElementSides: (visible) => macroElements.setSidesVisible(visible),
   ready: null,
 };
 window.brainforest.ready = boot();

@@ -5,7 +5,8 @@
 //
 // The contract: one node + mesh per surface named after it, one TRIANGLES primitive (Draco
 // compressed), POSITION, NORMAL and float scalars _SHAPE_INDEX, _CURVEDNESS, _MEAN, _GAUSS, _K1,
-// _K2, _E_MAX, _E_MIN, _REGION_TYPE, _REGION_ID, and mesh.extras {surface, rings, flatness,
+// _K2, _E_MAX, _E_MIN, _REGION_TYPE, _REGION_ID (optional: _GYRUS_ID, _MACRO_ELEMENT_ID, integer
+// ids), and mesh.extras {surface, rings, flatness,
 // regions: [{id, type, area_mm2, vertices}], crest_points, valley_points, metric_ranges}.
 // A file that breaks it is rejected with a message that names the file and what is wrong.
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -43,7 +44,17 @@ export async function findDefaultModels() {
 
 // One surface of a glb: flat arrays the core and the views share.
 export class SurfaceModel {
-  constructor({ name, positions, indices, normals, metrics, gyrusIds = null, extras, source }) {
+  constructor({
+    name,
+    positions,
+    indices,
+    normals,
+    metrics,
+    gyrusIds = null,
+    macroElementIds = null,
+    extras,
+    source,
+  }) {
     this.name = name;
     this.positions = positions; // Float32Array 3 #V, mm (world: node transforms applied)
     this.indices = indices; // Uint32Array 3 #T
@@ -51,6 +62,7 @@ export class SurfaceModel {
     this.metrics = metrics; // glb attribute (lower case) -> Float32Array #V, as in the file
     this.extras = extras; // mesh.extras of the file
     this.gyrusIds = gyrusIds; // Int32Array #V of the optional _GYRUS_ID (0 = non-neocortex), or null
+    this.macroElementIds = macroElementIds; // Int32Array #V of the optional _MACRO_ELEMENT_ID (0 = none), or null
     this.source = source;
     this.values = null; // computeCurvature's result after recompute(), else null
     this.rings = extras?.rings ?? null;
@@ -160,20 +172,24 @@ function surfacesOf(gltf, label) {
       metrics[attribute] = a.array instanceof Float32Array ? a.array.slice(0, n) : Float32Array.from(a.array);
     }
     if (missing.length) throw new Error(`${where}: missing attribute(s) ${missing.join(', ')}`);
-    // Optional _GYRUS_ID (extras.gyri): integers, exact in the file.
-    const gyrus = g.getAttribute('_gyrus_id');
-    let gyrusIds = null;
-    if (gyrus) {
-      if (gyrus.itemSize !== 1 || gyrus.count !== n)
-        throw new Error(`${where}: _GYRUS_ID must be one float per vertex`);
-      gyrusIds = new Int32Array(n);
+    // Optional _GYRUS_ID (extras.gyri) and _MACRO_ELEMENT_ID (extras.macro_elements): integers,
+    // exact in the file.
+    const ids = (attribute, what) => {
+      const a = g.getAttribute(attribute.toLowerCase());
+      if (!a) return null;
+      if (a.itemSize !== 1 || a.count !== n)
+        throw new Error(`${where}: ${attribute} must be one float per vertex`);
+      const out = new Int32Array(n);
       for (let v = 0; v < n; ++v) {
-        const id = gyrus.array[v];
+        const id = a.array[v];
         if (!Number.isInteger(id) || id < 0)
-          throw new Error(`${where}: _GYRUS_ID of vertex ${v} is ${id}, not a gyrus id (integer >= 0)`);
-        gyrusIds[v] = id;
+          throw new Error(`${where}: ${attribute} of vertex ${v} is ${id}, not a ${what} id (integer >= 0)`);
+        out[v] = id;
       }
-    }
+      return out;
+    };
+    const gyrusIds = ids('_GYRUS_ID', 'gyrus');
+    const macroElementIds = ids('_MACRO_ELEMENT_ID', 'macro element');
     return new SurfaceModel({
       name,
       positions,
@@ -181,6 +197,7 @@ function surfacesOf(gltf, label) {
       normals: normal ? Float32Array.from(normal.array) : null,
       metrics,
       gyrusIds,
+      macroElementIds,
       extras,
       source: label,
     });

@@ -535,6 +535,7 @@ export class SurfaceController {
       values: m.values,
       extras: m.extras,
       gyrusIds: m.gyrusIds, // Int32Array of _GYRUS_ID or null
+      macroElementIds: m.macroElementIds, // Int32Array of _MACRO_ELEMENT_ID or null
       glyphs: this.layer?.glyphVertices(m.name) ?? null, // {crest, valley}: vertices drawn as glyphs
     };
   }
