@@ -29,6 +29,10 @@
 // columns of the solver and are rotated in first (fptrpe's cyclic band).
 // Knots are added alternately in u or v (where the last additions reduced F
 // more, fpregr's rule) until F(inf) <= S.
+//
+// fitGridSurfaceOnKnots skips the knot placement: the caller's knots are
+// checked like FITPACK's fpchec does for iopt = -1 and the p iteration runs
+// on them directly (macro elements need neighbouring patches to share knots).
 #include "splines/grid_surface_fit.h"
 
 #include <algorithm>
@@ -439,6 +443,51 @@ Status validate(const std::vector<double>& u, const std::vector<double>& v, cons
   return Status::ok();
 }
 
+// FITPACK fpchec for one open direction: interior knots finite, strictly
+// increasing, strictly inside (x.front(), x.back()), no more than the data
+// determine (n - k - 1 <= m), and Schoenberg-Whitney: some data sites x_j
+// with t_j < x_j < t_{j+k+1} for every B-spline, so that the least-squares
+// matrix has full rank (a B-spline without data would get an arbitrary
+// coefficient).
+Status validateInteriorKnots(const std::vector<double>& x, int k, const std::vector<double>& interior,
+                             const char* name) {
+  const std::string dir = std::string("interior knots in ") + name;
+  const int m = static_cast<int>(x.size()), g = static_cast<int>(interior.size());
+  if (g > m - k - 1)
+    return Status::fail(dir + ": " + std::to_string(g) + " knots, but " + std::to_string(m) +
+                        " grid lines of degree " + std::to_string(k) + " support at most " +
+                        std::to_string(std::max(0, m - k - 1)));
+  for (int i = 0; i < g; ++i) {
+    const double t = interior[i];
+    if (!std::isfinite(t)) return Status::fail(dir + ": knot " + std::to_string(i) + " is not finite");
+    if (!(t > x.front() && t < x.back()))
+      return Status::fail(dir + ": knot " + std::to_string(i) + " (" + std::to_string(t) +
+                          ") is not strictly inside the grid (" + std::to_string(x.front()) + ", " +
+                          std::to_string(x.back()) + ")");
+    if (i > 0 && !(t > interior[i - 1]))
+      return Status::fail(dir + ": knot " + std::to_string(i) + " (" + std::to_string(t) +
+                          ") does not increase strictly after knot " + std::to_string(i - 1) + " (" +
+                          std::to_string(interior[i - 1]) + ")");
+  }
+  // Schoenberg-Whitney, fpchec's greedy walk: B-spline j (support
+  // (t_j, t_{j+k+1})) takes the next data site past the one taken by j - 1.
+  const std::vector<double> t = fullKnotVector(interior, k, x.front(), x.back(), false);
+  const int nc = static_cast<int>(t.size()) - k - 1;
+  int site = -1;
+  for (int j = 0; j < nc; ++j) {
+    // The end B-splines are nonzero at the end sites themselves (open knots).
+    const double lo = t[j], hi = t[j + k + 1];
+    ++site;
+    while (site < m && !(j == 0 ? x[site] >= lo : x[site] > lo)) ++site;
+    const bool inside = site < m && (j == nc - 1 ? x[site] <= hi : x[site] < hi);
+    if (!inside)
+      return Status::fail(dir + ": Schoenberg-Whitney fails for B-spline " + std::to_string(j) + " on (" +
+                          std::to_string(lo) + ", " + std::to_string(hi) +
+                          "): too few grid lines between the knots there");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 double approximateGridArea(const std::vector<double>& u, const std::vector<double>& v,
@@ -538,6 +587,44 @@ Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::v
     if (added == 0) return fit.surface(fp, inf);
   }
   if (polynomial || fpms >= 0.0) return fit.surface(fp, inf);
+  SmoothingSearch search = findSmoothingParameter(fp0, fp, s, 1.0, kTolerance, kMaxIterations,
+                                                  [&](double p) { return fit.smoothing(p); });
+  return fit.surface(search.residual, search.p);
+}
+
+Result<BSplineSurface> fitGridSurfaceOnKnots(const std::vector<double>& u, const std::vector<double>& v,
+                                             const std::vector<double>& values, int dim,
+                                             const GridSurfaceFitOptions& options,
+                                             const std::vector<double>& interiorKnotsU,
+                                             const std::vector<double>& interiorKnotsV) {
+  using R = Result<BSplineSurface>;
+  if (options.periodicU || options.periodicV)
+    return R::fail("fitGridSurfaceOnKnots: periodic directions are not supported (open knots only)");
+  if (Status st = validate(u, v, values, dim, options); !st) return R::failFrom(st);
+  if (Status st = validateInteriorKnots(u, options.degreeU, interiorKnotsU, "u"); !st) return R::failFrom(st);
+  if (Status st = validateInteriorKnots(v, options.degreeV, interiorKnotsV, "v"); !st) return R::failFrom(st);
+  const double s = options.relativeSmoothing ? options.smoothing * approximateGridArea(u, v, values, dim)
+                                             : options.smoothing;
+  const double inf = std::numeric_limits<double>::infinity();
+  GridFitter fit(u, v, values, dim, options);
+  // The polynomial first (fp0 = F(0)), as fpregr's first pass does; the u
+  // factorisation is redone for the caller's knots below.
+  fit.setKnots({}, {});
+  const double fp0 = fit.leastSquares();
+  if (interiorKnotsU.empty() && interiorKnotsV.empty()) return fit.surface(fp0, inf);
+  BSplineSurface polynomial = fit.surface(fp0, 0.0);
+  fit.setKnots(interiorKnotsU, interiorKnotsV);
+  const double fp = fit.leastSquares();
+  const double acc = kTolerance * s;
+  // F(inf) above S (or within regrid's tolerance of it): nothing on these knots comes closer.
+  if (fp - s >= -acc) return fit.surface(fp, inf);
+  if (fp0 <= s) {
+    // The p -> 0 limit is the polynomial itself; knot insertion writes it
+    // on the caller's knots without changing it.
+    for (double t : interiorKnotsU) insertSurfaceKnot(polynomial, 0, t);
+    for (double t : interiorKnotsV) insertSurfaceKnot(polynomial, 1, t);
+    return polynomial;
+  }
   SmoothingSearch search = findSmoothingParameter(fp0, fp, s, 1.0, kTolerance, kMaxIterations,
                                                   [&](double p) { return fit.smoothing(p); });
   return fit.surface(search.residual, search.p);

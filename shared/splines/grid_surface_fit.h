@@ -32,6 +32,27 @@ struct GridSurfaceFitOptions {
 Result<BSplineSurface> fitGridSurface(const std::vector<double>& u, const std::vector<double>& v,
                                       const std::vector<double>& values, int dim, const GridSurfaceFitOptions& options);
 
+// FITPACK's smoothing spline on fixed, given interior knots (open in both
+// directions; periodic options are refused): the spline on those knots that
+// solves F(p) = S, p in (0, inf), by the same p iteration as fitGridSurface
+// (regrid's, Dierckx 1993 sec. 5.2.4).  F(inf) = the least-squares residual
+// on the knots, F(0) = fp0, the least-squares polynomial's.
+//  - F(inf) >= S (within 0.001 S, regrid's tolerance), or no interior knots:
+//    the least-squares spline, the closest the knots allow (p = +inf).
+//  - fp0 <= S: the least-squares polynomial (the p -> 0 limit), written on
+//    the given knots by knot insertion (p = 0, residual = fp0).
+//  - otherwise the smoothing spline with |F(p) - S| < 0.001 S.
+// The knots come back unchanged: the result's interior knots are exactly
+// interiorKnotsU / V, so neighbouring fits can share them.  Each list must be
+// finite, strictly increasing, strictly inside (x.front(), x.back()), hold at
+// most (grid lines - degree - 1) knots and satisfy Schoenberg-Whitney on the
+// grid (FITPACK fpchec), else the call fails naming the direction and knot.
+Result<BSplineSurface> fitGridSurfaceOnKnots(const std::vector<double>& u, const std::vector<double>& v,
+                                             const std::vector<double>& values, int dim,
+                                             const GridSurfaceFitOptions& options,
+                                             const std::vector<double>& interiorKnotsU,
+                                             const std::vector<double>& interiorKnotsV);
+
 // A_R of thesis Chapter IV-C: sum over grid cells of |P(i+1,j)-P(i,j)| x
 // |P(i,j+1)-P(i,j)| (cross product norm), with P = (u, v, z) for d = 1 and
 // P = the data point for d = 3.  Other d: the parameter-rectangle area.

@@ -7,6 +7,9 @@ REQUEST is a list of cases; each case is one of
   {"kind": "splrep", "x": [...], "y": [...], "s": S, "per": 0|1, "k": 3}
   {"kind": "splprep", "u": [...], "points": [[x0, y0, ...], ...], "s": S, "per": 0|1, "k": 3}
   {"kind": "regrid", "u": [...], "v": [...], "z": [[...], ...] (len(u) x len(v)), "s": S, "k": [3, 3]}
+  {"kind": "lsqgrid", "u": [...], "v": [...], "z": [[...], ...], "tu": [...], "tv": [...], "k": [3, 3]}
+    (least squares on the given interior knots tu, tv: LSQBivariateSpline, i.e. surfit with iopt = -1,
+     on the grid's points)
 RESULT is the list of answers in the same order:
   {"knots": [...] (or "knots_u", "knots_v"), "coefficients": [...] (point-major for splprep,
    u-major for regrid), "residual": fp, "values": spline at the data sites (same layout as the input)}
@@ -50,6 +53,18 @@ def answer(case):
         z = np.asarray(case["z"], float)
         kx, ky = case.get("k", [3, 3])
         spl = interpolate.RectBivariateSpline(u, v, z, kx=kx, ky=ky, s=float(case["s"]))
+        tu, tv = spl.get_knots()
+        return {"knots_u": tu.tolist(), "knots_v": tv.tolist(), "coefficients": spl.get_coeffs().tolist(),
+                "residual": float(spl.get_residual()), "values": spl(u, v).tolist()}
+    if kind == "lsqgrid":
+        u = np.asarray(case["u"], float)
+        v = np.asarray(case["v"], float)
+        z = np.asarray(case["z"], float)
+        kx, ky = case.get("k", [3, 3])
+        uu, vv = np.meshgrid(u, v, indexing="ij")
+        spl = interpolate.LSQBivariateSpline(uu.ravel(), vv.ravel(), z.ravel(), np.asarray(case["tu"], float),
+                                             np.asarray(case["tv"], float), kx=kx, ky=ky,
+                                             bbox=[u[0], u[-1], v[0], v[-1]])
         tu, tv = spl.get_knots()
         return {"knots_u": tu.tolist(), "knots_v": tv.tolist(), "coefficients": spl.get_coeffs().tolist(),
                 "residual": float(spl.get_residual()), "values": spl(u, v).tolist()}
