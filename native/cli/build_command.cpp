@@ -5,11 +5,12 @@
 //   out/contours/{pial,white}.json     (brainforest-contours v1)
 //   out/surfaces/{pial,white}.ply, .surf.gii (Delaunay reconstruction, when every guarantee holds)
 //   out/anatomy/                       (lobes, gyri, lines, columns: docs/formats.md "Gyral anatomy")
+//   out/macro_elements/                (quadrilateral macro elements, patches: docs/formats.md "Macro elements")
 //   out/{pial,white}.glb               (each written surface with its features, for the viewer)
 //   out/report.json                    (the whole run, stage by stage)
 // A surface that fails a guarantee has none of its .ply, .surf.gii, .glb: an earlier run's are
 // removed (the report's surfaces.NAME.removed_stale lists them), so that nothing stale looks current.
-// Later stages (macro elements, elements, web model) extend it.
+// Later stages (elements, web model) extend it.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +32,8 @@
 #include "io/gltf_writer.h"
 #include "io/mesh_writers.h"
 #include "io/nifti_io.h"
+#include "macro/anatomy_folder.h"
+#include "macro/macro_element_stage.h"
 #include "volume/label_table.h"
 #include "reconstruct/checked_reconstruction.h"
 
@@ -41,8 +44,8 @@ const char* kBuildUsage =
     "usage: brainforest build [--t1 T1.nii.gz] [--atlas LABELS.nii.gz] [--atlas-table TABLE.txt]\n"
     "                         [--hemisphere left|right] [--atlas-shift DX,DY,DZ]\n"
     "                         [--spacing MM] [--point-spacing MM] [--out DIR] [--quiet]\n"
-    "Runs segment -> contours -> surfaces (pial and white) -> anatomy -> features and writes DIR (default out/) with\n"
-    "report.json; each surface that meets every guarantee also as DIR/NAME.glb for the viewer.\n"
+    "Runs segment -> contours -> surfaces (pial and white) -> anatomy -> macro elements -> features and writes DIR\n"
+    "(default out/) with report.json; each surface that meets every guarantee also as DIR/NAME.glb for the viewer.\n"
     "Defaults: Colin27 ch2better + AAL (Debian mricron-data), right hemisphere, 0.7 mm coronal sections.\n";
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -249,6 +252,51 @@ int runBuild(const Argv& argv) {
       report.set("anatomy", anatomyJson);
     }
 
+    // ---- Stage 5: macro elements of the anatomy -> out/macro_elements/ ----
+    // The conforming quadrilateral layout, a patch per element on each surface,
+    // blended and paired (native/macro/macro_element_stage.h), from the files
+    // just written (what `brainforest macro-elements --anatomy out/anatomy` reads).
+    // A failure is reported and warned about, and an earlier run's output removed.
+    std::optional<MacroElementResult> macro;
+    if (anatomy) {
+      const auto m0 = std::chrono::steady_clock::now();
+      ProgressPrinter printer("macro-elements", quiet);
+      Status status = Status::ok();
+      auto folder = readAnatomyFolder(out + "/anatomy");
+      if (!folder) status = folder.status();
+      else if (auto result = runMacroElements(*folder, {}, printer.progress()); !result) status = result.status();
+      else if (auto s = writeMacroElements(out + "/macro_elements", *folder, *result); !s) status = s;
+      else macro = std::move(*result);
+      Json macroJson = Json::object();
+      if (macro) {
+        macroJson = macro->layout;
+        macroJson.set("dir", out + "/macro_elements");
+        if (const Json* r = macro->json.find("report")) {
+          if (const Json* fit = r->find("fit")) macroJson.set("fit", *fit);
+          if (const Json* al = r->find("alignment_deg")) macroJson.set("alignment_deg", *al);
+          if (const Json* seams = r->find("seams")) macroJson.set("seams", *seams);
+        }
+      } else {
+        std::fprintf(stderr, "brainforest: build: macro elements not written: %s\n", status.message().c_str());
+        macroJson.set("error", status.message());
+        auto removed = io::removeIfPresent(
+            {out + "/macro_elements/macro_elements.json", out + "/macro_elements/white.surf.gii",
+             out + "/macro_elements/pial.surf.gii", out + "/macro_elements/white.macro_elements.label.gii",
+             out + "/macro_elements/pial.macro_elements.label.gii", out + "/macro_elements/white.uv.func.gii",
+             out + "/macro_elements/pial.uv.func.gii"});
+        if (!removed) return fail("build: stale output of an earlier run: " + removed.message());
+      }
+      macroJson.set("written", macro.has_value()).set("time_s", secondsSince(m0));
+      report.set("macro_elements", macroJson);
+    }
+    // The element of each of the anatomy's vertices, for the glbs (the white's first #V: the layout's own
+    // vertices come after them).
+    std::vector<int> whiteElements, pialElements;
+    if (macro) {
+      whiteElements.assign(macro->whiteLabels.begin(), macro->whiteLabels.begin() + anatomy->white.vertices.size());
+      pialElements = macro->pialLabels;
+    }
+
     // ---- Stage 4: features of each written surface -> out/<name>.glb ----
     // The feature stage at the millimetre scale (a Taubin-smoothed copy, 2 mm
     // neighbourhoods: the folds' curvatures, not the 0.7 mm terraces'; regions,
@@ -257,6 +305,7 @@ int runBuild(const Argv& argv) {
       std::string name;
       const TriangleMesh* mesh;
       const std::vector<int>* gyri;  // the anatomy's gyrus per vertex, or null
+      const std::vector<int>* elements;  // the macro element per vertex, or null
       std::string path;
       Status status;
       std::size_t bytes = 0;
@@ -272,6 +321,7 @@ int runBuild(const Argv& argv) {
                            anatomy ? (job.stack->name == std::string("white") ? &anatomy->anatomy.whiteLabels
                                                                               : &anatomy->anatomy.pialLabels)
                                    : nullptr,
+                           macro ? (job.stack->name == std::string("white") ? &whiteElements : &pialElements) : nullptr,
                            out + "/" + job.stack->name + ".glb", Status::ok(), 0, 0});
     std::vector<std::function<void()>> glbTasks;
     for (GlbJob& job : glbJobs)
@@ -287,6 +337,7 @@ int runBuild(const Argv& argv) {
         io::GlbStats stats;
         io::GlbSurface surface = io::glbSurfaceOf(job.name, *job.mesh, *features, options.curvature.neighbourhood);
         surface.gyrusIds = job.gyri;
+        surface.macroElementIds = job.elements;
         job.status = io::writeSurfaceGlb(job.path, {surface}, {}, &stats);
         job.bytes = stats.bytes;
         job.seconds = secondsSince(g0);

@@ -19,6 +19,7 @@ int runFitCurve(const Argv& args);    // points -> smoothing spline curve (fit_c
 int runReconstruct(const Argv& args);  // contour stack -> closed surface (reconstruct_command.cpp)
 int runCurvature(const Argv& args);   // mesh -> curvatures, regions, extremal points (curvature_command.cpp)
 int runAnatomy(const Argv& args);     // surfaces + atlas -> lobes, gyri, lines, columns (anatomy_command.cpp)
+int runMacroElements(const Argv& args);  // anatomy -> quadrilateral macro elements (macro_elements_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

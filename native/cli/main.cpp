@@ -24,11 +24,12 @@ const Command kCommands[] = {
     {"reconstruct", bf::cli::runReconstruct, "closed surface from a contour stack (Delaunay, NUAGES)"},
     {"curvature", bf::cli::runCurvature, "principal curvatures, shape metrics, regions, crest/valley points of a mesh"},
     {"anatomy", bf::cli::runAnatomy, "lobes, gyri bounded by sulcal fundi, lines of symmetry, ribs, columns of a hemisphere"},
+    {"macro-elements", bf::cli::runMacroElements, "quadrilateral macro elements of the neocortex, patches on both surfaces"},
 };
 
 void usage(FILE* to) {
   std::fprintf(to, "usage: brainforest <command> [options]\n\ncommands:\n");
-  for (const auto& c : kCommands) std::fprintf(to, "  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
   std::fprintf(to, "\n`brainforest <command> --help` describes a command's options.\n");
 }
 

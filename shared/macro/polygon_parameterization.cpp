@@ -64,12 +64,12 @@ Status parameterizeOnPolygon(const TriangleMesh& mesh, const std::vector<int>& t
       const int i = tr[c], j = tr[(c + 1) % 3], k = tr[(c + 2) % 3];
       auto it = local.find(i);
       if (it == local.end()) continue;
-      const double half = std::tan(angleAt(i, j, k) / 2);
+      // A flat triangle (an angle of pi, which the surfaces' float rounding can leave) would weigh infinitely:
+      // its angle is capped, so the weight stays finite and positive.
+      const double half = std::tan(std::min(angleAt(i, j, k), M_PI - 1e-3) / 2);
       // The angle at i in this triangle is next to edges ij and ik.
       for (int other : {j, k}) {
-        const double len = (mesh.vertices[other] - mesh.vertices[i]).norm();
-        if (!(len > 0) || !std::isfinite(half))
-          return Status::fail("degenerate triangle at vertex " + std::to_string(i));
+        const double len = std::max((mesh.vertices[other] - mesh.vertices[i]).norm(), 1e-9);
         const double w = half / len;
         diagonal[it->second] += w;
         auto jt = local.find(other);

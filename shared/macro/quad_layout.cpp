@@ -202,8 +202,10 @@ class Layouter {
 
 // Cuts face triangles `tris` along the straight segment p -> q of the map uv; appends the new
 // triangles to tris and the cut's edges to `constrained`.
+// `fixed`: the face's border and earlier cuts, which a cut may end at (p, q) but not run through or snap to.
 Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<int>& tris, int p, int q,
-                  std::unordered_set<std::uint64_t>& constrained, double h) {
+                  std::unordered_set<std::uint64_t>& constrained, double h, std::unordered_set<int>& fixed,
+                  const Eigen::Vector2d& hub = Eigen::Vector2d::Zero(), double hubRadius = 0) {
   const Eigen::Vector2d P = uv[p], d = uv[q] - uv[p];
   const double len2 = d.squaredNorm();
   if (!(len2 > 0)) return Status::fail("a cut of zero length");
@@ -214,13 +216,14 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
   for (int t : tris)
     for (int v : lm.mesh().triangles[t]) {
       const double x = f(v);
-      side[v] = std::abs(x) < 1e-12 * h ? 0 : (x > 0 ? 1 : -1);
+      side[v] = std::abs(x) < 1e-12 * h && !fixed.count(v) ? 0 : (x >= 0 ? 1 : -1);
     }
   side[p] = side[q] = 0;
   auto crossing = [&](int a, int b, double& t, double& lam) {
     t = f(a) / (f(a) - f(b));
     lam = lambda(a) + t * (lambda(b) - lambda(a));
-    return lam > 0 && lam < 1;
+    // A little past the ends: where an end lies on the face's border the last crossing can round to just past it.
+    return lam > -0.02 && lam < 1.02;
   };
   // Snap: a crossing within a tenth of its edge from a vertex goes through the vertex (no slivers).
   for (int pass = 0; pass < 2; ++pass) {
@@ -233,10 +236,14 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
         double tt, lam;
         if (!crossing(a, b, tt, lam)) continue;
         if (pass == 0) {
-          if (tt < 0.1) side[a] = 0;
-          else if (tt > 0.9) side[b] = 0;
+          // Not near the hub the cuts share: there the cuts are closer than an edge, and only exact crossing
+          // points keep them from crossing each other.
+          auto free = [&](int v) { return !fixed.count(v) && (uv[v] - hub).norm() > hubRadius; };
+          if (tt < 0.1 && free(a)) side[a] = 0;
+          else if (tt > 0.9 && free(b)) side[b] = 0;
         } else {
-          splits.emplace_back(a, b, tt);
+          // Never at an end (a flat piece): where snapping is not allowed the crossing may be that close.
+          splits.emplace_back(a, b, std::clamp(tt, 1e-3, 1 - 1e-3));
         }
       }
     if (pass == 1) {
@@ -244,6 +251,8 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
       for (const auto& [a, b, tt] : splits) {
         const int m = lm.splitEdge(a, b, tt);
         side[m] = 0;
+        // An earlier cut's edge split (it should not be: the cuts meet only at the hub) stays a cut.
+        if (constrained.erase(edgeKey(a, b))) constrained.insert(edgeKey(a, m)), constrained.insert(edgeKey(m, b));
       }
       for (int t = before; t < lm.triangleCount(); ++t) tris.push_back(t);
     }
@@ -268,7 +277,7 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
     if (v == q) break;
     for (int w : next[v]) {
       const double lw = lambda(w);
-      if (lw < -0.05 || lw > 1.05) continue;
+      if (lw < -0.05 || lw > 1.05 || (w != q && fixed.count(w))) continue;
       const double nd = dd + (uv[w] - uv[v]).norm();
       auto it = dist.find(w);
       if (it == dist.end() || nd < it->second) {
@@ -278,8 +287,25 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
       }
     }
   }
-  if (!dist.count(q)) return Status::fail("a cut across a face did not connect its ends");
-  for (int v = q; v != p; v = prev[v]) constrained.insert(edgeKey(v, prev[v]));
+  if (!dist.count(q)) {
+    double reached = 0;
+    int zeros = 0;
+    for (const auto& [v, sd] : side) zeros += sd == 0;
+    for (const auto& [v, dd] : dist) reached = std::max(reached, lambda(v));
+    std::string around;
+    for (int t : tris) {
+      const auto& tr = lm.mesh().triangles[t];
+      if (tr[0] != q && tr[1] != q && tr[2] != q) continue;
+      around += " [";
+      for (int v : tr) around += std::to_string(v) + ":" + std::to_string(side[v]) + "/" + std::to_string(lambda(v)).substr(0, 5) + "/" + std::to_string(f(v) / h).substr(0, 6) + (dist.count(v) ? "*" : "") + " ";
+      around += "]";
+    }
+    return Status::fail("around q:" + around + " a cut across a face did not connect its ends (" + std::to_string(zeros) +
+                        " vertices on it, reached " + std::to_string(reached) + " of its length, from " +
+                        std::to_string(p) + " to " + std::to_string(q) + ")");
+  }
+  for (int v = q; v != p; v = prev[v]) constrained.insert(edgeKey(v, prev[v])), fixed.insert(v);
+  fixed.insert(p);
   return Status::ok();
 }
 
@@ -365,8 +391,9 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
         h += (uv[lm.mesh().triangles[t][k]] - uv[lm.mesh().triangles[t][(k + 1) % 3]]).norm();
     h /= std::max(1, edges);
     const std::unordered_set<int> onBorder(loop.begin(), loop.end());
+    std::unordered_set<int> fixed(loop.begin(), loop.end());
     if (midpoints.size() == 2 && cornerAt.size() == 4) {
-      if (Status s = cutSegment(lm, uv, faceTris[f], midpoints[0], midpoints[1], constrained, h); !s)
+      if (Status s = cutSegment(lm, uv, faceTris[f], midpoints[0], midpoints[1], constrained, h, fixed); !s)
         return Result<QuadLayout>::failFrom(s);
       ++out.cuts;
       continue;
@@ -392,7 +419,9 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
       else if (w[small] < 0.1) {
         const int a0 = tr[(small + 1) % 3], b0 = tr[(small + 2) % 3];
         if (onBorder.count(a0) && onBorder.count(b0)) {
+          const int before = lm.triangleCount();
           centre = lm.splitTriangle(t, w.cwiseMax(1e-3) / w.cwiseMax(1e-3).sum());
+          for (int u = before; u < lm.triangleCount(); ++u) faceTris[f].push_back(u);
         } else {
           const double s = w[(small + 2) % 3] / (w[(small + 1) % 3] + w[(small + 2) % 3]);
           const int before = lm.triangleCount();
@@ -410,7 +439,7 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
     L.growNodeKinds();
     L.nodeKind_[centre] = LayoutNodeKind::Centre;
     for (int m : midpoints) {
-      if (Status s = cutSegment(lm, uv, faceTris[f], centre, m, constrained, h); !s)
+      if (Status s = cutSegment(lm, uv, faceTris[f], centre, m, constrained, h, fixed, uv[centre], 3 * h); !s)
         return Result<QuadLayout>::fail("face " + std::to_string(f) + " (gyrus " +
                                         std::to_string(gf.gyrusOfFace[f]) + "): " + s.message());
       ++out.cuts;
@@ -479,7 +508,12 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
       return Result<QuadLayout>::fail("gyrus " + std::to_string(e.gyrus) + ": a macro element with " +
                                       std::to_string(at.size()) + " corners (" +
                                       std::to_string(std::max<int>(0, at.size() - 4)) +
-                                      " T-junctions) at vertex " + std::to_string(loop[at.empty() ? 0 : at[0]]));
+                                      " T-junctions) at vertex " + std::to_string(loop[at.empty() ? 0 : at[0]]) +
+                                      " [face " + std::to_string(e.face) + " of " + std::to_string(L.cycles_[e.face].size()) + " chains, kinds " + [&] {
+                                        std::string k;
+                                        for (int i : at) k += std::to_string(int(L.nodeKind_[loop[i]])) + " ";
+                                        return k;
+                                      }() + ", " + std::to_string(e.triangles.size()) + " triangles]");
     }
     // Corner 0: a junction of the face graph before a node the layout made; then the lower vertex id.
     int first = 0;
@@ -497,6 +531,34 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
       }
     }
   }
+  // An interior edge joining two vertices of one side would leave its ear flat on the square's side (the
+  // square map refuses it): split at its middle, inside the element.
+  for (int id = 0; id < count; ++id) {
+    LayoutElement& e = out.elements[id];
+    std::unordered_map<int, int> sidesOf;
+    for (int k = 0; k < 4; ++k)
+      for (int v : e.sides[k]) sidesOf[v] |= 1 << k;
+    std::vector<std::pair<int, int>> ears;
+    for (int t : e.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = lm.mesh().triangles[t][k], b = lm.mesh().triangles[t][(k + 1) % 3];
+        if (a > b) continue;
+        auto ia = sidesOf.find(a), ib = sidesOf.find(b);
+        if (ia == sidesOf.end() || ib == sidesOf.end() || !(ia->second & ib->second)) continue;
+        const int u = lm.triangleOf(b, a);
+        if (u >= 0 && me[u] == id) ears.emplace_back(a, b);
+      }
+    for (const auto& [a, b] : ears) {
+      const int before = lm.triangleCount();
+      lm.splitEdge(a, b, 0.5);
+      for (int t = before; t < lm.triangleCount(); ++t) {
+        me.push_back(id);
+        e.triangles.push_back(t);
+      }
+    }
+  }
+  L.growNodeKinds();
+
   // Neighbours: the element across each side, the same along the whole side.
   for (int id = 0; id < count; ++id) {
     LayoutElement& e = out.elements[id];

@@ -11,6 +11,7 @@
 
 #include "cli_runner.h"
 #include "colin27_anatomy_checks.h"
+#include "colin27_macro_checks.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
 #include "io/file_io.h"
@@ -107,6 +108,12 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
   EXPECT_EQ(nested->find("on")->asNumber(), 0);
   EXPECT_FALSE(nested->find("surfaces_intersect")->asBool());
   test::checkColin27Anatomy(dir / "out" / "anatomy");
+
+  // Macro elements: written, and checked from their files alone.
+  const Json* macro = report->find("macro_elements");
+  ASSERT_NE(macro, nullptr);
+  ASSERT_TRUE(macro->find("written")->asBool()) << macro->find("error")->asString();
+  test::checkColin27MacroElements(dir / "out" / "macro_elements", dir / "out" / "anatomy");
 }
 
 }  // namespace

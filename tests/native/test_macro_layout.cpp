@@ -13,7 +13,7 @@
 #include "macro/gyral_faces.h"
 #include "macro/label_border_refinement.h"
 #include "macro/quad_layout.h"
-#include "support/analytic_anatomy.h"
+#include "../support/analytic_anatomy.h"
 
 namespace bf {
 namespace {
