@@ -108,7 +108,7 @@ struct Element {
   int knotsU = 0, knotsV = 0;
   BSplineSurface first, white, pial;
   GridMap xi;
-  double alignmentBefore = 0, alignmentAfter = 0, minJacobianRatio = 1;
+  double alignmentBefore = 0, alignmentAfter = 0, alignmentOptimized = 0, minJacobianRatio = 1;
   bool reparameterized = false;
   std::string error;
 };
@@ -410,6 +410,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     if (rep) {
       e.xi = rep->map;
       e.minJacobianRatio = rep->minJacobianRatio;
+      e.alignmentOptimized = rep->alignmentAfterDeg;
       e.reparameterized = true;
     } else {
       ++reparameterizationFailures;
@@ -621,7 +622,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     if (d >= 0) allPial.push_back(d);
   std::vector<int> withinGyrus(anatomy.gyri.size() + 1, 0);
   Json elements = Json::array();
-  double maxWhite = 0, maxPial = 0, areaWeighted = 0, before = 0, after = 0, minJac = 1;
+  double maxWhite = 0, maxPial = 0, areaWeighted = 0, before = 0, after = 0, optimized = 0, minJac = 1;
   int maxWhiteId = 0, maxPialId = 0;
   double smallestArea = std::numeric_limits<double>::infinity(), smallestSide = 0, minAreaRatio = 1;
   int smallestId = 0;
@@ -637,6 +638,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
       area += 0.5 * (e.mesh.vertices[t[1]] - e.mesh.vertices[t[0]]).cross(e.mesh.vertices[t[2]] - e.mesh.vertices[t[0]]).norm();
     areaWeighted += area;
     before += area * e.alignmentBefore;
+    optimized += area * (e.reparameterized ? e.alignmentOptimized : e.alignmentBefore);
     after += area * e.alignmentAfter;
     minJac = std::min(minJac, e.minJacobianRatio);
     minAreaRatio = std::min(minAreaRatio, e.map.minAreaRatio);
@@ -665,7 +667,10 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
         .set("fit", Json::object()
                         .set("pial", Json::object().set("p95_mm", pp95).set("max_mm", pmax).set("vertices", static_cast<double>(pialByElement[k].size())))
                         .set("white", Json::object().set("p95_mm", wp95).set("max_mm", wmax).set("vertices", static_cast<double>(whiteByElement[k].size()))))
-        .set("alignment_deg", Json::object().set("before", e.alignmentBefore).set("after", e.alignmentAfter))
+        .set("alignment_deg", Json::object()
+                                  .set("before", e.alignmentBefore)
+                                  .set("after", e.alignmentAfter)
+                                  .set("optimized", e.reparameterized ? e.alignmentOptimized : e.alignmentBefore))
         .set("area_mm2", area)
         .set("grid", Json::array().push(e.nu).push(e.nv));
     elements.push(j);
@@ -743,7 +748,10 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
                       .set("white", Json::object().set("p95_mm", percentile(allWhite, 0.95)).set("max_mm", maxWhite).set("max_id", maxWhiteId).set("vertices", static_cast<double>(allWhite.size())))
                       .set("pial", Json::object().set("p95_mm", percentile(allPial, 0.95)).set("max_mm", maxPial).set("max_id", maxPialId).set("vertices", static_cast<double>(allPial.size()))))
       .set("seams", Json::object().set("white", seamJson(seamsWhite)).set("pial", seamJson(seamsPial)).set("white_before_blend", seamJson(seamsBeforeWhite)))
-      .set("alignment_deg", Json::object().set("before", areaWeighted > 0 ? before / areaWeighted : 0).set("after", areaWeighted > 0 ? after / areaWeighted : 0))
+      .set("alignment_deg", Json::object()
+                                .set("before", areaWeighted > 0 ? before / areaWeighted : 0)
+                                .set("optimized", areaWeighted > 0 ? optimized / areaWeighted : 0)
+                                .set("after", areaWeighted > 0 ? after / areaWeighted : 0))
       .set("parameterization", Json::object().set("min_area_ratio", minAreaRatio).set("flipped_triangles", 0).set("flat_triangle_maps", flatFallbacks.load()))
       .set("reparameterization", Json::object().set("min_jacobian_ratio", minJac).set("failed", reparameterizationFailures.load()))
       .set("pairing", Json::object().set("min_hex_jacobian_mm3", minHexJacobian).set("negative_points", negativeHexPoints))

@@ -49,12 +49,16 @@ def scipy_fits(grid_dir):
         g = json.load(open(path))
         grids.append((np.array(g["u"]), np.array(g["v"]), np.array(g["values"]), g["smoothing"]))
     t0 = time.perf_counter()
-    residual = 0.0
+    residual, unconverged = 0.0, 0
     for u, v, P, s in grids:
         for c in range(3):
-            f = interpolate.RectBivariateSpline(u, v, P[:, :, c], kx=3, ky=3, s=s / 3)
-            residual += f.get_residual()
-    return time.perf_counter() - t0, residual, len(grids)
+            try:
+                f = interpolate.RectBivariateSpline(u, v, P[:, :, c], kx=3, ky=3, s=s / 3)
+                residual += f.get_residual()
+            except ValueError:
+                # FITPACK's ier = 3 (its p search hit maxit = 20): scipy raises; the time spent counts.
+                unconverged += 1
+    return time.perf_counter() - t0, residual, len(grids), unconverged
 
 
 def main():
@@ -75,7 +79,7 @@ def main():
     ours_fit = statistics.median(r["summary"]["report"]["first_fits"]["seconds"] for r in runs)
     scipy_times = []
     for _ in range(3):
-        t, scipy_residual, count = scipy_fits(grids)
+        t, scipy_residual, count, unconverged = scipy_fits(grids)
         scipy_times.append(t)
     scipy_t = statistics.median(scipy_times)
     summary = runs[-1]["summary"]
@@ -83,7 +87,7 @@ def main():
     result = {"repeat": args.repeat, "wall_s": med("wall_s"), "cpu_s": med("cpu_s"), "peak_mib": med("peak_mib"),
               "runs": [{k: r[k] for k in ("wall_s", "cpu_s", "peak_mib")} for r in runs], "steps_s": steps,
               "fits": {"elements": count, "ours_s": ours_fit, "scipy_s": scipy_t, "ratio": ours_fit / scipy_t,
-                       "scipy_residual": scipy_residual},
+                       "scipy_residual": scipy_residual, "scipy_unconverged_fits": unconverged},
               "goals": {"wall_s": 90, "peak_mib": 4096},
               "goals_met": {"time": med("wall_s") <= 90, "memory": med("peak_mib") <= 4096},
               "layout": layout, "report": report}
@@ -100,7 +104,8 @@ def main():
     print(f"\n{'patch fits (same grids)':<40} {'time s':>10} {'/ scipy':>8}")
     print(f"{'brainforest fitGridSurface (parsur-like)':<40} {ours_fit:10.2f} {ours_fit / scipy_t:8.2f}")
     print(f"{'scipy RectBivariateSpline x 3 coords':<40} {scipy_t:10.2f} {1.0:8.2f}")
-    print(f"({count} grids; scipy's summed residual {scipy_residual:.4g} mm^2)")
+    print(f"({count} grids; scipy's summed residual {scipy_residual:.4g} mm^2; {unconverged} of {3 * count} "
+          f"coordinate fits stopped by FITPACK's maxit, ier = 3)")
     fit = report["fit"]
     print(f"\nfit p95 white {fit['white']['p95_mm']:.3f} mm (max {fit['white']['max_mm']:.3f}), "
           f"pial {fit['pial']['p95_mm']:.3f} mm (max {fit['pial']['max_mm']:.3f})")
