@@ -459,7 +459,6 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   for (int k = 0; k < M; ++k) whitePatches[k] = el[k].white, pialPatches[k] = el[k].pial;
   PatchLayout plPial = pl;
   for (int v : cornerVertex) pl.cornerPositions.push_back(mesh.vertices[v]), plPial.cornerPositions.push_back(columnEnd[v]);
-  const SeamStats seamsBeforeWhite = measureSeams(whitePatches, pl);
   if (Status s = blendPatches(whitePatches, pl); !s) return R::fail("blend, white: " + s.message());
   if (Status s = blendPatches(pialPatches, plPial); !s) return R::fail("blend, pial: " + s.message());
   const SeamStats seamsWhite = measureSeams(whitePatches, pl), seamsPial = measureSeams(pialPatches, plPial);
@@ -747,7 +746,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
       .set("fit", Json::object()
                       .set("white", Json::object().set("p95_mm", percentile(allWhite, 0.95)).set("max_mm", maxWhite).set("max_id", maxWhiteId).set("vertices", static_cast<double>(allWhite.size())))
                       .set("pial", Json::object().set("p95_mm", percentile(allPial, 0.95)).set("max_mm", maxPial).set("max_id", maxPialId).set("vertices", static_cast<double>(allPial.size()))))
-      .set("seams", Json::object().set("white", seamJson(seamsWhite)).set("pial", seamJson(seamsPial)).set("white_before_blend", seamJson(seamsBeforeWhite)))
+      .set("seams", Json::object().set("white", seamJson(seamsWhite)).set("pial", seamJson(seamsPial)))
       .set("alignment_deg", Json::object()
                                 .set("before", areaWeighted > 0 ? before / areaWeighted : 0)
                                 .set("optimized", areaWeighted > 0 ? optimized / areaWeighted : 0)
