@@ -292,15 +292,7 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
     int zeros = 0;
     for (const auto& [v, sd] : side) zeros += sd == 0;
     for (const auto& [v, dd] : dist) reached = std::max(reached, lambda(v));
-    std::string around;
-    for (int t : tris) {
-      const auto& tr = lm.mesh().triangles[t];
-      if (tr[0] != q && tr[1] != q && tr[2] != q) continue;
-      around += " [";
-      for (int v : tr) around += std::to_string(v) + ":" + std::to_string(side[v]) + "/" + std::to_string(lambda(v)).substr(0, 5) + "/" + std::to_string(f(v) / h).substr(0, 6) + (dist.count(v) ? "*" : "") + " ";
-      around += "]";
-    }
-    return Status::fail("around q:" + around + " a cut across a face did not connect its ends (" + std::to_string(zeros) +
+    return Status::fail("a cut across a face did not connect its ends (" + std::to_string(zeros) +
                         " vertices on it, reached " + std::to_string(reached) + " of its length, from " +
                         std::to_string(p) + " to " + std::to_string(q) + ")");
   }
@@ -509,11 +501,8 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
                                       std::to_string(at.size()) + " corners (" +
                                       std::to_string(std::max<int>(0, at.size() - 4)) +
                                       " T-junctions) at vertex " + std::to_string(loop[at.empty() ? 0 : at[0]]) +
-                                      " [face " + std::to_string(e.face) + " of " + std::to_string(L.cycles_[e.face].size()) + " chains, kinds " + [&] {
-                                        std::string k;
-                                        for (int i : at) k += std::to_string(int(L.nodeKind_[loop[i]])) + " ";
-                                        return k;
-                                      }() + ", " + std::to_string(e.triangles.size()) + " triangles]");
+                                      " (face " + std::to_string(e.face) + ", " +
+                                      std::to_string(L.cycles_[e.face].size()) + " sides)");
     }
     // Corner 0: a junction of the face graph before a node the layout made; then the lower vertex id.
     int first = 0;
