@@ -404,8 +404,20 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   std::atomic<int> reparameterizationFailures{0};
   parallelForDynamic(M, [&](size_t k) {
     Element& e = el[k];
-    e.alignmentBefore = principalAlignmentDegrees(e.first);
-    if (!std::isfinite(e.alignmentBefore)) e.alignmentBefore = 0;
+    const int cu = classKnots[chords.find(2 * k)], cv = classKnots[chords.find(2 * k + 1)];
+    std::vector<double> u, v, white, pial;
+    gridParams(e.nu, e.nv, u, v);
+    {
+      // `before`: the square map's patch on the same knots as the final one, so that before and after differ
+      // by the reparameterization only.
+      std::vector<Eigen::Vector2d> square;
+      for (double x : u)
+        for (double y : v) square.emplace_back(x, y);
+      sample(e, square, white, pial);
+      auto plain = fitGridSurfaceOnKnots(u, v, white, 3, fitOptions, uniformKnots(cu), uniformKnots(cv));
+      e.alignmentBefore = plain ? principalAlignmentDegrees(*plain) : principalAlignmentDegrees(e.first);
+      if (!std::isfinite(e.alignmentBefore)) e.alignmentBefore = 0;
+    }
     auto rep = reparameterizeAlongPrincipalDirections(e.first);
     if (rep) {
       e.xi = rep->map;
@@ -415,13 +427,10 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     } else {
       ++reparameterizationFailures;
     }
-    std::vector<double> u, v, white, pial;
-    gridParams(e.nu, e.nv, u, v);
     std::vector<Eigen::Vector2d> params;
     for (double x : u)
       for (double y : v) params.push_back(e.xi.n ? e.xi(x, y) : Eigen::Vector2d(x, y));
     sample(e, params, white, pial);
-    const int cu = classKnots[chords.find(2 * k)], cv = classKnots[chords.find(2 * k + 1)];
     auto w = fitGridSurfaceOnKnots(u, v, white, 3, fitOptions, uniformKnots(cu), uniformKnots(cv));
     auto p = w ? fitGridSurfaceOnKnots(u, v, pial, 3, fitOptions, uniformKnots(cu), uniformKnots(cv))
                : Result<BSplineSurface>::failFrom(w);
