@@ -8,7 +8,7 @@ if(NOT EMSCRIPTEN)
   find_package(Threads REQUIRED)  # core/parallel.h
   target_link_libraries(bf_core PUBLIC Threads::Threads)
 endif()
-target_compile_options(bf_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_compile_options(bf_core PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
 if(EMSCRIPTEN)
   target_compile_options(bf_core PUBLIC -msimd128)
 endif()

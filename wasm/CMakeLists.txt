@@ -5,7 +5,7 @@
 # (tools/serve.mjs) serves this output folder first and wasm/ second under /wasm/.
 add_library(bf_bindings OBJECT bindings.cpp splines_bindings.cpp features_bindings.cpp)
 target_link_libraries(bf_bindings PRIVATE bf_core)
-target_compile_options(bf_bindings PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_compile_options(bf_bindings PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
 target_compile_definitions(bf_bindings PRIVATE BF_VERSION="${PROJECT_VERSION}")
 
 set(BF_WASM_LINK_FLAGS

@@ -51,12 +51,6 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
-Json polylineJson(const Polyline3& line) {
-  Json a = Json::array();
-  for (const auto& p : line) a.push(Json::numbers(p.data(), p.data() + 3));
-  return a;
-}
-
 Status checkSurface(const TriangleMesh& mesh, const std::string& path) {
   const SurfaceGuarantees g = checkClosedSurface(mesh);
   if (!g.closed) return Status::fail(path + ": not a closed surface (" + std::to_string(g.boundaryEdges) + " boundary edges)");

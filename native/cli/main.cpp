@@ -1,6 +1,8 @@
 // `brainforest`: the command-line program.  Dispatches to one subcommand per
 // pipeline stage (commands.h).
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <cstring>
 #include <string>
 
@@ -58,7 +60,20 @@ int main(int argc, char** argv) {
   }
   bf::cli::Argv rest(argv + 2, argv + argc);
   for (const auto& c : kCommands)
-    if (name == c.name) return c.run(rest);
+    if (name == c.name) {
+      // Errors are values; what still throws (memory exhausted, a library's exception, a worker's exception
+      // rethrown by parallelInvoke) ends here as one line and exit 1, never as std::terminate's abort.
+      try {
+        return c.run(rest);
+      } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "brainforest: %s: out of memory\n", name.c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "brainforest: %s: internal error: %s\n", name.c_str(), e.what());
+      } catch (...) {
+        std::fprintf(stderr, "brainforest: %s: internal error: an unknown exception\n", name.c_str());
+      }
+      return 1;
+    }
   std::fprintf(stderr, "brainforest: unknown command '%s'\n", name.c_str());
   usage(stderr);
   return 2;

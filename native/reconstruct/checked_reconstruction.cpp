@@ -29,7 +29,7 @@ Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, con
   if (out.guarantees.manifold && out.guarantees.oriented) {
     auto si = meshSelfIntersects(rec.surface);
     out.guarantees.selfIntersectionChecked = si.isOk();
-    out.guarantees.selfIntersectionFree = si.isOk() && !*si;
+    out.guarantees.selfIntersectionFree = si.isOk() && *si == SelfIntersection::none;
   }
   out.reconstructSeconds = std::chrono::duration<double>(t1 - t0).count();
   const auto t3 = Clock::now();

@@ -158,7 +158,7 @@ bool trianglesIntersect(const std::array<int, 3>& h, const std::array<int, 3>& g
 
 }  // namespace
 
-Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
+Result<SelfIntersection> meshSelfIntersects(const TriangleMesh& mesh) {
   const int nv = static_cast<int>(mesh.vertices.size());
   std::vector<Point> p;
   p.reserve(mesh.vertices.size());
@@ -169,12 +169,12 @@ Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
     const auto& tri = mesh.triangles[t];
     for (int c = 0; c < 3; ++c)
       if (tri[c] < 0 || tri[c] >= nv)
-        return Result<bool>::fail("triangle " + std::to_string(t) + " has a vertex index out of range");
+        return Result<SelfIntersection>::fail("triangle " + std::to_string(t) + " has a vertex index out of range");
     const Point &a = p[tri[0]], &b = p[tri[1]], &c = p[tri[2]];
-    if (CGAL::collinear(a, b, c)) return true;
+    if (CGAL::collinear(a, b, c)) return SelfIntersection::found;
     boxes.emplace_back(a.bbox() + b.bbox() + c.bbox(), static_cast<int>(t));
   }
-  if (boxes.empty()) return false;
+  if (boxes.empty()) return SelfIntersection::none;
 
   // The split axis: least mean box extent relative to the surface's extent.
   CGAL::Bbox_3 all = boxes.front().bbox();
@@ -230,7 +230,7 @@ Result<bool> meshSelfIntersects(const TriangleMesh& mesh) {
     for (int i; (i = nextPart++) < parts;) sweep(i);
   });
   parallelInvoke(workers);
-  return found.load();
+  return found.load() ? SelfIntersection::found : SelfIntersection::none;
 }
 
 Result<std::vector<int>> selfIntersectingTriangles(const TriangleMesh& mesh, const std::vector<uint8_t>& flagged,

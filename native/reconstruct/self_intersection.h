@@ -12,11 +12,15 @@
 
 namespace bf {
 
-// True when some pair of triangles intersects improperly, or some triangle is
+// The answer has its own type so that it cannot be read as the Result's "ok":
+// a bool inside a Result<bool> could be.
+enum class SelfIntersection { none, found };
+
+// found when some pair of triangles intersects improperly, or some triangle is
 // degenerate.  Fails only for a vertex index out of range.  Pairs sharing two
 // vertices are treated as sharing that edge, which is what they do in a
 // 2-manifold (the caller runs it once the surface is known to be one).
-Result<bool> meshSelfIntersects(const TriangleMesh& mesh);
+Result<SelfIntersection> meshSelfIntersects(const TriangleMesh& mesh);
 
 // The triangles that intersect improperly (same rule), among the pairs with at least one triangle flagged in
 // `flagged` (#T), sorted, each once (degenerate flagged triangles included): on a mesh that was free of

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <vector>
 
@@ -15,17 +16,32 @@
 
 namespace bf {
 
+// Every task runs to its end; an exception thrown in one (std::bad_alloc, a CGAL precondition) is caught on
+// its thread and the first one, in task order, is rethrown here on the caller's thread once all have
+// finished: an exception never escapes a worker (which would call std::terminate) and never leaves threads
+// unjoined.
 inline void parallelInvoke(const std::vector<std::function<void()>>& tasks) {
+  std::vector<std::exception_ptr> errors(tasks.size());
+  auto guarded = [&](size_t i) {
+    try {
+      tasks[i]();
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
 #ifdef BF_HAVE_THREADS
   if (tasks.size() > 1 && std::thread::hardware_concurrency() > 1) {
     std::vector<std::thread> threads;
-    for (size_t i = 1; i < tasks.size(); ++i) threads.emplace_back(tasks[i]);
-    tasks[0]();
+    for (size_t i = 1; i < tasks.size(); ++i) threads.emplace_back(guarded, i);
+    guarded(0);
     for (auto& t : threads) t.join();
-    return;
-  }
+  } else
 #endif
-  for (const auto& t : tasks) t();
+  {
+    for (size_t i = 0; i < tasks.size(); ++i) guarded(i);
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 // How many pieces parallelRanges splits work into: the cores (at most 8), 1 without threads.
@@ -58,7 +74,14 @@ inline void parallelFor(size_t n, const std::function<void(size_t)>& body) {
 inline void parallelForDynamic(size_t n, const std::function<void(size_t)>& body) {
   std::atomic<size_t> next{0};
   std::vector<std::function<void()>> tasks(parallelParts(), [&] {
-    for (size_t i; (i = next.fetch_add(1)) < n;) body(i);
+    for (size_t i; (i = next.fetch_add(1)) < n;) {
+      try {
+        body(i);
+      } catch (...) {
+        next = n;  // the others stop at their current item
+        throw;
+      }
+    }
   });
   parallelInvoke(tasks);
 }

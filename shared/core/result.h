@@ -12,7 +12,7 @@
 namespace bf {
 
 // Status of an operation that produces no value.  Empty message means success.
-class Status {
+class [[nodiscard]] Status {
  public:
   Status() = default;
   static Status ok() { return Status(); }
@@ -29,7 +29,7 @@ class Status {
 
 // A value or an error message.
 template <class T>
-class Result {
+class [[nodiscard]] Result {
  public:
   Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
   static Result fail(std::string message) {

@@ -23,7 +23,7 @@ constexpr double kSampleSpacingMm = 1.0;
 class EdgePaths {
  public:
   EdgePaths(const TriangleMesh& mesh, const MeshAdjacency& adj)
-      : mesh_(mesh), adj_(adj), dist_(mesh.vertices.size()), prev_(mesh.vertices.size()),
+      : adj_(adj), dist_(mesh.vertices.size()), prev_(mesh.vertices.size()),
         stamp_(mesh.vertices.size(), 0) {}
 
   // Shortest path from `from` over vertices with allowed(v) until stop(v) holds for a popped vertex
@@ -69,7 +69,6 @@ class EdgePaths {
     dist_[v] = d;
     prev_[v] = p;
   }
-  const TriangleMesh& mesh_;
   const MeshAdjacency& adj_;
   std::vector<double> dist_;
   std::vector<int> prev_;

@@ -225,7 +225,7 @@ ClosestPoint TriangleBvh::closestPoint(const Eigen::Vector3d& p, double maxDista
   if (nodes_.empty()) return best;
   double bestD2 = maxDistance < 1e150 ? maxDistance * maxDistance : std::numeric_limits<double>::infinity();
   int bestI = -1;
-  Eigen::Vector3d bestPoint, bestBary;
+  Eigen::Vector3d bestPoint = Eigen::Vector3d::Zero(), bestBary = Eigen::Vector3d::Zero();
   std::pair<int, double> stack[kStackSize];
   int top = 0;
   stack[top++] = {0, boxDistanceSquared(nodes_[0].lo, nodes_[0].hi, p)};

@@ -75,7 +75,7 @@ class TriangleBvh {
 
  private:
   struct Node {
-    Eigen::Vector3d lo, hi;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
     int first = 0, count = 0;  // leaf: triangles order_[first .. first + count); inner: count 0, children first, first + 1
   };
   // A triangle in tree order, with its edges precomputed for the intersection and distance tests.

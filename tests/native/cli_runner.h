@@ -23,10 +23,11 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// Runs `brainforest ARGS` (ARGS already shell-quoted) with output captured in `dir`.
-inline CliRun runCli(const std::string& args, const std::filesystem::path& dir) {
+// Runs `brainforest ARGS` (ARGS already shell-quoted) with output captured in `dir`; `prefix` is shell text run
+// before it in the same shell (e.g. "ulimit -v 300000; ").
+inline CliRun runCli(const std::string& args, const std::filesystem::path& dir, const std::string& prefix = "") {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string("'") + BF_CLI + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const std::string cmd = prefix + "'" + BF_CLI + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
   CliRun r;
   const int status = std::system(cmd.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -113,9 +113,9 @@ TEST(AnatomyPhantom, SurfacesDoNotIntersectThemselvesOrEachOther) {
   const int nv = static_cast<int>(both.vertices.size());
   both.vertices.insert(both.vertices.end(), ph.pial.vertices.begin(), ph.pial.vertices.end());
   for (const auto& t : ph.pial.triangles) both.triangles.push_back({t[0] + nv, t[1] + nv, t[2] + nv});
-  const Result<bool> hit = meshSelfIntersects(both);
+  const Result<SelfIntersection> hit = meshSelfIntersects(both);
   ASSERT_TRUE(hit) << hit.message();
-  EXPECT_FALSE(*hit);
+  EXPECT_EQ(*hit, SelfIntersection::none);
 }
 
 // Each surface is the offset of the other by t: every pial vertex is outside

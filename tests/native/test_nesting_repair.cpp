@@ -51,8 +51,8 @@ TEST(NestingRepair, PushesABumpAndADentApartAndMovesNothingElse) {
   EXPECT_GT(repair->whiteVerticesMoved, 0);
   EXPECT_GT(repair->pialVerticesMoved, 0);
   EXPECT_TRUE(repair->selfIntersectionFree);
-  EXPECT_FALSE(*meshSelfIntersects(white));
-  EXPECT_FALSE(*meshSelfIntersects(pial));
+  EXPECT_EQ(*meshSelfIntersects(white), SelfIntersection::none);
+  EXPECT_EQ(*meshSelfIntersects(pial), SelfIntersection::none);
   // The repair's own summary agrees with a fresh measurement.
   const SurfaceNesting summary = restrictNesting(repair->after, white);
   EXPECT_EQ(summary.outside, after->outside);

@@ -54,7 +54,7 @@ TriangleMesh sphere(int levels) { return test::octaSphere(levels); }
 bool ours(const TriangleMesh& m) {
   auto r = meshSelfIntersects(m);
   EXPECT_TRUE(r.isOk());
-  return r.isOk() && *r;
+  return r.isOk() && *r == SelfIntersection::found;
 }
 
 TEST(SelfIntersection, ClosedSphereIsFree) {
