@@ -11,7 +11,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 logs=build/test-logs
 failed=0
-declare -A passed_of failed_of note_of
+declare -A passed_of failed_of skipped_of note_of
 layers=(native wasm browser)
 
 step() { echo; echo "=== $* ==="; }
@@ -29,8 +29,8 @@ step "build wasm"
 wasm_built=1
 tools/build.sh wasm || wasm_built=0
 
-# run LAYER LOGFILE COMMAND...: run, tee the output, and count passes and failures from the
-# runner's own closing lines.
+# run LAYER LOGFILE COMMAND...: run, tee the output, and count passes, failures and skips from the
+# runner's own closing lines (a skipped test is not a pass).
 run_layer() {
   local layer=$1
   shift
@@ -38,7 +38,7 @@ run_layer() {
   step "test $layer: $*"
   "$@" 2>&1 | tee "$log"
   local rc=${PIPESTATUS[0]}
-  local p f
+  local p f s
   if [[ $layer == native ]]; then
     # "100% tests passed, 0 tests failed out of 42"
     local line
@@ -47,7 +47,9 @@ run_layer() {
       f=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<< "$line")
       local total
       total=$(sed -E 's/.* failed out of ([0-9]+).*/\1/' <<< "$line")
-      p=$((total - f))
+      # ctest counts a skipped test (GTEST_SKIP) among the passed ones; it lists it as "(Skipped)".
+      s=$(grep -cE '^[[:space:]]*[0-9]+ - .* \(Skipped\)$' "$log")
+      p=$((total - f - s))
     fi
   else
     p=$(grep -E '^# pass [0-9]+' "$log" | tail -1 | awk '{print $3}')
@@ -55,7 +57,12 @@ run_layer() {
     local c
     c=$(grep -E '^# cancelled [0-9]+' "$log" | tail -1 | awk '{print $3}')
     f=$((${f:-0} + ${c:-0}))
+    local sk td
+    sk=$(grep -E '^# skipped [0-9]+' "$log" | tail -1 | awk '{print $3}')
+    td=$(grep -E '^# todo [0-9]+' "$log" | tail -1 | awk '{print $3}')
+    s=$((${sk:-0} + ${td:-0}))
   fi
+  skipped_of[$layer]=${s:-0}
   passed_of[$layer]=${p:-0}
   failed_of[$layer]=${f:-0}
   if [[ $rc -ne 0 ]]; then
@@ -73,6 +80,7 @@ skip_layer() {
   failed=1
   passed_of[$1]=0
   failed_of[$1]=1
+  skipped_of[$1]=0
   note_of[$1]="(not run: $2)"
 }
 
@@ -108,13 +116,15 @@ echo
 echo "=== summary (logs in $logs/) ==="
 total_p=0
 total_f=0
+total_s=0
 for layer in "${layers[@]}"; do
   [[ -z ${note_of[$layer]:-} ]] || echo "note, $layer layer ${note_of[$layer]}"
 done
 for layer in "${layers[@]}"; do
-  printf '%s: %d passed, %d failed\n' "$layer" "${passed_of[$layer]}" "${failed_of[$layer]}"
+  printf '%s: %d passed, %d failed, %d skipped\n' "$layer" "${passed_of[$layer]}" "${failed_of[$layer]}" "${skipped_of[$layer]}"
   total_p=$((total_p + passed_of[$layer]))
   total_f=$((total_f + failed_of[$layer]))
+  total_s=$((total_s + skipped_of[$layer]))
 done
-echo "total: $total_p passed, $total_f failed"
+echo "total: $total_p passed, $total_f failed, $total_s skipped"
 exit $failed

@@ -13,7 +13,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+#if defined(__SANITIZE_ADDRESS__)
+#define BF_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BF_UNDER_ASAN 1
+#endif
+#endif
+
 TEST(CliMain, OutOfMemoryIsOneLineAndExitOne) {
+#ifdef BF_UNDER_ASAN
+  GTEST_SKIP() << "AddressSanitizer maps terabytes of shadow memory at start: ulimit -v cannot cap the program";
+#endif
   // The default input (Colin27, Debian's mricron-data, which tools/install_deps.sh installs): segmenting it
   // needs far more than 300 MB of address space.
   ASSERT_TRUE(fs::exists("/usr/share/mricron/templates/ch2better.nii.gz")) << "mricron-data is not installed";

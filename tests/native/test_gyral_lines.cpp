@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <mutex>
 
 #include <Eigen/Eigenvalues>
@@ -20,10 +19,8 @@
 #include "anatomy/level_set_polylines.h"
 #include "core/parallel.h"
 #include "feature_meshes.h"
-#include "io/mesh_reader.h"
 #include "surfaces/heat_geodesics.h"
 #include "surfaces/mesh_adjacency.h"
-#include "surfaces/taubin_smoothing.h"
 
 namespace bf {
 namespace {
@@ -395,119 +392,6 @@ TEST(GyralLines, MissingGyrusIsAnError) {
   Result<GyralLines> r = gyralLines(s.mesh, buildMeshAdjacency(s.mesh), labels, 3, {});
   ASSERT_FALSE(r.isOk());
   EXPECT_NE(r.message().find("gyrus 3"), std::string::npos) << r.message();
-}
-
-// Every gyrus of a labelled white surface, two at a time, as the anatomy
-// stage will call it: a manual check on Colin27, skipped unless
-// BF_GYRAL_WHITE (a surface) and BF_GYRAL_LABELS (one integer label per
-// vertex, text) are set.  Prints each gyrus's lines and the total time.
-TEST(GyralLinesColin27, EveryGyrus) {
-  const char* whitePath = std::getenv("BF_GYRAL_WHITE");
-  const char* labelPath = std::getenv("BF_GYRAL_LABELS");
-  if (!whitePath || !labelPath) GTEST_SKIP() << "BF_GYRAL_WHITE / BF_GYRAL_LABELS not set";
-  Result<TriangleMesh> mesh = io::readMesh(whitePath);
-  ASSERT_TRUE(mesh.isOk()) << mesh.message();
-  std::vector<int> labels;
-  std::ifstream in(labelPath);
-  for (int l; in >> l;) labels.push_back(l);
-  ASSERT_EQ(labels.size(), mesh->vertices.size());
-  const MeshAdjacency adjacency = buildMeshAdjacency(*mesh);
-  // BF_GYRAL_SMOOTH=n: the lines are traced on a Taubin-smoothed copy (n
-  // passes; same connectivity, so the points on edges carry over) and
-  // printed and dumped on the surface as read.
-  TriangleMesh traced = *mesh;
-  if (const char* smooth = std::getenv("BF_GYRAL_SMOOTH")) {
-    TaubinOptions taubin;
-    taubin.iterations = std::atoi(smooth);
-    if (const char* mu = std::getenv("BF_GYRAL_SMOOTH_MU")) taubin.mu = std::atof(mu);
-    traced.vertices = taubinSmoothing(*mesh, adjacency, taubin);
-  }
-  std::vector<int> gyri;
-  for (int l : labels)
-    if (l > 0 && std::find(gyri.begin(), gyri.end(), l) == gyri.end()) gyri.push_back(l);
-  std::sort(gyri.begin(), gyri.end());
-  std::vector<Result<GyralLines>> results(gyri.size(), Result<GyralLines>::fail("not run"));
-  std::vector<double> ms(gyri.size());
-  size_t nextGyrus = 0;
-  std::mutex m;
-  const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (;;) {
-      size_t g;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (nextGyrus == gyri.size()) return;
-        g = nextGyrus++;
-      }
-      const auto t0 = std::chrono::steady_clock::now();
-      GyralLinesOptions options;
-      if (const char* trim = std::getenv("BF_GYRAL_TRIM")) options.endTrimWidths = std::atof(trim);
-      if (const char* t = std::getenv("BF_GYRAL_HEAT_T")) options.heat.timeFactor = std::atof(t);
-      if (std::getenv("BF_GYRAL_HEAT_COTAN")) options.heat.monotoneHeat = false;
-      if (const char* c = std::getenv("BF_GYRAL_RIB_SMOOTH")) options.ribSmoothingWidths = std::atof(c);
-      if (const char* c = std::getenv("BF_GYRAL_CORE")) options.coreDepthFraction = std::atof(c);
-      results[g] = gyralLines(traced, adjacency, labels, gyri[g], {}, options);
-      ms[g] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    }
-  };
-  parallelInvoke({worker, worker});
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // The extent of each gyrus along its principal axis (of its vertices' positions as read): what a line
-  // running from one end of the gyrus to the other along its long axis spans.
-  std::vector<double> extent(gyri.size(), 0.0);
-  for (size_t g = 0; g < gyri.size(); ++g) {
-    std::vector<Eigen::Vector3d> p;
-    for (size_t v = 0; v < labels.size(); ++v)
-      if (labels[v] == gyri[g]) p.push_back(mesh->vertices[v]);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& x : p) mean += x;
-    mean /= std::max<size_t>(1, p.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& x : p) cov += (x - mean) * (x - mean).transpose();
-    const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
-    double lo = 0, hi = 0;
-    for (const auto& x : p) lo = std::min(lo, (x - mean).dot(axis)), hi = std::max(hi, (x - mean).dot(axis));
-    extent[g] = hi - lo;
-  }
-  std::vector<double> ratios;
-  long vertices = 0;
-  for (size_t g = 0; g < gyri.size(); ++g) {
-    if (!results[g]) {
-      std::printf("label %3d: %s\n", gyri[g], results[g].message().c_str());
-      continue;
-    }
-    const GyralLines& r = *results[g];
-    vertices += r.regionVertices;
-    std::printf("label %3d: %6d vertices %6.0f ms  length %6.1f (as read %6.1f) width %5.1f refined %d  ribs",
-                gyri[g], r.regionVertices, ms[g], r.lengthMm, polylineLength(positionsOf(r.symmetry, mesh->vertices)),
-                r.widthMm, r.endsRefined);
-    for (const auto& rib : r.ribs) std::printf(" %.0f@%.0f", rib.bendDeg, rib.atMm);
-    const Polyline3 asRead = positionsOf(r.symmetry, mesh->vertices);
-    const double chord = asRead.empty() ? 0 : (asRead.back() - asRead.front()).norm();
-    const double length = polylineLength(asRead);
-    ratios.push_back(length > 0 ? chord / length : 0);
-    std::printf("  chord %5.1f (/length %.2f) extent %5.1f (chord/extent %.2f)", chord, ratios.back(), extent[g],
-                extent[g] > 0 ? chord / extent[g] : 0);
-    const Eigen::Vector3d e0 = mesh->vertices[r.farthestPair[0]], e1 = mesh->vertices[r.farthestPair[1]];
-    std::printf("  islands %d holes %d pair (%.0f %.0f %.0f) (%.0f %.0f %.0f)", r.islandVertices, r.holeCount, e0.x(), e0.y(), e0.z(), e1.x(), e1.y(),
-                e1.z());
-    std::printf("\n");
-  }
-  std::printf("%zu gyri, %ld vertices in %.2f s on 2 threads; chord/length median %.2f worst %.2f\n", gyri.size(),
-              vertices, total, ratios.empty() ? 0 : percentile(ratios, 0.5), ratios.empty() ? 0 : percentile(ratios, 0));
-  if (const char* dump = std::getenv("BF_GYRAL_DUMP")) {
-    std::ofstream out(dump);
-    for (size_t g = 0; g < gyri.size(); ++g) {
-      if (!results[g]) continue;
-      auto put = [&](const char* kind, double bend, const std::vector<SurfacePoint>& line) {
-        out << gyri[g] << " " << kind << " " << bend;
-        for (const auto& p : positionsOf(line, mesh->vertices)) out << " " << p.x() << " " << p.y() << " " << p.z();
-        out << "\n";
-      };
-      put("symmetry", 0, results[g]->symmetry);
-      for (const auto& rib : results[g]->ribs) put("rib", rib.bendDeg, rib.line);
-    }
-  }
 }
 
 }  // namespace
