@@ -24,10 +24,16 @@ add_library(bf_native STATIC ${BF_NATIVE_IO_SOURCES} ${BF_NATIVE_RECONSTRUCT_SOU
             ${BF_NATIVE_MACRO_SOURCES})
 target_include_directories(bf_native PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${NIFTI_INCLUDE_DIR} ${GIFTI_INCLUDE_DIR})
 target_link_libraries(bf_native PUBLIC bf_core PRIVATE CGAL::CGAL draco::draco TinyGLTF::TinyGLTF ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
-target_compile_options(bf_native PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
+target_compile_options(bf_native PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror
+  # GCC reports maybe-uninitialized inside inlined CGAL, boost::optional and Eigen code at -O1 (false positives
+  # in dependency headers, e.g. CGAL's Point_inside_vertical_ray_cast): a warning, not an error.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
 
 file(GLOB BF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(brainforest ${BF_CLI_SOURCES})
 target_link_libraries(brainforest PRIVATE bf_native)
 target_compile_definitions(brainforest PRIVATE BF_VERSION="${PROJECT_VERSION}")
-target_compile_options(brainforest PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
+target_compile_options(brainforest PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror
+  # GCC reports maybe-uninitialized inside inlined CGAL, boost::optional and Eigen code at -O1 (false positives
+  # in dependency headers, e.g. CGAL's Point_inside_vertical_ray_cast): a warning, not an error.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)

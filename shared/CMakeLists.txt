@@ -8,7 +8,10 @@ if(NOT EMSCRIPTEN)
   find_package(Threads REQUIRED)  # core/parallel.h
   target_link_libraries(bf_core PUBLIC Threads::Threads)
 endif()
-target_compile_options(bf_core PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
+target_compile_options(bf_core PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror
+  # GCC reports maybe-uninitialized inside inlined CGAL, boost::optional and Eigen code at -O1 (false positives
+  # in dependency headers, e.g. CGAL's Point_inside_vertical_ray_cast): a warning, not an error.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
 if(EMSCRIPTEN)
   target_compile_options(bf_core PUBLIC -msimd128)
 endif()
