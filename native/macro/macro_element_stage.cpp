@@ -304,6 +304,14 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     for (int i = 0; i < nu; ++i) u[i] = double(i) / (nu - 1);
     for (int j = 0; j < nv; ++j) v[j] = double(j) / (nv - 1);
   };
+  // The grid's nodes as (u, v) points, u-major (the order of the fitters' values).
+  auto gridPoints = [](const std::vector<double>& u, const std::vector<double>& v) {
+    std::vector<Eigen::Vector2d> points;
+    points.reserve(u.size() * v.size());
+    for (double x : u)
+      for (double y : v) points.emplace_back(x, y);
+    return points;
+  };
   GridSurfaceFitOptions fitOptions;
   fitOptions.smoothing = options.relativeSmoothing;
   fitOptions.relativeSmoothing = true;
@@ -318,10 +326,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     Element& e = el[k];
     std::vector<double> u, v, white, pial;
     gridParams(e.nu, e.nv, u, v);
-    std::vector<Eigen::Vector2d> params;
-    for (double x : u)
-      for (double y : v) params.emplace_back(x, y);
-    sample(e, params, white, pial);
+    sample(e, gridPoints(u, v), white, pial);
     const auto f0 = std::chrono::steady_clock::now();
     auto fit = fitGridSurface(u, v, white, 3, fitOptions);
     fitSeconds[k] = secondsSince(f0);
@@ -363,10 +368,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     {
       // `before`: the square map's patch on the same knots as the final one, so that before and after differ
       // by the reparameterization only.
-      std::vector<Eigen::Vector2d> square;
-      for (double x : u)
-        for (double y : v) square.emplace_back(x, y);
-      sample(e, square, white, pial);
+      sample(e, gridPoints(u, v), white, pial);
       auto plain = fitGridSurfaceOnKnots(u, v, white, 3, fitOptions, uniformKnots(cu), uniformKnots(cv));
       e.alignmentBefore = plain ? principalAlignmentDegrees(*plain) : principalAlignmentDegrees(e.first);
       if (!std::isfinite(e.alignmentBefore)) e.alignmentBefore = 0;
