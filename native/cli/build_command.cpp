@@ -154,10 +154,11 @@ int runBuild(const Argv& argv) {
       surfaceTasks.push_back([&job] {
         // The segmentation guarantees balls (segment_step.cpp): a tunnel or
         // a cavity is the sections' doing; tunnel cuts and sulcal channels
-        // undo them.
+        // undo them, and a surface they leave with another topology fails.
         ReconstructionOptions options;
         options.openCavities = true;
         options.cutTunnels = true;
+        options.expectedTopology = SolidTopology{1, 0, 0};
         job.result = reconstructAndCheck(*job.stack->stack, options, job.printer.progress());
       });
     parallelInvoke(surfaceTasks);
@@ -178,8 +179,8 @@ int runBuild(const Argv& argv) {
         j.set("ply", ply).set("gifti", gii);
       } else {
         allMet = false;
-        std::fprintf(stderr, "brainforest: build: %s surface not written: guarantee not met: %s\n", name.c_str(),
-                     failed.c_str());
+        std::fprintf(stderr, "brainforest: build: %s surface not written: guarantee not met: %s (%s)\n", name.c_str(),
+                     failed.c_str(), job.result->guarantees.failureDetail().c_str());
         // This surface's outputs of an earlier run would pass for this run's: remove them.
         auto removed = io::removeIfPresent({out + "/surfaces/" + name + ".ply", out + "/surfaces/" + name + ".surf.gii",
                                             out + "/" + name + ".glb"});

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "cli/args.h"
@@ -21,7 +22,7 @@ namespace {
 const char* kReconstructUsage =
     "usage: brainforest reconstruct --contours STACK.json --out SURFACE.(ply|obj|surf.gii)\n"
     "                               [--solid SOLID.vtu] [--report REPORT.json] [--structure NAME]\n"
-    "                               [--open-cavities] [--cut-tunnels] [--quiet]\n"
+    "                               [--open-cavities] [--cut-tunnels] [--solid-topology C,G,K] [--quiet]\n"
     "Reconstructs the closed surface bounded by the contours (Delaunay tetrahedra between adjacent\n"
     "sections, Boissonnat & Geiger), checks it (closed, manifold, outward-oriented, contour\n"
     "containment, volume, topology, no self-intersection) and writes it only if every check passes;\n"
@@ -33,6 +34,8 @@ const char* kReconstructUsage =
     "--cut-tunnels: the object has genus 0 (as `build`'s segmented balls): where the slabs' joins\n"
     "between the sections' regions close a cycle (a tunnel), the weakest join (smallest overlap)\n"
     "of each is cut.\n"
+    "--solid-topology C,G,K: the object's components, genus and cavities, when known (build's solids are\n"
+    "1,0,0): a surface with other counts fails the solid-topology guarantee and is not written.\n"
     "Prints a JSON summary on stdout; --report writes it with the guarantee details.\n";
 
 bool endsWith(const std::string& s, const std::string& e) {
@@ -57,7 +60,7 @@ struct ProgressLines {
 }  // namespace
 
 int runReconstruct(const Argv& argv) {
-  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure"}, {"help", "quiet", "open-cavities", "cut-tunnels"});
+  auto args = Args::parse(argv, {"contours", "out", "solid", "report", "structure", "solid-topology"}, {"help", "quiet", "open-cavities", "cut-tunnels"});
   if (!args) return fail("reconstruct: " + args.message() + "\n" + kReconstructUsage);
   if (args->has("help")) {
     std::fputs(kReconstructUsage, stdout);
@@ -74,6 +77,17 @@ int runReconstruct(const Argv& argv) {
   if (args->has("solid") && !endsWith(solidPath, ".vtu"))
     return fail("reconstruct: --solid " + solidPath + ": the solid is written as VTK XML (.vtu)");
 
+  std::optional<SolidTopology> expected;
+  if (args->has("solid-topology")) {
+    const std::string t = args->get("solid-topology");
+    int c = -1, g = -1, k = -1;
+    char tail = 0;
+    if (std::sscanf(t.c_str(), "%d,%d,%d%c", &c, &g, &k, &tail) != 3 || c < 1 || g < 0 || k < 0)
+      return fail("reconstruct: --solid-topology " + t +
+                  ": expected COMPONENTS,GENUS,CAVITIES (e.g. 1,0,0; components >= 1, the others >= 0)");
+    expected = SolidTopology{c, g, k};
+  }
+
   const auto start = std::chrono::steady_clock::now();
   auto text = io::readTextFile(stackPath);
   if (!text) {
@@ -88,6 +102,7 @@ int runReconstruct(const Argv& argv) {
   ReconstructionOptions options;
   options.openCavities = args->has("open-cavities");
   options.cutTunnels = args->has("cut-tunnels");
+  options.expectedTopology = expected;
   auto checked = reconstructAndCheck(*stack, options, Progress{&ProgressLines::callback, &lines});
   if (!checked) return fail(stackPath + ": " + checked.message());
   const SurfaceGuarantees& g = checked->guarantees;
@@ -99,22 +114,7 @@ int runReconstruct(const Argv& argv) {
   if (!failed.empty()) {
     // Nothing but the report: a surface that breaks a guarantee is not an output.
     if (args->has("report")) (void)io::writeFileAtomic(reportPath, summary.dump(2) + "\n");
-    std::string detail;
-    if (failed == "closed") detail = std::to_string(g.boundaryEdges) + " boundary edges";
-    if (failed == "manifold")
-      detail = std::to_string(g.nonManifoldEdges) + " non-manifold edges, " + std::to_string(g.nonManifoldVertices) +
-               " non-manifold vertices";
-    if (failed == "oriented") detail = std::to_string(g.misorientedEdges) + " misoriented edges";
-    if (failed == "outward") detail = "enclosed volume " + std::to_string(g.enclosedVolume) + " mm3";
-    if (failed == "containment") detail = g.containmentProblem;
-    if (failed == "volume")
-      detail = "surface encloses " + std::to_string(g.enclosedVolume) + " mm3, tetrahedra " +
-               std::to_string(g.solidVolume) + " mm3";
-    if (failed == "topology")
-      detail = "surface Euler characteristic " + std::to_string(g.eulerCharacteristic) + ", solid " +
-               std::to_string(g.solidEulerCharacteristic);
-    if (failed == "self-intersection") detail = g.selfIntersectionChecked ? "triangles intersect" : "not checkable";
-    return fail(stackPath + ": guarantee not met: " + failed + " (" + detail + "); no surface written");
+    return fail(stackPath + ": guarantee not met: " + failed + " (" + g.failureDetail() + "); no surface written");
   }
 
   const auto& rec = checked->reconstruction;

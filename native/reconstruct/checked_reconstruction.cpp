@@ -23,6 +23,7 @@ Result<CheckedReconstruction> reconstructAndCheck(const ContourStack& stack, con
   const ContourReconstruction& rec = out.reconstruction;
   ContourEmbedding emb{rec.vertexSection, rec.contourVertices, rec.contourInputPoint};
   out.guarantees = checkSurfaceGuarantees(rec.surface, rec.solid, stack, emb);
+  if (options.expectedTopology) out.guarantees.checkExpectedTopology(*options.expectedTopology);
   // The self-intersection test reads a shared pair of vertices as a shared
   // edge, which holds in a 2-manifold: it runs when the combinatorial checks passed.
   const auto t2 = Clock::now();

@@ -73,6 +73,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -81,6 +82,7 @@
 
 #include "contours/contour_stack.h"
 #include "core/result.h"
+#include "surfaces/surface_guarantees.h"
 #include "surfaces/tetrahedral_solid.h"
 #include "surfaces/triangle_mesh.h"
 
@@ -128,6 +130,9 @@ struct ReconstructionOptions {
   // connections between the sections' regions is a thin oblique sulcus the
   // sections see as overlap, and the weakest link of each is cut (step 5a).
   bool cutTunnels = false;
+  // Known topology of the object (reconstructAndCheck's "solid-topology"
+  // guarantee: the surface must have it); unset = unknown, not checked.
+  std::optional<SolidTopology> expectedTopology;
 };
 
 // Errors: a section whose contours cannot be made conforming (edges shorter

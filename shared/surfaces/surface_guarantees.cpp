@@ -344,6 +344,12 @@ SurfaceGuarantees checkClosedSurface(const TriangleMesh& mesh) {
   return g;
 }
 
+void SurfaceGuarantees::checkExpectedTopology(const SolidTopology& expected) {
+  expectedTopologyChecked = true;
+  expectedTopology = expected;
+  expectedTopologyMet = topology() == expected;
+}
+
 std::string SurfaceGuarantees::firstFailure() const {
   if (!closed) return "closed";
   if (!manifold) return "manifold";
@@ -352,7 +358,33 @@ std::string SurfaceGuarantees::firstFailure() const {
   if (!containment) return "containment";
   if (!volumeMatches) return "volume";
   if (!topologyConsistent) return "topology";
+  if (expectedTopologyChecked && !expectedTopologyMet) return "solid-topology";
   if (!selfIntersectionChecked || !selfIntersectionFree) return "self-intersection";
+  return "";
+}
+
+std::string SurfaceGuarantees::failureDetail() const {
+  const std::string failed = firstFailure();
+  auto counts = [](const SolidTopology& t) {
+    return std::to_string(t.components) + " component" + (t.components == 1 ? "" : "s") + ", genus " +
+           std::to_string(t.genus) + ", " + std::to_string(t.cavities) + " cavit" + (t.cavities == 1 ? "y" : "ies");
+  };
+  if (failed == "closed") return std::to_string(boundaryEdges) + " boundary edges";
+  if (failed == "manifold")
+    return std::to_string(nonManifoldEdges) + " non-manifold edges, " + std::to_string(nonManifoldVertices) +
+           " non-manifold vertices";
+  if (failed == "oriented") return std::to_string(misorientedEdges) + " misoriented edges";
+  if (failed == "outward") return "enclosed volume " + std::to_string(enclosedVolume) + " mm3";
+  if (failed == "containment") return containmentProblem;
+  if (failed == "volume")
+    return "surface encloses " + std::to_string(enclosedVolume) + " mm3, tetrahedra " + std::to_string(solidVolume) +
+           " mm3";
+  if (failed == "topology")
+    return "surface Euler characteristic " + std::to_string(eulerCharacteristic) + ", solid " +
+           std::to_string(solidEulerCharacteristic);
+  if (failed == "solid-topology")
+    return "surface has " + counts(topology()) + "; the object has " + counts(expectedTopology);
+  if (failed == "self-intersection") return selfIntersectionChecked ? "triangles intersect" : "not checkable";
   return "";
 }
 
@@ -375,6 +407,12 @@ Json SurfaceGuarantees::toJson() const {
   j.set("area_mm2", area);
   j.set("topology_consistent", topologyConsistent).set("components", components).set("genus", genus);
   j.set("cavities", cavities);
+  if (expectedTopologyChecked) {
+    Json e = Json::object();
+    e.set("components", expectedTopology.components).set("genus", expectedTopology.genus);
+    e.set("cavities", expectedTopology.cavities);
+    j.set("expected_topology", e).set("expected_topology_met", expectedTopologyMet);
+  }
   j.set("euler_characteristic", eulerCharacteristic).set("solid_euler_characteristic", solidEulerCharacteristic);
   j.set("component_genus", Json::numbers(componentGenus.begin(), componentGenus.end()));
   return j;

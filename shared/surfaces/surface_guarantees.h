@@ -26,6 +26,15 @@ struct ContourEmbedding {
   std::vector<std::vector<std::vector<int>>> contourInputPoint;
 };
 
+// The topology of the object the contours were cut from, when it is known
+// (build's segmented solids are balls: one component, genus 0, no cavity).
+struct SolidTopology {
+  int components = 1, genus = 0, cavities = 0;
+  bool operator==(const SolidTopology& o) const {
+    return components == o.components && genus == o.genus && cavities == o.cavities;
+  }
+};
+
 struct SurfaceGuarantees {
   // Closed: no edge used by one triangle.  Manifold: every edge in exactly two
   // triangles and every vertex link one cycle.  Oriented: the two triangles of
@@ -51,11 +60,20 @@ struct SurfaceGuarantees {
   std::vector<int> componentGenus;
   std::vector<double> componentVolume;  // signed: holes' shells are negative
   int cavities = 0;                     // components enclosing negative volume (the solid's cavities)
+  // The sections may add a tunnel or cut off a piece the object does not
+  // have, and the surface still bound its tetrahedra: when the object's
+  // topology is known, the surface must have it too.
+  bool expectedTopologyChecked = false, expectedTopologyMet = false;
+  SolidTopology expectedTopology;
+  SolidTopology topology() const { return {components, genus, cavities}; }
+  void checkExpectedTopology(const SolidTopology& expected);
   // Filled by the native caller (CGAL Polygon_mesh_processing::does_self_intersect).
   bool selfIntersectionChecked = false, selfIntersectionFree = false;
 
   // Name of the first guarantee not met ("closed", "manifold", ...), or "".
   std::string firstFailure() const;
+  // What the first failure measured, in words ("12 boundary edges", ...), or "".
+  std::string failureDetail() const;
   Json toJson() const;
 };
 

@@ -136,5 +136,44 @@ TEST(ReconstructCli, SphereToEveryFormat) {
   }
 }
 
+// A solid torus around the section axis: every section an annulus, genus 1
+// (analytic).  Declared a ball it must fail the solid-topology guarantee and
+// write nothing; declared a torus it passes.
+TEST(ReconstructCli, SolidTopologyIsAGuaranteeWhenKnown) {
+  const auto dir = scratchDir("reconstruct_cli_solid_topology");
+  test::AnalyticSolid torus{[](const Eigen::Vector3d& p) {
+                              return test::torusSdf(p, Eigen::Vector3d(0.02, -0.03, 0.05), Eigen::Vector3d(0, 0, 1), 5.0, 2.2);
+                            },
+                            Eigen::Vector3d(-7.5, -7.5, -2.5), Eigen::Vector3d(7.5, 7.5, 2.5), 1, 1};
+  ContourStack stack = test::stackFromSolid(torus, 0.7, 0.25);
+  stack.name = "torus";
+  const fs::path stackPath = dir / "torus.json";
+  writeText(stackPath, writeContourStack(stack));
+  const std::string base = "reconstruct --quiet --contours '" + stackPath.string() + "' --out '" +
+                           (dir / "t.ply").string() + "'";
+  auto r = runCli(base + " --solid-topology 1,0,0", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(stackPath.string() + ": guarantee not met: solid-topology (surface has 1 component, genus 1, "
+                       "0 cavities; the object has 1 component, genus 0, 0 cavities); no surface written"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "t.ply"));
+
+  r = runCli(base + " --solid-topology 1,1,0", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"genus\":1"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "t.ply"));
+
+  for (const char* bad : {"1,0", "0,0,0", "1,-1,0", "a,b,c", "1,0,0,2"}) {
+    fs::remove(dir / "t.ply");
+    r = runCli(base + " --solid-topology " + bad, dir);
+    EXPECT_EQ(r.code, 1) << bad;
+    EXPECT_NE(r.err.find(std::string("reconstruct: --solid-topology ") + bad + ": expected COMPONENTS,GENUS,CAVITIES"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "t.ply"));
+  }
+}
+
 }  // namespace
 }  // namespace bf
