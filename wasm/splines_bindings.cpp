@@ -280,18 +280,7 @@ val fitCurve(const val& jt, const val& jvalues, int dim, const val& jweights, do
   if (!(smoothing >= 0) || !std::isfinite(smoothing))
     return failure("fitCurve: the smoothing factor must be finite and >= 0");
   double s = smoothing;
-  if (relative) {
-    double length = 0.0;
-    for (size_t i = 1; i < t.size(); ++i) {
-      double d2 = dim == 1 ? (t[i] - t[i - 1]) * (t[i] - t[i - 1]) : 0.0;
-      for (int d = 0; d < dim; ++d) {
-        const double e = values[i * dim + d] - values[(i - 1) * dim + d];
-        d2 += e * e;
-      }
-      length += std::sqrt(d2);
-    }
-    s = smoothing * length;
-  }
+  if (relative) s = smoothing * bf::dataPolylineLength(t, values, dim);
   bf::CurveFitOptions o;
   o.periodic = periodic;
   o.smoothing = s;

@@ -13,6 +13,7 @@
 #include "core/json.h"
 #include "io/file_io.h"
 #include "splines/curve_fit.h"
+#include "splines/fit_input_json.h"
 #include "splines/grid_surface_fit.h"
 
 namespace bf::cli {
@@ -29,52 +30,6 @@ const char* kFitCurveUsage =
     "Cubic smoothing spline of a point sequence (Dierckx's curfit/percur/parcur/clocur).\n"
     "Without \"t\" the points are parameterised by chord length (periodic: the first point is\n"
     "appended to close the curve).  S' = S / L with L the length of the data polyline.\n";
-
-std::string at(const std::string& path, const std::string& place, const std::string& problem) {
-  return path + ": " + place + ": " + problem;
-}
-
-Result<Json> readJson(const std::string& path) {
-  auto text = io::readTextFile(path);
-  if (!text) return Result<Json>::fail(text.message());
-  auto json = parseJson(*text);
-  if (!json) return Result<Json>::fail(path + ": " + json.message());
-  if (!json->isObject()) return Result<Json>::fail(path + ": the top level must be a JSON object");
-  return json;
-}
-
-// A number array under `key` (place names the key for messages).
-Result<std::vector<double>> numberArray(const Json& j, const std::string& path, const std::string& place) {
-  if (!j.isArray()) return Result<std::vector<double>>::fail(at(path, place, "expected an array of numbers"));
-  std::vector<double> out;
-  for (size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].isNumber() || !std::isfinite(j[i].asNumber()))
-      return Result<std::vector<double>>::fail(at(path, place + "[" + std::to_string(i) + "]", "expected a finite number"));
-    out.push_back(j[i].asNumber());
-  }
-  return out;
-}
-
-// One data value: a number (d = 1) or an array of d numbers; dim is fixed by the first value.
-Status appendValue(const Json& j, const std::string& path, const std::string& place, int& dim, std::vector<double>& out) {
-  if (j.isNumber()) {
-    if (dim == 0) dim = 1;
-    if (dim != 1) return Status::fail(at(path, place, "expected an array of " + std::to_string(dim) + " numbers"));
-    if (!std::isfinite(j.asNumber())) return Status::fail(at(path, place, "expected a finite number"));
-    out.push_back(j.asNumber());
-    return Status::ok();
-  }
-  if (!j.isArray() || j.size() == 0) return Status::fail(at(path, place, "expected a number or an array of numbers"));
-  if (dim == 0) dim = static_cast<int>(j.size());
-  if (static_cast<int>(j.size()) != dim)
-    return Status::fail(at(path, place, "has " + std::to_string(j.size()) + " coordinates, expected " + std::to_string(dim)));
-  for (size_t d = 0; d < j.size(); ++d) {
-    if (!j[d].isNumber() || !std::isfinite(j[d].asNumber()))
-      return Status::fail(at(path, place + "[" + std::to_string(d) + "]", "expected a finite number"));
-    out.push_back(j[d].asNumber());
-  }
-  return Status::ok();
-}
 
 Result<double> smoothingOption(const Args& args, bool& relative, const char* usage, const char* command) {
   const bool hasS = args.has("smoothing"), hasR = args.has("relative-smoothing");
@@ -108,40 +63,16 @@ int runFitSurface(const Argv& argv) {
   auto s = smoothingOption(*args, relative, kFitSurfaceUsage, "fit-surface");
   if (!s) return fail(s.message());
   const std::string path = args->get("grid");
-  auto json = readJson(path);
-  if (!json) return fail("fit-surface: " + json.message());
-  const Json* ju = json->find("u");
-  const Json* jv = json->find("v");
-  const Json* jz = json->find("values");
-  if (!ju || !jv || !jz) return fail("fit-surface: " + at(path, "top level", "needs the keys \"u\", \"v\" and \"values\""));
-  auto u = numberArray(*ju, path, "key \"u\"");
-  if (!u) return fail("fit-surface: " + u.message());
-  auto v = numberArray(*jv, path, "key \"v\"");
-  if (!v) return fail("fit-surface: " + v.message());
-  if (!jz->isArray() || jz->size() != u->size())
-    return fail("fit-surface: " + at(path, "key \"values\"", "expected " + std::to_string(u->size()) + " rows (one per u)"));
-  std::vector<double> values;
-  int dim = 0;
-  for (size_t i = 0; i < jz->size(); ++i) {
-    const Json& row = (*jz)[i];
-    const std::string place = "key \"values\"[" + std::to_string(i) + "]";
-    if (!row.isArray() || row.size() != v->size())
-      return fail("fit-surface: " + at(path, place, "expected " + std::to_string(v->size()) + " values (one per v)"));
-    for (size_t j = 0; j < row.size(); ++j)
-      if (Status st = appendValue(row[j], path, place + "[" + std::to_string(j) + "]", dim, values); !st)
-        return fail("fit-surface: " + st.message());
-  }
+  auto text = io::readTextFile(path);
+  if (!text) return fail("fit-surface: " + text.message());
+  auto grid = parseGridJson(*text, path);
+  if (!grid) return fail("fit-surface: " + grid.message());
   GridSurfaceFitOptions o;
   o.smoothing = *s;
   o.relativeSmoothing = relative;
-  // parsur's periodic options (docs/formats.md GRID.json).
-  for (auto [key, target] : {std::pair<const char*, bool*>{"periodic_u", &o.periodicU}, {"periodic_v", &o.periodicV}}) {
-    const Json* flag = json->find(key);
-    if (!flag) continue;
-    if (!flag->isBool()) return fail("fit-surface: " + at(path, std::string("key \"") + key + "\"", "expected true or false"));
-    *target = flag->asBool();
-  }
-  auto fit = fitGridSurface(*u, *v, values, dim, o);
+  o.periodicU = grid->periodicU;
+  o.periodicV = grid->periodicV;
+  auto fit = fitGridSurface(grid->u, grid->v, grid->values, grid->dim, o);
   if (!fit) return fail("fit-surface: " + path + ": " + fit.message());
   Json out = Json::object();
   Json degree = Json::array();
@@ -171,25 +102,13 @@ int runFitCurve(const Argv& argv) {
   if (!s) return fail(s.message());
   const bool periodic = args->has("periodic");
   const std::string path = args->get("points");
-  auto json = readJson(path);
-  if (!json) return fail("fit-curve: " + json.message());
-  const Json* jp = json->find("points");
-  if (!jp || !jp->isArray()) return fail("fit-curve: " + at(path, "key \"points\"", "missing or not an array"));
-  std::vector<double> values;
-  int dim = 0;
-  for (size_t i = 0; i < jp->size(); ++i)
-    if (Status st = appendValue((*jp)[i], path, "key \"points\"[" + std::to_string(i) + "]", dim, values); !st)
-      return fail("fit-curve: " + st.message());
-  const size_t m = jp->size();
-  std::vector<double> t;
-  if (const Json* jt = json->find("t")) {
-    auto tv = numberArray(*jt, path, "key \"t\"");
-    if (!tv) return fail("fit-curve: " + tv.message());
-    if (tv->size() != m)
-      return fail("fit-curve: " + at(path, "key \"t\"", "has " + std::to_string(tv->size()) + " numbers for " + std::to_string(m) + " points"));
-    t = *tv;
-  } else {
-    if (m == 0) return fail("fit-curve: " + at(path, "key \"points\"", "is empty"));
+  auto text = io::readTextFile(path);
+  if (!text) return fail("fit-curve: " + text.message());
+  auto input = parsePointsJson(*text, path);
+  if (!input) return fail("fit-curve: " + input.message());
+  std::vector<double> values = std::move(input->values), t = std::move(input->t);
+  const int dim = input->dim;
+  if (t.empty()) {
     // Chord length; a periodic curve is closed by appending its first point.
     if (periodic) values.insert(values.end(), values.begin(), values.begin() + dim);
     const size_t count = values.size() / dim;
@@ -204,15 +123,7 @@ int runFitCurve(const Argv& argv) {
     }
   }
   // S' is relative to the length L of the data polyline (graph (t, y) when d = 1).
-  double length = 0.0;
-  for (size_t i = 1; i < t.size(); ++i) {
-    double d2 = dim == 1 ? (t[i] - t[i - 1]) * (t[i] - t[i - 1]) : 0.0;
-    for (int d = 0; d < dim; ++d) {
-      const double e = values[i * dim + d] - values[(i - 1) * dim + d];
-      d2 += e * e;
-    }
-    length += std::sqrt(d2);
-  }
+  const double length = dataPolylineLength(t, values, dim);
   CurveFitOptions o;
   o.periodic = periodic;
   o.smoothing = relative ? *s * length : *s;

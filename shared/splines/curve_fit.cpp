@@ -395,4 +395,17 @@ Result<BSplineCurve> fitCurve(const std::vector<double>& t, const std::vector<do
   return fit.curve(search.residual, search.p);
 }
 
+double dataPolylineLength(const std::vector<double>& t, const std::vector<double>& values, int dim) {
+  double length = 0.0;
+  for (size_t i = 1; i < t.size(); ++i) {
+    double d2 = dim == 1 ? (t[i] - t[i - 1]) * (t[i] - t[i - 1]) : 0.0;
+    for (int d = 0; d < dim; ++d) {
+      const double e = values[i * dim + d] - values[(i - 1) * dim + d];
+      d2 += e * e;
+    }
+    length += std::sqrt(d2);
+  }
+  return length;
+}
+
 }  // namespace bf

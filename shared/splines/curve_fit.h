@@ -25,4 +25,8 @@ struct CurveFitOptions {
 Result<BSplineCurve> fitCurve(const std::vector<double>& t, const std::vector<double>& values, int dim,
                               const std::vector<double>& w, const CurveFitOptions& options);
 
+// L of S' = S / L: the length of the data polyline, of the graph (t, y) when
+// dim = 1 (the CLI's and the WASM binding's --relative-smoothing).
+double dataPolylineLength(const std::vector<double>& t, const std::vector<double>& values, int dim);
+
 }  // namespace bf
