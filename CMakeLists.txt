@@ -32,6 +32,20 @@ else()
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 endif()
 
+# The fuzz tree (tools/fuzz.sh): clang's libFuzzer with ASan + UBSan, the core and the readers only.
+option(BF_FUZZ "Build the libFuzzer targets of tests/fuzz (clang) instead of the program and its tests" OFF)
+if(BF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BF_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(shared)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 add_subdirectory(shared)
 if(EMSCRIPTEN)
   add_subdirectory(wasm)

@@ -16,6 +16,7 @@ extern "C" {
 #include <set>
 
 #include "io/file_io.h"
+#include "io/gifti_structure.h"
 
 namespace bf::io {
 namespace {
@@ -42,8 +43,12 @@ double at(const giiDataArray* da, long long row, int col, int cols) {
 }
 
 // Opens and parses `path`, or says why not.
-Status readImage(const std::string& path, GiftiImage& image) {
-  if (!std::ifstream(path)) return Status::fail(path + ": cannot open: " + std::strerror(errno));
+Status readImage(const std::string& path, GiftiImage& image, GiftiStructure* structure = nullptr) {
+  auto text = readTextFile(path);
+  if (!text) return Status::fail(text.message());
+  auto checked = checkGiftiStructure(*text, path);
+  if (!checked) return Status::fail(checked.message());
+  if (structure) *structure = std::move(*checked);
   gifti_set_verb(0);  // messages are ours
   image.gim = gifti_read_image(path.c_str(), 1);
   if (!image.gim) return Status::fail(path + ": not a readable GIFTI file (libgiftiio failed to parse it)");
@@ -279,7 +284,8 @@ Status writeGiftiLabels(const std::string& path, const std::vector<int>& keys, c
 Result<GiftiLabelFile> readGiftiLabels(const std::string& path) {
   using R = Result<GiftiLabelFile>;
   GiftiImage image;
-  if (Status s = readImage(path, image); !s) return R::failFrom(s);
+  GiftiStructure structure;
+  if (Status s = readImage(path, image, &structure); !s) return R::failFrom(s);
   const giiDataArray* labels = nullptr;
   for (int i = 0; i < image.gim->numDA; ++i) {
     const giiDataArray* da = image.gim->darray[i];
@@ -294,15 +300,19 @@ Result<GiftiLabelFile> readGiftiLabels(const std::string& path) {
     return R::fail(path + ": label data type " + std::to_string(labels->datatype) + " is not int32");
   const giiLabelTable& lt = image.gim->labeltable;
   if (lt.length <= 0 || !lt.key || !lt.label) return R::fail(path + ": no label table (or an empty one)");
+  if (lt.length != structure.labels)
+    return R::fail(path + ": the label table has " + std::to_string(structure.labels) + " <Label> elements, libgiftiio read " +
+                   std::to_string(lt.length));
   GiftiLabelFile file;
   std::map<int, int> entryOfKey;
   for (int i = 0; i < lt.length; ++i) {
     const std::string where = path + ": label table entry " + std::to_string(i) + " (key " + keyText(lt.key[i]) + ")";
     if (!entryOfKey.emplace(lt.key[i], i).second) return R::fail(where + ": key repeats an earlier entry");
     GiftiLabel l = labelWithColour(lt.key[i], lt.label[i] ? lt.label[i] : "");
-    if (lt.rgba) {
+    // The colours as the structure check read them (libgiftiio's array may be shorter than its count).
+    if (structure.labelColours) {
       for (int c = 0; c < 4; ++c) {
-        l.rgba[c] = lt.rgba[4 * i + c];
+        l.rgba[c] = structure.colours[i][c];
         if (!(l.rgba[c] >= 0 && l.rgba[c] <= 1))
           return R::fail(where + ": colour component " + std::to_string(l.rgba[c]) + " is not in [0, 1]");
       }

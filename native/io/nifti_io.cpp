@@ -7,12 +7,14 @@
 
 #include <nifti1_io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
 
+#include "core/json.h"
 #include "io/file_io.h"
 
 namespace bf::io {
@@ -59,13 +61,38 @@ Result<NiftiPtr> openImage(const std::string& path) {
     znzclose(f);
     return Result<NiftiPtr>::fail(path + ": voxel data offset " + std::to_string(nim->iname_offset) + " is past the end");
   }
-  nim->data = std::malloc(need > 0 ? need : 1);
-  if (!nim->data) {
-    znzclose(f);
-    return Result<NiftiPtr>::fail(path + ": out of memory for " + std::to_string(need) + " bytes of voxel data");
+  // The header's dimensions are a claim: an uncompressed file must hold the
+  // bytes they imply, and a compressed one is read in chunks into a buffer
+  // that grows with what actually arrives, so a corrupt header cannot make us
+  // allocate gigabytes.
+  const bool gz = nifti_is_gzfile(nim->iname);
+  if (!gz) {
+    const auto size = std::filesystem::file_size(nim->iname, ec);
+    const auto offset = static_cast<uintmax_t>(std::max<int64_t>(0, nim->iname_offset));
+    if (!ec && (size < offset || size - offset < need)) {
+      znzclose(f);
+      return Result<NiftiPtr>::fail(path + ": truncated: the header's dimensions need " + std::to_string(need) +
+                                    " bytes of voxel data, the file holds " +
+                                    std::to_string(size < offset ? 0 : size - offset));
+    }
   }
-  const size_t got = znzread(nim->data, 1, need, f);
+  constexpr size_t kChunk = size_t(64) << 20;
+  size_t capacity = std::max<size_t>(1, gz ? std::min(need, kChunk) : need), got = 0;
+  nim->data = std::malloc(capacity);
+  while (nim->data && got < need) {
+    if (got == capacity) {
+      capacity = std::min(need, 2 * capacity);
+      void* grown = std::realloc(nim->data, capacity);
+      if (!grown) break;  // the old block stays owned by nim, freed with it
+      nim->data = grown;
+    }
+    const size_t n = znzread(static_cast<char*>(nim->data) + got, 1, std::min(capacity - got, kChunk), f);
+    if (n == 0) break;
+    got += n;
+  }
   znzclose(f);
+  if (!nim->data || (got < need && got == capacity))
+    return Result<NiftiPtr>::fail(path + ": out of memory for " + std::to_string(need) + " bytes of voxel data");
   if (got < need)
     return Result<NiftiPtr>::fail(path + ": truncated: " + std::to_string(got) + " of " + std::to_string(need) +
                                   " bytes of voxel data");
@@ -86,18 +113,32 @@ Eigen::Matrix4d worldTransform(const nifti_image& nim) {
   return m;
 }
 
+// Converts n stored values; false (with the first offending voxel in `bad`)
+// when a value, once scaled, lies outside what Out can hold (converting it
+// would be undefined behaviour; such a value in a label or intensity volume
+// is corruption).  Non-finite intensities read as 0, as before.
 template <class Out, class In>
-void convert(const void* data, size_t n, std::vector<Out>& out, double slope, double inter, bool mask) {
+bool convert(const void* data, size_t n, std::vector<Out>& out, double slope, double inter, bool mask, size_t& bad,
+             double& badValue) {
   const In* p = static_cast<const In*>(data);
+  const double lo = static_cast<double>(std::numeric_limits<Out>::lowest());
+  const double hi = static_cast<double>(std::numeric_limits<Out>::max());
   for (size_t i = 0; i < n; ++i) {
     double v = static_cast<double>(p[i]);
     if (mask) {
       out[i] = static_cast<Out>(v != 0 && std::isfinite(v) ? 1 : 0);
-    } else {
-      v = v * slope + inter;
-      out[i] = static_cast<Out>(std::isfinite(v) ? v : 0);
+      continue;
     }
+    v = v * slope + inter;
+    if (!std::isfinite(v)) v = 0;
+    if (v < lo || v > hi) {
+      bad = i;
+      badValue = v;
+      return false;
+    }
+    out[i] = static_cast<Out>(v);
   }
+  return true;
 }
 
 template <class T>
@@ -111,20 +152,30 @@ Result<Volume<T>> readVolume(const std::string& path, bool mask, bool integer) {
   double inter = std::isfinite(nim.scl_inter) ? nim.scl_inter : 0.0;
   if (integer) { slope = 1.0; inter = 0.0; }  // labels are stored values, not scaled intensities
   const size_t n = vol.size();
+  size_t bad = 0;
+  double badValue = 0;
+  bool ok = true;
   switch (nim.datatype) {
-    case DT_UINT8: convert<T, uint8_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_INT8: convert<T, int8_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_INT16: convert<T, int16_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_UINT16: convert<T, uint16_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_INT32: convert<T, int32_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_UINT32: convert<T, uint32_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_INT64: convert<T, int64_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_UINT64: convert<T, uint64_t>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_FLOAT32: convert<T, float>(nim.data, n, vol.data, slope, inter, mask); break;
-    case DT_FLOAT64: convert<T, double>(nim.data, n, vol.data, slope, inter, mask); break;
+    case DT_UINT8: ok = convert<T, uint8_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_INT8: ok = convert<T, int8_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_INT16: ok = convert<T, int16_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_UINT16: ok = convert<T, uint16_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_INT32: ok = convert<T, int32_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_UINT32: ok = convert<T, uint32_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_INT64: ok = convert<T, int64_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_UINT64: ok = convert<T, uint64_t>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_FLOAT32: ok = convert<T, float>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
+    case DT_FLOAT64: ok = convert<T, double>(nim.data, n, vol.data, slope, inter, mask, bad, badValue); break;
     default:
       return Result<Volume<T>>::fail(path + ": unsupported NIfTI datatype " + std::to_string(nim.datatype) +
                                      " (" + nifti_datatype_string(nim.datatype) + ")");
+  }
+  if (!ok) {
+    const size_t i = bad % vol.dims[0], j = (bad / vol.dims[0]) % vol.dims[1],
+                 k = bad / (static_cast<size_t>(vol.dims[0]) * vol.dims[1]);
+    return Result<Volume<T>>::fail(path + ": voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                                   std::to_string(k) + ") holds " + formatNumber(badValue) + ", outside the " +
+                                   (integer ? "32-bit label" : "32-bit float") + " range");
   }
   return vol;
 }

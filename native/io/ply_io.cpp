@@ -162,6 +162,8 @@ Result<TriangleMesh> parsePly(const std::string& bytes, const std::string& name)
       char* end = nullptr;
       const long long count = std::strtoll(w[2].c_str(), &end, 10);
       if (*end != '\0' || count < 0 || count > (1LL << 31) - 1) return fail(at + "bad element count \"" + w[2] + "\"");
+      for (const Element& other : elements)
+        if (other.name == w[1]) return fail(at + "element \"" + w[1] + "\" declared twice");
       elements.push_back({w[1], count, {}});
     } else if (w[0] == "property") {
       if (elements.empty()) return fail(at + "property before any element");
@@ -215,8 +217,9 @@ Result<TriangleMesh> parsePly(const std::string& bytes, const std::string& name)
   if (faceElement < vertexElement) return fail("element \"face\" comes before \"vertex\" (not supported)");
 
   MeshBuilder builder{name, {}, elements[vertexElement].count, {}};
-  builder.mesh.vertices.reserve(elements[vertexElement].count);
-  builder.mesh.triangles.reserve(elements[faceElement].count);
+  // Every vertex and face takes at least one byte of the file: a header's count cannot make us reserve more.
+  builder.mesh.vertices.reserve(std::min<size_t>(elements[vertexElement].count, bytes.size()));
+  builder.mesh.triangles.reserve(std::min<size_t>(elements[faceElement].count, bytes.size()));
   std::vector<double> values, corners;
   for (size_t e = 0; e < elements.size(); ++e) {
     const Element& el = elements[e];

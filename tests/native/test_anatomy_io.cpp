@@ -562,8 +562,7 @@ TEST(GiftiLabels, TheReaderRejectsMalformedFilesNamingThem) {
   expectFail(write(dir / "e.label.gii",
                    asciiLabelGifti(table, "0 1 1 0", 4, "NIFTI_TYPE_INT32", "NIFTI_INTENT_NONE")),
              "no NIFTI_INTENT_LABEL data array (not a label file)");
-  expectFail(write(dir / "f.label.gii", "<GIFTI"),
-             "not a readable GIFTI file (libgiftiio failed to parse it)");
+  expectFail(write(dir / "f.label.gii", "<GIFTI"), "line 1: tag <GIFTI is never closed by '>'");
   const std::string missing = (dir / "missing.label.gii").string();
   auto r = io::readGiftiLabels(missing);
   ASSERT_FALSE(r);

@@ -82,6 +82,16 @@ TEST(FeatureIo, BadPlyInputsNameThePlaceAndProblem) {
   expectError(io::readMesh(write(dir / "9.ply", binary)), "9.ply: unexpected end of file in face 0");
   expectError(io::readMesh((dir / "missing.ply").string()), "missing.ply: cannot open");
   expectError(io::readMesh(write(dir / "x.stl", "solid")), "x.stl: unknown mesh format");
+  // Found by tests/fuzz/fuzz_ply: a second "vertex" element with fewer properties made the reader index
+  // past the values of a vertex (heap overflow); and a header's count reserved that many vertices.
+  expectError(io::readMesh(write(dir / "10.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
+                                                 "property float y\nproperty float z\nelement vertex 1\n"
+                                                 "property float z\nend_header\n0\n")),
+              "10.ply: line 7: element \"vertex\" declared twice");
+  expectError(io::readMesh(write(dir / "11.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
+                                                 "property float x\nproperty float y\nproperty float z\nelement face 0\n"
+                                                 "property list uchar int vertex_indices\nend_header\n")),
+              "11.ply: unexpected end of file in vertex 0");
 }
 
 TEST(FeatureIo, ObjReadWrite) {
@@ -130,7 +140,7 @@ TEST(FeatureIo, GiftiSurfaceReadAndMetricWrite) {
   EXPECT_NE(xml.find("<Value><![CDATA[shape_index]]></Value>"), std::string::npos) << xml.substr(0, 2000);
   EXPECT_NE(xml.find("Dim0=\"4\""), std::string::npos);
   expectError(io::readMesh(metric), "no NIFTI_INTENT_POINTSET data array");
-  expectError(io::readMesh(write(dir / "bad.surf.gii", "<GIFTI")), "bad.surf.gii: not a readable GIFTI file");
+  expectError(io::readMesh(write(dir / "bad.surf.gii", "<GIFTI")), "bad.surf.gii: line 1: tag <GIFTI is never closed by '>'");
   EXPECT_FALSE(io::writeGiftiMetrics(metric, {{"a", {1, 2}}, {"b", {1}}}));
 }
 

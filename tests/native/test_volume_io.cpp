@@ -2,6 +2,8 @@
 // flipped affines, datatypes and scaling, and one clear error per bad file.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -67,6 +69,45 @@ TEST(NiftiIo, BadFilesGiveOneClearMessage) {
   EXPECT_FALSE(io::readMaskVolume(dir.string()).isOk());  // a directory
   // Writing where no directory exists fails without leaving a temporary file.
   EXPECT_FALSE(io::writeMaskVolume((dir / "no/such/dir/x.nii.gz").string(), m).isOk());
+}
+
+// Found by tests/fuzz/fuzz_nifti: a header whose dimensions claim over a gigabyte made the reader
+// allocate it before reading a byte.  Uncompressed: refused from the file size; compressed: read in
+// chunks, so only what the file holds is allocated, and refused as truncated.
+TEST(NiftiIo, AHeaderClaimingGigabytesIsRefusedNotAllocated) {
+  const fs::path dir = test::scratchDir("nifti_huge_header");
+  MaskVolume m({4, 4, 4}, Eigen::Matrix4d::Identity(), 1);
+  ASSERT_TRUE(io::writeMaskVolume((dir / "small.nii").string(), m).isOk());
+  std::string bytes = test::slurp(dir / "small.nii");
+  ASSERT_GT(bytes.size(), 48u);
+  for (int d = 1; d <= 3; ++d) {  // dim[1..3] (int16 at byte 40 + 2d): 2000^3 voxels of 1 byte
+    const int16_t n = 2000;
+    std::memcpy(&bytes[40 + 2 * d], &n, 2);
+  }
+  std::ofstream(dir / "huge.nii", std::ios::binary) << bytes;
+  auto r = io::readMaskVolume((dir / "huge.nii").string());
+  ASSERT_FALSE(r.isOk());
+  EXPECT_EQ(r.message(), (dir / "huge.nii").string() +
+                             ": truncated: the header's dimensions need 8000000000 bytes of voxel data, the file holds 64");
+  ASSERT_EQ(std::system(("gzip -kf '" + (dir / "huge.nii").string() + "'").c_str()), 0);
+  auto gz = io::readMaskVolume((dir / "huge.nii.gz").string());
+  ASSERT_FALSE(gz.isOk());
+  EXPECT_EQ(gz.message(), (dir / "huge.nii.gz").string() + ": truncated: 64 of 8000000000 bytes of voxel data");
+}
+
+// Found by tests/fuzz/fuzz_nifti (UBSan): a stored value outside the output type's range was converted
+// anyway (undefined behaviour); it is refused with the voxel.
+TEST(NiftiIo, AValueOutsideTheTypesRangeIsRefusedWithItsVoxel) {
+  const fs::path dir = test::scratchDir("nifti_out_of_range");
+  ScalarVolume s({3, 2, 2}, Eigen::Matrix4d::Identity(), 1.0f);
+  s.at(2, 1, 1) = 4294967296.0f;  // 2^32, exact in float32
+  ASSERT_TRUE(io::writeScalarVolume((dir / "big.nii").string(), s).isOk());
+  auto labels = io::readLabelVolume((dir / "big.nii").string());
+  ASSERT_FALSE(labels.isOk());
+  EXPECT_EQ(labels.message(), (dir / "big.nii").string() + ": voxel (2, 1, 1) holds 4294967296, outside the 32-bit "
+                                                            "label range");
+  EXPECT_TRUE(io::readScalarVolume((dir / "big.nii").string()).isOk());  // a float holds it
+  EXPECT_TRUE(io::readMaskVolume((dir / "big.nii").string()).isOk());    // nonzero is inside
 }
 
 TEST(InspectCli, SummarizesANiftiVolume) {

@@ -1,0 +1,12 @@
+// libFuzzer target: splines/fit_input_json.h on arbitrary text (see CMakeLists.txt).
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "splines/fit_input_json.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  (void)bf::parseGridJson(text, "GRID.json");
+  return 0;
+}
