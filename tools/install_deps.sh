@@ -15,7 +15,7 @@ export DEBIAN_FRONTEND=noninteractive
 
 # Compilers, core libraries, WebAssembly, browser, default data, peers.
 packages=(
-  build-essential cmake git pkg-config ca-certificates clang-format ccache time
+  build-essential cmake git pkg-config ca-certificates clang-format ccache time clang libclang-rt-14-dev
   libeigen3-dev libniftiio-dev libgiftiio-dev libgtest-dev zlib1g-dev
   libcgal-dev libdraco-dev draco libtinygltf-dev nlohmann-json3-dev
   emscripten chromium mricron-data xvfb

@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # All of BrainForest's tests, from a fresh machine: install what is missing, build native + WASM
-# (incrementally), then run the three layers and print one summary line per layer:
-#   native   GoogleTest through `ctest --preset native`
-#   wasm     node --test tests/wasm/     (the WASM core under Node, compared with the native CLI)
-#   browser  node --test tests/browser/  (the viewer in headless Chromium, also on the output of
-#            `brainforest build --out build/test-out`, and serve.mjs)
+# (incrementally), then run the layers and print one summary line per layer:
+#   native      GoogleTest through `ctest --preset native`
+#   wasm        node --test tests/wasm/     (the WASM core under Node, compared with the native CLI)
+#   browser     node --test tests/browser/  (the viewer in headless Chromium, also on the output of
+#               `brainforest build --out build/test-out`, and serve.mjs)
+#   sanitizers  the same GoogleTest suite built by the native-debug preset (ASan + UBSan at -O1), but the
+#               full Colin27 build; a sanitizer report fails its test
+#   fuzz        tools/fuzz.sh: every reader of user files under libFuzzer, BF_FUZZ_RUNS inputs each (default
+#               200000, from a fixed seed: the same inputs every run)
+# BF_LAYERS (e.g. "native wasm browser") runs some of them.
 # Exits non-zero if anything failed, or if a layer could not run.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -12,7 +17,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 logs=build/test-logs
 failed=0
 declare -A passed_of failed_of skipped_of note_of
-layers=(native wasm browser)
+layers=(native wasm browser sanitizers fuzz)
+read -r -a wanted <<< "${BF_LAYERS:-${layers[*]}}"
+want() { [[ " ${wanted[*]} " == *" $1 "* ]]; }
 
 step() { echo; echo "=== $* ==="; }
 
@@ -28,6 +35,12 @@ tools/build.sh native || native_built=0
 step "build wasm"
 wasm_built=1
 tools/build.sh wasm || wasm_built=0
+debug_built=0
+if want sanitizers; then
+  step "build native-debug (ASan + UBSan)"
+  debug_built=1
+  tools/build.sh native-debug || debug_built=0
+fi
 
 # run LAYER LOGFILE COMMAND...: run, tee the output, and count passes, failures and skips from the
 # runner's own closing lines (a skipped test is not a pass).
@@ -39,7 +52,7 @@ run_layer() {
   "$@" 2>&1 | tee "$log"
   local rc=${PIPESTATUS[0]}
   local p f s
-  if [[ $layer == native ]]; then
+  if [[ $layer == native || $layer == sanitizers ]]; then
     # "100% tests passed, 0 tests failed out of 42"
     local line
     line=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -1)
@@ -51,6 +64,11 @@ run_layer() {
       s=$(grep -cE '^[[:space:]]*[0-9]+ - .* \(Skipped\)$' "$log")
       p=$((total - f - s))
     fi
+  elif [[ $layer == fuzz ]]; then
+    # one line per target: "NAME EXECUTIONS EXEC/S CORPUS ok|FOUND ..."
+    p=$(grep -cE '^[a-z_]+ +[0-9]+ +[0-9]+ +[0-9]+  ok$' "$log")
+    f=$(grep -cE '^[a-z_]+ +[0-9]+ +[0-9]+ +[0-9]+  FOUND' "$log")
+    s=0
   else
     p=$(grep -E '^# pass [0-9]+' "$log" | tail -1 | awk '{print $3}')
     f=$(grep -E '^# fail [0-9]+' "$log" | tail -1 | awk '{print $3}')
@@ -111,16 +129,28 @@ if ((wasm_built)); then
 else
   skip_layer browser "wasm build failed"
 fi
+if want sanitizers; then
+  if ((debug_built)); then
+    run_layer sanitizers ctest --preset native-debug -j"$(nproc)"
+  else
+    skip_layer sanitizers "native-debug build failed"
+  fi
+fi
+if want fuzz; then
+  BF_FUZZ_RUNS=${BF_FUZZ_RUNS:-200000} run_layer fuzz tools/fuzz.sh
+fi
 
 echo
 echo "=== summary (logs in $logs/) ==="
 total_p=0
 total_f=0
 total_s=0
-for layer in "${layers[@]}"; do
+ran=()
+for layer in "${layers[@]}"; do [[ -n ${passed_of[$layer]:-} ]] && ran+=("$layer"); done
+for layer in "${ran[@]}"; do
   [[ -z ${note_of[$layer]:-} ]] || echo "note, $layer layer ${note_of[$layer]}"
 done
-for layer in "${layers[@]}"; do
+for layer in "${ran[@]}"; do
   printf '%s: %d passed, %d failed, %d skipped\n' "$layer" "${passed_of[$layer]}" "${failed_of[$layer]}" "${skipped_of[$layer]}"
   total_p=$((total_p + passed_of[$layer]))
   total_f=$((total_f + failed_of[$layer]))

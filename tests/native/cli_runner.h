@@ -1,6 +1,7 @@
 // Running the `brainforest` program from tests: exit code, stdout, stderr.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -37,8 +38,15 @@ inline CliRun runCli(const std::string& args, const std::filesystem::path& dir, 
 }
 
 // A fresh, empty scratch directory under the build tree.
+// A fresh folder under the build's test tmp.  ctest runs each test in its own
+// process, two at a time: a folder shared by the tests of one file (a stage
+// run cached in a static) would be emptied by one process while the other
+// writes it, so the folder is also named after the test that asks for it.
 inline std::filesystem::path scratchDir(const std::string& name) {
-  auto d = std::filesystem::path(BF_TEST_TMP) / name;
+  std::string folder = name;
+  if (const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info())
+    folder += std::string(".") + t->test_suite_name() + "." + t->name();
+  auto d = std::filesystem::path(BF_TEST_TMP) / folder;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -3,6 +3,7 @@
 #include "core/parallel.h"
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -44,6 +45,10 @@ TEST(CoreParallel, BadAllocOnAWorkerReachesTheCallerAndTheOthersStop) {
   EXPECT_THROW(parallelForDynamic(100000, [&](size_t i) {
                  ++ran;
                  if (i == 3) throw std::bad_alloc();
+                 // Each item takes a while (the whole range would take seconds), so that the other workers
+                 // cannot drain it in the moment between the throw and the stop, however the threads are
+                 // scheduled (it happened once under ASan on a loaded machine with instant items).
+                 std::this_thread::sleep_for(std::chrono::microseconds(20));
                }),
                std::bad_alloc);
   // The other workers stop taking items once one has failed.
