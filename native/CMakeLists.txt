@@ -1,11 +1,6 @@
 # Native side: adapters to libraries that stay native (niftiio, giftiio, CGAL,
 # Draco, tinygltf) and the `brainforest` command-line program.
-find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
-find_library(NIFTI_LIBRARY niftiio REQUIRED)
-find_library(ZNZ_LIBRARY znz REQUIRED)
-find_package(ZLIB REQUIRED)
-find_path(GIFTI_INCLUDE_DIR gifti_io.h PATH_SUFFIXES gifti REQUIRED)
-find_library(GIFTI_LIBRARY giftiio REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/NiftiGiftiLibraries.cmake)
 
 # CGAL 5.5 is header-only; exact predicates bring GMP/MPFR with CGAL::CGAL.
 find_package(CGAL REQUIRED)

@@ -2,12 +2,7 @@
 # cmake -DBF_FUZZ=ON).  Each target feeds the fuzzer's bytes to one reader, which must return a value or
 # an error and never crash, hang, leak or trip a sanitizer.  The native readers of file formats built on
 # C libraries (GIFTI, NIfTI) take a path: their targets write the bytes to a file first.
-find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
-find_library(NIFTI_LIBRARY niftiio REQUIRED)
-find_library(ZNZ_LIBRARY znz REQUIRED)
-find_package(ZLIB REQUIRED)
-find_path(GIFTI_INCLUDE_DIR gifti_io.h PATH_SUFFIXES gifti REQUIRED)
-find_library(GIFTI_LIBRARY giftiio REQUIRED)
+include(${PROJECT_SOURCE_DIR}/cmake/NiftiGiftiLibraries.cmake)
 
 set(BF_IO ${PROJECT_SOURCE_DIR}/native/io)
 add_library(bf_fuzz_io STATIC ${BF_IO}/file_io.cpp ${BF_IO}/ply_io.cpp ${BF_IO}/obj_io.cpp ${BF_IO}/gifti_io.cpp ${BF_IO}/gifti_structure.cpp
