@@ -19,7 +19,7 @@ packages=(
   libeigen3-dev libniftiio-dev libgiftiio-dev libgtest-dev zlib1g-dev
   libcgal-dev libdraco-dev draco libtinygltf-dev nlohmann-json3-dev
   emscripten chromium mricron-data xvfb
-  python3-numpy python3-scipy python3-vtk9 python3-nibabel connectome-workbench
+  python3-numpy python3-scipy python3-vtk9 python3-gmsh python3-nibabel connectome-workbench
 )
 command -v node > /dev/null 2>&1 || packages+=(nodejs)
 command -v npm > /dev/null 2>&1 || packages+=(npm)

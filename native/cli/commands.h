@@ -20,6 +20,8 @@ int runReconstruct(const Argv& args);  // contour stack -> closed surface (recon
 int runCurvature(const Argv& args);   // mesh -> curvatures, regions, extremal points (curvature_command.cpp)
 int runAnatomy(const Argv& args);     // surfaces + atlas -> lobes, gyri, lines, columns (anatomy_command.cpp)
 int runMacroElements(const Argv& args);  // anatomy -> quadrilateral macro elements (macro_elements_command.cpp)
+int runElements(const Argv& args);  // macro elements -> hexahedral finite elements (elements_command.cpp)
+int runLocate(const Argv& args);    // points -> element and local (u, v, w) (elements_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

@@ -27,6 +27,8 @@ const Command kCommands[] = {
     {"curvature", bf::cli::runCurvature, "principal curvatures, shape metrics, regions, crest/valley points of a mesh"},
     {"anatomy", bf::cli::runAnatomy, "lobes, gyri bounded by sulcal fundi, lines of symmetry, ribs, columns of a hemisphere"},
     {"macro-elements", bf::cli::runMacroElements, "quadrilateral macro elements of the neocortex, patches on both surfaces"},
+    {"elements", bf::cli::runElements, "hexahedral finite elements of the macro elements, the model's hierarchy"},
+    {"locate", bf::cli::runLocate, "the element and local (u, v, w) of points in a model"},
 };
 
 void usage(FILE* to) {

@@ -733,11 +733,15 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   step("report", t0);
   steps.set("total_s", secondsSince(start));
   report.set("steps_s", steps);
+  // The hierarchy's top for the element stage, which reads this file alone.
+  Json lobes = Json::array();
+  for (const Lobe& l : folder.anatomy.lobes) lobes.push(Json::object().set("id", l.id).set("name", l.name));
   out.json = Json::object();
   out.json.set("format", "brainforest-macro-elements")
       .set("version", 1)
       .set("hemisphere", folder.hemisphere)
       .set("relative_smoothing", options.relativeSmoothing)
+      .set("lobes", lobes)
       .set("macro_elements", elements)
       .set("layout", layoutWithSides)
       .set("report", report);

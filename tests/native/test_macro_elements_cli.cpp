@@ -17,6 +17,7 @@
 #include "anatomy/anatomy_json.h"
 #include "cli_runner.h"
 #include "macro_element_checks.h"
+#include "phantom_folders.h"
 #include "core/json.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
@@ -38,23 +39,6 @@ const test::AnatomyPhantom& phantom() {
   return ph;
 }
 
-void writeFolder(const fs::path& dir, const test::AnatomyPhantom& ph, const GyralAnatomy& a) {
-  const std::string d = dir.string() + "/";
-  ASSERT_TRUE(io::writeGiftiSurface(d + "white.surf.gii", ph.white, "CortexRight"));
-  ASSERT_TRUE(io::writeGiftiSurface(d + "pial.surf.gii", ph.pial, "CortexRight"));
-  const auto table = io::gyralLabelTable(a);
-  ASSERT_TRUE(io::writeGiftiLabels(d + "white.gyri.label.gii", a.whiteLabels, table, "CortexRight"));
-  ASSERT_TRUE(io::writeGiftiLabels(d + "pial.gyri.label.gii", a.pialLabels, table, "CortexRight"));
-  std::vector<io::NamedVertexArray> xyz(3);
-  const char* names[3] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) {
-    xyz[c].name = names[c];
-    for (const auto& p : a.columnEnds) xyz[c].values.push_back(p[c]);
-  }
-  ASSERT_TRUE(io::writeGiftiMetrics(d + "white.columns.func.gii", xyz));
-  ASSERT_TRUE(io::writeFileAtomic(d + "anatomy.json", anatomyJson(a, "right", Json::object()).dump(1)));
-}
-
 struct StageRun {
   fs::path dir, out;
   test::CliRun cli;
@@ -66,7 +50,7 @@ const StageRun& phantomRun() {
     StageRun r;
     r.dir = test::scratchDir("macro_elements_cli_phantom");
     const auto& ph = phantom();
-    writeFolder(r.dir / "", ph, test::analyticAnatomy(ph));
+    test::writeAnatomyFolder(r.dir / "", ph, test::analyticAnatomy(ph));
     r.out = r.dir / "macro";
     r.cli = test::runCli("macro-elements --quiet --anatomy '" + r.dir.string() + "' --out '" + r.out.string() + "'",
                          r.dir);
@@ -157,7 +141,7 @@ void expectRefused(const std::string& name, const std::function<void(const fs::p
                    const std::string& expected, const std::string& extraArgs = "") {
   const fs::path dir = test::scratchDir("macro_elements_cli_" + name);
   const auto& ph = phantom();
-  writeFolder(dir / "", ph, test::analyticAnatomy(ph));
+  test::writeAnatomyFolder(dir / "", ph, test::analyticAnatomy(ph));
   corrupt(dir);
   const fs::path out = dir / "macro";
   const test::CliRun r = test::runCli(

@@ -1,0 +1,137 @@
+// `brainforest elements`: the element stage (native/elements/elements_stage.h)
+// on a macro-elements folder; and `brainforest locate`: the element, macro
+// element, gyrus, lobe and local (u, v, w) of points (elements/point_location)
+// in a model written by `elements` (docs/formats.md "Finite-element model").
+// A JSON summary goes to stdout, progress to stderr; on any error nothing is
+// written.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/progress_printer.h"
+#include "core/parallel.h"
+#include "elements/elements_stage.h"
+#include "elements/model_files.h"
+#include "elements/point_location.h"
+#include "elements/points_csv.h"
+#include "io/file_io.h"
+
+namespace bf::cli {
+namespace {
+
+const char* kElementsUsage =
+    "usage: brainforest elements --macro-elements DIR2 [--split K] [--layers N] [--w linear]\n"
+    "                           [--layering equidistant|equivolume] --out DIR3 [--quiet]\n"
+    "Divides each hexahedral macro element of DIR2 (written by `brainforest macro-elements`) into tricubic\n"
+    "hexahedral finite elements: in u and v at every K-th knot of its patches (default 2, the thesis's), in w into\n"
+    "N layers (default 1; 6 for the cortical layers), equidistant (default) or equivolume (Bok's principle); w runs\n"
+    "from the white to the pial surface along the lines joining corresponding points (--w linear, the thesis's).\n"
+    "Writes DIR3/model.json, model.geometry.bin and {white,pial}.elements.label.gii; refuses a model with an\n"
+    "inverted element.\n";
+
+const char* kLocateUsage =
+    "usage: brainforest locate --model DIR3/model.json --points POINTS.csv --out LOCATED.csv\n"
+    "Finds the element holding each point of POINTS.csv (header x,y,z; world mm) and its local (u, v, w) in [0, 1]\n"
+    "(w from the white to the pial side of the element). Writes x,y,z,element,macro_element,gyrus,lobe,u,v,w\n"
+    "(element -1 and empty fields for a point outside the model).\n";
+
+bool positiveInt(const std::string& text, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != 0 || v < 1 || v > 1000) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+}  // namespace
+
+int runElements(const Argv& argv) {
+  auto args = Args::parse(argv, {"macro-elements", "split", "layers", "w", "layering", "out"}, {"help", "quiet"});
+  if (!args) return fail("elements: " + args.message() + "\n" + kElementsUsage);
+  if (args->has("help")) {
+    std::fputs(kElementsUsage, stdout);
+    return 0;
+  }
+  if (!args->positional().empty()) return fail("elements: unexpected argument '" + args->positional().front() + "'");
+  for (const char* required : {"macro-elements", "out"})
+    if (!args->has(required)) return fail(std::string("elements: --") + required + " is required\n" + kElementsUsage);
+  SubdivisionOptions options;
+  if (args->has("split") && !positiveInt(args->get("split"), options.split))
+    return fail("elements: --split: expected an integer in 1..1000, got " + args->get("split"));
+  if (args->has("layers") && !positiveInt(args->get("layers"), options.layers))
+    return fail("elements: --layers: expected an integer in 1..1000, got " + args->get("layers"));
+  if (args->has("w") && args->get("w") != "linear")
+    return fail("elements: --w: expected linear, got " + args->get("w") +
+                " (the anatomy's curved columns as w lines are not implemented yet)");
+  if (args->has("layering")) {
+    const std::string l = args->get("layering");
+    if (l == "equivolume") options.layering = Layering::Equivolume;
+    else if (l != "equidistant") return fail("elements: --layering: expected equidistant or equivolume, got " + l);
+  }
+  ProgressPrinter printer("elements", args->has("quiet"));
+  auto result = bf::runElements(args->get("macro-elements"), options, printer.progress());
+  if (!result) return fail("elements: " + result.message());
+  const std::string out = args->get("out");
+  if (auto s = writeElements(out, *result); !s) return fail("elements: " + s.message());
+  Json summary = result->report;
+  summary.set("out", out);
+  std::printf("%s\n", summary.dump().c_str());
+  return 0;
+}
+
+int runLocate(const Argv& argv) {
+  auto args = Args::parse(argv, {"model", "points", "out"}, {"help"});
+  if (!args) return fail("locate: " + args.message() + "\n" + kLocateUsage);
+  if (args->has("help")) {
+    std::fputs(kLocateUsage, stdout);
+    return 0;
+  }
+  if (!args->positional().empty()) return fail("locate: unexpected argument '" + args->positional().front() + "'");
+  for (const char* required : {"model", "points", "out"})
+    if (!args->has(required)) return fail(std::string("locate: --") + required + " is required\n" + kLocateUsage);
+  const std::string modelPath = args->get("model");
+  auto pointsText = io::readTextFile(args->get("points"));
+  if (!pointsText) return fail("locate: " + pointsText.message());
+  auto points = parsePointsCsv(*pointsText, args->get("points"));
+  if (!points) return fail("locate: " + points.message());
+  auto json = io::readTextFile(modelPath);
+  if (!json) return fail("locate: " + json.message());
+  const size_t slash = modelPath.find_last_of('/');
+  const std::string geometryPath =
+      (slash == std::string::npos ? std::string() : modelPath.substr(0, slash + 1)) + "model.geometry.bin";
+  auto geometry = io::readTextFile(geometryPath);
+  if (!geometry) return fail("locate: " + geometry.message());
+  auto model = parseModel(*json, modelPath, *geometry, geometryPath);
+  if (!model) return fail("locate: " + model.message());
+  PointLocator locator(*model);
+  std::vector<Location> found(points->size());
+  parallelFor(points->size(), [&](size_t i) { found[i] = locator.locate((*points)[i]); });
+  std::string out = "x,y,z,element,macro_element,gyrus,lobe,u,v,w\n";
+  long long inside = 0;
+  for (size_t i = 0; i < points->size(); ++i) {
+    const auto& p = (*points)[i];
+    out += formatNumber(p.x()) + "," + formatNumber(p.y()) + "," + formatNumber(p.z()) + ",";
+    if (!found[i].element) {
+      out += "-1,,,,,,\n";
+      continue;
+    }
+    ++inside;
+    const HexElement& e = model->elements[found[i].element - 1];
+    out += std::to_string(e.id) + "," + std::to_string(e.macroElement) + "," + std::to_string(e.gyrus) + "," +
+           std::to_string(e.lobe) + "," + formatNumber(found[i].local.x()) + "," + formatNumber(found[i].local.y()) +
+           "," + formatNumber(found[i].local.z()) + "\n";
+  }
+  if (auto s = io::writeFileAtomic(args->get("out"), out); !s) return fail("locate: " + s.message());
+  std::printf("%s\n", Json::object()
+                          .set("points", static_cast<double>(points->size()))
+                          .set("inside", inside)
+                          .set("out", args->get("out"))
+                          .dump()
+                          .c_str());
+  return 0;
+}
+
+}  // namespace bf::cli
