@@ -1,6 +1,7 @@
 // `brainforest inspect FILE`: a JSON summary of any BrainForest file.  The
 // kind is detected from the content (the "format" key of JSON files); each
 // kind has its own summarizer, so adding one is adding a row to kKinds.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -22,7 +23,7 @@ const char* kInspectUsage =
     "usage: brainforest inspect FILE\n"
     "Validates FILE and prints a one-line JSON summary of it on stdout.\n"
     "Known kinds: contour stacks (brainforest-contours v1), build reports (brainforest-build-report v1),\n"
-    "gyral anatomies (brainforest-anatomy v1), NIfTI-1 volumes (.nii, .nii.gz), GIFTI labels (.label.gii)\n"
+    "gyral anatomies (brainforest-anatomy v1), finite-element models (brainforest-model v1), NIfTI-1 volumes (.nii, .nii.gz), GIFTI labels (.label.gii)\n"
     "and metrics (.func.gii, .shape.gii).\n";
 
 Result<Json> inspectContours(const std::string& text) {
@@ -194,6 +195,55 @@ Result<Json> inspectVolume(const std::string& path) {
   return summary;
 }
 
+// A finite-element model (model.json of `brainforest elements`): counts per level, element quality and
+// symmetry of the face neighbours recomputed from its arrays, and the thesis's five properties (V-B) as the
+// stage measured them against its surfaces (docs/formats.md "Finite-element model").
+Result<Json> inspectModel(const std::string& text) {
+  auto json = parseJson(text);
+  if (!json) return Result<Json>::failFrom(json);
+  const Json* elements = json->find("elements");
+  const Json* counts = json->find("counts");
+  if (!elements || !elements->isObject() || !counts) return Result<Json>::fail("not a model: no elements or counts");
+  const Json* sj = elements->find("scaled_jacobian");
+  const Json* mj = elements->find("min_jacobian_mm3");
+  const Json* vol = elements->find("volume_mm3");
+  const Json* nb = elements->find("neighbours");
+  const size_t n = static_cast<size_t>(elements->find("count") ? elements->find("count")->asNumber() : 0);
+  if (!sj || !mj || !vol || !nb || sj->size() != n || mj->size() != n || vol->size() != n || nb->size() != 6 * n)
+    return Result<Json>::fail("elements: arrays scaled_jacobian, min_jacobian_mm3, volume_mm3, neighbours missing or of the wrong size");
+  std::vector<double> q(n);
+  long long inverted = 0, asymmetric = 0;
+  double volume = 0;
+  for (size_t i = 0; i < n; ++i) {
+    q[i] = (*sj)[i].asNumber();
+    inverted += !((*mj)[i].asNumber() > 0);
+    volume += (*vol)[i].asNumber();
+    for (int f = 0; f < 6; ++f) {
+      const double o = (*nb)[6 * i + f].asNumber();
+      if (o == 0) continue;
+      if (!(o >= 1 && o <= static_cast<double>(n))) {
+        ++asymmetric;
+        continue;
+      }
+      bool back = false;
+      for (int g = 0; g < 6; ++g) back = back || (*nb)[6 * (static_cast<size_t>(o) - 1) + g].asNumber() == static_cast<double>(i + 1);
+      asymmetric += !back;
+    }
+  }
+  std::sort(q.begin(), q.end());
+  auto at = [&](double f) { return q.empty() ? 0.0 : q[static_cast<size_t>(std::floor(f * (q.size() - 1) + 0.5))]; };
+  Json summary = Json::object();
+  summary.set("kind", "model").set("hemisphere", json->find("hemisphere") ? *json->find("hemisphere") : Json()).set("counts", *counts);
+  summary.set("quality", Json::object()
+                             .set("inverted", inverted)
+                             .set("scaled_jacobian", Json::object().set("min", at(0)).set("p5", at(0.05)).set("median", at(0.5))))
+      .set("volume_mm3", volume)
+      .set("neighbours_not_symmetric", asymmetric);
+  if (const Json* report = json->find("report"))
+    if (const Json* properties = report->find("properties")) summary.set("properties", *properties);
+  return summary;
+}
+
 struct Kind {
   const char* format;  // value of the "format" key
   Result<Json> (*summarize)(const std::string& text);
@@ -203,6 +253,7 @@ const Kind kKinds[] = {
     {"brainforest-contours", inspectContours},
     {"brainforest-build-report", inspectBuildReport},
     {"brainforest-anatomy", inspectAnatomy},
+    {"brainforest-model", inspectModel},
 };
 
 }  // namespace

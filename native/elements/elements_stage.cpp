@@ -9,6 +9,8 @@
 
 #include "elements/macro_element_set.h"
 #include "elements/model_files.h"
+#include "elements/model_properties.h"
+#include "elements/point_location.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
 #include "io/model_glb_writer.h"
@@ -26,7 +28,7 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 // The element of each vertex: its ME's element in the first (white) or last (pial) layer whose (u, v) range
 // holds the vertex's (u, v).
 Result<std::vector<int>> vertexElements(const HexModel& m, const std::string& dir, const std::string& surface,
-                                        size_t vertices, bool pial) {
+                                        size_t vertices, bool pial, std::vector<int>* macroElements) {
   using R = Result<std::vector<int>>;
   const std::string labelPath = dir + "/" + surface + ".macro_elements.label.gii";
   const std::string uvPath = dir + "/" + surface + ".uv.func.gii";
@@ -45,6 +47,7 @@ Result<std::vector<int>> vertexElements(const HexModel& m, const std::string& di
   if (!u || !v || u->size() != vertices || v->size() != vertices)
     return R::fail(uvPath + ": expected arrays u and v of " + std::to_string(vertices) + " values");
   std::vector<int> out(vertices, 0);
+  if (macroElements) *macroElements = labels->keys;
   for (size_t i = 0; i < vertices; ++i) {
     const int k = labels->keys[i];
     if (k == 0) continue;
@@ -103,17 +106,22 @@ Result<ElementsResult> runElements(const std::string& dir, const SubdivisionOpti
                    std::to_string(e.index[0]) + "," + std::to_string(e.index[1]) + "," + std::to_string(e.index[2]) +
                    "], smallest Jacobian " + formatNumber(e.minJacobian) + " mm^3): its white and pial patches cross");
   }
-  progress.report("elements: surface labels", 0.95);
+  progress.report("elements: surface labels", 0.9);
+  std::vector<int> whiteMe;
   for (int s = 0; s < 2; ++s) {
     const std::string name = s == 0 ? "white" : "pial";
     auto mesh = io::readGiftiSurface(dir + "/" + name + ".surf.gii");
     if (!mesh) return R::failFrom(mesh);
-    auto labels = vertexElements(out.model, dir, name, mesh->vertices.size(), s == 1);
+    auto labels = vertexElements(out.model, dir, name, mesh->vertices.size(), s == 1, s == 0 ? &whiteMe : nullptr);
     if (!labels) return R::failFrom(labels);
     (s == 0 ? out.white : out.pial) = std::move(*mesh);
     (s == 0 ? out.whiteLabels : out.pialLabels) = std::move(*labels);
   }
   step("labels");
+  progress.report("elements: the five properties", 0.93);
+  const PointLocator locator(out.model);
+  const ModelProperties properties = measureModelProperties(out.model, locator, out.white, whiteMe, out.pial);
+  step("properties");
   long long interior = 0, white = 0, pial = 0, border = 0;
   for (const auto& e : out.model.elements)
     for (auto f : e.faces) {
@@ -150,6 +158,7 @@ Result<ElementsResult> runElements(const std::string& dir, const SubdivisionOpti
                                                                    .set("median", q.medianScaledJacobian))
                                        .set("min_jacobian_mm3", q.minJacobian))
                    .set("volume_mm3", q.volume)
+                   .set("properties", properties.json())
                    .set("steps_s", steps);
   progress.report("elements: done", 1.0);
   return out;

@@ -99,9 +99,35 @@ TEST(ElementsCli, SectorElementsArePositiveWellShapedAndFillTheShell) {
   const double exact = sectorFolder().sector.volume();
   EXPECT_NEAR(volume, exact, 2e-3 * exact);
   EXPECT_GE(sj.front(), 0.8);
+  // The five properties as the stage measured them against the folder's surfaces (grid meshes of the spheres,
+  // within 0.03 mm of the patches).
+  const Json& pr = *r.report.find("properties");
+  EXPECT_EQ(pr.find("inside_shell")->find("samples_outside")->asNumber(), 0);
+  EXPECT_EQ(pr.find("disjoint")->find("in_two_or_more")->asNumber(), 0);
+  EXPECT_EQ(pr.find("conforming")->find("interior_faces")->asNumber(), 2 * 8 * 7);  // an 8 x 8 grid of columns
+  EXPECT_EQ(pr.find("conforming")->find("border_faces")->asNumber(), 4 * 8);
+  EXPECT_GE(pr.find("similar")->find("coverage")->asNumber(), 0.98);
+  EXPECT_LE(pr.find("similar")->find("white_face_distance_mm")->find("p95")->asNumber(), 0.05);
+  EXPECT_LE(pr.find("similar")->find("pial_face_distance_mm")->find("p95")->asNumber(), 0.05);
+  EXPECT_EQ(pr.find("consistent")->find("other_macro_element")->asNumber(), 0);
   std::printf("sector: volume %.3f mm3 (exact %.3f); %zu MEs, %zu elements, %zu nodes; scaled Jacobian min %.3f p5 %.3f median %.3f\n",
               volume, exact, r.hex.macroElements.size(), r.hex.elements.size(), r.hex.nodes.size(), sj.front(), sj[sj.size() / 20],
               sj[sj.size() / 2]);
+}
+
+TEST(ElementsCli, InspectSummarizesTheModelAndItsFiveProperties) {
+  const StageRun& r = sectorRun();
+  ASSERT_TRUE(r.ok) << r.cli.err;
+  const auto run = test::runCli("inspect '" + (r.model / "model.json").string() + "'", r.dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  auto j = parseJson(run.out);
+  ASSERT_TRUE(j) << run.out;
+  EXPECT_EQ(j->find("kind")->asString(), "model");
+  EXPECT_EQ(j->find("counts")->find("elements")->asNumber(), 64);
+  EXPECT_EQ(j->find("quality")->find("inverted")->asNumber(), 0);
+  EXPECT_EQ(j->find("neighbours_not_symmetric")->asNumber(), 0);
+  for (const char* p : {"inside_shell", "disjoint", "conforming", "similar", "consistent"})
+    EXPECT_TRUE(j->find("properties")->find(p)) << p;
 }
 
 TEST(ElementsCli, SectorShellPointsLieInOneElementOfTheirAnalyticGyrus) {
