@@ -3,7 +3,7 @@
 #   brainforest_core.mjs/.wasm      ES6 factory for the browser viewer (web and worker only)
 # The idiomatic JS layer (argument checks, BrainForestError) is wasm/brainforest*.mjs; the server
 # (tools/serve.mjs) serves this output folder first and wasm/ second under /wasm/.
-add_library(bf_bindings OBJECT bindings.cpp splines_bindings.cpp features_bindings.cpp)
+add_library(bf_bindings OBJECT bindings.cpp splines_bindings.cpp features_bindings.cpp elements_bindings.cpp)
 target_link_libraries(bf_bindings PRIVATE bf_core)
 target_compile_options(bf_bindings PRIVATE -Wall -Wextra -Wno-unused-parameter -Werror)
 target_compile_definitions(bf_bindings PRIVATE BF_VERSION="${PROJECT_VERSION}")

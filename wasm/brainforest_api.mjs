@@ -4,6 +4,7 @@
 // the core's error values ({ok: false, error}) become BrainForestError exceptions carrying the
 // core's message unchanged, so that JS callers see the same words as the native CLI prints.
 
+import { elementsApi } from './elements_api.mjs';
 import { featuresApi } from './features_api.mjs';
 import { splineApi } from './splines_api.mjs';
 
@@ -59,6 +60,7 @@ export function wrapCore(raw) {
     version: () => raw.version(),
     ...splineApi(raw, unwrap),
     ...featuresApi(raw, unwrap),
+    ...elementsApi(raw, unwrap),
     // Parse and validate a contour stack (format v1, shared/contours/contour_stack_io.h).
     // Returns {name, summary (object, as `brainforest inspect` prints it), sections
     // (Float64Array offsets), frame (Float64Array 12), geometry: {points, uv, contourStart,

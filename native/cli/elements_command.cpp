@@ -4,6 +4,7 @@
 // in a model written by `elements` (docs/formats.md "Finite-element model").
 // A JSON summary goes to stdout, progress to stderr; on any error nothing is
 // written.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +45,14 @@ bool positiveInt(const std::string& text, int& out) {
   if (text.empty() || *end != 0 || v < 1 || v > 1000) return false;
   out = static_cast<int>(v);
   return true;
+}
+
+// The shortest text that reads back to the same double (std::to_chars: formatNumber's printf/strtod
+// round trip costs five times the location itself on a million points).
+void appendNumber(std::string& out, double d) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, d);
+  out.append(buf, r.ptr);
 }
 
 }  // namespace
@@ -110,19 +119,28 @@ int runLocate(const Argv& argv) {
   std::vector<Location> found(points->size());
   parallelFor(points->size(), [&](size_t i) { found[i] = locator.locate((*points)[i]); });
   std::string out = "x,y,z,element,macro_element,gyrus,lobe,u,v,w\n";
+  out.reserve(points->size() * 96);
   long long inside = 0;
   for (size_t i = 0; i < points->size(); ++i) {
     const auto& p = (*points)[i];
-    out += formatNumber(p.x()) + "," + formatNumber(p.y()) + "," + formatNumber(p.z()) + ",";
+    for (int c = 0; c < 3; ++c) {
+      appendNumber(out, p[c]);
+      out += ',';
+    }
     if (!found[i].element) {
       out += "-1,,,,,,\n";
       continue;
     }
     ++inside;
     const HexElement& e = model->elements[found[i].element - 1];
-    out += std::to_string(e.id) + "," + std::to_string(e.macroElement) + "," + std::to_string(e.gyrus) + "," +
-           std::to_string(e.lobe) + "," + formatNumber(found[i].local.x()) + "," + formatNumber(found[i].local.y()) +
-           "," + formatNumber(found[i].local.z()) + "\n";
+    for (int id : {e.id, e.macroElement, e.gyrus, e.lobe}) {
+      out += std::to_string(id);
+      out += ',';
+    }
+    for (int c = 0; c < 3; ++c) {
+      appendNumber(out, found[i].local[c]);
+      out += c < 2 ? ',' : '\n';
+    }
   }
   if (auto s = io::writeFileAtomic(args->get("out"), out); !s) return fail("locate: " + s.message());
   std::printf("%s\n", Json::object()

@@ -29,7 +29,7 @@ struct FaceKey {
 };
 struct FaceKeyHash {
   size_t operator()(const FaceKey& k) const {
-    size_t h = static_cast<size_t>(1469598103934665603ull);  // FNV-1a offset, truncated on 32-bit (WASM)
+    size_t h = static_cast<size_t>(1469598103934665603ull);  // truncated where size_t is 32-bit (WASM)
     for (int x : k.n) h = (h ^ static_cast<size_t>(static_cast<unsigned>(x))) * 1099511628211ull;
     return h;
   }

@@ -273,7 +273,7 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
   const auto nodes = get<std::uint32_t>(geometry, at), elements = get<std::uint32_t>(geometry, at);
   if (elements != n)
     return R::fail(geometryPath + ": " + std::to_string(elements) + " elements, but " + path + " has " + std::to_string(n));
-  const std::uint64_t want = 16 + std::uint64_t{nodes} * 24 + std::uint64_t{elements} * 256;  // no 32-bit wrap (WASM)
+  const std::uint64_t want = 16 + std::uint64_t{nodes} * 24 + std::uint64_t{elements} * 256;
   if (geometry.size() != want)
     return R::fail(geometryPath + ": " + std::to_string(geometry.size()) + " bytes, expected " + std::to_string(want) +
                    " for " + std::to_string(nodes) + " nodes and " + std::to_string(elements) + " elements");

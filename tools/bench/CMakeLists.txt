@@ -3,3 +3,6 @@
 add_executable(spline_fit_bench ${CMAKE_CURRENT_SOURCE_DIR}/spline_fit_bench.cpp)
 target_link_libraries(spline_fit_bench PRIVATE bf_native)
 target_compile_options(spline_fit_bench PRIVATE -Wall -Wextra -Wno-unused-parameter)
+add_executable(locate_bench ${CMAKE_CURRENT_SOURCE_DIR}/locate_bench.cpp)
+target_link_libraries(locate_bench PRIVATE bf_core)
+target_compile_options(locate_bench PRIVATE -Wall -Wextra -Wno-unused-parameter)

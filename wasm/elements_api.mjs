@@ -1,0 +1,192 @@
+// The finite-element model part of the JS face of the WASM core (wasm/elements_bindings.cpp),
+// spread into the object wrapCore (brainforest_api.mjs) returns.
+//
+//   const model = bf.loadModel(fs.readFileSync('model.json'), fs.readFileSync('model.geometry.bin'));
+//   const { element, local } = model.locate(points);      // points: Float64Array, x y z per point
+//   const x = model.mapPoints(element, local);            // back to world mm
+//   model.summary.gyri[0].name; model.parents().gyrus[element[0] - 1];
+//   model.delete();
+//
+// Lifetime: a model lives in the WASM heap (the nodes, every element's 64 nodes and the locator's
+// grid: ~3 KB per element) until model.delete() frees it; JS garbage collection does not (embind
+// objects are not collected).  Load a model once and call locate / mapPoints as often as needed:
+// the locator is built by loadModel, not per call.  Any call after delete() is a BrainForestError.
+//
+// Arguments are checked here before entering WASM (typed array types, lengths, options); the
+// core's errors (parseModel's messages about the files, a non-finite point, an element id out of
+// range) come back as values and become BrainForestError with the core's message unchanged, the
+// words `brainforest locate` prints.
+import { BrainForestError } from './brainforest_api.mjs';
+
+function typeName(x) {
+  if (x === null) return 'null';
+  if (Array.isArray(x)) return 'an Array';
+  if (ArrayBuffer.isView(x)) return `a ${x.constructor.name}`;
+  if (x instanceof ArrayBuffer) return 'an ArrayBuffer';
+  return typeof x;
+}
+
+// Bytes of a file as a Uint8Array (embind copies it into a std::string as is); a string is
+// accepted for text (model.json) and passed on as UTF-8.
+function fileBytes(x, what, textAllowed) {
+  if (textAllowed && typeof x === 'string') return x;
+  if (x instanceof Uint8Array) return x;
+  if (x instanceof ArrayBuffer) return new Uint8Array(x);
+  if (ArrayBuffer.isView(x)) return new Uint8Array(x.buffer, x.byteOffset, x.byteLength);
+  throw new BrainForestError(
+    `${what} must be ${textAllowed ? 'a string or ' : ''}bytes (Uint8Array, ArrayBuffer), got ${typeName(x)}`,
+  );
+}
+
+function options(given, what, allowed) {
+  if (given === undefined) given = {};
+  if (given === null || typeof given !== 'object' || Array.isArray(given))
+    throw new BrainForestError(`${what}: options must be an object, got ${typeName(given)}`);
+  for (const key of Object.keys(given))
+    if (!allowed.includes(key))
+      throw new BrainForestError(`${what}: unknown option "${key}" (known: ${allowed.join(', ')})`);
+  return given;
+}
+
+function nameOption(x, what, fallback) {
+  if (x === undefined) return fallback;
+  if (typeof x !== 'string') throw new BrainForestError(`${what} must be a string, got ${typeName(x)}`);
+  return x;
+}
+
+// A C++ exception escaping the core (std::bad_alloc when the 2 GiB heap is full; built with
+// -sDISABLE_EXCEPTION_CATCHING=1 it reaches JS as a bare number) as a BrainForestError.
+function coreCall(what, f) {
+  try {
+    return f();
+  } catch (e) {
+    if (e instanceof Error) throw e;
+    throw new BrainForestError(`${what}: the WASM core failed (out of memory?): C++ exception ${String(e)}`);
+  }
+}
+
+// A model loaded into the WASM heap; made by loadModel.
+export class ElementModel {
+  #raw;
+  #unwrap;
+  #parents = null;
+
+  constructor(raw, unwrap, summary) {
+    this.#raw = raw;
+    this.#unwrap = unwrap;
+    // {hemisphere, counts: {lobes, gyri, macroElements, elements, nodes}, bbox: {min, max} (world
+    // mm, of the nodes), lobes: [{id, name, gyri: [ids]}], gyri: [{id, name, lobe, macroElements:
+    // [ids]}], macroElements: [{id, name, gyrus, lobe, neighbours: [4 ids or null: across ME side
+    // 0..3], elements: [nu, nv, nw], firstElement}]}: model.json's hierarchy (ids as there;
+    // elements of an ME are firstElement .. firstElement + nu nv nw - 1).
+    this.summary = summary;
+    Object.freeze(this);
+  }
+
+  #live(what) {
+    if (!this.#raw) throw new BrainForestError(`${what}: the model was deleted (ElementModel.delete())`);
+    return this.#raw;
+  }
+
+  // The element of smallest id holding each point and the local (u, v, w) in [0, 1]^3 there (w from
+  // the element's white side to its pial side), as `brainforest locate`: points is a Float64Array of
+  // x y z per point (world mm, RAS); options {tolerance: how far outside the parameter cube, in
+  // local units, a point still counts as inside (default 1e-9)}.  Returns {element: Int32Array (n,
+  // element id, 0 where no element holds the point), local: Float64Array (3 n, NaN where element is
+  // 0)}.  A non-finite coordinate is a BrainForestError.
+  locate(points, opts) {
+    const what = 'locate';
+    const raw = this.#live(what);
+    if (!(points instanceof Float64Array))
+      throw new BrainForestError(
+        `${what}: points must be a Float64Array (x y z per point), got ${typeName(points)}`,
+      );
+    if (points.length % 3 !== 0)
+      throw new BrainForestError(`${what}: points has ${points.length} numbers, not a multiple of 3`);
+    const o = options(opts, what, ['tolerance']);
+    const tolerance = o.tolerance === undefined ? 1e-9 : o.tolerance;
+    if (typeof tolerance !== 'number' || !(tolerance >= 0 && tolerance < 0.5))
+      throw new BrainForestError(`${what}: option tolerance must be a number in [0, 0.5), got ${tolerance}`);
+    const r = this.#unwrap(coreCall(what, () => raw.locate(points, tolerance)));
+    return { element: r.element, local: r.local };
+  }
+
+  // The tricubic map of elements (Int32Array of ids, n) at local (u, v, w) (Float64Array, 3 n):
+  // world positions, Float64Array (3 n); NaN for element 0 (locate's "none"), so that
+  // mapPoints(locate(x)) gives x back (or NaN).  Local parameters outside [0, 1] extrapolate.
+  mapPoints(element, local) {
+    const what = 'mapPoints';
+    const raw = this.#live(what);
+    if (!(element instanceof Int32Array))
+      throw new BrainForestError(
+        `${what}: element must be an Int32Array of element ids, got ${typeName(element)}`,
+      );
+    if (!(local instanceof Float64Array))
+      throw new BrainForestError(
+        `${what}: local must be a Float64Array (u v w per point), got ${typeName(local)}`,
+      );
+    if (local.length !== 3 * element.length)
+      throw new BrainForestError(
+        `${what}: local has ${local.length} numbers, expected 3 per element id (${3 * element.length})`,
+      );
+    return this.#unwrap(coreCall(what, () => raw.mapPoints(element, local))).points;
+  }
+
+  // {macroElement, gyrus, lobe}: Int32Array (E) each, entry id - 1 for element id (the columns
+  // macro_element, gyrus, lobe of the CLI's LOCATED.csv).  Made once, then cached.
+  parents() {
+    const raw = this.#live('parents');
+    if (!this.#parents) {
+      const r = this.#unwrap(raw.elementParents());
+      this.#parents = Object.freeze({ macroElement: r.macroElement, gyrus: r.gyrus, lobe: r.lobe });
+    }
+    return this.#parents;
+  }
+
+  // Frees the model's WASM memory; the object is unusable afterwards.  Calling it twice is harmless.
+  delete() {
+    if (this.#raw) {
+      this.#raw.delete();
+      this.#raw = null;
+    }
+  }
+
+  isDeleted() {
+    return !this.#raw;
+  }
+}
+
+export function elementsApi(raw, unwrap) {
+  return {
+    // Reads a finite-element model from the bytes of model.json (a string is accepted too) and
+    // model.geometry.bin (Uint8Array / ArrayBuffer / Node Buffer) written by `brainforest
+    // elements` (docs/formats.md "Finite-element model") and builds its point locator.  Options
+    // {jsonName, geometryName}: the file names the error messages use (default model.json,
+    // model.geometry.bin).  Returns an ElementModel (above): call delete() when done with it.
+    loadModel(json, geometry, opts) {
+      const what = 'loadModel';
+      const jsonBytes = fileBytes(json, `${what}: model.json`, true);
+      const geometryBytes = fileBytes(geometry, `${what}: model.geometry.bin`, false);
+      const o = options(opts, what, ['jsonName', 'geometryName']);
+      const jsonName = nameOption(o.jsonName, `${what}: option jsonName`, 'model.json');
+      const geometryName = nameOption(o.geometryName, `${what}: option geometryName`, 'model.geometry.bin');
+      const model = new raw.ElementModel();
+      try {
+        unwrap(coreCall(what, () => model.load(jsonBytes, geometryBytes, jsonName, geometryName)));
+        const summary = JSON.parse(unwrap(coreCall(what, () => model.summary())).summary);
+        return new ElementModel(model, unwrap, deepFreeze(summary));
+      } catch (e) {
+        model.delete();
+        throw e;
+      }
+    },
+  };
+}
+
+function deepFreeze(x) {
+  if (x && typeof x === 'object') {
+    for (const v of Object.values(x)) deepFreeze(v);
+    Object.freeze(x);
+  }
+  return x;
+}
