@@ -78,8 +78,8 @@ std::string readPatch(const Json* j, BSplineSurface& s) {
   if (s.coefficients.size() != want)
     return "coefficients: " + std::to_string(s.coefficients.size()) + " numbers, but the knots need " +
            std::to_string(want);
-  for (double x : s.coefficients)
-    if (!std::isfinite(x)) return "coefficients: not finite";
+  for (double x : s.coefficients)  // world mm: a brain spans 200, the nodes' hash grid needs a sane extent
+    if (!(std::abs(x) <= 1e6)) return "coefficients: not finite or beyond 1e6 mm";
   return {};
 }
 

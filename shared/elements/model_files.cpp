@@ -281,7 +281,8 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
   for (auto& p : m.nodes)
     for (int c = 0; c < 3; ++c) {
       p[c] = get<double>(geometry, at);
-      if (!std::isfinite(p[c])) return R::fail(geometryPath + ": a node position is not finite");
+      // Finite and within a kilometre: a brain spans 0.2 m, and the point location's grid needs a finite extent.
+      if (!(std::abs(p[c]) <= 1e6)) return R::fail(geometryPath + ": a node position is not finite or beyond 1e6 mm");
     }
   for (auto& e : m.elements)
     for (int& x : e.nodes) {

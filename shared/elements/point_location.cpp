@@ -34,19 +34,19 @@ PointLocator::PointLocator(const HexModel& model) : model_(model) {
   origin_ = all.min();
   cell_ = std::max(sizes[n / 2], 1e-6);
   // Keep the grid within a few cells per element (memory), coarsening the cell if needed.
+  // (In doubles first: a model spread over 1e15 mm would overflow the int counts.)
   for (;;) {
     double cells = 1;
-    for (int d = 0; d < 3; ++d) {
-      dims_[d] = std::max(1, static_cast<int>(std::ceil(all.sizes()[d] / cell_)));
-      cells *= dims_[d];
-    }
+    for (int d = 0; d < 3; ++d) cells *= std::max(1.0, std::ceil(all.sizes()[d] / cell_));
     if (cells <= 8.0 * n + 64) break;
     cell_ *= 1.25;
   }
+  for (int d = 0; d < 3; ++d) dims_[d] = static_cast<int>(std::max(1.0, std::ceil(all.sizes()[d] / cell_)));
   auto range = [&](const Eigen::AlignedBox3d& b, std::array<int, 3>& lo, std::array<int, 3>& hi) {
     for (int d = 0; d < 3; ++d) {
-      lo[d] = std::clamp(static_cast<int>(std::floor((b.min()[d] - origin_[d]) / cell_)), 0, dims_[d] - 1);
-      hi[d] = std::clamp(static_cast<int>(std::floor((b.max()[d] - origin_[d]) / cell_)), 0, dims_[d] - 1);
+      const double top = dims_[d] - 1;
+      lo[d] = static_cast<int>(std::clamp(std::floor((b.min()[d] - origin_[d]) / cell_), 0.0, top));
+      hi[d] = static_cast<int>(std::clamp(std::floor((b.max()[d] - origin_[d]) / cell_), 0.0, top));
     }
   };
   const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];

@@ -14,6 +14,8 @@
 #include "contours/contour_stack_io.h"
 #include "io/gifti_io.h"
 #include "io/mesh_writers.h"
+#include "elements/model_files.h"
+#include "../support/analytic_macro_folder.h"
 #include "io/nifti_io.h"
 #include "io/obj_io.h"
 #include "io/ply_io.h"
@@ -88,7 +90,7 @@ int main(int argc, char** argv) {
   }
   const fs::path dir = argv[1];
   for (const char* t : {"contour_stack", "json", "grid_json", "points_json", "label_table", "anatomy_json", "ply",
-                        "obj", "gifti", "nifti"})
+                        "obj", "gifti", "nifti", "points_csv", "macro_element_set", "model"})
     fs::create_directories(dir / t);
   const std::string stack = writeContourStack(squares());
   text(dir / "contour_stack" / "squares.json", stack);
@@ -102,6 +104,22 @@ int main(int argc, char** argv) {
   text(dir / "points_json" / "values.json", R"({"points": [0, 1, 0, 1, 0]})");
   text(dir / "label_table" / "table.txt", "1 Precentral_L 2001\n2 Precentral_R 2002\n");
   text(dir / "anatomy_json" / "anatomy.json", anatomyJson(twoGyri(), "right", Json::object()).dump(1));
+  text(dir / "points_csv" / "points.csv", "x,y,z\n1,2,3\n-4.5,1e-3,7\n\n");
+  {
+    test::SectorMacroFolder folder;  // two macro elements sharing a side
+    folder.sector.meU = 2;
+    folder.sector.meV = 1;
+    folder.spans = 2;
+    text(dir / "macro_element_set" / "two.json", folder.json().dump());
+    test::ShellSector s;
+    s.meU = s.meV = 1;
+    s.eu = s.ev = 2;
+    const HexModel model = test::makeShellSectorModel(s);
+    std::string bytes = modelJson(model, "model.geometry.bin").dump();
+    bytes.push_back('\0');
+    bytes += modelGeometryBytes(model);
+    text(dir / "model" / "sector.bin", bytes);
+  }
   const TriangleMesh m = tetrahedron();
   bool ok = true;
   ok &= io::writeSurfaceByExtension((dir / "ply" / "tetra.ply").string(), m).isOk();

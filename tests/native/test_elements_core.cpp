@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "core/json.h"
@@ -14,6 +15,7 @@
 #include "elements/element_quality.h"
 #include "elements/hex_subdivision.h"
 #include "elements/macro_element_set.h"
+#include "elements/model_files.h"
 #include "elements/point_location.h"
 #include "elements/tricubic_map.h"
 #include "../support/analytic_hex_model.h"
@@ -250,9 +252,45 @@ TEST(ElementsCore, RefusesABrokenSideAndMismatchedPatches) {
   EXPECT_NE(mismatch.message().find("f.json: macro_elements[1].patch: mismatched pial/white patches"),
             std::string::npos)
       << mismatch.message();
+  // Fuzzing found coordinates of 1e16 mm overflowing the node welder's integer grid: refused at the reader.
+  {
+    Json j = *parseJson(twoFlatMacroElements());
+    Json& c = *j.find("macro_elements")->asArray()[0].find("patch")->find("white")->find("coefficients");
+    c.asArray()[5] = Json(1.2e16);
+    auto far = parseMacroElementSet(j.dump(), "f.json");
+    ASSERT_FALSE(far);
+    EXPECT_NE(far.message().find("f.json: macro_elements[0].patch.white: coefficients: not finite or beyond 1e6 mm"),
+              std::string::npos)
+        << far.message();
+  }
   auto notJson = parseMacroElementSet("{\"format\": 1", "f.json");
   ASSERT_FALSE(notJson);
   EXPECT_EQ(notJson.message().rfind("f.json: ", 0), 0u);
+}
+
+TEST(ElementsCore, ModelFilesReadBackAndRefuseNodesBeyondABrain) {
+  test::ShellSector s;
+  const HexModel m = test::makeShellSectorModel(s);
+  const std::string json = modelJson(m, "g.bin").dump();
+  std::string geometry = modelGeometryBytes(m);
+  auto back = parseModel(json, "m.json", geometry, "g.bin");
+  ASSERT_TRUE(back) << back.message();
+  ASSERT_EQ(back->elements.size(), m.elements.size());
+  for (size_t i = 0; i < m.elements.size(); ++i) {
+    EXPECT_EQ(back->elements[i].nodes, m.elements[i].nodes);
+    EXPECT_EQ(back->elements[i].neighbours, m.elements[i].neighbours);
+    EXPECT_EQ(back->elements[i].faces, m.elements[i].faces);
+  }
+  for (size_t i = 0; i < m.nodes.size(); ++i) EXPECT_EQ(back->nodes[i], m.nodes[i]);
+  // Fuzzing found a node at 2.7e15 mm overflowing the locator's grid counts: refused at the reader.
+  const double far = 2.7e15;
+  std::memcpy(&geometry[16], &far, sizeof far);
+  auto bad = parseModel(json, "m.json", geometry, "g.bin");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.message(), "g.bin: a node position is not finite or beyond 1e6 mm");
+  auto truncated = parseModel(json, "m.json", geometry.substr(0, 100), "g.bin");
+  ASSERT_FALSE(truncated);
+  EXPECT_EQ(truncated.message().rfind("g.bin: 100 bytes, expected", 0), 0u) << truncated.message();
 }
 
 }  // namespace
