@@ -1,5 +1,6 @@
-// Model .glb writer (io/model_glb_writer.h): the elements' boundary faces of
-// each gyrus as one draco::Mesh with four feature ID attributes and
+// Model .glb writer (io/model_glb_writer.h): the boundary faces of each
+// gyrus's elements (a closed surface: the faces towards another gyrus
+// included) as one draco::Mesh with four feature ID attributes and
 // draco::MeshFeatures, the property tables as draco::StructuralMetadata of a
 // draco::Scene (gyrus nodes under a hemisphere node), written by libdraco's
 // glTF encoder (KHR_draco_mesh_compression, EXT_mesh_features,
@@ -121,6 +122,19 @@ Result<Rows> checkModel(const HexModel& m) {
         return R::fail(where + "node index " + std::to_string(n) + " out of range");
     for (FaceKind k : e.faces)
       if (static_cast<int>(k) > 3) return R::fail(where + "unknown face kind");
+    // An interior face is written when its neighbour is in another gyrus: the neighbour must be
+    // another element that lists this one back (elements/element_adjacency.h).
+    for (int f = 0; f < 6; ++f) {
+      if (e.faces[f] != FaceKind::Interior) continue;
+      const int n = e.neighbours[f];
+      if (n < 1 || static_cast<size_t>(n) > m.elements.size() || n == e.id)
+        return R::fail(where + "face " + std::to_string(f) + " is interior but its neighbour " +
+                       std::to_string(n) + " is not another element");
+      const auto& back = m.elements[n - 1].neighbours;
+      if (std::find(back.begin(), back.end(), e.id) == back.end())
+        return R::fail(where + "neighbour " + std::to_string(n) + " across face " + std::to_string(f) +
+                       " does not list it as a neighbour");
+    }
     for (double x : {e.volume, e.scaledJacobian, e.minJacobian})
       if (!std::isfinite(x)) return R::fail(where + "non-finite volume or Jacobian");
   }
@@ -140,21 +154,37 @@ struct GyrusMesh {
   std::vector<FeatureRows> rows;  // per point
   std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<std::array<double, 3>> exact;  // per point: the node position, for the self-check
-  size_t faces = 0;
+  size_t faces = 0;                          // element faces written
+  size_t interGyrusFaces = 0;                // of which interior faces with the neighbour in another gyrus
 };
 
-GyrusMesh buildGyrusMesh(const HexModel& m, const Rows& rows, int gyrusId) {
+// Whether face f of element e is on the boundary of its gyrus: not interior, or interior with the
+// neighbour (checkModel: an element) in another gyrus.
+bool gyrusBoundaryFace(const HexModel& m, const HexElement& e, int f) {
+  return e.faces[f] != FaceKind::Interior || m.elements[e.neighbours[f] - 1].gyrus != e.gyrus;
+}
+
+// The faces of the gyrus's elements on its boundary (gyrusBoundaryFace), each on its own 16
+// points.  Fails unless they close: every segment between two nodes on the faces' edges walked
+// as often in one direction as in the other (each face's 12 outer segments counter-clockwise seen
+// from outside its element; the segments inside a face cancel by construction), which holds for
+// the boundary of any set of elements that share whole faces, non-manifold edges included.
+Result<GyrusMesh> buildGyrusMesh(const HexModel& m, const Rows& rows, const ModelGyrus& gyrus) {
   static const std::array<std::array<int, 16>, 6> grids = {faceGrid(HexFace::White), faceGrid(HexFace::Pial),
                                                            faceGrid(HexFace::V0),    faceGrid(HexFace::U1),
                                                            faceGrid(HexFace::V1),    faceGrid(HexFace::U0)};
+  // The face grid's outer ring (s + 4 t), counter-clockwise from (0, 0).
+  static constexpr std::array<int, 12> ring = {0, 1, 2, 3, 7, 11, 15, 14, 13, 12, 8, 4};
   GyrusMesh g;
+  std::unordered_map<uint64_t, int> segments;  // (smaller node << 32 | larger) -> walks up minus walks down
   for (const HexElement& e : m.elements) {
-    if (e.gyrus != gyrusId) continue;
+    if (e.gyrus != gyrus.id) continue;
     const FeatureRows r = {static_cast<uint32_t>(e.id - 1), static_cast<uint32_t>(e.macroElement - 1),
                            rows.gyrus.at(e.gyrus), rows.lobe.at(e.lobe)};
     for (int f = 0; f < 6; ++f) {
-      if (e.faces[f] == FaceKind::Interior) continue;
+      if (!gyrusBoundaryFace(m, e, f)) continue;
       ++g.faces;
+      if (e.faces[f] == FaceKind::Interior) ++g.interGyrusFaces;
       const uint32_t base = static_cast<uint32_t>(g.rows.size());
       for (int n : grids[f]) {
         const Eigen::Vector3d& p = m.nodes[e.nodes[n]];
@@ -168,8 +198,20 @@ GyrusMesh buildGyrusMesh(const HexModel& m, const Rows& rows, int gyrusId) {
           g.triangles.push_back({a, b, c});
           g.triangles.push_back({a, c, d});
         }
+      for (size_t k = 0; k < ring.size(); ++k) {
+        const uint32_t a = static_cast<uint32_t>(e.nodes[grids[f][ring[k]]]),
+                       b = static_cast<uint32_t>(e.nodes[grids[f][ring[(k + 1) % ring.size()]]]);
+        segments[uint64_t(std::min(a, b)) << 32 | std::max(a, b)] += a < b ? 1 : -1;
+      }
     }
   }
+  for (const auto& [key, balance] : segments)
+    if (balance != 0)
+      return Result<GyrusMesh>::fail("gyrus " + std::to_string(gyrus.id) + " (" + gyrus.name +
+                                     "): its boundary faces do not close (the edge between nodes " +
+                                     std::to_string(key >> 32) + " and " + std::to_string(key & 0xffffffffu) +
+                                     " is walked " + std::to_string(std::abs(balance)) +
+                                     " more times one way than the other)");
   return g;
 }
 
@@ -571,9 +613,12 @@ Result<std::string> encode(const HexModel& m, const ModelGlbOptions& options, Mo
     scene.GetNode(node)->SetName(gyrus.name);
     scene.GetNode(node)->AddParentIndex(root);
     scene.GetNode(root)->AddChildIndex(node);
-    GyrusMesh g = buildGyrusMesh(m, *rows, gyrus.id);
+    auto built = buildGyrusMesh(m, *rows, gyrus);
+    if (!built) return R::failFrom(built);
+    GyrusMesh g = std::move(*built);
     if (g.triangles.empty()) continue;  // a gyrus without elements: a node without a mesh
     local.boundaryFaces += g.faces;
+    local.interGyrusFaces += g.interGyrusFaces;
     local.triangles += g.triangles.size();
     const draco::MeshIndex mi = scene.AddMesh(dracoMesh(g, types, options));
     const draco::MeshGroupIndex group = scene.AddMeshGroup();

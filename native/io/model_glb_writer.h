@@ -1,7 +1,8 @@
 // Binary glTF 2.0 (.glb) of the finite-element model (elements/hex_model.h),
-// the "web model" the viewer loads: the boundary of the elements, one node
-// and one mesh per gyrus (named ModelGyrus::name, so a viewer can toggle gyri)
-// under a root node named after the hemisphere.
+// the "web model" the viewer loads: the boundary of each gyrus's elements, one
+// node and one mesh per gyrus (named ModelGyrus::name, so a viewer can toggle
+// gyri) under a root node named after the hemisphere.  Every gyrus mesh is a
+// closed surface, so hiding a gyrus leaves its neighbours closed.
 //
 // Formats:
 //  - glTF 2.0 (Khronos, https://registry.khronos.org/glTF/specs/2.0/glTF-2.0.html),
@@ -23,11 +24,20 @@
 //    requires, buffer views are aligned to 8 bytes and both GLB chunks padded to 8 (Draco's
 //    encoder aligns to 4; the writer lays the BIN chunk out again).
 //
-// Triangles: every element face whose kind is not Interior (white, pial and
-// border faces) on its 4 x 4 face nodes, 9 quads -> 18 triangles,
-// counter-clockwise seen from outside the element (hexFaceCorners).  Faces
-// share no vertices, so the feature IDs are constant per triangle (no
-// normals are stored: viewers shade flat).
+// Triangles: per gyrus, every face of its elements that is on the gyrus's
+// boundary: each face whose kind is not Interior (white, pial and border
+// faces), and each Interior face whose neighbour (HexElement::neighbours)
+// lies in another gyrus, which is thus written twice, once in each gyrus's
+// mesh, each copy with its own element's feature IDs and oriented outward
+// from that element.  A face on its 4 x 4 face nodes, 9 quads -> 18
+// triangles, counter-clockwise seen from outside its element
+// (hexFaceCorners).  The faces of a gyrus close: every edge between two face
+// nodes walked as often one way as the other (checked on the node indices;
+// in a conforming model of gyri without pinched edges, every edge of the
+// welded mesh is used by exactly two triangles in opposite directions), so
+// the mesh encloses the gyrus's volume.  Faces share no vertices, so the
+// feature IDs are constant per triangle (no normals are stored: viewers
+// shade flat).
 //
 // Precision: positions quantized by Draco on 2^positionBits - 1 steps of each
 // gyrus mesh's bounding cube; feature IDs unquantized integers (UINT8 /
@@ -52,16 +62,19 @@ struct ModelGlbOptions {
 
 // What the writer measured (on its own decode of the file).
 struct ModelGlbStats {
-  std::size_t bytes = 0;          // .glb size
-  std::size_t boundaryFaces = 0;  // non-interior element faces written
-  std::size_t triangles = 0;      // 18 per boundary face
-  double maxPositionErrorMm = 0;  // max |decoded - node| coordinate over the vertices
-  double positionBoundMm = 0;     // the bound it was checked against (the largest over the gyri)
+  std::size_t bytes = 0;            // .glb size
+  std::size_t boundaryFaces = 0;    // element faces written, summed over the gyri (gyrus boundary faces)
+  std::size_t interGyrusFaces = 0;  // of which copies of interior faces between two gyri (two per such face)
+  std::size_t triangles = 0;        // 18 per boundary face
+  double maxPositionErrorMm = 0;    // max |decoded - node| coordinate over the vertices
+  double positionBoundMm = 0;       // the bound it was checked against (the largest over the gyri)
 };
 
 // The .glb bytes.  Fails (a message naming the element, gyrus or table) on an
-// inconsistent model (no elements, ids or references out of range, non-finite
-// node, negative id) or when the encoded file does not decode as written.
+// inconsistent model (no elements, ids or references out of range, an interior
+// face whose neighbour is not an element listing it back, a gyrus whose faces
+// do not close, non-finite node, negative id) or when the encoded file does
+// not decode as written.
 Result<std::string> encodeModelGlb(const HexModel& model, const ModelGlbOptions& options = {},
                                    ModelGlbStats* stats = nullptr);
 

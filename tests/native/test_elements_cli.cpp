@@ -231,6 +231,26 @@ TEST(ElementsCli, SectorExportsAgreeWithVtkGmshAndTheGltfValidator) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << validate;
 }
 
+TEST(ElementsCli, SameInputGivesTheSameBytes) {
+  // The stage runs threads (sampling, quality, the properties' point location): its files must not depend on
+  // them.  A second run into another folder, compared byte for byte with the first.
+  const StageRun& r = sectorRun();
+  ASSERT_TRUE(r.ok) << r.cli.err;
+  const fs::path dir = test::scratchDir("elements_cli_again");
+  const auto again = test::runCli("elements --quiet --macro-elements '" + r.macro.string() + "' --out '" +
+                                      (dir / "model").string() + "'", dir);
+  ASSERT_EQ(again.code, 0) << again.err;
+  for (const char* f : {"model.geometry.bin", "model.vtu", "model.msh", "model.glb", "white.elements.label.gii",
+                        "pial.elements.label.gii"})
+    EXPECT_TRUE(test::slurp(r.model / f) == test::slurp(dir / "model" / f)) << f;
+  // model.json differs only in its steps' timings.
+  auto a = parseJson(test::slurp(r.model / "model.json")), b = parseJson(test::slurp(dir / "model" / "model.json"));
+  ASSERT_TRUE(a && b);
+  a->find("report")->set("steps_s", Json());
+  b->find("report")->set("steps_s", Json());
+  EXPECT_EQ(a->dump(), b->dump());
+}
+
 void expectRefused(const std::string& name, const std::function<void(const fs::path&)>& corrupt,
                    const std::string& expected) {
   const StageRun& r = sectorRun();

@@ -3,10 +3,13 @@
 // (npm gltf-validator: no error, no warning) and decoded independently of the
 // C++ side by tests/support/decode_model_glb.mjs (three.js's Draco decoder,
 // the JSON and property tables read in JavaScript): per gyrus node the
-// triangle count (18 per non-interior face), the elements, macro elements,
-// gyrus and lobe on it, the same feature IDs on every triangle's corners; the
-// property tables equal to the model; outward orientation through the signed
-// volume of the closed boundary.  Failures leave nothing behind.
+// triangle count (18 per face on the gyrus's boundary: non-interior, or
+// interior towards another gyrus), the elements, macro elements, gyrus and
+// lobe on it, the same feature IDs on every triangle's corners; each gyrus
+// mesh closed (welded by position, every edge used by exactly two triangles
+// in opposite directions, a sphere) and outward (its signed volume that of
+// its elements); the property tables equal to the model.  Failures leave
+// nothing behind.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,9 +65,20 @@ HexModel sectorModel(const test::ShellSector& s) {
   return m;
 }
 
-int boundaryFaces(const HexElement& e) {
-  return static_cast<int>(
-      std::count_if(e.faces.begin(), e.faces.end(), [](FaceKind k) { return k != FaceKind::Interior; }));
+// Faces of e on its gyrus's boundary: not interior, or interior with the neighbour in another gyrus.
+int boundaryFaces(const HexModel& m, const HexElement& e) {
+  int n = 0;
+  for (int f = 0; f < 6; ++f)
+    n += e.faces[f] != FaceKind::Interior || m.elements[e.neighbours[f] - 1].gyrus != e.gyrus;
+  return n;
+}
+
+// Interior faces of e whose neighbour is in another gyrus.
+int interGyrusFaces(const HexModel& m, const HexElement& e) {
+  int n = 0;
+  for (int f = 0; f < 6; ++f)
+    n += e.faces[f] == FaceKind::Interior && m.elements[e.neighbours[f] - 1].gyrus != e.gyrus;
+  return n;
 }
 
 std::vector<double> numbers(const Json& a) {
@@ -98,14 +112,17 @@ void checkDecoded(const HexModel& m, const Json& d) {
     EXPECT_EQ(at(j, "mesh").asString(), gyrus.name);
     EXPECT_TRUE(at(j, "consistent").asBool()) << gyrus.name;
     long long triangles = 0;
+    double gyrusVolume = 0;
     std::set<double> elements, mes;
     std::map<std::string, double> perElement;
     for (const HexElement& e : m.elements) {
-      if (e.gyrus != gyrus.id || boundaryFaces(e) == 0) continue;
-      triangles += 18 * boundaryFaces(e);
+      if (e.gyrus != gyrus.id) continue;
+      gyrusVolume += e.volume;
+      if (boundaryFaces(m, e) == 0) continue;
+      triangles += 18 * boundaryFaces(m, e);
       elements.insert(e.id);
       mes.insert(e.macroElement);
-      perElement[std::to_string(e.id)] = 18.0 * boundaryFaces(e);
+      perElement[std::to_string(e.id)] = 18.0 * boundaryFaces(m, e);
     }
     EXPECT_GT(triangles, 0);
     EXPECT_EQ(at(j, "triangles").asNumber(), triangles) << gyrus.name;
@@ -118,6 +135,19 @@ void checkDecoded(const HexModel& m, const Json& d) {
     ASSERT_EQ(pe.size(), perElement.size());
     for (const auto& [id, count] : perElement)
       EXPECT_EQ(at(pe, id.c_str()).asNumber(), count) << "element " << id;
+
+    // Closed and consistently oriented: welded, every edge between exactly two triangles walking it in
+    // opposite directions; a topological sphere (a gyrus of the sector is a ball of elements); outward,
+    // enclosing its elements' volume (flat triangles on the 4 x 4 face nodes: within 1 %).
+    const Json& surface = at(j, "surface");
+    EXPECT_TRUE(at(surface, "closed").asBool()) << gyrus.name;
+    EXPECT_TRUE(at(surface, "manifold").asBool()) << gyrus.name;
+    EXPECT_GT(at(surface, "edges").asNumber(), 0) << gyrus.name;
+    EXPECT_EQ(at(surface, "paired").asNumber(), at(surface, "edges").asNumber()) << gyrus.name;
+    for (const char* k : {"open", "misoriented", "nonManifold", "unbalanced", "degenerate"})
+      EXPECT_EQ(at(surface, k).asNumber(), 0) << gyrus.name << " " << k;
+    EXPECT_EQ(at(surface, "euler").asNumber(), 2) << gyrus.name;
+    EXPECT_NEAR(at(j, "signedVolume").asNumber(), gyrusVolume, 0.01 * gyrusVolume) << gyrus.name;
   }
   for (const HexElement& e : m.elements) volume += e.volume;
 
@@ -158,8 +188,8 @@ void checkDecoded(const HexModel& m, const Json& d) {
     EXPECT_EQ(at(lt, "name")[i].asString(), m.lobes[i].name);
   }
 
-  // The gyri's boundary faces together close the model (the faces between gyri are interior):
-  // outward triangles enclose its volume (flat triangles on the 4 x 4 face nodes: within 1 %).
+  // All gyri together: the faces between gyri, written once in each with opposite orientations, cancel,
+  // so the triangles enclose the model's volume.
   EXPECT_NEAR(at(d, "signedVolume").asNumber(), volume, 0.01 * volume);
 }
 
@@ -171,15 +201,20 @@ void writeValidateDecode(const HexModel& m, const std::string& name) {
   ASSERT_TRUE(st.isOk()) << st.message();
   ASSERT_TRUE(fs::exists(glb));
   EXPECT_EQ(stats.bytes, fs::file_size(glb));
-  size_t faces = 0;
-  for (const HexElement& e : m.elements) faces += boundaryFaces(e);
+  size_t faces = 0, between = 0;
+  for (const HexElement& e : m.elements) {
+    faces += boundaryFaces(m, e);
+    between += interGyrusFaces(m, e);
+  }
+  EXPECT_GT(between, 0u);  // the test has gyri that meet
   EXPECT_EQ(stats.boundaryFaces, faces);
+  EXPECT_EQ(stats.interGyrusFaces, between);
   EXPECT_EQ(stats.triangles, 18 * faces);
   EXPECT_LE(stats.maxPositionErrorMm, stats.positionBoundMm);
   std::printf(
-      "model glb %s: %zu elements, %zu boundary faces, %zu triangles, %zu bytes (%.2f per triangle), "
-      "max position error %.3g mm (bound %.3g)\n",
-      name.c_str(), m.elements.size(), faces, stats.triangles, stats.bytes,
+      "model glb %s: %zu elements, %zu boundary faces (%zu between gyri), %zu triangles, %zu bytes (%.2f per "
+      "triangle), max position error %.3g mm (bound %.3g)\n",
+      name.c_str(), m.elements.size(), faces, between, stats.triangles, stats.bytes,
       double(stats.bytes) / double(stats.triangles), stats.maxPositionErrorMm, stats.positionBoundMm);
 
   int code = -1;
@@ -198,6 +233,13 @@ void writeValidateDecode(const HexModel& m, const std::string& name) {
 TEST(ModelGlb, ShellSectorPassesTheValidatorAndDecodesIndependently) {
   const HexModel m = sectorModel(test::ShellSector{});
   ASSERT_EQ(m.elements.size(), 24u);
+  // 2 gyri (ME columns) of 2 x 2 MEs of 2 x 3 x 1 elements: 68 white, pial and border faces, and the 6
+  // faces where the gyri meet, once in each: 80 faces, 1440 triangles.
+  io::ModelGlbStats stats;
+  ASSERT_TRUE(io::encodeModelGlb(m, {}, &stats).isOk());
+  EXPECT_EQ(stats.boundaryFaces, 80u);
+  EXPECT_EQ(stats.interGyrusFaces, 12u);
+  EXPECT_EQ(stats.triangles, 1440u);
   writeValidateDecode(m, "sector");
 }
 
@@ -252,6 +294,36 @@ TEST(ModelGlb, InconsistentModelFailsAndLeavesNothing) {
   EXPECT_EQ(st.message().rfind(glb.string(), 0), 0u) << st.message();
   EXPECT_NE(st.message().find("element 6"), std::string::npos) << st.message();
   EXPECT_FALSE(fs::exists(glb));
+
+  // An interior face whose neighbour does not list the element back (the neighbour's face made a border).
+  HexModel oneSided = sectorModel(test::ShellSector{});
+  for (int f = 0; f < 6; ++f)
+    if (oneSided.elements[3].faces[f] == FaceKind::Interior) {
+      HexElement& n = oneSided.elements[oneSided.elements[3].neighbours[f] - 1];
+      for (int g = 0; g < 6; ++g)
+        if (n.neighbours[g] == 4) {
+          n.neighbours[g] = 0;
+          n.faces[g] = FaceKind::Border;
+        }
+      break;
+    }
+  st = io::writeModelGlb(glb.string(), oneSided);
+  EXPECT_FALSE(st.isOk());
+  EXPECT_NE(st.message().find("does not list it"), std::string::npos) << st.message();
+
+  // A face inside a gyrus marked as border: written on one side only, the gyrus's faces do not close.
+  HexModel open = sectorModel(test::ShellSector{});
+  for (int f = 0; f < 6; ++f) {
+    const HexElement& e = open.elements[0];
+    if (e.faces[f] == FaceKind::Interior && open.elements[e.neighbours[f] - 1].gyrus == e.gyrus) {
+      open.elements[0].faces[f] = FaceKind::Border;
+      break;
+    }
+  }
+  st = io::writeModelGlb(glb.string(), open);
+  EXPECT_FALSE(st.isOk());
+  EXPECT_NE(st.message().find("Gyrus_1): its boundary faces do not close"), std::string::npos)
+      << st.message();
 
   HexModel unknownGyrus = sectorModel(test::ShellSector{});
   unknownGyrus.elements[0].gyrus = 99;

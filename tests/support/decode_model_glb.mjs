@@ -5,11 +5,19 @@
 // from their buffer views (EXT_structural_metadata binary table format).
 // Prints one JSON line: {file, root, extensionsUsed, extensionsRequired, gyri: [{node, mesh,
 // triangles, points, elements (distinct element ids, sorted), macroElements, gyrusIds, lobeIds,
-// trianglesPerElement {id: count}, consistent}], tables {class: {property: [values]}},
-// signedVolume (sum over all triangles of det(p0, p1, p2) / 6, mm^3), problems: [...]}.
-// Element (macro element, gyrus, lobe) ids are the tables' `id` values at the feature IDs.
-// Exit 0 when every triangle's three vertices carry the same four feature IDs and every feature
-// ID is a row of its table, 1 otherwise, 2 on bad usage or an unreadable file.
+// trianglesPerElement {id: count}, consistent, signedVolume, surface}], tables {class: {property:
+// [values]}}, signedVolume (over all gyri), problems: [...]}.  A signed volume is the sum over the
+// triangles of det(p0, p1, p2) / 6, mm^3.  Element (macro element, gyrus, lobe) ids are the tables'
+// `id` values at the feature IDs.
+// `surface`, the gyrus's triangles with their vertices welded by position (within 1e-3 mm):
+// {vertices (welded), edges, paired (edges used by exactly two triangles in opposite directions),
+// open (used once), misoriented (twice in the same direction), nonManifold (more than twice),
+// unbalanced (used more often in one direction than in the other), degenerate (triangles with two
+// welded corners the same), euler (vertices - edges + triangles), closed (no unbalanced edge, no
+// degenerate triangle: the model glb's contract), manifold (closed and every edge paired)}.
+// Exit 0 when every triangle's three vertices carry the same four feature IDs, every feature ID is
+// a row of its table and every gyrus surface is closed, 1 otherwise, 2 on bad usage or an
+// unreadable file.
 // Usage: node tests/support/decode_model_glb.mjs FILE.glb
 import fs from 'node:fs';
 import path from 'node:path';
@@ -168,6 +176,83 @@ function decodePrimitive(prim) {
   return { index, position, features, numFaces, numPoints };
 }
 
+// Welds the positions (within `tol` mm, Euclidean, to the first point of a cluster seen) and counts
+// the triangles' edges by their welded ends.
+function surfaceOf(index, position, numFaces, tol = 1e-3) {
+  const n = position.length / 3;
+  const cell = (x) => Math.floor(x / tol);
+  let lo = [Infinity, Infinity, Infinity];
+  for (let i = 0; i < n; ++i) for (let c = 0; c < 3; ++c) lo[c] = Math.min(lo[c], cell(position[3 * i + c]));
+  lo = lo.map((x) => x - 1);
+  const span = [0, 0, 0];
+  for (let i = 0; i < n; ++i)
+    for (let c = 0; c < 3; ++c) span[c] = Math.max(span[c], cell(position[3 * i + c]) - lo[c] + 2);
+  const key = (i, j, k) => i + span[0] * (j + span[1] * k);
+  const grid = new Map(); // cell key -> welded vertices whose representative lies in the cell
+  const reps = []; // welded vertex -> its representative point
+  const weld = new Int32Array(n);
+  for (let p = 0; p < n; ++p) {
+    const x = position[3 * p],
+      y = position[3 * p + 1],
+      z = position[3 * p + 2];
+    const ci = cell(x) - lo[0],
+      cj = cell(y) - lo[1],
+      ck = cell(z) - lo[2];
+    let found = -1;
+    for (let dk = -1; dk <= 1 && found < 0; ++dk)
+      for (let dj = -1; dj <= 1 && found < 0; ++dj)
+        for (let di = -1; di <= 1 && found < 0; ++di)
+          for (const w of grid.get(key(ci + di, cj + dj, ck + dk)) ?? []) {
+            const q = reps[w];
+            if (Math.hypot(position[3 * q] - x, position[3 * q + 1] - y, position[3 * q + 2] - z) <= tol) {
+              found = w;
+              break;
+            }
+          }
+    if (found < 0) {
+      found = reps.length;
+      reps.push(p);
+      const k = key(ci, cj, ck);
+      if (!grid.has(k)) grid.set(k, []);
+      grid.get(k).push(found);
+    }
+    weld[p] = found;
+  }
+  const used = new Set();
+  const edges = new Map(); // smaller * V + larger -> [walks smaller -> larger, walks larger -> smaller]
+  const V = reps.length;
+  let degenerate = 0;
+  for (let t = 0; t < numFaces; ++t) {
+    const w = [weld[index[3 * t]], weld[index[3 * t + 1]], weld[index[3 * t + 2]]];
+    if (w[0] === w[1] || w[1] === w[2] || w[0] === w[2]) {
+      ++degenerate;
+      continue;
+    }
+    for (let c = 0; c < 3; ++c) {
+      const a = w[c],
+        b = w[(c + 1) % 3];
+      used.add(a);
+      const k = Math.min(a, b) * V + Math.max(a, b);
+      if (!edges.has(k)) edges.set(k, [0, 0]);
+      ++edges.get(k)[a < b ? 0 : 1];
+    }
+  }
+  const s = { vertices: used.size, edges: edges.size, paired: 0, open: 0, misoriented: 0, nonManifold: 0 };
+  s.unbalanced = 0;
+  for (const [f, b] of edges.values()) {
+    if (f === 1 && b === 1) ++s.paired;
+    else if (f + b === 1) ++s.open;
+    else if (f + b === 2) ++s.misoriented;
+    else ++s.nonManifold;
+    if (f !== b) ++s.unbalanced;
+  }
+  s.degenerate = degenerate;
+  s.euler = s.vertices - s.edges + (numFaces - degenerate);
+  s.closed = s.unbalanced === 0 && degenerate === 0;
+  s.manifold = s.closed && s.paired === s.edges;
+  return s;
+}
+
 const sceneRoots = gltf.scenes[gltf.scene ?? 0].nodes;
 const rootNode = gltf.nodes[sceneRoots[0]];
 const gyri = [];
@@ -185,6 +270,8 @@ for (const ni of rootNode.children ?? []) {
     lobeIds: [],
     trianglesPerElement: {},
     consistent: true,
+    signedVolume: 0,
+    surface: null,
   };
   gyri.push(entry);
   if (node.mesh === undefined) continue;
@@ -234,7 +321,8 @@ for (const ni of rootNode.children ?? []) {
         p[3 * c + 1],
         p[3 * c + 2],
       ];
-      signedVolume += (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / 6;
+      entry.signedVolume +=
+        (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / 6;
     }
     sets.forEach((s, k) => {
       if (s.featureCount !== distinct[k].size)
@@ -247,7 +335,17 @@ for (const ni of rootNode.children ?? []) {
     entry.macroElements = ids(1);
     entry.gyrusIds = ids(2);
     entry.lobeIds = ids(3);
+    // The node's one primitive (the writer's contract) is its gyrus's closed surface.
+    entry.surface = surfaceOf(d.index, d.position, d.numFaces);
+    if (!entry.surface.closed)
+      problems.push(
+        `${node.name}: not a closed surface (${entry.surface.unbalanced} unbalanced edges, ` +
+          `${entry.surface.open} open, ${entry.surface.misoriented} misoriented, ` +
+          `${entry.surface.degenerate} degenerate triangles)`,
+      );
   }
+  if (meshDef.primitives.length !== 1) problems.push(`${node.name}: ${meshDef.primitives.length} primitives`);
+  signedVolume += entry.signedVolume;
 }
 console.log(
   JSON.stringify({
