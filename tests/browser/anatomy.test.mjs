@@ -205,7 +205,7 @@ describe(
         return best;
       }, target.id);
       await page.mouse.move(point.x, point.y);
-      await page.waitForFunction(() => window.brainforest.stats().hover?.gyrus, null, { timeout: 10000 });
+      await page.waitForFunction(() => window.brainforest.stats().hover?.gyrus);
       const hover = (await page.evaluate(() => window.brainforest.stats())).hover;
       assert.equal(hover.surface, 'pial');
       assert.equal(hover.gyrus.id, target.id);

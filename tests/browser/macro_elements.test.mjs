@@ -118,7 +118,7 @@ describe('macro elements in the viewer (cube-sphere layout)', () => {
     );
     const want = layout.macroElements[target.id - 1];
     await page.mouse.click(target.x, target.y);
-    await page.waitForSelector(`#macro-pick[data-id="${want.id}"]`, { timeout: 10000 });
+    await page.waitForSelector(`#macro-pick[data-id="${want.id}"]`);
     const rows = await page.$$eval('#macro-pick div', (ds) =>
       Object.fromEntries(ds.map((d) => [d.dataset.key, d.textContent])),
     );

@@ -310,7 +310,10 @@ describe('viewer: surfaces', () => {
       let worst = 0;
       for (let v = 0; v < n.length; ++v) {
         const err = Math.abs(w[v] - n[v]);
-        // The CSV holds 9 significant digits: 1e-8 relative, with a floor for values near zero.
+        // The CSV holds 17 significant digits (%.17g: the exact double) and the PLY the page's float32
+        // positions exactly, so what differs is the two builds' rounding (Emscripten's libm and code
+        // generation; 1e-9 in the test below and in tests/wasm/features.test.mjs): 1e-8 relative, with a
+        // floor for values near zero.
         assert.ok(err <= 1e-8 * Math.abs(n[v]) + 1e-9 * scale, `${key}[${v}]: page ${w[v]}, native ${n[v]}`);
         if (Math.abs(n[v]) > 1e-6 * scale) worst = Math.max(worst, err / Math.abs(n[v]));
       }
@@ -368,8 +371,9 @@ describe('viewer: surfaces', () => {
         worst[key] = 0;
         for (let v = 0; v < n.length; ++v) {
           const err = Math.abs(w[v] - n[v]);
-          // The CSV holds 17 significant digits (the exact double): 1e-9 relative as the WASM
-          // layer's test, with a floor for values near zero.
+          // The CSV holds 17 significant digits (%.17g: the exact double), so what differs is the two
+          // builds' rounding (Emscripten's libm and code generation): 1e-9 relative as the WASM layer's
+          // test (tests/wasm/features.test.mjs), with a floor for values near zero.
           assert.ok(
             err <= 1e-9 * Math.abs(n[v]) + 1e-12 * scale,
             `${what} ${key}[${v}]: page ${w[v]}, native ${n[v]}`,
@@ -499,6 +503,8 @@ describe('viewer: surfaces', () => {
     });
     const worst = compare(shown, native, 'panel rings 3 auto');
     assert.deepEqual([shown.fit, shown.fitOrder], [summary.fit, summary.fit_order]);
+    // The summary's JSON number reads back as the exact double (core/json.cpp formatNumber); 1e-9 relative
+    // is for the two builds' rounding of auto's pooled residuals (tests/wasm/features.test.mjs).
     assert.ok(
       Math.abs(shown.noiseSigma - summary.noise_sigma_mm) <= 1e-9 * summary.noise_sigma_mm,
       `noise sigma: page ${shown.noiseSigma}, native ${summary.noise_sigma_mm}`,
@@ -964,9 +970,15 @@ describe('viewer: a 240,000-vertex surface', () => {
     // The plane y = 0 cuts the torus tube twice.
     assert.equal(r.lines, 2);
     assert.equal(r.picked, true);
-    // Curvature ran off the page's thread: the timer kept ticking.
+    // Curvature ran off the page's thread: the timer kept ticking, and no stall came near the length
+    // of the compute (on the page's thread the compute would be one stall as long as itself).  How
+    // long the stalls are is a figure (printed above), not a bound: receiving the results and the
+    // machine's other jobs stretch them, so a fixed bound (it was 250 ms) depends on the load.
     assert.ok(r.ticks > 5, `${r.ticks} ticks during a ${r.computeMs} ms compute`);
-    assert.ok(r.maxGap < 250, `the page stalled ${r.maxGap} ms while the worker computed`);
+    assert.ok(
+      r.maxGap < r.computeMs / 2,
+      `the page stalled ${r.maxGap} ms while the worker computed for ${r.computeMs} ms`,
+    );
     await page.close();
   });
 });

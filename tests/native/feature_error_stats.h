@@ -78,7 +78,7 @@ inline ErrorStats curvatureErrors(const TestSurface& s, const MeshAdjacency& adj
   return r;
 }
 
-// One row of the accuracy table (percent and degrees), printed so the numbers are in the test log.
+// One row of the accuracy table (percent and degrees) of tools/bench/curvature_accuracy.cpp.
 inline void printErrorRow(const std::string& label, const ErrorStats& e) {
   // Scientific notation: higher-order fits reach 1e-4 % and would print as 0.00.
   std::printf("| %-34s | %6d | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e | %.2e / %.2e |\n",

@@ -41,51 +41,8 @@ ErrorStats measureOrder(const TestSurface& s, int rings, int order) {
   return measure(s, rings, NormalRefinement::kGraph, order);
 }
 
-// The table in the report: errors in percent of the local curvature scale,
-// p50 / p95, directions in degrees.  Prints; the acceptance tests follow.
-TEST(FeatureCurvature, AccuracyTable) {
-  std::printf("| surface, vertices, rings, noise     |  verts |  k1 p50/p95   |  k2 p50/p95   |   H p50/p95   |   K p50/p95   | dir p50/p95 deg |\n");
-  struct Case {
-    std::string name;
-    TestSurface s;
-  };
-  std::vector<Case> cases;
-  cases.push_back({"sphere R10", sphereSurface(10, 20)});
-  cases.push_back({"sphere R10", sphereSurface(10, 41)});
-  cases.push_back({"sphere R10", sphereSurface(10, 82)});
-  cases.push_back({"cylinder r5", cylinderSurface(5, 20, 80, 50)});
-  cases.push_back({"torus 10/3", torusSurface(10, 3, 120, 36)});
-  cases.push_back({"torus 10/3", torusSurface(10, 3, 240, 72)});
-  cases.push_back({"ellipsoid 10/7/5", ellipsoidSurface(10, 7, 5, 41)});
-  cases.push_back({"saddle a=10", heightFieldSurface([](double x, double y) { return (x * x - y * y) / 20; }, -5, 5, -5, 5, 30, 30)});
-  cases.push_back({"saddle a=10", heightFieldSurface([](double x, double y) { return (x * x - y * y) / 20; }, -5, 5, -5, 5, 60, 60)});
-  for (auto& c : cases) {
-    const double h = meanEdgeLength(c.s.mesh);
-    for (int rings : {1, 2, 3})
-      for (int order : {2, 3, 4}) {
-        char label[96];
-        std::snprintf(label, sizeof label, "%s %zu r%d o%d", c.name.c_str(), c.s.mesh.vertices.size(), rings, order);
-        printErrorRow(label, measureOrder(c.s, rings, order));
-      }
-    for (double noise : {0.01, 0.05}) {
-      TestSurface noisy = c.s;
-      addNormalNoise(noisy, noise * h, 7);
-      for (int rings : {2, 3})
-        for (int order : {2, 3, 4}) {
-          char label[96];
-          std::snprintf(label, sizeof label, "%s %zu r%d o%d noise %.0f%%h", c.name.c_str(), c.s.mesh.vertices.size(),
-                        rings, order, 100 * noise);
-          printErrorRow(label, measureOrder(noisy, rings, order));
-        }
-    }
-  }
-  // Hamann's fit without the normal refinement, for the record.
-  const TestSurface sphere = sphereSurface(10, 41), torus = torusSurface(10, 3, 240, 72);
-  printErrorRow("sphere 10K r2, no refinement", measure(sphere, 2, NormalRefinement::kNone));
-  printErrorRow("sphere 10K r2, refit", measure(sphere, 2, NormalRefinement::kRefit));
-  printErrorRow("torus 17K r2, no refinement", measure(torus, 2, NormalRefinement::kNone));
-  printErrorRow("torus 17K r2, refit", measure(torus, 2, NormalRefinement::kRefit));
-}
+// The accuracy table over every surface, resolution, ring count, order and noise level is
+// tools/bench/curvature_accuracy.cpp; the acceptance tests follow.
 
 // Acceptance: sphere of radius 10 mm, ~10K vertices, 2 rings.
 TEST(FeatureCurvature, SphereMeanAndGaussianWithinAcceptance) {

@@ -14,7 +14,6 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -275,31 +274,7 @@ TEST(PseudoNormalSide, UpdateFollowsMovedVertices) {
     EXPECT_EQ(sides.side(p, bvh.closestPoint(p)), 1) << p.transpose();
 }
 
-// Speed on a 524 288-triangle sphere: not asserted (the machine is shared), printed for the record.
-TEST(TriangleBvh, SpeedOnHalfMillionTriangles) {
-  const TriangleMesh m = test::jittered(test::octaSphere(8, 50), 0.01, 5);
-  using Clock = std::chrono::steady_clock;
-  auto t0 = Clock::now();
-  const TriangleBvh bvh(m);
-  auto t1 = Clock::now();
-  std::mt19937 rng(4);
-  std::vector<Eigen::Vector3d> near(200000);
-  for (auto& p : near) p = m.vertices[rng() % m.vertices.size()] * (1 + 0.05 * (rng() % 1000) / 1000.0 - 0.025);
-  double sum = 0;
-  for (const auto& p : near) sum += bvh.closestPoint(p).distance;
-  auto t2 = Clock::now();
-  int hits = 0;
-  for (const auto& p : near) hits += bvh.firstHit(p, p * 1.01).triangle >= 0;
-  auto t3 = Clock::now();
-  int in = 0;
-  for (int i = 0; i < 20000; ++i) in += bvh.inside(near[i]);
-  auto t4 = Clock::now();
-  auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::printf("bvh %zu triangles: build %.3f s; 200k closestPoint %.3f s; 200k firstHit %.3f s (%d hits); "
-              "20k inside %.3f s (%d in)\n",
-              m.triangles.size(), s(t0, t1), s(t1, t2), s(t2, t3), hits, s(t3, t4), in);
-  EXPECT_GT(sum, 0);
-}
+// Its speed on a 524,288-triangle sphere: tools/bench/bvh_bench.cpp.
 
 }  // namespace
 }  // namespace bf

@@ -10,6 +10,13 @@ import { chromium } from 'playwright-core';
 
 export const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 
+// How long any wait of the browser layer may take before it fails: a guard against a hang, not a bound
+// on speed (how fast the viewer is, is printed by the tests as a figure, and measured by
+// tools/bench/viewer_ready.mjs).  A frame of Colin27's surfaces costs seconds of CPU on SwiftShader
+// and `ready` waits for every frame asked for, so on a machine busy with other jobs the 30 s that
+// openViewer allowed for `ready` ran out once, in a fresh clone (issue 19).
+export const kWaitMs = 600000;
+
 export const kChromiumFlags = [
   '--no-sandbox',
   '--disable-gpu',
@@ -30,7 +37,7 @@ export function startServer({ outDir } = {}) {
   return new Promise((resolve, reject) => {
     let out = '';
     let err = '';
-    const timer = setTimeout(() => fail(new Error('serve.mjs did not start within 10 s')), 10000);
+    const timer = setTimeout(() => fail(new Error(`serve.mjs did not start within ${kWaitMs / 1000} s`)), kWaitMs);
     const fail = (e) => {
       clearTimeout(timer);
       child.kill();
@@ -66,8 +73,10 @@ export async function launchBrowser() {
     headless: true,
     args: kChromiumFlags,
     viewport: { width: 1200, height: 800 },
-    timeout: 60000,
+    timeout: kWaitMs,
   });
+  // Every Playwright wait of the tests (goto, waitForFunction, waitForSelector, screenshot...).
+  context.setDefaultTimeout(kWaitMs);
   return {
     context,
     close: async () => {
@@ -78,6 +87,7 @@ export async function launchBrowser() {
 }
 
 // Open the viewer and wait for window.brainforest.ready; collects console errors and page errors.
+// loadMs (page load to ready) is a figure to print, not to bound.
 export async function openViewer(context, url) {
   const page = await context.newPage();
   const problems = [];
@@ -100,7 +110,7 @@ export async function openViewer(context, url) {
   });
   const t0 = Date.now();
   await page.goto(url);
-  await page.waitForFunction(() => window.brainforest && window.brainforest.ready, null, { timeout: 30000 });
+  await page.waitForFunction(() => window.brainforest && window.brainforest.ready, null, { timeout: kWaitMs });
   await page.evaluate(() => window.brainforest.ready.then(() => true));
   return { page, problems, loadMs: Date.now() - t0 };
 }

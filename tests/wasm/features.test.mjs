@@ -174,6 +174,7 @@ function compareColumn(wasm, text, name) {
   for (let v = 0; v < wasm.length; ++v) {
     const n = Number(text[v]), w = wasm[v];
     const err = Math.abs(w - n);
+    // Not print rounding (%.17g is exact): the two builds' rounding (libm, code generation; see the top).
     assert.ok(err <= 1e-9 * Math.abs(n) + floor, `${name}[${v}]: WASM ${w}, native ${text[v]}`);
     if (Math.abs(n) > floor) worst = Math.max(worst, err / Math.abs(n));
     if (w === n) ++same;
@@ -252,6 +253,8 @@ describe('computeCurvature', () => {
       assert.equal(w.grownNeighbourhoods, summary.grown_neighbourhoods, 'grown neighbourhoods');
       if (options.fit === 'auto') {
         assert.ok(w.noiseSigma > 0, `auto reports a noise estimate, got ${w.noiseSigma}`);
+        // The summary's JSON number is the exact double (core/json.cpp formatNumber); 1e-7 relative is the
+        // builds' rounding in auto's pooled order-4 residuals (measured 1.3e-8, see above).
         assert.ok(Math.abs(w.noiseSigma - summary.noise_sigma_mm) <= 1e-7 * summary.noise_sigma_mm,
           `noise sigma: WASM ${w.noiseSigma}, native ${summary.noise_sigma_mm}`);
       } else assert.equal(w.noiseSigma, 0, 'noise sigma without auto');

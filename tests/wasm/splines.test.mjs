@@ -94,6 +94,10 @@ function assertSameNumbers(actual, expected, what, relative) {
   }
 }
 
+// The numbers cross exactly both ways (JSON.stringify and the CLI's SPLINE.json print text that reads
+// back as the same double: core/json.cpp formatNumber), so the 1e-9 relative below is not for printing
+// but a margin for the two builds' rounding (Emscripten's libm and code generation, which does differ in
+// the curvature code: tests/wasm/features.test.mjs); measured, these fixtures give identical doubles.
 function assertSameSurface(wasm, native) {
   assert.deepEqual(wasm.degree, native.degree);
   assert.equal(wasm.dim, native.dim);
@@ -185,6 +189,7 @@ describe('fitCurve: WASM equals the native build', () => {
     assert.equal(wasm.degree, native.spline.degree);
     assert.equal(wasm.periodic, false);
     assertSameNumbers(wasm.knots, native.spline.knots, 'knots', 0);
+    // 1e-9 relative: the two builds' rounding, as assertSameSurface (the JSON numbers are exact).
     assertSameNumbers(wasm.coefficients, native.spline.coefficients, 'coefficients', 1e-9);
     assertSameNumbers([wasm.residual], [native.spline.residual], 'residual', 1e-9);
     // The fit stays near the data: every point within sqrt(F) of its datum.

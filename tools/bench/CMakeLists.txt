@@ -6,3 +6,12 @@ target_compile_options(spline_fit_bench PRIVATE -Wall -Wextra -Wno-unused-parame
 add_executable(locate_bench ${CMAKE_CURRENT_SOURCE_DIR}/locate_bench.cpp)
 target_link_libraries(locate_bench PRIVATE bf_core)
 target_compile_options(locate_bench PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Moved out of tests/native (they printed tables and asserted nothing); they include its test fixtures.
+add_executable(curvature_accuracy ${CMAKE_CURRENT_SOURCE_DIR}/curvature_accuracy.cpp)
+target_include_directories(curvature_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
+target_link_libraries(curvature_accuracy PRIVATE bf_core)
+target_compile_options(curvature_accuracy PRIVATE -Wall -Wextra -Wno-unused-parameter)
+add_executable(bvh_bench ${CMAKE_CURRENT_SOURCE_DIR}/bvh_bench.cpp)
+target_include_directories(bvh_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
+target_link_libraries(bvh_bench PRIVATE bf_core)
+target_compile_options(bvh_bench PRIVATE -Wall -Wextra -Wno-unused-parameter)
