@@ -2,6 +2,10 @@
 # The folded anatomy phantom (support/anatomy_phantom.h) written to files, for CLI, browser and bench tests.
 add_executable(bf_anatomy_phantom support/make_anatomy_phantom.cpp)
 target_link_libraries(bf_anatomy_phantom PRIVATE bf_native)
+# The analytic macro-elements folder (support/analytic_macro_folder.h) written to files, for the element stage's
+# benchmark (tools/bench/elements.py).
+add_executable(bf_sector_macro_folder support/make_sector_macro_folder.cpp)
+target_link_libraries(bf_sector_macro_folder PRIVATE bf_native)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB BF_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/native/*.cpp)

@@ -130,6 +130,16 @@ ModelProperties measureModelProperties(const HexModel& m, const PointLocator& lo
   Eigen::AlignedBox3d box;
   for (const auto& x : m.nodes) box.extend(x);
   if (n == 0 || box.isEmpty()) return r;
+  // A draw far from the white surface is not in the shell: the closest-point query bounded by `reach` prunes
+  // the tree for it (unbounded, a point in the middle of the brain is near-equidistant from thousands of
+  // triangles and costs a hundred times more).  `reach` is twice the pial's largest distance from the white
+  // (over up to 20,000 pial vertices): the shell's points lie nearer the white than that save in pathological
+  // folds.
+  double reach = 0;
+  const size_t stride = std::max<size_t>(1, pial.vertices.size() / 20000);
+  for (size_t v = 0; v < pial.vertices.size(); v += stride)
+    reach = std::max(reach, w.tree.closestPoint(pial.vertices[v]).distance);
+  reach = 2 * reach + 1e-6;
   const int parts = 4;  // fixed, so that the samples do not depend on the machine's core count
   const long long want = options.shellSamples, perPart = (want + parts - 1) / parts;
   std::vector<long long> accepted(parts, 0), tries(parts, 0), covered(parts, 0), twice(parts, 0);
@@ -140,8 +150,8 @@ ModelProperties measureModelProperties(const HexModel& m, const PointLocator& lo
     while (accepted[part] < perPart && tries[part] < limit) {
       ++tries[part];
       const Eigen::Vector3d x = box.min() + box.sizes().cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
-      ClosestPoint c;
-      if (w.of(x, &c) != -1 || p.of(x) != 1) continue;
+      const ClosestPoint c = w.tree.closestPoint(x, reach);
+      if (c.triangle < 0 || w.side.side(x, c) != -1 || p.of(x) != 1) continue;
       if (whiteMe[w.nearestVertex(c)] == 0) continue;
       ++accepted[part];
       const auto held = locator.locateAll(x);

@@ -18,7 +18,8 @@
 //         interior points of each white face.
 // Sides of the surfaces by the angle-weighted pseudo-normal
 // (surfaces/pseudo_normal_side); shell points by rejection sampling in the
-// model's bounding box, kept where the nearest white vertex is neocortex.
+// model's bounding box, kept where the nearest white vertex is neocortex (draws farther from the white than
+// twice the pial's largest distance from it are rejected without a full closest-point search).
 #pragma once
 
 #include <cstdint>

@@ -9,7 +9,7 @@
 //          [--repo DIR]... [--query '?anatomy=...']
 // Prints one line per run and, per repo, the medians, in ms:
 //   ready        page load to window.brainforest.ready resolved, as tests/support/browser.mjs's
-//                openViewer measures it (the tests bound it).  The page only answers once the GPU
+//                openViewer measures it (the tests print it).  The page only answers once the GPU
 //                process has drawn every frame asked for, so this includes SwiftShader's frames;
 //   first poll   when waitForFunction (polled on animation frames) first saw window.brainforest;
 //   viewer       the viewer's own timings.readyMs (boot start to the end of boot's last step);
