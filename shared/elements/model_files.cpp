@@ -166,12 +166,16 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
   if (const Json* v = j.find("version"); !v || v->asNumber() != 1) return R::fail(path + ": version: expected 1");
   HexModel m;
   if (const Json* h = j.find("hemisphere"); h && h->isString()) m.hemisphere = h->asString();
-  auto integerAt = [](const Json* a, size_t i, int& out) {
-    if (!a || !a->isArray() || i >= a->size() || !(*a)[i].isNumber()) return false;
-    const double d = (*a)[i].asNumber();
-    if (d != std::floor(d) || std::abs(d) > 2e9) return false;
+  // Every number read as an int is checked first: a fuzzed 7.8e32 would be undefined behaviour to convert.
+  auto toInt = [](const Json* x, int& out) {
+    if (!x || !x->isNumber()) return false;
+    const double d = x->asNumber();
+    if (d != std::floor(d) || !(std::abs(d) <= 2e9)) return false;
     out = static_cast<int>(d);
     return true;
+  };
+  auto integerAt = [&](const Json* a, size_t i, int& out) {
+    return a && a->isArray() && i < a->size() && toInt(&(*a)[i], out);
   };
   const Json* lobes = j.find("lobes");
   const Json* gyri = j.find("gyri");
@@ -183,18 +187,22 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
     const Json& l = (*lobes)[i];
     const Json* id = l.find("id");
     const Json* name = l.find("name");
-    if (!id || !id->isNumber() || !name || !name->isString())
+    ModelLobe lobe;
+    if (!toInt(id, lobe.id) || !name || !name->isString())
       return R::fail(path + ": lobes[" + std::to_string(i) + "]: expected id and name");
-    m.lobes.push_back({static_cast<int>(id->asNumber()), name->asString()});
+    lobe.name = name->asString();
+    m.lobes.push_back(lobe);
   }
   for (size_t i = 0; i < gyri->size(); ++i) {
     const Json& g = (*gyri)[i];
     const Json* id = g.find("id");
     const Json* lobe = g.find("lobe");
     const Json* name = g.find("name");
-    if (!id || !id->isNumber() || !lobe || !lobe->isNumber() || !name || !name->isString())
+    ModelGyrus gyrus;
+    if (!toInt(id, gyrus.id) || !toInt(lobe, gyrus.lobe) || !name || !name->isString())
       return R::fail(path + ": gyri[" + std::to_string(i) + "]: expected id, lobe and name");
-    m.gyri.push_back({static_cast<int>(id->asNumber()), static_cast<int>(lobe->asNumber()), name->asString()});
+    gyrus.name = name->asString();
+    m.gyri.push_back(gyrus);
   }
   long long total = 0;
   for (size_t i = 0; i < mes->size(); ++i) {
@@ -204,7 +212,7 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
     const Json* counts = x.find("elements");
     const Json* nb = x.find("neighbours");
     const Json* id = x.find("id");
-    me.id = id && id->isNumber() ? static_cast<int>(id->asNumber()) : 0;
+    if (!toInt(id, me.id)) me.id = 0;
     if (me.id != static_cast<int>(i) + 1 || !name || !name->isString())
       return R::fail(path + ": macro_elements[" + std::to_string(i) + "]: expected id " + std::to_string(i + 1) +
                      " and a name");
@@ -212,20 +220,22 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
     const Json* gy = x.find("gyrus");
     const Json* lo = x.find("lobe");
     const Json* first = x.find("first_element");
-    if (!gy || !gy->isNumber() || !lo || !lo->isNumber() || !first || !first->isNumber() || !counts ||
+    if (!toInt(gy, me.gyrus) || !toInt(lo, me.lobe) || !toInt(first, me.firstElement) || !counts ||
         !counts->isArray() || counts->size() != 3 || !nb || !nb->isArray() || nb->size() != 4)
       return R::fail(path + ": macro_elements[" + std::to_string(i) + "]: expected gyrus, lobe, neighbours, elements, first_element");
-    me.gyrus = static_cast<int>(gy->asNumber());
-    me.lobe = static_cast<int>(lo->asNumber());
-    me.firstElement = static_cast<int>(first->asNumber());
     for (int d = 0; d < 3; ++d)
-      if (!integerAt(counts, d, me.elements[d]) || me.elements[d] < 1)
-        return R::fail(path + ": macro_elements[" + std::to_string(i) + "].elements: expected 3 counts >= 1");
-    for (int s = 0; s < 4; ++s) me.neighbours[s] = (*nb)[s].isNull() ? 0 : static_cast<int>((*nb)[s].asNumber());
+      if (!integerAt(counts, d, me.elements[d]) || me.elements[d] < 1 || me.elements[d] > 100000)
+        return R::fail(path + ": macro_elements[" + std::to_string(i) + "].elements: expected 3 counts in 1..100000");
+    for (int s = 0; s < 4; ++s)
+      if (!(*nb)[s].isNull() && !toInt(&(*nb)[s], me.neighbours[s]))
+        return R::fail(path + ": macro_elements[" + std::to_string(i) + "].neighbours[" + std::to_string(s) +
+                       "]: expected null or an id");
     if (me.firstElement != total + 1)
       return R::fail(path + ": macro_elements[" + std::to_string(i) + "].first_element: expected " +
                      std::to_string(total + 1));
     total += 1LL * me.elements[0] * me.elements[1] * me.elements[2];
+    if (total > 2000000000LL)
+      return R::fail(path + ": macro_elements[" + std::to_string(i) + "]: more than 2e9 elements in all");
     m.macroElements.push_back(me);
   }
   const Json* count = els->find("count");
@@ -250,16 +260,20 @@ Result<HexModel> parseModel(std::string_view text, const std::string& path, std:
     const auto& me = m.macroElements[e.macroElement - 1];
     e.gyrus = me.gyrus;
     e.lobe = me.lobe;
-    for (int d = 0; d < 3; ++d) e.index[d] = static_cast<int>((*index)[3 * i + d].asNumber());
+    for (int d = 0; d < 3; ++d)
+      if (!integerAt(index, 3 * i + d, e.index[d]))
+        return R::fail(path + ": elements.index[" + std::to_string(3 * i + d) + "]: not an integer");
     for (int d = 0; d < 2; ++d) {
       e.u[d] = (*u)[2 * i + d].asNumber();
       e.v[d] = (*v)[2 * i + d].asNumber();
       e.w[d] = (*w)[2 * i + d].asNumber();
     }
     for (int f = 0; f < 6; ++f) {
-      e.neighbours[f] = static_cast<int>((*nbs)[6 * i + f].asNumber());
-      const int k = static_cast<int>((*faces)[6 * i + f].asNumber());
-      if (k < 0 || k > 3) return R::fail(path + ": elements.faces[" + std::to_string(6 * i + f) + "]: expected 0..3");
+      int k = -1;
+      if (!integerAt(nbs, 6 * i + f, e.neighbours[f]) || e.neighbours[f] < 0 || e.neighbours[f] > static_cast<int>(n))
+        return R::fail(path + ": elements.neighbours[" + std::to_string(6 * i + f) + "]: expected 0 or an element id");
+      if (!integerAt(faces, 6 * i + f, k) || k < 0 || k > 3)
+        return R::fail(path + ": elements.faces[" + std::to_string(6 * i + f) + "]: expected 0..3");
       e.faces[f] = static_cast<FaceKind>(k);
     }
     e.volume = (*vol)[i].asNumber();

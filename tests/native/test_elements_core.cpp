@@ -288,6 +288,19 @@ TEST(ElementsCore, ModelFilesReadBackAndRefuseNodesBeyondABrain) {
   auto bad = parseModel(json, "m.json", geometry, "g.bin");
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.message(), "g.bin: a node position is not finite or beyond 1e6 mm");
+  // Fuzzing found a face kind of 7.8e32 converted to int (undefined behaviour): every integer is checked first.
+  {
+    Json j = *parseJson(json);
+    j.find("elements")->find("faces")->asArray()[0] = Json(7.7777e32);
+    auto huge = parseModel(j.dump(), "m.json", modelGeometryBytes(m), "g.bin");
+    ASSERT_FALSE(huge);
+    EXPECT_EQ(huge.message(), "m.json: elements.faces[0]: expected 0..3");
+    Json k = *parseJson(json);
+    k.find("macro_elements")->asArray()[0].find("elements")->asArray()[0] = Json(3e9);
+    auto many = parseModel(k.dump(), "m.json", modelGeometryBytes(m), "g.bin");
+    ASSERT_FALSE(many);
+    EXPECT_EQ(many.message(), "m.json: macro_elements[0].elements: expected 3 counts in 1..100000");
+  }
   auto truncated = parseModel(json, "m.json", geometry.substr(0, 100), "g.bin");
   ASSERT_FALSE(truncated);
   EXPECT_EQ(truncated.message().rfind("g.bin: 100 bytes, expected", 0), 0u) << truncated.message();
