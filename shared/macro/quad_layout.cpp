@@ -9,6 +9,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <Eigen/Geometry>
+
 #include "core/edge_key.h"
 #include "macro/polygon_parameterization.h"
 
@@ -191,6 +193,52 @@ class Layouter {
     return true;
   }
 
+  // The angle of face f at vertex v: the sum of the angles at v of f's triangles (radians).
+  double faceAngleAt(int f, int v, const std::vector<std::vector<int>>& vt) const {
+    double sum = 0;
+    for (int t : vt[v]) {
+      if (lm_.labels()[t] != f) continue;
+      const auto& tr = lm_.mesh().triangles[t];
+      const int k = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+      const Eigen::Vector3d a = lm_.mesh().vertices[tr[(k + 1) % 3]] - lm_.mesh().vertices[v],
+                            b = lm_.mesh().vertices[tr[(k + 2) % 3]] - lm_.mesh().vertices[v];
+      sum += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+    return sum;
+  }
+
+  // A digon whose border with the non-neocortex passes a reflex point (the pole of a polar gyrus cut
+  // open by the medial wall: some 300 degrees) would make an element with that point inside a side or,
+  // as the digon's midpoint, a corner of 300 degrees, and its hexahedra fold.  The point becomes a
+  // node: the face is a triangle with one reflex corner, which the cutting below opens by a cut to the
+  // opposite side's middle.  Returns how many were marked.
+  int markReflexBorderCorners() {
+    const auto vt = vertexTriangles(lm_.mesh());
+    int marked = 0;
+    for (int f = 0; f < faces_; ++f) {
+      if (cycles_[f].size() != 2) continue;
+      for (int c : cycles_[f]) {
+        const Chain& ch = chains_[std::abs(c) - 1];
+        if ((ch.left == f ? ch.right : ch.left) != -1 || ch.v.front() == ch.v.back()) continue;
+        int best = -1;
+        double bestAngle = 0;
+        for (size_t i = 1; i + 1 < ch.v.size(); ++i)
+          if (const double a = faceAngleAt(f, ch.v[i], vt); a > bestAngle) bestAngle = a, best = ch.v[i];
+        if (best >= 0 && bestAngle > kReflexAngle) {
+          nodeKind_[best] = LayoutNodeKind::Extra;
+          reflex_.insert(best);
+          ++marked;
+        }
+      }
+    }
+    return marked;
+  }
+
+  // An interior angle above 240 degrees cannot be one quadrilateral's corner and still give hexahedra
+  // of positive Jacobian; 180-degree points on a straight border are far below it.
+  static constexpr double kReflexAngle = 4 * M_PI / 3;
+  std::unordered_set<int> reflex_;
+
   LayoutMesh& lm_;
   int faces_ = 0;
   std::vector<int> gyrusOfFace_;
@@ -205,7 +253,8 @@ class Layouter {
 // `fixed`: the face's border and earlier cuts, which a cut may end at (p, q) but not run through or snap to.
 Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<int>& tris, int p, int q,
                   std::unordered_set<std::uint64_t>& constrained, double h, std::unordered_set<int>& fixed,
-                  const Eigen::Vector2d& hub = Eigen::Vector2d::Zero(), double hubRadius = 0) {
+                  const Eigen::Vector2d& hub = Eigen::Vector2d::Zero(), double hubRadius = 0,
+                  std::vector<int>* path = nullptr) {
   const Eigen::Vector2d P = uv[p], d = uv[q] - uv[p];
   const double len2 = d.squaredNorm();
   if (!(len2 > 0)) return Status::fail("a cut of zero length");
@@ -296,7 +345,11 @@ Status cutSegment(LayoutMesh& lm, std::vector<Eigen::Vector2d>& uv, std::vector<
                         " vertices on it, reached " + std::to_string(reached) + " of its length, from " +
                         std::to_string(p) + " to " + std::to_string(q) + ")");
   }
-  for (int v = q; v != p; v = prev[v]) constrained.insert(edgeKey(v, prev[v])), fixed.insert(v);
+  if (path) path->assign(1, q);
+  for (int v = q; v != p; v = prev[v]) {
+    constrained.insert(edgeKey(v, prev[v])), fixed.insert(v);
+    if (path) path->push_back(prev[v]);
+  }
   fixed.insert(p);
   return Status::ok();
 }
@@ -311,24 +364,48 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
   L.findJunctions();
   if (Status s = L.buildChains(); !s) return Result<QuadLayout>::failFrom(s);
 
-  // Split plan: every chain of a face that is not a quadrilateral; a split on one side of a
-  // quadrilateral goes on to the opposite side.
-  std::vector<char> split(L.chains_.size(), 0);
-  for (int f = 0; f < L.faces_; ++f)
-    if (L.cycles_[f].size() != 4)
-      for (int c : L.cycles_[f]) split[std::abs(c) - 1] = 1;
+  // Reflex points on digons' outer borders become corners (see markReflexBorderCorners).
+  if (L.markReflexBorderCorners() > 0)
+    if (Status s = L.buildChains(); !s) return Result<QuadLayout>::failFrom(s);
+  auto reflexCornerOf = [&](int f) {  // the reflex corner of a triangular face, or -1
+    if (L.cycles_[f].size() != 3) return -1;
+    for (int c : L.cycles_[f]) {
+      const Chain& ch = L.chains_[std::abs(c) - 1];
+      const int start = c > 0 ? ch.v.front() : ch.v.back();
+      if (L.reflex_.count(start)) return start;
+    }
+    return -1;
+  };
+  std::vector<int> reflexOfFace(L.faces_);  // before the midpoints become nodes
+  for (int f = 0; f < L.faces_; ++f) reflexOfFace[f] = reflexCornerOf(f);
+
+  // Split plan, as a level per chain (1: at its middle, 2: at its quarters too): every chain of a face
+  // that is not a quadrilateral at its middle, and the side facing a reflex corner at its quarters (the
+  // cut from the corner ends at its middle and each half's centre cuts to its quarter); a split on one
+  // side of a quadrilateral goes on to the opposite side at the same level.
+  std::vector<int> level(L.chains_.size(), 0);
+  for (int f = 0; f < L.faces_; ++f) {
+    if (L.cycles_[f].size() == 4) continue;
+    const int r = reflexOfFace[f];
+    for (int c : L.cycles_[f]) {
+      const Chain& ch = L.chains_[std::abs(c) - 1];
+      const bool facesReflex = r >= 0 && ch.v.front() != r && ch.v.back() != r;
+      level[std::abs(c) - 1] = std::max(level[std::abs(c) - 1], facesReflex ? 2 : 1);
+    }
+  }
   for (bool changed = true; changed;) {
     changed = false;
     for (int f = 0; f < L.faces_; ++f) {
       if (L.cycles_[f].size() != 4) continue;
       for (int k = 0; k < 4; ++k) {
         const int a = std::abs(L.cycles_[f][k]) - 1, b = std::abs(L.cycles_[f][(k + 2) % 4]) - 1;
-        if (split[a] && !split[b]) split[b] = 1, changed = true;
+        if (level[a] > level[b]) level[b] = level[a], changed = true;
       }
     }
   }
   for (size_t c = 0; c < L.chains_.size(); ++c)
-    if (split[c]) L.markAlong(L.chains_[c].v, {0.5}, LayoutNodeKind::Midpoint);
+    if (level[c] == 1) L.markAlong(L.chains_[c].v, {0.5}, LayoutNodeKind::Midpoint);
+    else if (level[c] == 2) L.markAlong(L.chains_[c].v, {0.25, 0.5, 0.75}, LayoutNodeKind::Midpoint);
   if (Status s = L.buildChains(); !s) return Result<QuadLayout>::failFrom(s);
 
   QuadLayout out;
@@ -353,7 +430,8 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
       &carry);
   std::unordered_set<std::uint64_t> constrained;
   for (int f = 0; f < L.faces_; ++f) {
-    // The face's border loop and its nodes.
+    const std::string where = "face " + std::to_string(f) + " (gyrus " + std::to_string(gf.gyrusOfFace[f]) + ")";
+    // The face's border loop, its corners and the midpoints on each side (side k: corner k to k + 1).
     std::vector<int> loop;
     for (int c : L.cycles_[f]) {
       const auto& v = L.chains_[std::abs(c) - 1].v;
@@ -369,11 +447,18 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
     // A face of 4 nodes with no side split is one element; a two-node face (a digon) with both sides split
     // is one too, cornered at its two nodes and the two midpoints (no cut, no valence-2 centre).
     if (midpoints.empty() || (midpoints.size() == 2 && cornerAt.size() == 2)) continue;
+    const int n = static_cast<int>(cornerAt.size());
+    std::vector<std::vector<int>> onSide(n);
+    const int loopSize = static_cast<int>(loop.size());
+    for (int j = 0, k = 0; j < loopSize; ++j) {
+      const int i = (cornerAt[0] + j) % loopSize;
+      if (k + 1 < n && i == cornerAt[k + 1]) ++k;
+      if (L.nodeKind_[loop[i]] == LayoutNodeKind::Midpoint) onSide[k].push_back(loop[i]);
+    }
     ++out.splitFaces;
     std::unordered_map<int, Eigen::Vector2d> map;
     if (Status s = parameterizeOnPolygon(lm.mesh(), faceTris[f], loop, cornerAt, map); !s)
-      return Result<QuadLayout>::fail("face " + std::to_string(f) + " (gyrus " + std::to_string(gf.gyrusOfFace[f]) +
-                                      "): " + s.message());
+      return Result<QuadLayout>::fail(where + ": " + s.message());
     uv.resize(lm.vertexCount());
     for (const auto& [v, p] : map) uv[v] = p;
     double h = 0;
@@ -382,59 +467,115 @@ Result<QuadLayout> buildQuadLayout(LayoutMesh& lm, const GyralFaces& gf) {
       for (int k = 0; k < 3; ++k, ++edges)
         h += (uv[lm.mesh().triangles[t][k]] - uv[lm.mesh().triangles[t][(k + 1) % 3]]).norm();
     h /= std::max(1, edges);
-    const std::unordered_set<int> onBorder(loop.begin(), loop.end());
     std::unordered_set<int> fixed(loop.begin(), loop.end());
-    if (midpoints.size() == 2 && cornerAt.size() == 4) {
-      if (Status s = cutSegment(lm, uv, faceTris[f], midpoints[0], midpoints[1], constrained, h, fixed); !s)
-        return Result<QuadLayout>::failFrom(s);
+    auto cut = [&](int p, int q, const Eigen::Vector2d& hub, double hubRadius, std::vector<int>* path = nullptr) {
       ++out.cuts;
-      continue;
-    }
-    // The centre: the polygon's centre, at a vertex within a fifth of an edge, else inserted.
-    int centre = -1;
-    const Eigen::Vector2d c0 = Eigen::Vector2d::Zero();
-    for (int t : faceTris[f]) {
-      const auto& tr = lm.mesh().triangles[t];
-      const Eigen::Vector2d a = uv[tr[0]], b = uv[tr[1]], c = uv[tr[2]];
-      const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-      if (!(area > 0)) continue;
-      auto cross = [](const Eigen::Vector2d& x, const Eigen::Vector2d& y, const Eigen::Vector2d& z) {
-        return (y - x).x() * (z - x).y() - (y - x).y() * (z - x).x();
-      };
-      Eigen::Vector3d w(cross(b, c, c0) / area, cross(c, a, c0) / area, cross(a, b, c0) / area);
-      if (w.minCoeff() < -1e-12) continue;
-      int big;
-      w.maxCoeff(&big);
-      int small;
-      w.minCoeff(&small);
-      if (w[big] > 0.8 && !onBorder.count(tr[big])) centre = tr[big];
-      else if (w[small] < 0.1) {
-        const int a0 = tr[(small + 1) % 3], b0 = tr[(small + 2) % 3];
-        if (onBorder.count(a0) && onBorder.count(b0)) {
-          const int before = lm.triangleCount();
-          centre = lm.splitTriangle(t, w.cwiseMax(1e-3) / w.cwiseMax(1e-3).sum());
-          for (int u = before; u < lm.triangleCount(); ++u) faceTris[f].push_back(u);
-        } else {
-          const double s = w[(small + 2) % 3] / (w[(small + 1) % 3] + w[(small + 2) % 3]);
-          const int before = lm.triangleCount();
-          centre = lm.splitEdge(a0, b0, s);
-          for (int u = before; u < lm.triangleCount(); ++u) faceTris[f].push_back(u);
-        }
-      } else {
+      Status s = cutSegment(lm, uv, faceTris[f], p, q, constrained, h, fixed, hub, hubRadius, path);
+      return s ? s : Status::fail(where + ": " + s.message());
+    };
+    // A vertex at map point c: a vertex of the face within a fifth of an edge, else inserted.
+    auto vertexAt = [&](const Eigen::Vector2d& c0) {
+      for (int t : faceTris[f]) {
+        const auto& tr = lm.mesh().triangles[t];
+        const Eigen::Vector2d a = uv[tr[0]], b = uv[tr[1]], c = uv[tr[2]];
+        const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+        if (!(area > 0)) continue;
+        auto cross = [](const Eigen::Vector2d& x, const Eigen::Vector2d& y, const Eigen::Vector2d& z) {
+          return (y - x).x() * (z - x).y() - (y - x).y() * (z - x).x();
+        };
+        Eigen::Vector3d w(cross(b, c, c0) / area, cross(c, a, c0) / area, cross(a, b, c0) / area);
+        if (w.minCoeff() < -1e-12) continue;
+        int big;
+        w.maxCoeff(&big);
+        int small;
+        w.minCoeff(&small);
         const int before = lm.triangleCount();
-        centre = lm.splitTriangle(t, w);
+        int v;
+        if (w[big] > 0.8 && !fixed.count(tr[big])) {
+          v = tr[big];
+        } else if (w[small] < 0.1) {
+          const int a0 = tr[(small + 1) % 3], b0 = tr[(small + 2) % 3];
+          if (fixed.count(a0) && fixed.count(b0)) {  // maybe a side or a cut: not split
+            v = lm.splitTriangle(t, w.cwiseMax(1e-3) / w.cwiseMax(1e-3).sum());
+          } else {
+            v = lm.splitEdge(a0, b0, w[(small + 2) % 3] / (w[(small + 1) % 3] + w[(small + 2) % 3]));
+          }
+        } else {
+          v = lm.splitTriangle(t, w);
+        }
         for (int u = before; u < lm.triangleCount(); ++u) faceTris[f].push_back(u);
+        L.growNodeKinds();
+        L.nodeKind_[v] = LayoutNodeKind::Centre;
+        return v;
       }
-      break;
-    }
-    if (centre < 0) return Result<QuadLayout>::fail("face " + std::to_string(f) + ": its centre is not in its map");
-    L.growNodeKinds();
-    L.nodeKind_[centre] = LayoutNodeKind::Centre;
-    for (int m : midpoints) {
-      if (Status s = cutSegment(lm, uv, faceTris[f], centre, m, constrained, h, fixed, uv[centre], 3 * h); !s)
-        return Result<QuadLayout>::fail("face " + std::to_string(f) + " (gyrus " +
-                                        std::to_string(gf.gyrusOfFace[f]) + "): " + s.message());
-      ++out.cuts;
+      return -1;
+    };
+    // Cuts from a centre (a new node at map point c) to each of `ends`.
+    auto star = [&](const Eigen::Vector2d& c, const std::vector<int>& ends) {
+      const int centre = vertexAt(c);
+      if (centre < 0) return Status::fail(where + ": its centre is not in its map");
+      for (int m : ends)
+        if (Status s = cut(centre, m, uv[centre], 3 * h); !s) return s;
+      return Status::ok();
+    };
+    auto uneven = [&]() {
+      std::string counts;
+      for (const auto& side : onSide) counts += (counts.empty() ? "" : ", ") + std::to_string(side.size());
+      return Result<QuadLayout>::fail(where + ": its sides are split unevenly (" + counts +
+                                      " points per side), which the layout cannot cut into quadrilaterals");
+    };
+    const int r = reflexOfFace[f];
+    if (n == 4 && onSide[0].size() == onSide[2].size() && onSide[1].size() == onSide[3].size() &&
+        (onSide[0].empty() || onSide[1].empty())) {
+      // Parallel chords: the i-th point of side k to the matching one of side k + 2 (which runs backwards).
+      const int k = onSide[0].empty() ? 1 : 0;
+      const auto &a = onSide[k], &b = onSide[k + 2];
+      for (size_t i = 0; i < a.size(); ++i)
+        if (Status s = cut(a[i], b[b.size() - 1 - i], Eigen::Vector2d::Zero(), 0); !s)
+          return Result<QuadLayout>::failFrom(s);
+    } else if (r >= 0) {
+      // The triangle with a reflex corner R: a cut from R to the middle M of the opposite side, a node at
+      // the cut's middle, and each half cut into three quadrilaterals about its centre, as a triangle is.
+      int kr = 0;
+      while (loop[cornerAt[kr]] != r) ++kr;
+      const auto &after = onSide[kr], &opposite = onSide[(kr + 1) % 3], &before = onSide[(kr + 2) % 3];
+      if (after.size() != 1 || before.size() != 1 || opposite.size() != 3) return uneven();
+      const int m = opposite[1];
+      std::vector<int> path;  // m ... r
+      if (Status s = cut(r, m, Eigen::Vector2d::Zero(), 0, &path); !s) return Result<QuadLayout>::failFrom(s);
+      std::vector<double> arc(path.size(), 0);
+      for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + (uv[path[i]] - uv[path[i - 1]]).norm();
+      int middle = -1;
+      for (size_t i = 0; i + 1 < path.size() && middle < 0; ++i) {
+        if (arc[i + 1] < 0.5 * arc.back()) continue;
+        const int a = path[i], b = path[i + 1];
+        const double t = (0.5 * arc.back() - arc[i]) / std::max(1e-300, arc[i + 1] - arc[i]);
+        if (t < 0.25 && i > 0) middle = a;
+        else if (t > 0.75 && i + 2 < path.size()) middle = b;
+        else {
+          const int trianglesBefore = lm.triangleCount();
+          middle = lm.splitEdge(a, b, std::clamp(t, 0.05, 0.95));
+          for (int u = trianglesBefore; u < lm.triangleCount(); ++u) faceTris[f].push_back(u);
+          constrained.erase(edgeKey(a, b));
+          constrained.insert(edgeKey(a, middle));
+          constrained.insert(edgeKey(middle, b));
+          fixed.insert(middle);
+        }
+      }
+      if (middle < 0) return Result<QuadLayout>::fail(where + ": the cut from its reflex corner has no middle");
+      L.growNodeKinds();
+      L.nodeKind_[middle] = LayoutNodeKind::Centre;
+      const Eigen::Vector2d R = uv[r], M = uv[m];
+      const Eigen::Vector2d next = uv[loop[cornerAt[(kr + 1) % 3]]], prev = uv[loop[cornerAt[(kr + 2) % 3]]];
+      if (Status s = star((R + next + M) / 3, {after[0], opposite[0], middle}); !s)
+        return Result<QuadLayout>::failFrom(s);
+      if (Status s = star((R + M + prev) / 3, {opposite[2], before[0], middle}); !s)
+        return Result<QuadLayout>::failFrom(s);
+    } else {
+      // Any other face about its centre, as a Catmull-Clark step: one midpoint per side.
+      for (const auto& side : onSide)
+        if (side.size() != 1) return uneven();
+      if (Status s = star(Eigen::Vector2d::Zero(), midpoints); !s) return Result<QuadLayout>::failFrom(s);
     }
   }
   lm.setVertexHook(nullptr, nullptr);

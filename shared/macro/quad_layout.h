@@ -12,7 +12,13 @@
 // face across it at the same vertex; a quadrilateral face with one side
 // split carries the split to the opposite side (the chords of quad layouts,
 // as motorcycle-graph layouts trace them, Eppstein et al. 2008), so every
-// side is shared whole by the two macro elements it separates.
+// side is shared whole by the two macro elements it separates.  A digon
+// whose border with the non-neocortex passes a reflex point (a polar gyrus
+// cut open by the medial wall: ~300 degrees at its pole) would give an
+// element with a reflex corner; that point becomes a corner of a triangle,
+// cut from it to the middle of the opposite side, each half split about its
+// centre: the opposite side is split at its quarters too, and quadrilaterals
+// carry a split of k points to their opposite side as k parallel chords.
 #pragma once
 
 #include <array>

@@ -350,7 +350,11 @@ TEST(ElementsCli, LocateRefusesAMalformedCsv) {
   }
 }
 
-TEST(ElementsCli, PhantomPolarCapsFoldAtTheirReflexCornerAndAreRefused) {
+// Known defect, asserted so that its fix shows: since the layout opens the polar caps' reflex corners
+// (quad_layout), the caps no longer fold, but a few elements on the white side of the medial-wall border
+// still do (1 of 3740 at --split 2).  The stage must refuse the model, name the macro element and write
+// nothing.
+TEST(ElementsCli, PhantomFoldsAtTheMedialBorderAreRefusedNamingTheirMacroElement) {
   const fs::path dir = test::scratchDir("elements_cli_phantom");
   test::PhantomOptions o;
   o.targetEdge = 1.0;
@@ -362,7 +366,9 @@ TEST(ElementsCli, PhantomPolarCapsFoldAtTheirReflexCornerAndAreRefused) {
   std::printf("phantom: %s", run.err.c_str());
   EXPECT_EQ(run.code, 1);
   EXPECT_NE(run.err.find("no inverted elements:"), std::string::npos) << run.err;
-  EXPECT_NE(run.err.find("(Phantom_G1_R.1)"), std::string::npos) << run.err;  // the north cap
+  EXPECT_NE(run.err.find("of macro element "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("(Phantom_G"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("(Phantom_G1_R.1)"), std::string::npos) << "the north cap folds again: " << run.err;
   EXPECT_FALSE(fs::exists(dir / "model"));
 }
 

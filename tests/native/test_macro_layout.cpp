@@ -10,6 +10,8 @@
 #include <map>
 #include <set>
 
+#include <Eigen/Geometry>
+
 #include "macro/gyral_faces.h"
 #include "macro/label_border_refinement.h"
 #include "macro/quad_layout.h"
@@ -38,6 +40,7 @@ TEST(MacroLayout, PhantomIsConformingAndPure) {
   const std::vector<int> gyri = ph.vertexGyri();
   const int n = static_cast<int>(ph.white.vertices.size());
   std::map<int, int> perGyrus;
+  double maxCornerDeg = 0;
   for (const LayoutElement& e : layout->elements) {
     ++perGyrus[e.gyrus];
     // Purity: the input vertices of the element more than 1.5 mm from its sides.
@@ -60,13 +63,31 @@ TEST(MacroLayout, PhantomIsConformingAndPure) {
     if (counted > 20) EXPECT_GE(best, 0.99 * counted) << "element of gyrus " << e.gyrus;
     // Sides: 4, each shared whole (the layout checked it) and at least one edge long.
     for (int s = 0; s < 4; ++s) EXPECT_GE(e.sides[s].size(), 2u);
+    // Corners: the element's angle at each (its triangles' angles there).  No corner may be reflex: the
+    // caps' poles (300 degrees between the medial wall's two edges) were corners and their hexahedra
+    // folded.  Measured: 203 degrees at most (the south pole's one cut splits it unevenly), and 180 where
+    // a band's crest line meets the medial border along it: both still to mend.
+    for (int c : e.corners) {
+      double angle = 0;
+      for (int t : e.triangles) {
+        const auto& tr = mesh.triangles[t];
+        for (int k = 0; k < 3; ++k)
+          if (tr[k] == c) {
+            const Eigen::Vector3d a = mesh.vertices[tr[(k + 1) % 3]] - mesh.vertices[c],
+                                  b = mesh.vertices[tr[(k + 2) % 3]] - mesh.vertices[c];
+            angle += std::atan2(a.cross(b).norm(), a.dot(b));
+          }
+      }
+      maxCornerDeg = std::max(maxCornerDeg, angle * 180 / M_PI);
+    }
   }
+  EXPECT_LT(maxCornerDeg, 240.0);
   for (int g = 2; g <= ph.N(); ++g) EXPECT_GE(perGyrus[g], 2) << "band " << g;
   // Every neocortical triangle is in an element.
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     if (lm.labels()[t] >= 0) EXPECT_GE(layout->elementOfTriangle[t], 0);
-  std::printf("phantom layout: %zu elements, %d faces (%d split), %d cuts\n", layout->elements.size(), layout->faces,
-              layout->splitFaces, layout->cuts);
+  std::printf("phantom layout: %zu elements, %d faces (%d split), %d cuts, largest corner angle %.1f deg\n",
+              layout->elements.size(), layout->faces, layout->splitFaces, layout->cuts, maxCornerDeg);
   for (const auto& [g, c] : perGyrus) std::printf("  gyrus %d: %d elements\n", g, c);
 }
 
