@@ -1,7 +1,8 @@
 # The WebAssembly edge: embind bindings over bf_core, linked twice from the same objects.
 #   brainforest_core_node.js/.wasm  CommonJS factory `createBrainForest` for the Node test layer
 #   brainforest_core.mjs/.wasm      ES6 factory for the browser viewer (web and worker only)
-# The idiomatic JS layer (argument checks, BrainForestError) is wasm/brainforest*.mjs; the server
+# The helpers every bindings file shares are binding_helpers.h.  The idiomatic JS layer (argument
+# checks, BrainForestError) is wasm/brainforest*.mjs, wasm/*_api.mjs and wasm/errors.mjs; the server
 # (tools/serve.mjs) serves this output folder first and wasm/ second under /wasm/.
 add_library(bf_bindings OBJECT bindings.cpp splines_bindings.cpp features_bindings.cpp elements_bindings.cpp)
 target_link_libraries(bf_bindings PRIVATE bf_core)

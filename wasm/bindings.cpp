@@ -1,11 +1,12 @@
-// embind bindings: the BrainForest core as raw functions for wasm/brainforest*.mjs.
+// embind bindings: the BrainForest core as raw functions for wasm/brainforest*.mjs
+// (contour stacks and the version; the other stages are in wasm/*_bindings.cpp).
 //
 // As in elalish/manifold, the boundary carries plain values and flat typed
 // arrays only, and errors are values: every function returns an object
-// {ok: false, error: message} instead of throwing (no C++ exception crosses
-// into JS).  The JS layer checks arguments before calling and turns error
-// values into BrainForestError.  Typed arrays are copies, so they stay valid
-// when the WASM heap grows.
+// {ok: false, error: message} instead of throwing, since the build cannot catch
+// a C++ exception (wasm/binding_helpers.h says why and holds the helpers).  The
+// JS layer checks arguments before calling and turns error values into
+// BrainForestError (wasm/errors.mjs).
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
@@ -13,24 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "binding_helpers.h"
 #include "contours/contour_stack_io.h"
 
 namespace {
 
 using emscripten::val;
-
-// A JS typed array (`ctor` names it) holding a copy of `data`.
-template <class T>
-val typedArrayCopy(const char* ctor, const std::vector<T>& data) {
-  return val::global(ctor).new_(emscripten::typed_memory_view(data.size(), data.data()));
-}
-
-val failure(const std::string& message) {
-  val r = val::object();
-  r.set("ok", false);
-  r.set("error", message);
-  return r;
-}
+using namespace bf::wasm;
 
 // parseContours(text) -> {ok, error, name, summary, sections, frame, geometry} where
 //   summary   JSON string of summarizeContourStack (the same as `brainforest inspect`)
@@ -86,9 +76,7 @@ val parseContours(const std::string& text) {
   geometry.set("contourDepth", typedArrayCopy("Int32Array", contourDepth));
   geometry.set("sectionStart", typedArrayCopy("Uint32Array", sectionStart));
 
-  val r = val::object();
-  r.set("ok", true);
-  r.set("error", std::string());
+  val r = success();
   r.set("name", stack.name);
   r.set("summary", bf::summarizeContourStack(stack).dump());
   r.set("sections", typedArrayCopy("Float64Array", offsets));

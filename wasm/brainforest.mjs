@@ -2,7 +2,8 @@
 // The ES6 core (brainforest_core.mjs + .wasm) is built by wasm/CMakeLists.txt and served next to
 // this file under /wasm/ by tools/serve.mjs.
 import createBrainForest from './brainforest_core.mjs';
-import { BrainForestError, wrapCore } from './brainforest_api.mjs';
+import { wrapCore } from './brainforest_api.mjs';
+import { BrainForestError } from './errors.mjs';
 
 export { BrainForestError };
 

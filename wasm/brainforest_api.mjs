@@ -3,19 +3,19 @@
 // As in elalish/manifold: arguments are checked here, before entering WASM (types and sizes), and
 // the core's error values ({ok: false, error}) become BrainForestError exceptions carrying the
 // core's message unchanged, so that JS callers see the same words as the native CLI prints.
+//
+// This module assembles the stage modules (splines_api, features_api, elements_api); they and it
+// take the error class and unwrap from errors.mjs, so the imports run one way, with no cycle.
 
+import { BrainForestError, unwrap } from './errors.mjs';
 import { elementsApi } from './elements_api.mjs';
 import { featuresApi } from './features_api.mjs';
 import { splineApi } from './splines_api.mjs';
 
+// Re-exported, so that imports from here keep working (the README names BrainForestError here;
+// tests and tools import splineFromJson / splineToJson and kMaxTextBytes from this module).
+export { BrainForestError };
 export { splineFromJson, splineToJson } from './splines_api.mjs';
-
-export class BrainForestError extends Error {
-  constructor(message, options) {
-    super(message, options);
-    this.name = 'BrainForestError';
-  }
-}
 
 // Largest text accepted by parseContours.  The text is copied into the WASM heap (2 GiB at most)
 // and parsed into a JSON tree several times its size; 256 MiB stays clear of that, and a contour
@@ -46,21 +46,14 @@ function toText(input, what) {
   }
 }
 
-function unwrap(result) {
-  if (!result || typeof result !== 'object')
-    throw new BrainForestError('internal: the WASM core returned no result');
-  if (!result.ok) throw new BrainForestError(String(result.error || 'unknown error'));
-  return result;
-}
-
 // Wrap the raw embind module into the public API.
 export function wrapCore(raw) {
   return Object.freeze({
     raw,
     version: () => raw.version(),
-    ...splineApi(raw, unwrap),
-    ...featuresApi(raw, unwrap),
-    ...elementsApi(raw, unwrap),
+    ...splineApi(raw),
+    ...featuresApi(raw),
+    ...elementsApi(raw),
     // Parse and validate a contour stack (format v1, shared/contours/contour_stack_io.h).
     // Returns {name, summary (object, as `brainforest inspect` prints it), sections
     // (Float64Array offsets), frame (Float64Array 12), geometry: {points, uv, contourStart,

@@ -7,7 +7,8 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath } from 'node:url';
-import { BrainForestError, wrapCore } from './brainforest_api.mjs';
+import { wrapCore } from './brainforest_api.mjs';
+import { BrainForestError } from './errors.mjs';
 
 export { BrainForestError };
 

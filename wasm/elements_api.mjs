@@ -16,15 +16,7 @@
 // core's errors (parseModel's messages about the files, a non-finite point, an element id out of
 // range) come back as values and become BrainForestError with the core's message unchanged, the
 // words `brainforest locate` prints.
-import { BrainForestError } from './brainforest_api.mjs';
-
-function typeName(x) {
-  if (x === null) return 'null';
-  if (Array.isArray(x)) return 'an Array';
-  if (ArrayBuffer.isView(x)) return `a ${x.constructor.name}`;
-  if (x instanceof ArrayBuffer) return 'an ArrayBuffer';
-  return typeof x;
-}
+import { BrainForestError, coreCall, options, typeName, unwrap } from './errors.mjs';
 
 // Bytes of a file as a Uint8Array (embind copies it into a std::string as is); a string is
 // accepted for text (model.json) and passed on as UTF-8.
@@ -38,42 +30,19 @@ function fileBytes(x, what, textAllowed) {
   );
 }
 
-function options(given, what, allowed) {
-  if (given === undefined) given = {};
-  if (given === null || typeof given !== 'object' || Array.isArray(given))
-    throw new BrainForestError(`${what}: options must be an object, got ${typeName(given)}`);
-  for (const key of Object.keys(given))
-    if (!allowed.includes(key))
-      throw new BrainForestError(`${what}: unknown option "${key}" (known: ${allowed.join(', ')})`);
-  return given;
-}
-
 function nameOption(x, what, fallback) {
   if (x === undefined) return fallback;
   if (typeof x !== 'string') throw new BrainForestError(`${what} must be a string, got ${typeName(x)}`);
   return x;
 }
 
-// A C++ exception escaping the core (std::bad_alloc when the 2 GiB heap is full; built with
-// -sDISABLE_EXCEPTION_CATCHING=1 it reaches JS as a bare number) as a BrainForestError.
-function coreCall(what, f) {
-  try {
-    return f();
-  } catch (e) {
-    if (e instanceof Error) throw e;
-    throw new BrainForestError(`${what}: the WASM core failed (out of memory?): C++ exception ${String(e)}`);
-  }
-}
-
 // A model loaded into the WASM heap; made by loadModel.
 export class ElementModel {
   #raw;
-  #unwrap;
   #parents = null;
 
-  constructor(raw, unwrap, summary) {
+  constructor(raw, summary) {
     this.#raw = raw;
-    this.#unwrap = unwrap;
     // {hemisphere, counts: {lobes, gyri, macroElements, elements, nodes}, bbox: {min, max} (world
     // mm, of the nodes), lobes: [{id, name, gyri: [ids]}], gyri: [{id, name, lobe, macroElements:
     // [ids]}], macroElements: [{id, name, gyrus, lobe, neighbours: [4 ids or null: across ME side
@@ -107,7 +76,7 @@ export class ElementModel {
     const tolerance = o.tolerance === undefined ? 1e-9 : o.tolerance;
     if (typeof tolerance !== 'number' || !(tolerance >= 0 && tolerance < 0.5))
       throw new BrainForestError(`${what}: option tolerance must be a number in [0, 0.5), got ${tolerance}`);
-    const r = this.#unwrap(coreCall(what, () => raw.locate(points, tolerance)));
+    const r = unwrap(coreCall(what, () => raw.locate(points, tolerance)));
     return { element: r.element, local: r.local };
   }
 
@@ -129,7 +98,7 @@ export class ElementModel {
       throw new BrainForestError(
         `${what}: local has ${local.length} numbers, expected 3 per element id (${3 * element.length})`,
       );
-    return this.#unwrap(coreCall(what, () => raw.mapPoints(element, local))).points;
+    return unwrap(coreCall(what, () => raw.mapPoints(element, local))).points;
   }
 
   // {macroElement, gyrus, lobe}: Int32Array (E) each, entry id - 1 for element id (the columns
@@ -137,7 +106,7 @@ export class ElementModel {
   parents() {
     const raw = this.#live('parents');
     if (!this.#parents) {
-      const r = this.#unwrap(raw.elementParents());
+      const r = unwrap(raw.elementParents());
       this.#parents = Object.freeze({ macroElement: r.macroElement, gyrus: r.gyrus, lobe: r.lobe });
     }
     return this.#parents;
@@ -156,7 +125,7 @@ export class ElementModel {
   }
 }
 
-export function elementsApi(raw, unwrap) {
+export function elementsApi(raw) {
   return {
     // Reads a finite-element model from the bytes of model.json (a string is accepted too) and
     // model.geometry.bin (Uint8Array / ArrayBuffer / Node Buffer) written by `brainforest
@@ -174,7 +143,7 @@ export function elementsApi(raw, unwrap) {
       try {
         unwrap(coreCall(what, () => model.load(jsonBytes, geometryBytes, jsonName, geometryName)));
         const summary = JSON.parse(unwrap(coreCall(what, () => model.summary())).summary);
-        return new ElementModel(model, unwrap, deepFreeze(summary));
+        return new ElementModel(model, deepFreeze(summary));
       } catch (e) {
         model.delete();
         throw e;

@@ -11,9 +11,9 @@
 // mapPoints calls, and `delete()` to free its WASM memory (embind objects are
 // not garbage collected).  The JS layer (wasm/elements_api.mjs) wraps it.
 //
-// Same conventions as wasm/bindings.cpp otherwise: flat typed arrays in and out
-// (copied, so they stay valid when the heap grows), and every method returns
-// {ok: false, error} instead of throwing.
+// Same conventions as wasm/bindings.cpp (wasm/binding_helpers.h) otherwise: flat
+// typed arrays in and out (copied, so they stay valid when the heap grows), and
+// every method returns {ok: false, error} instead of throwing.
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
@@ -27,6 +27,7 @@
 
 #include <Eigen/Geometry>
 
+#include "binding_helpers.h"
 #include "core/json.h"
 #include "core/result.h"
 #include "elements/hex_model.h"
@@ -37,34 +38,7 @@
 namespace {
 
 using emscripten::val;
-
-template <class T>
-val typedArrayCopy(const char* ctor, const std::vector<T>& data) {
-  return val::global(ctor).new_(emscripten::typed_memory_view(data.size(), data.data()));
-}
-
-val failure(const std::string& message) {
-  val r = val::object();
-  r.set("ok", false);
-  r.set("error", message);
-  return r;
-}
-
-val success() {
-  val r = val::object();
-  r.set("ok", true);
-  r.set("error", std::string());
-  return r;
-}
-
-// A copy of a JS typed array of T's type (Float64Array for double, Int32Array for int32_t: the JS
-// layer checks the type) made by one TypedArray.set into the heap, not element by element.
-template <class T>
-std::vector<T> copyTypedArray(const val& array) {
-  std::vector<T> out(array["length"].as<size_t>());
-  if (!out.empty()) val(emscripten::typed_memory_view(out.size(), out.data())).call<void>("set", array);
-  return out;
-}
+using namespace bf::wasm;
 
 bf::Json ids(const std::vector<int>& v) { return bf::Json::numbers(v.begin(), v.end()); }
 
@@ -178,8 +152,7 @@ class ElementModel {
     if (!loaded_) return failure("locate: no model loaded");
     if (!(tolerance >= 0 && tolerance < 0.5)) return failure("locate: the tolerance must be in [0, 0.5)");
     const std::vector<double> points = copyTypedArray<double>(jpoints);
-    if (points.size() % 3 != 0)
-      return failure("locate: points has " + std::to_string(points.size()) + " numbers, not a multiple of 3");
+    if (std::string e = notTriples("locate", "points", points.size()); !e.empty()) return failure(e);
     for (size_t i = 0; i < points.size(); ++i)
       if (!std::isfinite(points[i]))
         return failure("locate: points[" + std::to_string(i) + "] (point " + std::to_string(i / 3) +

@@ -6,24 +6,7 @@
 //
 // A mesh is positions (Float32Array, 3 #V: x0 y0 z0 x1 ...) and indices (Uint32Array, 3 #T),
 // triangles counter-clockwise seen from outside (the signs of curvature assume it).
-import { BrainForestError } from './brainforest_api.mjs';
-
-function typeName(x) {
-  if (x === null) return 'null';
-  if (Array.isArray(x)) return 'an Array';
-  if (ArrayBuffer.isView(x)) return `a ${x.constructor.name}`;
-  return typeof x;
-}
-
-function options(given, what, allowed) {
-  if (given === undefined) given = {};
-  if (given === null || typeof given !== 'object' || Array.isArray(given))
-    throw new BrainForestError(`${what}: options must be an object, got ${typeName(given)}`);
-  for (const key of Object.keys(given))
-    if (!allowed.includes(key))
-      throw new BrainForestError(`${what}: unknown option "${key}" (known: ${allowed.join(', ')})`);
-  return given;
-}
+import { BrainForestError, options, typeName, unwrap } from './errors.mjs';
 
 // Checks positions and indices; returns the vertex count.
 function checkMesh(positions, indices, what) {
@@ -57,7 +40,7 @@ function vector3(x, what) {
   return Float64Array.from(x);
 }
 
-export function featuresApi(raw, unwrap) {
+export function featuresApi(raw) {
   return {
     // Principal curvatures and the feature stage of shared/features/surface_features.h, the same
     // as `brainforest curvature [--rings K | --radius R] [--order N] [--fit F]`: options {rings:

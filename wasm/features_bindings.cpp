@@ -3,9 +3,9 @@
 // a triangle mesh (thesis Chapter III), and the mesh-plane sections of
 // shared/surfaces/mesh_plane_section.h the viewer draws.
 //
-// Same conventions as wasm/bindings.cpp: flat typed arrays in and out (copied,
-// so they stay valid when the heap grows), and every function returns
-// {ok: false, error} instead of throwing.  The JS layer
+// Same conventions as wasm/bindings.cpp (wasm/binding_helpers.h): flat typed
+// arrays in and out (copied, so they stay valid when the heap grows), and every
+// function returns {ok: false, error} instead of throwing.  The JS layer
 // (wasm/features_api.mjs) checks argument types, lengths and index ranges
 // first; the mesh is validated again here by triangleMeshFromArrays, which
 // also guards direct raw calls.
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "binding_helpers.h"
 #include "core/result.h"
 #include "features/surface_features.h"
 #include "surfaces/mesh_plane_section.h"
@@ -30,36 +31,16 @@
 namespace {
 
 using emscripten::val;
-
-template <class T>
-val typedArrayCopy(const char* ctor, const std::vector<T>& data) {
-  return val::global(ctor).new_(emscripten::typed_memory_view(data.size(), data.data()));
-}
-
-val failure(const std::string& message) {
-  val r = val::object();
-  r.set("ok", false);
-  r.set("error", message);
-  return r;
-}
-
-val success() {
-  val r = val::object();
-  r.set("ok", true);
-  r.set("error", std::string());
-  return r;
-}
+using namespace bf::wasm;
 
 // The mesh of positions (3 #V numbers) and indices (3 #T vertex indices), validated.
 bf::Result<bf::TriangleMesh> meshFromVal(const val& jpositions, const val& jindices, const char* what) {
   using R = bf::Result<bf::TriangleMesh>;
-  const std::vector<double> positions = emscripten::convertJSArrayToNumberVector<double>(jpositions);
-  const std::vector<double> indices = emscripten::convertJSArrayToNumberVector<double>(jindices);
+  const std::vector<double> positions = numbers(jpositions);
+  const std::vector<double> indices = numbers(jindices);
   const std::string w(what);
-  if (positions.size() % 3 != 0)
-    return R::fail(w + ": positions has " + std::to_string(positions.size()) + " numbers, not a multiple of 3");
-  if (indices.size() % 3 != 0)
-    return R::fail(w + ": indices has " + std::to_string(indices.size()) + " numbers, not a multiple of 3");
+  if (std::string e = notTriples(w, "positions", positions.size()); !e.empty()) return R::fail(e);
+  if (std::string e = notTriples(w, "indices", indices.size()); !e.empty()) return R::fail(e);
   std::vector<int> triangles(indices.size());
   const double nv = static_cast<double>(positions.size() / 3);
   for (size_t i = 0; i < indices.size(); ++i) {
@@ -200,8 +181,8 @@ val computeCurvature(const val& jpositions, const val& jindices, const val& jopt
 val sliceMesh(const val& jpositions, const val& jindices, const val& jpoint, const val& jnormal) {
   auto mesh = meshFromVal(jpositions, jindices, "sliceMesh");
   if (!mesh) return failure(mesh.message());
-  const std::vector<double> p = emscripten::convertJSArrayToNumberVector<double>(jpoint);
-  const std::vector<double> n = emscripten::convertJSArrayToNumberVector<double>(jnormal);
+  const std::vector<double> p = numbers(jpoint);
+  const std::vector<double> n = numbers(jnormal);
   if (p.size() != 3 || n.size() != 3) return failure("sliceMesh: point and normal must have 3 numbers each");
   auto s = bf::slice(*mesh, Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector3d(n[0], n[1], n[2]));
   if (!s) return failure("sliceMesh: " + s.message());

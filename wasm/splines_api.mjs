@@ -9,14 +9,7 @@
 //    coefficients: Float64Array ((nu-ku-1)(nv-kv-1) dim, u-major), periodicU, periodicV,
 //    residual, smoothingP (Infinity for a least-squares spline)}
 // splineFromJson / splineToJson convert from and to SPLINE.json itself.
-import { BrainForestError } from './brainforest_api.mjs';
-
-function typeName(x) {
-  if (x === null) return 'null';
-  if (Array.isArray(x)) return 'an Array';
-  if (ArrayBuffer.isView(x)) return `a ${x.constructor.name}`;
-  return typeof x;
-}
+import { BrainForestError, options, typeName, unwrap } from './errors.mjs';
 
 function float64(x, what, length) {
   if (!(x instanceof Float64Array))
@@ -38,16 +31,6 @@ function boolOption(x, what) {
   if (x === undefined) return false;
   if (typeof x !== 'boolean') throw new BrainForestError(`${what} must be true or false, got ${typeName(x)}`);
   return x;
-}
-
-function options(given, what, allowed) {
-  if (given === undefined) given = {};
-  if (given === null || typeof given !== 'object' || Array.isArray(given))
-    throw new BrainForestError(`${what}: options must be an object, got ${typeName(given)}`);
-  for (const key of Object.keys(given))
-    if (!allowed.includes(key))
-      throw new BrainForestError(`${what}: unknown option "${key}" (known: ${allowed.join(', ')})`);
-  return given;
 }
 
 // {smoothing: S} or {relativeSmoothing: S'}: exactly one, finite and >= 0.
@@ -177,7 +160,7 @@ export function splineToJson(spline) {
   };
 }
 
-export function splineApi(raw, unwrap) {
+export function splineApi(raw) {
   return {
     splineFromJson,
     splineToJson,

@@ -2,10 +2,10 @@
 // grid-surface and curve fits, and the sampling the viewer draws (a surface
 // mesh with normals, iso-parametric polylines).  Thesis Chapter IV.
 //
-// Same conventions as wasm/bindings.cpp: flat typed arrays in and out (copied,
-// so they stay valid when the heap grows), and every function returns
-// {ok: false, error} instead of throwing.  The JS layer
-// (wasm/brainforest_api.mjs) checks argument types first; the checks here
+// Same conventions as wasm/bindings.cpp (wasm/binding_helpers.h): flat typed
+// arrays in and out (copied, so they stay valid when the heap grows), and every
+// function returns {ok: false, error} instead of throwing.  The JS layer
+// (wasm/splines_api.mjs) checks argument types first; the checks here
 // are the contract the core relies on and also guard direct raw calls.
 //
 // A surface spline crosses the boundary as the object fitGridSurface returns:
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "binding_helpers.h"
 #include "core/result.h"
 #include "splines/bspline_curve.h"
 #include "splines/bspline_surface.h"
@@ -32,38 +33,11 @@
 namespace {
 
 using emscripten::val;
+using namespace bf::wasm;
 
 // Largest sample grid of one evaluateSurfaceGrid / isoLines call (16 M points, 200 MB of
 // Float32 positions): beyond that the caller has made a mistake, not a finer picture.
 constexpr double kMaxSamples = 16.0 * 1024 * 1024;
-
-template <class T>
-val typedArrayCopy(const char* ctor, const std::vector<T>& data) {
-  return val::global(ctor).new_(emscripten::typed_memory_view(data.size(), data.data()));
-}
-
-val failure(const std::string& message) {
-  val r = val::object();
-  r.set("ok", false);
-  r.set("error", message);
-  return r;
-}
-
-val success() {
-  val r = val::object();
-  r.set("ok", true);
-  r.set("error", std::string());
-  return r;
-}
-
-// Numbers of a JS array or typed array (the JS layer passes Float64Array).
-std::vector<double> numbers(const val& v) { return emscripten::convertJSArrayToNumberVector<double>(v); }
-
-bool isFiniteVector(const std::vector<double>& x) {
-  for (double a : x)
-    if (!std::isfinite(a)) return false;
-  return true;
-}
 
 // The property `key` of `object` as a number, or NaN when absent or not a number.
 double numberProperty(const val& object, const char* key) {
