@@ -6,14 +6,17 @@
 // 1, volumes adding up to the sector's, the exports read by VTK and Gmsh
 // (tests/peers/model_counts_peer.py), located points at their known local
 // parameters; each refused input: one line, exit 1, nothing written.  And the
-// anatomy phantom through macro-elements: its polar caps are single macro
-// elements with a reflex corner at the pole (300 degrees of neocortex around it),
-// which no tensor patch maps without folding, so the stage refuses them.
+// anatomy phantom (its analytic anatomy) through macro-elements: at 0.5 mm
+// edges every element is positive and holds the shell of its analytic gyrus;
+// at 1 mm a few elements at the medial border fold (the label borders' zig-zag
+// is then the size of a knot span at the macro elements' corners) and the stage
+// refuses the model.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -348,6 +351,88 @@ TEST(ElementsCli, LocateRefusesAMalformedCsv) {
     EXPECT_NE(run.err.find(msg), std::string::npos) << run.err;
     EXPECT_FALSE(fs::exists(dir / "o.csv"));
   }
+}
+
+// The anatomy phantom (its analytic anatomy) through macro-elements and elements at a mesh of Colin27's
+// resolution (0.5 mm edges; the white surface's are 0.44 mm): every element positive and well shaped, the
+// shell's points inside one element of their analytic gyrus.
+TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
+  const fs::path dir = test::scratchDir("elements_cli_phantom_fine");
+  test::PhantomOptions o;
+  o.targetEdge = 0.5;
+  const auto ph = test::makeAnatomyPhantom(o);
+  ASSERT_TRUE(ph.status) << ph.status.message();
+  test::writeAnatomyFolder(dir, ph, test::analyticAnatomy(ph));
+  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
+  ASSERT_EQ(macro.code, 0) << macro.err;
+  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const HexModel hex = readModel(dir / "model");
+  ASSERT_FALSE(hex.elements.empty());
+  std::vector<double> sj;
+  double minDet = 1e300;
+  for (const auto& e : hex.elements) {
+    const auto nodes = elementNodes(hex, e);
+    std::array<Eigen::Vector3d, 8> c;
+    for (int k = 0; k < 8; ++k) c[k] = nodes[HexModel::kCornerNodes[k]];
+    sj.push_back(hexScaledJacobian(c));
+    minDet = std::min(minDet, minTricubicJacobian(nodes));
+  }
+  std::sort(sj.begin(), sj.end());
+  EXPECT_GT(minDet, 0.0);
+  EXPECT_GE(sj[sj.size() / 20], 0.5);
+  // Random shell points 0.2 mm from both surfaces, off the medial wall by 2 degrees of azimuth (the wall's
+  // border is the mesh's label border there, not the analytic wedge).
+  std::map<int, int> analyticGyrusOf;  // model gyrus id -> phantom gyrus g, from the name Phantom_G<g>_R
+  for (const auto& g : hex.gyri) analyticGyrusOf[g.id] = std::atoi(g.name.c_str() + std::string("Phantom_G").size());
+  PointLocator loc(hex);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double t = o.thickness, wedge = (o.wedgeHalfAngleDeg + 2) * M_PI / 180;
+  int n = 0, inside = 0, twice = 0, judged = 0, rightGyrus = 0;
+  std::vector<Eigen::Vector3d> shellPoints;
+  while (n < 20000) {
+    const double theta = std::acos(1 - 2 * u01(rng)), phi = M_PI * (2 * u01(rng) - 1);
+    if (std::abs(std::abs(phi) - M_PI) < wedge) continue;
+    const Eigen::Vector3d x = ph.pointAt(theta, phi, 0.2 + (t - 0.4) * u01(rng));
+    if (++n <= 2000) shellPoints.push_back(x);
+    const auto all = loc.locateAll(x);
+    if (all.empty()) continue;
+    ++inside;
+    twice += all.size() > 1;
+    if (ph.distanceToFundus(ph.pointAt(theta, phi, 0), test::PhantomSurface::White) < 1.5) continue;
+    ++judged;
+    rightGyrus += analyticGyrusOf[hex.elements[all.front().element - 1].gyrus] == ph.gyrusOfTheta(theta);
+  }
+  std::printf("phantom model: %zu elements, scaled Jacobian min %.3f p5 %.3f median %.3f, smallest Jacobian %.3g mm3; "
+              "shell points %d of %d inside (%.3f %%), %d in two, %d of %d of the analytic gyrus\n",
+              hex.elements.size(), sj.front(), sj[sj.size() / 20], sj[sj.size() / 2], minDet, inside, n,
+              100.0 * inside / n, twice, rightGyrus, judged);
+  EXPECT_GE(inside, 0.99 * n);
+  EXPECT_LE(twice, 0.001 * n);
+  EXPECT_GE(rightGyrus, 0.99 * judged);
+  // The exports read by their peers: VTK and Gmsh hold every element, VTK's own point location names the
+  // element `brainforest locate` names for 2,000 of the shell points, the glTF validator passes model.glb.
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "x,y,z\n";
+  for (const auto& x : shellPoints) csv << x.x() << "," << x.y() << "," << x.z() << "\n";
+  const fs::path in = dir / "points.csv", out = dir / "located.csv";
+  ASSERT_TRUE(io::writeFileAtomic(in.string(), csv.str()));
+  const auto located = test::runCli("locate --model '" + (dir / "model" / "model.json").string() + "' --points '" +
+                                        in.string() + "' --out '" + out.string() + "'",
+                                    dir);
+  ASSERT_EQ(located.code, 0) << located.err;
+  const std::string peer = "/usr/bin/python3 '" + std::string(BF_SOURCE_DIR) + "/tests/peers/model_locate_peer.py' --vtu '" +
+                           (dir / "model" / "model.vtu").string() + "' --msh '" + (dir / "model" / "model.msh").string() +
+                           "' --elements " + std::to_string(hex.elements.size()) + " --located '" + out.string() + "'";
+  int status = std::system(peer.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << peer;
+  const std::string validate = "cd '" + std::string(BF_SOURCE_DIR) +
+                               "' && NODE_PATH=/usr/share/nodejs node tests/support/validate_gltf.mjs '" +
+                               (dir / "model" / "model.glb").string() + "'";
+  status = std::system(validate.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << validate;
 }
 
 // Known defect, asserted so that its fix shows: since the layout opens the polar caps' reflex corners
