@@ -5,6 +5,8 @@
 //   const { element, local } = model.locate(points);      // points: Float64Array, x y z per point
 //   const x = model.mapPoints(element, local);            // back to world mm
 //   model.summary.gyri[0].name; model.parents().gyrus[element[0] - 1];
+//   const cut = model.section([0, 1, 0], -10);            // the plane y = -10: polygons, area_mm2
+//   model.neighbours(12); model.rings(12, 1);            // face neighbours, a drawer of 1 ring
 //   model.delete();
 //
 // Lifetime: a model lives in the WASM heap (the nodes, every element's 64 nodes and the locator's
@@ -112,6 +114,89 @@ export class ElementModel {
     return this.#parents;
   }
 
+  // The section of the model by the plane normal . x = offset (world mm; normal: 3 numbers, an Array or a
+  // Float64Array, not necessarily unit), as `brainforest section` (docs/formats.md "Model section"):
+  // options {resolution: sub-grid cells per element per direction, integer 1..32 (default 4)}.  Returns
+  // {area_mm2, polygons: {points: Float64Array (x y z per point), starts: Uint32Array (P + 1; polygon i is
+  // points starts[i] .. starts[i + 1] - 1), element: Int32Array (P, the element of each polygon)},
+  // elements: Int32Array (ids cut, increasing), elementArea: Float64Array (mm^2 per entry of elements),
+  // normal: [3] (unit), offset (for the unit normal)}.
+  section(normal, offset, opts) {
+    const what = 'section';
+    const raw = this.#live(what);
+    const n = Array.isArray(normal) || ArrayBuffer.isView(normal) ? Array.from(normal) : null;
+    if (!n || n.length !== 3 || !n.every((x) => typeof x === 'number' && Number.isFinite(x)))
+      throw new BrainForestError(`${what}: normal must be 3 finite numbers, got ${typeName(normal)}`);
+    if (n.every((x) => x === 0)) throw new BrainForestError(`${what}: normal must not be zero`);
+    if (typeof offset !== 'number' || !Number.isFinite(offset))
+      throw new BrainForestError(`${what}: offset must be a finite number (mm), got ${typeName(offset)}`);
+    const o = options(opts, what, ['resolution']);
+    const resolution = o.resolution === undefined ? 4 : o.resolution;
+    if (!Number.isInteger(resolution) || resolution < 1 || resolution > 32)
+      throw new BrainForestError(`${what}: option resolution must be an integer in 1..32, got ${resolution}`);
+    const r = unwrap(coreCall(what, () => raw.section(new Float64Array(n), offset, resolution)));
+    return {
+      area_mm2: r.area,
+      polygons: { points: r.points, starts: r.starts, element: r.polygonElement },
+      elements: r.elements,
+      elementArea: r.elementArea,
+      normal: Array.from(r.normal),
+      offset: r.offset,
+    };
+  }
+
+  // The face neighbours of element id fe: {neighbours: [6 ids, 0 where none], faces: [6 kinds]} across its
+  // faces white (-w), pial (+w), v0 (-v), u1 (+u), v1 (+v), u0 (-u) (docs/formats.md "Finite-element model";
+  // kinds 0 interior, 1 white, 2 pial, 3 border), plus byDirection {'-u', '+u', '-v', '+v', '-w', '+w'}.
+  neighbours(fe) {
+    const what = 'neighbours';
+    const raw = this.#live(what);
+    elementId(fe, what, this.summary.counts.elements);
+    const r = unwrap(coreCall(what, () => raw.neighbours(fe)));
+    const nb = Array.from(r.neighbours);
+    return {
+      neighbours: nb,
+      faces: Array.from(r.faces),
+      byDirection: { '-w': nb[0], '+w': nb[1], '-v': nb[2], '+u': nb[3], '+v': nb[4], '-u': nb[5] },
+    };
+  }
+
+  // The drawer of element fe with k rings: fe and every element within k steps across shared faces, as an
+  // Int32Array of ids in increasing order (k = 0: just fe).
+  rings(fe, k) {
+    const what = 'rings';
+    const raw = this.#live(what);
+    elementId(fe, what, this.summary.counts.elements);
+    if (!Number.isInteger(k) || k < 0 || k > 1000)
+      throw new BrainForestError(`${what}: the number of rings must be an integer in 0..1000, got ${k}`);
+    return unwrap(coreCall(what, () => raw.rings(fe, k))).elements;
+  }
+
+  // Faces of elements for drawing: options {elements: Int32Array of ids (default: all), boundaryOnly
+  // (default true: the faces not shared by two elements), detail: 3 (each face through its 4 x 4 nodes, 18
+  // triangles, default) or 1 (its 4 corners, 2 triangles)}.  Returns {positions: Float32Array (x y z per
+  // vertex), element: Int32Array (per vertex), indices: Uint32Array (3 per triangle)}.
+  surface(opts) {
+    const what = 'surface';
+    const raw = this.#live(what);
+    const o = options(opts, what, ['elements', 'boundaryOnly', 'detail']);
+    const ids = o.elements === undefined ? new Int32Array(0) : o.elements;
+    if (!(ids instanceof Int32Array))
+      throw new BrainForestError(
+        `${what}: option elements must be an Int32Array of ids, got ${typeName(ids)}`,
+      );
+    const boundaryOnly = o.boundaryOnly === undefined ? true : o.boundaryOnly;
+    if (typeof boundaryOnly !== 'boolean')
+      throw new BrainForestError(
+        `${what}: option boundaryOnly must be a boolean, got ${typeName(boundaryOnly)}`,
+      );
+    const detail = o.detail === undefined ? 3 : o.detail;
+    if (detail !== 1 && detail !== 3)
+      throw new BrainForestError(`${what}: option detail must be 1 or 3, got ${detail}`);
+    const r = unwrap(coreCall(what, () => raw.surface(ids, boundaryOnly, detail)));
+    return { positions: r.positions, element: r.element, indices: r.indices };
+  }
+
   // Frees the model's WASM memory; the object is unusable afterwards.  Calling it twice is harmless.
   delete() {
     if (this.#raw) {
@@ -150,6 +235,11 @@ export function elementsApi(raw) {
       }
     },
   };
+}
+
+function elementId(fe, what, count) {
+  if (!Number.isInteger(fe) || fe < 1 || fe > count)
+    throw new BrainForestError(`${what}: ${String(fe)} is not an element id (1..${count})`);
 }
 
 function deepFreeze(x) {

@@ -3,7 +3,10 @@
 // of docs/formats.md "Finite-element model"), point location in it
 // (PointLocator: the element of smallest id holding a point and the local
 // (u, v, w) there, as `brainforest locate`), the tricubic forward map
-// local -> world, and the hierarchy.  Thesis V-B, VI-D/E.
+// local -> world, the hierarchy, plane sections (elements/model_section, as
+// `brainforest section`), face neighbours and drawer rings
+// (elements/element_adjacency) and the faces the viewer draws.  Thesis V-B,
+// VI-D/E; issue 17.
 //
 // Unlike the stateless functions of the other bindings, a model is a class,
 // ElementModel, so that the locator's grid is built once and kept between
@@ -30,8 +33,10 @@
 #include "binding_helpers.h"
 #include "core/json.h"
 #include "core/result.h"
+#include "elements/element_adjacency.h"
 #include "elements/hex_model.h"
 #include "elements/model_files.h"
+#include "elements/model_section.h"
 #include "elements/point_location.h"
 #include "elements/tricubic_map.h"
 
@@ -210,12 +215,147 @@ class ElementModel {
     return r;
   }
 
+  // section(normal: Float64Array (3), offset, resolution) -> {ok, area, points: Float64Array (3 per point,
+  // world mm), starts: Uint32Array (P + 1: polygon i is points starts[i] .. starts[i + 1] - 1, in points, not
+  // numbers), polygonElement: Int32Array (P), elements: Int32Array (ids cut, increasing), elementArea:
+  // Float64Array (mm^2, one per entry of elements), normal: Float64Array (3, unit), offset (of the unit
+  // normal)}.  sectionModel, the numbers `brainforest section` writes.
+  val section(const val& jnormal, double offset, int resolution) const {
+    if (!loaded_) return failure("section: no model loaded");
+    const std::vector<double> n = numbers(jnormal);
+    if (n.size() != 3)
+      return failure("section: the normal must have 3 numbers, got " + std::to_string(n.size()));
+    bf::SectionOptions o;
+    o.resolution = resolution;
+    auto r = loaded_->sectioner.section(Eigen::Vector3d(n[0], n[1], n[2]), offset, o);
+    if (!r) return failure(r.message());
+    std::vector<double> points;
+    std::vector<uint32_t> starts = {0};
+    std::vector<int32_t> polygonElement;
+    for (const auto& p : r->polygons) {
+      for (const auto& x : p.points) points.insert(points.end(), {x[0], x[1], x[2]});
+      starts.push_back(static_cast<uint32_t>(points.size() / 3));
+      polygonElement.push_back(p.element);
+    }
+    const std::vector<int32_t> elements(r->elements.begin(), r->elements.end());
+    const std::vector<double> normal = {r->normal[0], r->normal[1], r->normal[2]};
+    val out = success();
+    out.set("area", r->area);
+    out.set("points", typedArrayCopy("Float64Array", points));
+    out.set("starts", typedArrayCopy("Uint32Array", starts));
+    out.set("polygonElement", typedArrayCopy("Int32Array", polygonElement));
+    out.set("elements", typedArrayCopy("Int32Array", elements));
+    out.set("elementArea", typedArrayCopy("Float64Array", r->elementArea));
+    out.set("normal", typedArrayCopy("Float64Array", normal));
+    out.set("offset", r->offset);
+    return out;
+  }
+
+  // neighbours(element) -> {ok, neighbours: Int32Array (6: the element across faces white, pial, v0, u1, v1,
+  // u0 of elements/hex_model.h HexFace, 0 where none), faces: Int32Array (6: FaceKind 0 interior, 1 white,
+  // 2 pial, 3 border)}.
+  val neighbours(int element) const {
+    if (!loaded_) return failure("neighbours: no model loaded");
+    if (std::string e = badElement("neighbours", element); !e.empty()) return failure(e);
+    const bf::HexElement& h = loaded_->model.elements[element - 1];
+    std::vector<int32_t> nb(h.neighbours.begin(), h.neighbours.end()), kinds;
+    for (bf::FaceKind k : h.faces) kinds.push_back(static_cast<int32_t>(k));
+    val r = success();
+    r.set("neighbours", typedArrayCopy("Int32Array", nb));
+    r.set("faces", typedArrayCopy("Int32Array", kinds));
+    return r;
+  }
+
+  // rings(element, k) -> {ok, elements: Int32Array}: the element and every element within k steps across
+  // shared faces, ids increasing (elementRings: the drawer of issue 17).
+  val rings(int element, int k) const {
+    if (!loaded_) return failure("rings: no model loaded");
+    if (std::string e = badElement("rings", element); !e.empty()) return failure(e);
+    if (k < 0 || k > 1000)
+      return failure("rings: the number of rings must be an integer in 0..1000, got " + std::to_string(k));
+    const std::vector<int> ids = bf::elementRings(loaded_->model, element, k);
+    val r = success();
+    r.set("elements", typedArrayCopy("Int32Array", std::vector<int32_t>(ids.begin(), ids.end())));
+    return r;
+  }
+
+  // surface(elements: Int32Array (ids; empty: all), boundaryOnly, detail) -> {ok, positions: Float32Array (3
+  // per vertex, world mm), element: Int32Array (per vertex, its element id), indices: Uint32Array (3 per
+  // triangle)}: the faces of the listed elements (boundaryOnly: only those not shared with another element,
+  // the model's outer surface), each drawn from its 4 x 4 face nodes (detail 3: 9 quads, the tricubic
+  // face through its nodes) or its 4 corners (detail 1: one quad, for an overview of a large model).
+  val surface(const val& jelements, bool boundaryOnly, int detail) const {
+    if (!loaded_) return failure("surface: no model loaded");
+    if (detail != 1 && detail != 3)
+      return failure("surface: detail must be 1 or 3, got " + std::to_string(detail));
+    const bf::HexModel& m = loaded_->model;
+    std::vector<int32_t> ids = copyTypedArray<int32_t>(jelements);
+    if (ids.empty())
+      for (const auto& e : m.elements) ids.push_back(e.id);
+    for (int id : ids)
+      if (std::string e = badElement("surface", id); !e.empty()) return failure(e);
+    std::vector<float> positions;
+    std::vector<int32_t> vertexElement;
+    std::vector<uint32_t> indices;
+    const int step = 3 / detail;
+    for (int id : ids) {
+      const bf::HexElement& e = m.elements[id - 1];
+      for (int f = 0; f < 6; ++f) {
+        if (boundaryOnly && e.faces[f] == bf::FaceKind::Interior) continue;
+        // The face's node lattice: two free local directions (s, t) and the fixed third.
+        auto local = [&](int s, int t) {
+          switch (f) {
+            case 0:
+              return s + 4 * t;  // white: c = 0, (a, b)
+            case 1:
+              return s + 4 * t + 48;  // pial: c = 3
+            case 2:
+              return s + 16 * t;  // v0: b = 0, (a, c)
+            case 3:
+              return 3 + 4 * s + 16 * t;  // u1: a = 3, (b, c)
+            case 4:
+              return s + 12 + 16 * t;  // v1: b = 3
+            default:
+              return 4 * s + 16 * t;  // u0: a = 0
+          }
+        };
+        const uint32_t base = static_cast<uint32_t>(vertexElement.size());
+        const int side = detail + 1;
+        for (int t = 0; t <= 3; t += step)
+          for (int s2 = 0; s2 <= 3; s2 += step) {
+            const Eigen::Vector3d& x = m.nodes[e.nodes[local(s2, t)]];
+            positions.insert(positions.end(),
+                             {static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2])});
+            vertexElement.push_back(e.id);
+          }
+        for (int t = 0; t < detail; ++t)
+          for (int s2 = 0; s2 < detail; ++s2) {
+            const uint32_t a = base + t * side + s2, b = a + 1, c = a + side, d = c + 1;
+            indices.insert(indices.end(), {a, b, d, a, d, c});
+          }
+      }
+    }
+    val r = success();
+    r.set("positions", typedArrayCopy("Float32Array", positions));
+    r.set("element", typedArrayCopy("Int32Array", vertexElement));
+    r.set("indices", typedArrayCopy("Uint32Array", indices));
+    return r;
+  }
+
  private:
-  // The locator keeps a reference to the model: both live in one heap block that never moves.
+  std::string badElement(const char* what, int element) const {
+    const int count = static_cast<int>(loaded_->model.elements.size());
+    if (element >= 1 && element <= count) return {};
+    return std::string(what) + ": " + std::to_string(element) + " is not an element id (1.." +
+           std::to_string(count) + ")";
+  }
+
+  // The locator and the sectioner keep a reference to the model: all live in one heap block that never moves.
   struct Loaded {
-    explicit Loaded(bf::HexModel m) : model(std::move(m)), locator(model) {}
+    explicit Loaded(bf::HexModel m) : model(std::move(m)), locator(model), sectioner(model) {}
     bf::HexModel model;
     bf::PointLocator locator;
+    bf::ModelSectioner sectioner;  // its element balls, built once for every section of the model
   };
   std::unique_ptr<Loaded> loaded_;
 };
@@ -230,5 +370,9 @@ EMSCRIPTEN_BINDINGS(brainforest_elements) {
       .function("summary", &ElementModel::summary)
       .function("elementParents", &ElementModel::elementParents)
       .function("locate", &ElementModel::locate)
-      .function("mapPoints", &ElementModel::mapPoints);
+      .function("mapPoints", &ElementModel::mapPoints)
+      .function("section", &ElementModel::section)
+      .function("neighbours", &ElementModel::neighbours)
+      .function("rings", &ElementModel::rings)
+      .function("surface", &ElementModel::surface);
 }

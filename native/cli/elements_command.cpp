@@ -1,7 +1,9 @@
 // `brainforest elements`: the element stage (native/elements/elements_stage.h)
 // on a macro-elements folder; and `brainforest locate`: the element, macro
 // element, gyrus, lobe and local (u, v, w) of points (elements/point_location)
-// in a model written by `elements` (docs/formats.md "Finite-element model").
+// in a model written by `elements` (docs/formats.md "Finite-element model");
+// and `brainforest section`: the section of the model by a plane
+// (elements/model_section, docs/formats.md "Model section").
 // A JSON summary goes to stdout, progress to stderr; on any error nothing is
 // written.
 #include <charconv>
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "cli/args.h"
 #include "cli/commands.h"
@@ -16,6 +19,7 @@
 #include "core/parallel.h"
 #include "elements/elements_stage.h"
 #include "elements/model_files.h"
+#include "elements/model_section.h"
 #include "elements/point_location.h"
 #include "elements/points_csv.h"
 #include "io/file_io.h"
@@ -39,6 +43,13 @@ const char* kLocateUsage =
     "(w from the white to the pial side of the element). Writes x,y,z,element,macro_element,gyrus,lobe,u,v,w\n"
     "(element -1 and empty fields for a point outside the model).\n";
 
+const char* kSectionUsage =
+    "usage: brainforest section --model DIR3/model.json --normal X,Y,Z --offset D [--resolution R] [--out FILE]\n"
+    "Cuts the model's elements by the plane X x + Y y + Z z = D (world mm, RAS; the normal need not be unit, the\n"
+    "plane is normalized) and writes the section (docs/formats.md \"Model section\": every cut element's polygons in\n"
+    "world mm and area, the total area) as JSON to FILE, or to stdout without --out. Each element's tricubic map is\n"
+    "sampled on R x R x R cells (default 4, 1..32) and cut by marching tetrahedra.\n";
+
 bool positiveInt(const std::string& text, int& out) {
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
@@ -53,6 +64,37 @@ void appendNumber(std::string& out, double d) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, d);
   out.append(buf, r.ptr);
+}
+
+bool finiteNumber(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == 0 && std::isfinite(out);
+}
+
+// "x,y,z" as exactly three finite numbers.
+bool vector3(const std::string& text, Eigen::Vector3d& out) {
+  std::vector<std::string> parts(1);
+  for (char ch : text) {
+    if (ch == ',') parts.emplace_back();
+    else parts.back() += ch;
+  }
+  if (parts.size() != 3) return false;
+  for (int c = 0; c < 3; ++c)
+    if (!finiteNumber(parts[c], out[c])) return false;
+  return true;
+}
+
+// model.json and the model.geometry.bin beside it, parsed.
+Result<HexModel> readModel(const std::string& modelPath) {
+  auto json = io::readTextFile(modelPath);
+  if (!json) return Result<HexModel>::failFrom(json);
+  const size_t slash = modelPath.find_last_of('/');
+  const std::string geometryPath =
+      (slash == std::string::npos ? std::string() : modelPath.substr(0, slash + 1)) + "model.geometry.bin";
+  auto geometry = io::readTextFile(geometryPath);
+  if (!geometry) return Result<HexModel>::failFrom(geometry);
+  return parseModel(*json, modelPath, *geometry, geometryPath);
 }
 
 }  // namespace
@@ -106,14 +148,7 @@ int runLocate(const Argv& argv) {
   if (!pointsText) return fail("locate: " + pointsText.message());
   auto points = parsePointsCsv(*pointsText, args->get("points"));
   if (!points) return fail("locate: " + points.message());
-  auto json = io::readTextFile(modelPath);
-  if (!json) return fail("locate: " + json.message());
-  const size_t slash = modelPath.find_last_of('/');
-  const std::string geometryPath =
-      (slash == std::string::npos ? std::string() : modelPath.substr(0, slash + 1)) + "model.geometry.bin";
-  auto geometry = io::readTextFile(geometryPath);
-  if (!geometry) return fail("locate: " + geometry.message());
-  auto model = parseModel(*json, modelPath, *geometry, geometryPath);
+  auto model = readModel(modelPath);
   if (!model) return fail("locate: " + model.message());
   PointLocator locator(*model);
   std::vector<Location> found(points->size());
@@ -146,6 +181,75 @@ int runLocate(const Argv& argv) {
   std::printf("%s\n", Json::object()
                           .set("points", static_cast<double>(points->size()))
                           .set("inside", inside)
+                          .set("out", args->get("out"))
+                          .dump()
+                          .c_str());
+  return 0;
+}
+
+int runSection(const Argv& argv) {
+  auto args = Args::parse(argv, {"model", "normal", "offset", "resolution", "out"}, {"help"});
+  if (!args) return fail("section: " + args.message() + "\n" + kSectionUsage);
+  if (args->has("help")) {
+    std::fputs(kSectionUsage, stdout);
+    return 0;
+  }
+  if (!args->positional().empty()) return fail("section: unexpected argument '" + args->positional().front() + "'");
+  for (const char* required : {"model", "normal", "offset"})
+    if (!args->has(required))
+      return fail(std::string("section: --") + required + " is required (brainforest section --help)");
+  Eigen::Vector3d normal;
+  if (!vector3(args->get("normal"), normal))
+    return fail("section: --normal: expected three numbers x,y,z, got '" + args->get("normal") + "'");
+  if (normal.norm() == 0) return fail("section: --normal: the normal must not be zero");
+  double offset = 0;
+  if (!finiteNumber(args->get("offset"), offset))
+    return fail("section: --offset: expected a number (mm), got '" + args->get("offset") + "'");
+  SectionOptions options;
+  if (args->has("resolution") &&
+      (!positiveInt(args->get("resolution"), options.resolution) || options.resolution > 32))
+    return fail("section: --resolution: expected an integer in 1..32, got " + args->get("resolution"));
+  auto model = readModel(args->get("model"));
+  if (!model) return fail("section: " + model.message());
+  auto section = sectionModel(*model, normal, offset, options);
+  if (!section) return fail(section.message());
+  Json elements = Json::array();
+  for (size_t i = 0; i < section->elements.size(); ++i) {
+    const HexElement& e = model->elements[section->elements[i] - 1];
+    elements.push(Json::object()
+                      .set("id", e.id)
+                      .set("macro_element", e.macroElement)
+                      .set("gyrus", e.gyrus)
+                      .set("lobe", e.lobe)
+                      .set("area_mm2", section->elementArea[i]));
+  }
+  Json polygons = Json::array();
+  for (const auto& p : section->polygons) {
+    Json points = Json::array();
+    for (const auto& x : p.points)
+      for (int c = 0; c < 3; ++c) points.push(x[c]);
+    polygons.push(Json::object().set("element", p.element).set("points", points));
+  }
+  Json out = Json::object();
+  out.set("format", "brainforest-section")
+      .set("version", 1)
+      .set("model", args->get("model"))
+      .set("plane", Json::object()
+                        .set("normal", Json::numbers(section->normal.data(), section->normal.data() + 3))
+                        .set("offset", section->offset))
+      .set("resolution", options.resolution)
+      .set("area_mm2", section->area)
+      .set("elements", elements)
+      .set("polygons", polygons);
+  if (!args->has("out")) {
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+  }
+  if (auto s = io::writeFileAtomic(args->get("out"), out.dump() + "\n"); !s) return fail("section: " + s.message());
+  std::printf("%s\n", Json::object()
+                          .set("area_mm2", section->area)
+                          .set("elements", static_cast<double>(section->elements.size()))
+                          .set("polygons", static_cast<double>(section->polygons.size()))
                           .set("out", args->get("out"))
                           .dump()
                           .c_str());

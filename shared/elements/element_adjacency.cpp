@@ -101,4 +101,25 @@ Result<AdjacencyReport> connectElements(HexModel& model) {
   return r;
 }
 
+std::vector<int> elementRings(const HexModel& model, int element, int rings) {
+  const int n = static_cast<int>(model.elements.size());
+  if (element < 1 || element > n) return {};
+  std::vector<char> seen(static_cast<size_t>(n) + 1, 0);
+  std::vector<int> all = {element}, front = {element};
+  seen[element] = 1;
+  for (int ring = 0; ring < rings && !front.empty(); ++ring) {
+    std::vector<int> next;
+    for (int id : front)
+      for (int nb : model.elements[id - 1].neighbours)
+        if (nb >= 1 && nb <= n && !seen[nb]) {
+          seen[nb] = 1;
+          next.push_back(nb);
+        }
+    all.insert(all.end(), next.begin(), next.end());
+    front = std::move(next);
+  }
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 }  // namespace bf

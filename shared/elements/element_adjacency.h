@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "core/result.h"
 #include "elements/hex_model.h"
@@ -28,5 +29,11 @@ struct AdjacencyReport {
 // face inside its ME (not on the ME's side) has none: the subdivision did not
 // conform, a bug to report, not an input to repair.
 Result<AdjacencyReport> connectElements(HexModel& model);
+
+// The "drawer" of issue 17: element `element` and every element within `rings` steps across shared faces
+// (HexElement::neighbours, filled by connectElements or read from model.json), breadth first: ids in
+// increasing order, the element itself included (rings 0: just it).  Empty when `element` is not an id of
+// the model.
+std::vector<int> elementRings(const HexModel& model, int element, int rings);
 
 }  // namespace bf

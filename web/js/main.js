@@ -34,6 +34,20 @@
 //   setMacroElementSides(visible) -> stats().macroElements;  stats().macroElements: {source,
 //     macroElements, sides, sidesVisible, picked, segments / drawn / shown: {pial, white} line
 //     segments of the layout's sides (file / drawn / visible), highlighted: {pial, white} triangles}
+// Finite-element model (fe_model.js; issue 17, the chest of drawers; model.json + model.geometry.bin held
+// in the WASM core of a worker):
+//   loadModel('…/model.json') -> {lobes, gyri, macroElements, elements, nodes, ms} (a URL ending in .json
+//     is a model, anything else a glb as above);  hierarchy() -> {hemisphere, counts, lobes: [{id, name,
+//     elements, gyri: [{id, name, elements, macroElements: [{id, name, elements, firstElement, grid}]}]}]};
+//   select({fe} | {me, fe?} | {gyrus, me?, fe?} | {lobe}) -> {level, lobe, gyrus, me, fe, hash, elements}
+//     (me, fe relative to the parent named with them, ids when alone: fe_model.js); neighbours(fe) ->
+//     {neighbours, faces, byDirection}; openDrawer(fe, {rings}) -> {elements: [ids], ms};
+//     locate([x, y, z] | [[x, y, z], ...]) -> {fe, me, gyrus, lobe, uvw, names, ms} (| {points, ms});
+//     sliceModel({normal, offset, resolution}) -> {polygons: [{element, points}], area_mm2, elements, ms};
+//     pickAt(clientX, clientY) -> the selection of the element under the cursor | null;
+//     stats().feModel: {url, counts, selection, drawer, section, timings} | null.
+//   The model is loaded at start with ?feModel=URL, or out/model/model.json with ?mode=model or a deep
+//   link hash (#gyrus=NAME&me=K&fe=J, #fe=ID); the hash then restores the selection.
 // stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
@@ -56,6 +70,9 @@ import { AnatomyPanel } from './anatomy_ui.js';
 import { MacroElementController, findMacroElementsNextTo } from './macro_elements.js';
 import { MacroElementLayer } from './macro_elements_view.js';
 import { MacroElementPanel } from './macro_elements_ui.js';
+import { FeModelController } from './fe_model.js';
+import { FeModelLayer } from './fe_model_view.js';
+import { FeModelPanel } from './fe_model_ui.js';
 
 const ui = new Ui();
 let core = null;
@@ -69,6 +86,7 @@ let patchLayer = null;
 let surfaces = null;
 let anatomy = null;
 let macroElements = null;
+let feModel = null;
 const timings = {};
 let queue = Promise.resolve();
 
@@ -135,6 +153,7 @@ function stats() {
     ...(surfaces?.stats() ?? { surfaces: [] }),
     anatomy: anatomy?.stats() ?? null,
     macroElements: macroElements?.stats() ?? null,
+    feModel: feModel?.stats() ?? null,
     // Frames the 3D view drew so far: it renders on demand, one frame per load or change, since on
     // a software GPU each frame of a cortex costs seconds.
     frames: scene?.renderer.info.render.frame ?? 0,
@@ -328,6 +347,7 @@ function wireSurfaces(surfaceLayer) {
     makeLayer: (layer) => new MacroElementLayer(layer),
   });
   macroPanel.wire({ sides: (visible) => macroElements.setSidesVisible(visible) });
+  wireFeModel();
   const canvas = document.getElementById('canvas3d');
   canvas.addEventListener('pointermove', (e) => {
     if (e.buttons === 0) surfaces.hover(e.clientX, e.clientY);
@@ -337,10 +357,55 @@ function wireSurfaces(surfaceLayer) {
   let down = null;
   canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
   canvas.addEventListener('pointerup', (e) => {
-    if (down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 4 && surfaces.models.length)
-      macroElements.pickVertex(surfaces.pick(e.clientX, e.clientY));
+    const click = down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 4;
+    if (click && surfaces.models.length) macroElements.pickVertex(surfaces.pick(e.clientX, e.clientY));
+    else if (click && feModel.model) feModel.pickAt(e.clientX, e.clientY).catch(() => {});
     down = null;
   });
+}
+
+function wireFeModel() {
+  const panel = new FeModelPanel();
+  feModel = new FeModelController({
+    layer: scene ? new FeModelLayer(scene) : null,
+    panel,
+    ui,
+    runQueued,
+  });
+  // Dragging the slider asks for many sections; only the latest one waiting is made.
+  let wanted = null;
+  let cutting = false;
+  panel.wire({
+    select: (path) => feModel.select(path).catch(() => {}),
+    openDrawer: (rings) => {
+      const fe = feModel.selection?.fe?.id;
+      if (fe) feModel.openDrawer(fe, { rings }).catch(() => {});
+    },
+    closeDrawer: () => feModel.closeDrawer(),
+    step: (direction) => feModel.step(direction).catch(() => {}),
+    slice: async (y) => {
+      wanted = y;
+      if (cutting) return;
+      cutting = true;
+      while (wanted !== null) {
+        const offset = wanted;
+        wanted = null;
+        await feModel.showSection({ normal: [0, 1, 0], offset }).catch(() => {});
+      }
+      cutting = false;
+    },
+  });
+}
+
+const isFeModelUrl = (source) => typeof source === 'string' && /\.json([?#].*)?$/i.test(source);
+
+// The finite-element model asked for at start (?feModel=URL; ?mode=model or a deep-link hash: out/model/).
+function initialFeModel() {
+  const params = new URLSearchParams(location.search);
+  if (params.get('feModel')) return params.get('feModel');
+  const hash = new URLSearchParams(location.hash.slice(1));
+  const deepLink = ['lobe', 'gyrus', 'me', 'fe'].some((k) => hash.has(k));
+  return params.get('mode') === 'model' || deepLink ? 'out/model/model.json' : null;
 }
 
 async function boot() {
@@ -390,6 +455,14 @@ async function boot() {
     (models.length ? await findMacroElementsNextTo(models) : null);
   if (macroSource) await macroElements.loadMacroElements(macroSource).catch(() => {});
   if (models.length) await surfaces.loadModel(models).catch(() => {});
+  const feSource = initialFeModel();
+  if (feSource) {
+    const loaded = await feModel.load(feSource).then(
+      () => true,
+      () => false,
+    );
+    if (loaded) await feModel.selectFromHash().catch(() => {});
+  }
   timings.readyMs = performance.now() - t0;
   return window.brainforest;
 }
@@ -401,7 +474,15 @@ window.brainforest = {
   loadSpline,
   showPatch,
   patchVertex,
-  loadModel: (sources, options) => surfaces.loadModel(sources, options),
+  loadModel: (sources, options) =>
+    isFeModelUrl(sources) ? feModel.load(sources) : surfaces.loadModel(sources, options),
+  hierarchy: () => feModel.hierarchy(),
+  select: (path) => feModel.select(path),
+  neighbours: (fe) => feModel.neighbours(fe),
+  openDrawer: (fe, options) => feModel.openDrawer(fe, options),
+  locate: (point) => feModel.locate(point),
+  sliceModel: (plane) => feModel.sliceModel(plane),
+  pickAt: (x, y) => feModel.pickAt(x, y),
   setColorMap: (map, options) => surfaces.setColorMap(map, options),
   recompute: (rings, options) => surfaces.recompute(rings, options),
   slice: (axisOrPlane, offset) => surfaces.slice(axisOrPlane, offset),

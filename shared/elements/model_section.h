@@ -1,0 +1,71 @@
+// The section of a finite-element model by a plane n . x = d (issue 17, "slice
+// the solid model"; the thesis's sectional atlases, Figure 33): for every
+// element the plane cuts, the section polygon(s) in world mm and their area,
+// and the total.  Method (elements/model_section.cpp): each candidate
+// element's tricubic map (elements/tricubic_map.h) is sampled on a regular
+// R x R x R sub-grid of its parameter cube, every sub-cube is split into the
+// six tetrahedra of Kuhn's (Freudenthal's) triangulation, and the signed plane
+// distance is contoured by marching tetrahedra (Doi and Koide, "An efficient
+// method of triangulating equi-valued surfaces by using tetrahedral cells",
+// IEICE Trans. E74(1), 1991).  Kuhn's triangulation is conforming, so the cut
+// points of neighbouring tetrahedra coincide (they are keyed by the sub-grid
+// edge) and the pieces of one element join into closed polygons: the edges of
+// the element's section triangles used once.  Each cut point is then moved
+// along its sub-grid edge onto the tricubic map's own section (safeguarded
+// Newton steps), so the polygons are inscribed in the element's true section
+// curve: the error in area is that of the chords, O(h^2) in the sub-grid
+// spacing h (4e-5 of the meridian section of the analytic shell sector at the
+// default R = 4, 2.5e-4 of an oblique one; tests/native/test_model_section.cpp).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/result.h"
+#include "elements/hex_model.h"
+
+namespace bf {
+
+struct SectionOptions {
+  int resolution = 4;  // sub-grid cells per element per direction, 1..32
+};
+
+struct SectionPolygon {
+  int element = 0;                      // id of the element cut
+  std::vector<Eigen::Vector3d> points;  // world mm, a closed loop (last point not repeated),
+                                        // counter-clockwise seen from the side the normal points to
+};
+
+struct ModelSection {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // unit
+  double offset = 0;                                  // the plane n . x = offset, mm
+  std::vector<SectionPolygon> polygons;               // by element id, then loop
+  std::vector<int> elements;                          // ids of the elements cut, increasing
+  std::vector<double> elementArea;                    // mm^2, one per entry of `elements`
+  double area = 0;                                    // mm^2, the sum of elementArea
+};
+
+// The section of `model` by the plane normal . x = offset (normal need not be unit: it is normalized and
+// offset divided by its length, so (normal, offset) and (2 normal, 2 offset) are one plane).  Fails on a zero
+// or non-finite normal, a non-finite offset or a resolution outside 1..32.  An element whose section has no
+// area (the plane touches it) is not listed.
+Result<ModelSection> sectionModel(const HexModel& model, const Eigen::Vector3d& normal, double offset,
+                                  const SectionOptions& options = {});
+
+// The same, for many planes of one model (the viewer's slider): built once, it keeps a ball per element that
+// holds the element's whole tricubic image (the corners' ball widened by the Lebesgue bound of the nodes'
+// offsets from their trilinear interpolant), so a section tests each element with one dot product and samples
+// only those the plane may cross.  Keeps a reference to `model`, which must outlive it.
+class ModelSectioner {
+ public:
+  explicit ModelSectioner(const HexModel& model);
+  Result<ModelSection> section(const Eigen::Vector3d& normal, double offset,
+                               const SectionOptions& options = {}) const;
+
+ private:
+  const HexModel& model_;
+  std::vector<Eigen::Vector4d> balls_;  // per element: centre (mm) and radius (mm)
+};
+
+}  // namespace bf

@@ -1,0 +1,168 @@
+#!/usr/bin/env node
+// Benchmark of the viewer's finite-element model mode (issue 17, "the chest of drawers"; web/js/fe_model*.js,
+// the WASM core in a worker) in Debian's headless Chromium (SwiftShader), on an analytic shell-sector model of
+// ~100k elements: bf_sector_macro_folder (--me-u x --me-v macro elements of --spans knot spans; 20 x 20 x 32:
+// 102,400 elements) then `brainforest elements`, written once (not timed; ~2 min) into --dir and reused when it is
+// already there.  Measures, as medians of --repeats:
+//   model ready   navigation of ?feModel=/out/model/model.json -> window.brainforest.ready (fetch, parse, locator
+//                 grid, boundary faces, first frame)
+//   slice         sliceModel({normal: [0, 1, 0], offset}) at coronal offsets 2 mm apart across the model (round
+//                 trip to the worker, polygons back, section drawn)
+//   pick          locate([x, y, z]) of one point of the shell (round trip)
+//   drawer        openDrawer(fe, {rings: 1}) of random elements (rings, all their faces, drawn)
+//   long tasks    main-thread tasks over 50 ms after ready (PerformanceObserver 'longtask'), and the longest
+// Issue 17's targets on this 2-core machine: ready <= 5 s, slice <= 50 ms, pick <= 5 ms, drawer <= 100 ms, no
+// main-thread task over 100 ms after load.
+// Usage: node tools/bench/drawers.mjs [--dir DIR] [--me-u N] [--me-v N] [--spans N] [--repeats N] [--json]
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+import { launchBrowser, openViewer, startServer } from '../../tests/support/browser.mjs';
+import { kSector, makeSectorModel } from '../../tests/browser/model_fixture.mjs';
+
+function parseArgs(argv) {
+  const o = {
+    dir: path.join(os.tmpdir(), 'bf-bench-drawers'),
+    'me-u': 20,
+    'me-v': 20,
+    spans: 32,
+    repeats: 9,
+    json: false,
+  };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    if (a === '--json') o.json = true;
+    else if (a.startsWith('--') && a.slice(2) in o && i + 1 < argv.length)
+      o[a.slice(2)] = a === '--dir' ? argv[++i] : Number(argv[++i]);
+    else
+      throw new Error(
+        `unknown argument '${a}' (usage: drawers.mjs [--dir DIR] [--me-u N] [--me-v N] [--spans N] [--repeats N] [--json])`,
+      );
+  }
+  for (const k of ['me-u', 'me-v', 'spans', 'repeats'])
+    if (!Number.isInteger(o[k]) || o[k] < 1)
+      throw new Error(`--${k}: expected a positive integer, got ${o[k]}`);
+  return o;
+}
+
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+
+async function main() {
+  const o = parseArgs(process.argv.slice(2));
+  const out = path.join(o.dir, `out-${o['me-u']}x${o['me-v']}x${o.spans}`);
+  const modelJson = path.join(out, 'model', 'model.json');
+  if (!fs.existsSync(modelJson)) {
+    fs.mkdirSync(out, { recursive: true });
+    process.stderr.write(`drawers: writing the sector model into ${out} (not timed)…\n`);
+    const t0 = Date.now();
+    makeSectorModel(out, { 'me-u': o['me-u'], 'me-v': o['me-v'], spans: o.spans });
+    process.stderr.write(`drawers: model written in ${((Date.now() - t0) / 1000).toFixed(0)} s\n`);
+  }
+  const counts = JSON.parse(fs.readFileSync(modelJson, 'utf8')).counts;
+  const [server, browser] = await Promise.all([startServer({ outDir: out }), launchBrowser()]);
+  const rows = {};
+  try {
+    const ready = [];
+    let page = null;
+    for (let r = 0; r < Math.min(3, o.repeats); ++r) {
+      page?.close();
+      const opened = await openViewer(browser.context, server.url + '?feModel=/out/model/model.json');
+      page = opened.page;
+      const s = await page.evaluate(() => window.brainforest.stats());
+      if (!s.feModel) throw new Error(`the model did not load: ${s.error}`);
+      ready.push(opened.loadMs);
+    }
+    rows['model ready (navigation -> ready)'] = { ms: median(ready), n: ready.length, target: 5000 };
+    await page.evaluate(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((list) =>
+        window.__longTasks.push(...list.getEntries().map((e) => e.duration)),
+      ).observe({
+        type: 'longtask',
+        buffered: false,
+      });
+    });
+    const s = kSector;
+    // Coronal offsets across the model's y extent (the sector spans y from ~4 to ~40 mm at the defaults).
+    const slices = [];
+    for (let r = 0; r < o.repeats; ++r) {
+      const y = 8 + ((r * 2) % 28);
+      const cut = await page.evaluate(
+        (p) => window.brainforest.sliceModel(p).then((c) => ({ ms: c.ms, elements: c.elements.length })),
+        {
+          normal: [0, 1, 0],
+          offset: y,
+        },
+      );
+      slices.push(cut);
+    }
+    rows['slice (coronal, round trip + draw)'] = {
+      ms: median(slices.map((c) => c.ms)),
+      n: slices.length,
+      target: 50,
+      note: `${median(slices.map((c) => c.elements))} elements cut`,
+    };
+    const picks = [];
+    for (let r = 0; r < o.repeats; ++r) {
+      const th = s.theta0 + ((r + 0.5) / o.repeats) * (s.theta1 - s.theta0),
+        ph = s.phi0 + (((r * 7 + 0.5) % o.repeats) / o.repeats) * (s.phi1 - s.phi0),
+        rad = (s.rw + s.rp) / 2;
+      const p = [rad * Math.sin(th) * Math.cos(ph), rad * Math.sin(th) * Math.sin(ph), rad * Math.cos(th)];
+      picks.push(
+        await page.evaluate((q) => window.brainforest.locate(q).then((x) => ({ ms: x.ms, fe: x.fe })), p),
+      );
+    }
+    if (picks.some((p) => !p.fe)) throw new Error('a pick of a shell point found no element');
+    rows['pick (locate one point, round trip)'] = {
+      ms: median(picks.map((p) => p.ms)),
+      n: picks.length,
+      target: 5,
+    };
+    const drawers = [];
+    for (let r = 0; r < o.repeats; ++r) {
+      const fe = 1 + Math.floor(((r + 0.37) / o.repeats) * (counts.elements - 1));
+      drawers.push(
+        await page.evaluate((id) => window.brainforest.openDrawer(id, { rings: 1 }).then((d) => d.ms), fe),
+      );
+    }
+    rows['drawer open (rings 1, round trip + draw)'] = {
+      ms: median(drawers),
+      n: drawers.length,
+      target: 100,
+    };
+    const long = await page.evaluate(() => window.__longTasks);
+    rows['main-thread tasks > 50 ms after ready'] = {
+      ms: long.length ? Math.max(...long) : 0,
+      n: long.length,
+      target: 100,
+      note: 'longest (ms) / count',
+    };
+    await page.close();
+  } finally {
+    await Promise.all([server.close(), browser.close()]);
+  }
+  if (o.json) {
+    console.log(JSON.stringify({ counts, repeats: o.repeats, rows }, null, 2));
+    return;
+  }
+  console.log(
+    `BrainForest viewer, finite-element model mode: ${counts.elements.toLocaleString('en-US')} elements, ${counts.macro_elements} MEs, ${counts.nodes.toLocaleString('en-US')} nodes (analytic shell sector); medians`,
+  );
+  const w = Math.max(...Object.keys(rows).map((k) => k.length));
+  console.log(
+    `${'measure'.padEnd(w)}  ${'ms'.padStart(9)}  ${'n'.padStart(3)}  ${'target'.padStart(7)}  note`,
+  );
+  for (const [k, r] of Object.entries(rows))
+    console.log(
+      `${k.padEnd(w)}  ${r.ms.toFixed(1).padStart(9)}  ${String(r.n).padStart(3)}  ${`<= ${r.target}`.padStart(7)}  ${r.ms <= r.target ? 'ok' : 'OVER'}${r.note ? ` (${r.note})` : ''}`,
+    );
+}
+
+main().catch((e) => {
+  console.error(`drawers: ${e.message}`);
+  process.exit(1);
+});

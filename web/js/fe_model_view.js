@@ -1,0 +1,213 @@
+// The finite-element model in the 3D view (issue 17): the elements' boundary faces (white, pial and
+// border faces: the faces no two elements share) coloured by gyrus, the selected part highlighted,
+// an open drawer (the element and its rings) drawn whole and pulled out along its outward direction
+// with the rest dimmed, and the current section as filled polygons with their outlines.  Geometry
+// comes from the model worker (model_worker.js: ElementModel.surface / section); this file only
+// draws.  Lives in the ContourScene (scene.js) and renders on demand as it does.
+import * as THREE from 'three';
+
+const kSelectColor = new THREE.Color(1.0, 0.1, 0.85); // magenta, as surface_view.js's highlight
+const kDrawerColor = new THREE.Color(1.0, 0.78, 0.2);
+
+// A categorical colour per gyrus id: golden-ratio hues, so neighbouring ids differ.
+export function gyrusColor(id) {
+  const c = new THREE.Color();
+  c.setHSL((id * 0.618033988749895) % 1, 0.55, 0.55);
+  return c;
+}
+
+function facesGeometry(surface, colorOf) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(surface.positions, 3));
+  g.setIndex(new THREE.BufferAttribute(surface.indices, 1));
+  if (colorOf) {
+    const colors = new Float32Array(surface.positions.length);
+    const cache = new Map();
+    for (let v = 0; v < surface.element.length; ++v) {
+      const e = surface.element[v];
+      let c = cache.get(e);
+      if (!c) cache.set(e, (c = colorOf(e)));
+      colors[3 * v] = c.r;
+      colors[3 * v + 1] = c.g;
+      colors[3 * v + 2] = c.b;
+    }
+    g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+  }
+  g.computeVertexNormals();
+  g.computeBoundingBox();
+  g.computeBoundingSphere();
+  return g;
+}
+
+export class FeModelLayer {
+  constructor(scene) {
+    this.scene = scene; // ContourScene
+    this.group = new THREE.Group();
+    this.group.name = 'fe-model';
+    this.light = new THREE.HemisphereLight(0xffffff, 0x30303a, 1.2);
+    this.sun = new THREE.DirectionalLight(0xffffff, 1.2);
+    this.sun.position.set(0.3, 0.5, 1);
+    scene.camera.add(this.sun);
+    scene.scene.add(scene.camera);
+    scene.scene.add(this.group);
+    this.boundary = null;
+    this.highlight = null;
+    this.drawer = null;
+    this.section = null;
+    this.raycaster = new THREE.Raycaster();
+  }
+
+  #dispose(object) {
+    if (!object) return;
+    object.traverse((o) => {
+      o.geometry?.dispose();
+      o.material?.dispose();
+    });
+    object.removeFromParent();
+  }
+
+  clear() {
+    for (const k of ['boundary', 'highlight', 'drawer', 'section']) {
+      this.#dispose(this[k]);
+      this[k] = null;
+    }
+    this.group.clear();
+  }
+
+  // surface: {positions, element, indices} of the boundary faces; gyrusOf(element id) -> gyrus id.
+  setModel(surface, gyrusOf) {
+    this.clear();
+    this.group.add(this.light);
+    const g = facesGeometry(surface, (e) => gyrusColor(gyrusOf(e)));
+    this.boundary = new THREE.Mesh(
+      g,
+      new THREE.MeshLambertMaterial({
+        vertexColors: true,
+        side: THREE.DoubleSide,
+        transparent: true,
+        opacity: 1,
+        polygonOffset: true,
+        polygonOffsetFactor: 1,
+        polygonOffsetUnits: 1,
+      }),
+    );
+    this.boundary.name = 'fe-model:boundary';
+    this.elementIds = surface.element;
+    this.group.add(this.boundary);
+    this.box = g.boundingBox.clone();
+    this.scene.fit(this.box);
+  }
+
+  // All faces of the selected elements, drawn over the boundary (null: none).
+  setHighlight(surface) {
+    this.#dispose(this.highlight);
+    this.highlight = null;
+    if (surface && surface.indices.length) {
+      this.highlight = new THREE.Mesh(
+        facesGeometry(surface),
+        new THREE.MeshLambertMaterial({ color: kSelectColor, side: THREE.DoubleSide, depthTest: true }),
+      );
+      this.highlight.renderOrder = 1;
+      this.group.add(this.highlight);
+    }
+    this.scene.render();
+  }
+
+  // The open drawer: its elements' faces moved out along the direction from the model's centre to the
+  // drawer's, by one drawer size; the rest of the model dimmed.  null closes it.
+  setDrawer(surface) {
+    this.#dispose(this.drawer);
+    this.drawer = null;
+    if (this.boundary) this.boundary.material.opacity = surface ? 0.25 : 1;
+    if (this.boundary) this.boundary.material.depthWrite = !surface;
+    if (surface && surface.indices.length) {
+      const g = facesGeometry(surface);
+      const drawerBox = g.boundingBox;
+      const out = drawerBox.getCenter(new THREE.Vector3()).sub(this.box.getCenter(new THREE.Vector3()));
+      if (out.lengthSq() === 0) out.set(0, 0, 1);
+      out.normalize().multiplyScalar(drawerBox.getSize(new THREE.Vector3()).length());
+      this.drawer = new THREE.Mesh(
+        g,
+        new THREE.MeshLambertMaterial({ color: kDrawerColor, side: THREE.DoubleSide }),
+      );
+      this.drawer.position.copy(out);
+      this.drawer.add(
+        new THREE.LineSegments(
+          new THREE.EdgesGeometry(g, 1),
+          new THREE.LineBasicMaterial({ color: 0x222222 }),
+        ),
+      );
+      this.group.add(this.drawer);
+    }
+    this.scene.render();
+  }
+
+  // section: {polygons: {points, starts, element}}; colorOf(element id) -> THREE.Color.  Each polygon is
+  // filled as a fan from its first point (an element's section is a convex-ish quadrilateral-like loop).
+  setSection(section, colorOf) {
+    this.#dispose(this.section);
+    this.section = null;
+    if (section && section.polygons.element.length) {
+      const { points, starts, element } = section.polygons;
+      const positions = new Float32Array(points);
+      const colors = new Float32Array(points.length);
+      const tris = [];
+      const lines = [];
+      for (let p = 0; p < element.length; ++p) {
+        const a = starts[p],
+          b = starts[p + 1];
+        const c = colorOf(element[p]);
+        for (let i = a; i < b; ++i) {
+          colors.set([c.r, c.g, c.b], 3 * i);
+          lines.push(i, i + 1 < b ? i + 1 : a);
+        }
+        for (let i = a + 1; i + 1 < b; ++i) tris.push(a, i, i + 1);
+      }
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+      g.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+      g.setIndex(tris);
+      const fill = new THREE.Mesh(
+        g,
+        new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide }),
+      );
+      const lg = new THREE.BufferGeometry();
+      lg.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+      lg.setIndex(lines);
+      const outline = new THREE.LineSegments(lg, new THREE.LineBasicMaterial({ color: 0x111111 }));
+      this.section = new THREE.Group();
+      this.section.add(fill, outline);
+      this.group.add(this.section);
+    }
+    this.scene.render();
+  }
+
+  // The element id under client (x, y), or 0: a ray against the boundary faces.
+  pick(clientX, clientY) {
+    if (!this.boundary) return 0;
+    const rect = this.scene.canvas.getBoundingClientRect();
+    const ndc = new THREE.Vector2(
+      ((clientX - rect.left) / rect.width) * 2 - 1,
+      -((clientY - rect.top) / rect.height) * 2 + 1,
+    );
+    this.raycaster.setFromCamera(ndc, this.scene.camera);
+    const hit = this.raycaster.intersectObject(this.boundary, false)[0];
+    if (!hit) return 0;
+    return { element: this.elementOfVertex(hit.face.a), point: hit.point.toArray() };
+  }
+
+  elementOfVertex(v) {
+    return this.elementIds?.[v] ?? 0;
+  }
+
+  // Frames the part whose faces are `positions`, with at least a quarter of the model around it for context.
+  frameOn(positions) {
+    if (!this.box || !positions.length) return;
+    const box = new THREE.Box3().setFromArray(positions);
+    const least = 0.25 * this.box.getSize(new THREE.Vector3()).length();
+    const size = box.getSize(new THREE.Vector3()).length();
+    if (size < least) box.expandByScalar((least - size) / 2);
+    this.scene.fit(box);
+    this.scene.render();
+  }
+}

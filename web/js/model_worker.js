@@ -1,0 +1,140 @@
+// Module worker that holds the finite-element model (docs/formats.md "Finite-element model") in its
+// own copy of the WASM core (/wasm/brainforest.mjs, the ES6 web,worker build), off the page's thread:
+// model.json and model.geometry.bin are fetched, parsed and indexed here (the point locator's grid
+// is built once), and stay resident in the WASM heap, so that a slice, a pick or a drawer is one
+// message with a few numbers in and typed arrays out (transferred, not copied).  Issue 17.
+//
+// Messages in:  {id, op: 'load', url}                       (url of model.json; the geometry file is
+//                                                             the one its "geometry" key names, beside it)
+//               {id, op: 'section', normal: [3], offset, resolution}
+//               {id, op: 'locate', points: Float64Array}
+//               {id, op: 'neighbours', fe}
+//               {id, op: 'drawer', fe, rings}              (the element and k rings, and their faces)
+//               {id, op: 'faces', elements: Int32Array}     (all faces of those elements, for highlights)
+// Messages out: {id, progress: {stage}} while loading, then {id, ok: true, result} or
+//               {id, ok: false, error: message}.
+let corePromise = null;
+let model = null;
+
+function core() {
+  corePromise ??= import('/wasm/brainforest.mjs').then((m) => m.loadBrainForest());
+  return corePromise;
+}
+
+const buffersOf = (obj) => {
+  const out = [];
+  const visit = (x) => {
+    if (ArrayBuffer.isView(x)) out.push(x.buffer);
+    else if (x && typeof x === 'object' && !Array.isArray(x)) Object.values(x).forEach(visit);
+  };
+  visit(obj);
+  return [...new Set(out)];
+};
+
+async function fetchBytes(url, what) {
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (e) {
+    throw new Error(`${what}: could not fetch ${url}: ${e.message}`);
+  }
+  if (!response.ok) throw new Error(`${what}: ${url}: HTTP ${response.status} ${response.statusText}`);
+  return new Uint8Array(await response.arrayBuffer());
+}
+
+// Overview level of detail: a face of a large model as its 4 corners (2 triangles) instead of its
+// 4 x 4 nodes (18): ~10^5 elements have ~2 10^5 boundary faces, 3.6 M triangles at full detail.
+const kFullDetailElements = 20000;
+
+// The per-element columns the panel shows (volume, quality) from model.json's text: the core's
+// summary holds the hierarchy, not these.
+function elementColumns(text, name) {
+  let json;
+  try {
+    json = JSON.parse(text);
+  } catch (e) {
+    throw new Error(`${name}: not JSON: ${e.message}`);
+  }
+  const e = json?.elements ?? {};
+  const column = (key) => (Array.isArray(e[key]) ? Float64Array.from(e[key]) : null);
+  return {
+    geometry: typeof json?.geometry === 'string' ? json.geometry : 'model.geometry.bin',
+    volume: column('volume_mm3'),
+    scaledJacobian: column('scaled_jacobian'),
+  };
+}
+
+async function load(url, progress) {
+  model?.delete();
+  model = null;
+  const name = decodeURIComponent(new URL(url, self.location.href).pathname.split('/').pop() || 'model.json');
+  progress('fetching model.json');
+  const jsonBytes = await fetchBytes(url, name);
+  const text = new TextDecoder().decode(jsonBytes);
+  const columns = elementColumns(text, name);
+  if (!/^[^/\\]+$/.test(columns.geometry))
+    throw new Error(`${name}: geometry: expected a file name beside model.json, got "${columns.geometry}"`);
+  const geometryUrl = new URL(columns.geometry, new URL(url, self.location.href)).href;
+  progress('fetching the geometry');
+  const geometry = await fetchBytes(geometryUrl, columns.geometry);
+  progress('loading the WASM core');
+  const bf = await core();
+  progress('indexing the elements');
+  const t0 = performance.now();
+  model = bf.loadModel(jsonBytes, geometry, { jsonName: name, geometryName: columns.geometry });
+  const parents = model.parents();
+  const detail = model.summary.counts.elements > kFullDetailElements ? 1 : 3;
+  const surface = model.surface({ detail });
+  return {
+    summary: model.summary,
+    parents: {
+      macroElement: parents.macroElement.slice(),
+      gyrus: parents.gyrus.slice(),
+      lobe: parents.lobe.slice(),
+    },
+    volume: columns.volume,
+    scaledJacobian: columns.scaledJacobian,
+    surface: { ...surface, detail },
+    indexMs: performance.now() - t0,
+  };
+}
+
+function loaded(op) {
+  if (!model) throw new Error(`${op}: no model loaded`);
+  return model;
+}
+
+async function handle({ id, op, ...args }) {
+  const progress = (stage) => postMessage({ id, progress: { stage } });
+  if (op === 'load') return load(args.url, progress);
+  const m = loaded(op);
+  const t0 = performance.now();
+  let result;
+  if (op === 'section') {
+    const cut = m.section(args.normal, args.offset, { resolution: args.resolution ?? 4 });
+    result = { ...cut };
+  } else if (op === 'locate') {
+    const { element, local } = m.locate(args.points);
+    result = { element, local };
+  } else if (op === 'neighbours') {
+    result = m.neighbours(args.fe);
+  } else if (op === 'drawer') {
+    const elements = m.rings(args.fe, args.rings);
+    result = { elements, surface: m.surface({ elements: elements.slice(), boundaryOnly: false }) };
+  } else if (op === 'faces') {
+    result = { surface: m.surface({ elements: args.elements, boundaryOnly: false }) };
+  } else {
+    throw new Error(`unknown operation "${op}"`);
+  }
+  return { ...result, workerMs: performance.now() - t0 };
+}
+
+self.onmessage = async (event) => {
+  const { id } = event.data;
+  try {
+    const result = await handle(event.data);
+    postMessage({ id, ok: true, result }, buffersOf(result));
+  } catch (e) {
+    postMessage({ id, ok: false, error: e?.message ?? String(e) });
+  }
+};
