@@ -13,13 +13,14 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 export DEBIAN_FRONTEND=noninteractive
 
-# Compilers, core libraries, WebAssembly, browser, default data, peers.
+# Compilers, core libraries, WebAssembly, browser, default data, peers (neuron: the traced pyramidal cell
+# /usr/share/nrn/demo/pyramid.nrn and python3-neuron, the peer of tools/nrn_to_swc.py).
 packages=(
   build-essential cmake git pkg-config ca-certificates clang-format ccache time clang libclang-rt-14-dev
   libeigen3-dev libniftiio-dev libgiftiio-dev libgtest-dev zlib1g-dev
   libcgal-dev libdraco-dev draco libtinygltf-dev nlohmann-json3-dev
   emscripten chromium mricron-data xvfb
-  python3-numpy python3-scipy python3-vtk9 python3-gmsh python3-nibabel connectome-workbench
+  python3-numpy python3-scipy python3-vtk9 python3-gmsh python3-nibabel connectome-workbench neuron python3-neuron
 )
 command -v node > /dev/null 2>&1 || packages+=(nodejs)
 command -v npm > /dev/null 2>&1 || packages+=(npm)
