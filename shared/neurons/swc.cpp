@@ -69,11 +69,12 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
     if (first == l.size()) continue;
     if (l[first] == '#') {
       std::string_view c = l.substr(first + 1);
-      if (!c.empty() && c.back() == '\r') c.remove_suffix(1);
+      while (!c.empty() && c.back() == '\r') c.remove_suffix(1);  // CRLF; and so no comment ends in CR
       file.comments.emplace_back(c);
       continue;
     }
-    if (const size_t hash = l.find('#'); hash != std::string_view::npos) l = l.substr(0, hash);  // trailing comment
+    if (const size_t hash = l.find('#'); hash != std::string_view::npos)
+      l = l.substr(0, hash);  // trailing comment
     std::string_view tokens[8];
     int count = 0;
     for (size_t i = first; i < l.size();) {
@@ -91,31 +92,42 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
     Row r;
     r.line = line;
     long long type = 0;
-    if (!parseInteger(tokens[0], r.id)) return fail(line, "id: expected an integer, got '" + std::string(tokens[0]) + "'");
+    if (!parseInteger(tokens[0], r.id))
+      return fail(line, "id: expected an integer, got '" + std::string(tokens[0]) + "'");
     if (r.id < 1 || r.id > kSwcMaxId)
       return fail(line, "id " + std::string(tokens[0]) + " out of range 1.." + std::to_string(kSwcMaxId));
-    if (!parseInteger(tokens[1], type)) return fail(line, "type: expected an integer, got '" + std::string(tokens[1]) + "'");
+    if (!parseInteger(tokens[1], type))
+      return fail(line, "type: expected an integer, got '" + std::string(tokens[1]) + "'");
     if (type < 0 || type > kSwcMaxType)
-      return fail(line, "unknown type code " + std::string(tokens[1]) + " (0 undefined, 1 soma, 2 axon, 3 basal, 4 apical, 5.." +
+      return fail(line, "unknown type code " + std::string(tokens[1]) +
+                            " (0 undefined, 1 soma, 2 axon, 3 basal, 4 apical, 5.." +
                             std::to_string(kSwcMaxType) + " custom)");
     r.type = static_cast<int>(type);
     for (int c = 0; c < 4; ++c) {
       double v = 0;
       if (!parseDouble(tokens[2 + c], v))
-        return fail(line, std::string(kColumns[2 + c]) + ": expected a number, got '" + std::string(tokens[2 + c]) + "'");
-      if (!std::isfinite(v)) return fail(line, std::string(kColumns[2 + c]) + ": non-finite number " + std::string(tokens[2 + c]));
+        return fail(line, std::string(kColumns[2 + c]) + ": expected a number, got '" +
+                              std::string(tokens[2 + c]) + "'");
+      if (!std::isfinite(v))
+        return fail(line, std::string(kColumns[2 + c]) + ": non-finite number " + std::string(tokens[2 + c]));
       if (std::abs(v) > kSwcMaxCoordinate)
-        return fail(line, std::string(kColumns[2 + c]) + ": " + std::string(tokens[2 + c]) + " out of range (|value| <= 1e9)");
-      if (c < 3) r.position[c] = v;
-      else r.radius = v;
+        return fail(line, std::string(kColumns[2 + c]) + ": " + std::string(tokens[2 + c]) +
+                              " out of range (|value| <= 1e9)");
+      if (c < 3)
+        r.position[c] = v;
+      else
+        r.radius = v;
     }
     if (r.radius < 0) return fail(line, "negative radius " + std::string(tokens[5]));
     if (!parseInteger(tokens[6], r.parent))
       return fail(line, "parent: expected an integer, got '" + std::string(tokens[6]) + "'");
     if (r.parent != -1 && (r.parent < 1 || r.parent > kSwcMaxId))
-      return fail(line, "parent " + std::string(tokens[6]) + ": expected -1 (a root) or an id 1.." + std::to_string(kSwcMaxId));
+      return fail(line, "parent " + std::string(tokens[6]) + ": expected -1 (a root) or an id 1.." +
+                            std::to_string(kSwcMaxId));
     const auto [it, inserted] = rowOf.emplace(r.id, static_cast<int>(rows.size()));
-    if (!inserted) return fail(line, "duplicate id " + std::to_string(r.id) + " (first on line " + std::to_string(rows[it->second].line) + ")");
+    if (!inserted)
+      return fail(line, "duplicate id " + std::to_string(r.id) + " (first on line " +
+                            std::to_string(rows[it->second].line) + ")");
     rows.push_back(r);
   }
   if (rows.empty()) return fail(line == 0 ? 1 : line, "empty file: no points");
@@ -127,29 +139,30 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
     const Row& r = rows[i];
     if (r.parent == -1) {
       if (singleCell && firstRootLine)
-        return fail(r.line, "a second root (parent -1; the first is on line " + std::to_string(firstRootLine) +
-                                "): a template cell has exactly one root");
+        return fail(r.line, "a second root (parent -1; the first is on line " +
+                                std::to_string(firstRootLine) + "): a template cell has exactly one root");
       if (!firstRootLine) firstRootLine = r.line;
       cellOf[i] = static_cast<int>(file.cells.size());
       file.cells.emplace_back();
     } else {
       const auto it = rowOf.find(r.parent);
-      if (it == rowOf.end()) return fail(r.line, "missing parent: no point has id " + std::to_string(r.parent));
+      if (it == rowOf.end())
+        return fail(r.line, "missing parent: no point has id " + std::to_string(r.parent));
       const int p = it->second;
       if (p >= static_cast<int>(i)) {
         // Follow the parents from p (each step to an existing row): back to i is a cycle.
         int q = p;
         for (size_t steps = 0; steps <= rows.size(); ++steps) {
           if (q == static_cast<int>(i))
-            return fail(r.line, "cycle: point " + std::to_string(r.id) + " is its own ancestor (through parent " +
-                                    std::to_string(r.parent) + ")");
+            return fail(r.line, "cycle: point " + std::to_string(r.id) +
+                                    " is its own ancestor (through parent " + std::to_string(r.parent) + ")");
           if (rows[q].parent == -1) break;
           const auto next = rowOf.find(rows[q].parent);
           if (next == rowOf.end()) break;
           q = next->second;
         }
-        return fail(r.line, "child before its parent: parent " + std::to_string(r.parent) + " is defined later, on line " +
-                                std::to_string(rows[p].line));
+        return fail(r.line, "child before its parent: parent " + std::to_string(r.parent) +
+                                " is defined later, on line " + std::to_string(rows[p].line));
       }
       cellOf[i] = cellOf[p];
     }
@@ -169,7 +182,9 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
 }  // namespace
 
 Result<SwcFile> parseSwc(std::string_view text, const std::string& path) { return parse(text, path, false); }
-Result<SwcFile> parseSwcCell(std::string_view text, const std::string& path) { return parse(text, path, true); }
+Result<SwcFile> parseSwcCell(std::string_view text, const std::string& path) {
+  return parse(text, path, true);
+}
 
 std::string writeSwc(const SwcFile& file) {
   std::string out;

@@ -28,9 +28,10 @@ constexpr double kSwcMaxCoordinate = 1e9;
 struct SwcPoint {
   long long id = 0;  // the file's id, 1..kSwcMaxId, unique in the file
   int type = 0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the file's units: µm for template cells, mm in drawers
-  double radius = 0;                                   // same units, >= 0
-  int parent = -1;  // index into SwcCell::points (< this point's index), -1 for the root
+  Eigen::Vector3d position =
+      Eigen::Vector3d::Zero();  // the file's units: µm for template cells, mm in drawers
+  double radius = 0;            // same units, >= 0
+  int parent = -1;              // index into SwcCell::points (< this point's index), -1 for the root
 };
 
 // One tree: points[0] is the root (the soma, conventionally type 1); each point's parent comes before it.

@@ -45,14 +45,17 @@ Lengths lengthsOf(const SwcCell& c, int type) {
 }
 
 TEST(NeuronsNrnToSwc, PyramidPointCountAndLengthEqualNeurons) {
-  if (!haveNeuron()) GTEST_SKIP() << "python3-neuron or " << kPyramid << " missing (tools/install_deps.sh installs them)";
+  if (!haveNeuron())
+    GTEST_SKIP() << "python3-neuron or " << kPyramid << " missing (tools/install_deps.sh installs them)";
   const fs::path dir = test::scratchDir("nrn_to_swc");
   const std::string swc = (dir / "pyramid.swc").string(), peer = (dir / "peer.json").string();
-  const std::string convert = std::string("/usr/bin/python3 ") + BF_SOURCE_DIR + "/tools/nrn_to_swc.py --apical dendrite_1 " +
-                              kPyramid + " " + swc + " > " + (dir / "convert.log").string() + " 2>&1";
+  const std::string convert = std::string("/usr/bin/python3 ") + BF_SOURCE_DIR +
+                              "/tools/nrn_to_swc.py --apical dendrite_1 " + kPyramid + " " + swc + " > " +
+                              (dir / "convert.log").string() + " 2>&1";
   ASSERT_EQ(std::system(convert.c_str()), 0) << convert;
-  const std::string cmd = std::string("/usr/bin/python3 ") + BF_SOURCE_DIR + "/tests/peers/neuron_cell_peer.py " + kPyramid +
-                          " " + peer + " > " + (dir / "peer.log").string() + " 2>&1";
+  const std::string cmd = std::string("/usr/bin/python3 ") + BF_SOURCE_DIR +
+                          "/tests/peers/neuron_cell_peer.py " + kPyramid + " " + peer + " > " +
+                          (dir / "peer.log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   auto peerText = io::readTextFile(peer);
   ASSERT_TRUE(peerText) << peerText.message();
@@ -80,9 +83,11 @@ TEST(NeuronsNrnToSwc, PyramidPointCountAndLengthEqualNeurons) {
   EXPECT_EQ(static_cast<double>(soma.points), trees.find("soma")->find("n3d")->asNumber());
   EXPECT_NEAR(soma.all / trees.find("soma")->find("length_um")->asNumber(), 1.0, 1e-6);
   EXPECT_EQ(static_cast<double>(apical.points), trees.find("dendrite_1")->find("n3d")->asNumber());
-  EXPECT_NEAR((apical.all - apical.joins) / trees.find("dendrite_1")->find("length_um")->asNumber(), 1.0, 1e-6);
-  std::printf("pyramid.nrn: %zu points (NEURON %g), length %.9g um - soma joins %.9g um = %.9g um (NEURON %.9g um)\n",
-              total.points, nrn->find("n3d")->asNumber(), total.all, total.joins, total.all - total.joins, nrnLength);
+  EXPECT_NEAR((apical.all - apical.joins) / trees.find("dendrite_1")->find("length_um")->asNumber(), 1.0,
+              1e-6);
+  std::printf(
+      "pyramid.nrn: %zu points (NEURON %g), length %.9g um - soma joins %.9g um = %.9g um (NEURON %.9g um)\n",
+      total.points, nrn->find("n3d")->asNumber(), total.all, total.joins, total.all - total.joins, nrnLength);
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ TEST(Swc, ReadsATemplateCell) {
 
 TEST(Swc, ReadsADrawerFileOfSeveralCellsEvenInterleaved) {
   // Two cells whose points alternate: each point joins its parent's cell.
-  const std::string text = "1 1 0 0 0 1 -1\n2 1 100 0 0 1 -1\n3 3 0 1 0 1 1\n4 3 100 2 0 1 2\n5 2 0 0 3 1 3\n";
+  const std::string text =
+      "1 1 0 0 0 1 -1\n2 1 100 0 0 1 -1\n3 3 0 1 0 1 1\n4 3 100 2 0 1 2\n5 2 0 0 3 1 3\n";
   auto f = parseSwc(text, "drawer.swc");
   ASSERT_TRUE(f) << f.message();
   ASSERT_EQ(f->cells.size(), 2u);
@@ -72,7 +73,8 @@ TEST(Swc, AcceptsTabsCrlfBlankLinesAndTrailingComments) {
 TEST(Swc, RefusesACycle) {
   expectError("1 1 0 0 0 1 -1\n2 3 0 0 0 1 3\n3 3 0 0 0 1 2\n",
               "cell.swc: line 2: cycle: point 2 is its own ancestor (through parent 3)");
-  expectError("1 1 0 0 0 1 -1\n2 3 0 0 0 1 2\n", "cell.swc: line 2: cycle: point 2 is its own ancestor (through parent 2)");
+  expectError("1 1 0 0 0 1 -1\n2 3 0 0 0 1 2\n",
+              "cell.swc: line 2: cycle: point 2 is its own ancestor (through parent 2)");
 }
 
 TEST(Swc, RefusesAMissingParent) {
@@ -81,7 +83,9 @@ TEST(Swc, RefusesAMissingParent) {
 
 TEST(Swc, RefusesTwoRootsInATemplateCell) {
   const std::string two = "1 1 0 0 0 1 -1\n2 3 0 0 0 1 1\n\n3 1 5 0 0 1 -1\n";
-  expectError(two, "cell.swc: line 4: a second root (parent -1; the first is on line 1): a template cell has exactly one root",
+  expectError(two,
+              "cell.swc: line 4: a second root (parent -1; the first is on line 1): a template cell has "
+              "exactly one root",
               true);
   EXPECT_EQ(errorOf(two), "") << "a drawer file may hold several cells";
 }
@@ -108,7 +112,8 @@ TEST(Swc, RefusesAnUnknownTypeCode) {
   expectError("1 1 0 0 0 1 -1\n2 -3 0 0 0 1 1\n", "cell.swc: line 2: unknown type code -3" + tail);
   expectError("1 256 0 0 0 1 -1\n", "cell.swc: line 1: unknown type code 256" + tail);
   expectError("1 3.0 0 0 0 1 -1\n", "cell.swc: line 1: type: expected an integer, got '3.0'");
-  EXPECT_EQ(errorOf("1 1 0 0 0 1 -1\n2 7 0 0 0 1 1\n3 0 0 0 0 1 1\n"), "") << "custom and undefined types are valid";
+  EXPECT_EQ(errorOf("1 1 0 0 0 1 -1\n2 7 0 0 0 1 1\n3 0 0 0 0 1 1\n"), "")
+      << "custom and undefined types are valid";
 }
 
 TEST(Swc, RefusesAnEmptyFile) {
@@ -117,13 +122,16 @@ TEST(Swc, RefusesAnEmptyFile) {
 }
 
 TEST(Swc, RefusesADuplicateId) {
-  expectError("1 1 0 0 0 1 -1\n2 3 0 0 0 1 1\n2 3 0 0 0 1 1\n", "cell.swc: line 3: duplicate id 2 (first on line 2)");
+  expectError("1 1 0 0 0 1 -1\n2 3 0 0 0 1 1\n2 3 0 0 0 1 1\n",
+              "cell.swc: line 3: duplicate id 2 (first on line 2)");
 }
 
 TEST(Swc, RefusesAWrongColumnCount) {
   expectError("1 1 0 0 0 1\n", "cell.swc: line 1: expected 7 columns (id type x y z radius parent), found 6");
-  expectError("1 1 0 0 0 1 -1 9\n", "cell.swc: line 1: expected 7 columns (id type x y z radius parent), found 8");
-  expectError("1,1,0,0,0,1,-1\n", "cell.swc: line 1: expected 7 columns (id type x y z radius parent), found 1");
+  expectError("1 1 0 0 0 1 -1 9\n",
+              "cell.swc: line 1: expected 7 columns (id type x y z radius parent), found 8");
+  expectError("1,1,0,0,0,1,-1\n",
+              "cell.swc: line 1: expected 7 columns (id type x y z radius parent), found 1");
 }
 
 TEST(Swc, RefusesAbsurdIdsAndCoordinates) {
