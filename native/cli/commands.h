@@ -22,6 +22,7 @@ int runAnatomy(const Argv& args);     // surfaces + atlas -> lobes, gyri, lines,
 int runMacroElements(const Argv& args);  // anatomy -> quadrilateral macro elements (macro_elements_command.cpp)
 int runElements(const Argv& args);  // macro elements -> hexahedral finite elements (elements_command.cpp)
 int runLocate(const Argv& args);    // points -> element and local (u, v, w) (elements_command.cpp)
+int runNeurons(const Argv& args);   // SWC cells -> drawer tree: assign, place (neurons_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

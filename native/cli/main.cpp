@@ -29,6 +29,7 @@ const Command kCommands[] = {
     {"macro-elements", bf::cli::runMacroElements, "quadrilateral macro elements of the neocortex, patches on both surfaces"},
     {"elements", bf::cli::runElements, "hexahedral finite elements of the macro elements, the model's hierarchy"},
     {"locate", bf::cli::runLocate, "the element and local (u, v, w) of points in a model"},
+    {"neurons", bf::cli::runNeurons, "SWC cells in the model's drawers: assign traced cells, place a population"},
 };
 
 void usage(FILE* to) {

@@ -89,4 +89,53 @@ Result<std::vector<std::string>> removeIfPresent(const std::vector<std::string>&
   return removed;
 }
 
+Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files,
+                            const std::string& marker) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target = fs::path(dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "out/" -> "out"
+  const bool exists = fs::exists(target, ec);
+  if (exists) {
+    if (!fs::is_directory(target, ec)) return Status::fail(dir + ": exists and is not a folder");
+    if (!fs::is_empty(target, ec) && !fs::exists(target / marker, ec))
+      return Status::fail(dir + ": not empty and holds no " + marker + ": refusing to replace it");
+  }
+  const std::string suffix = std::to_string(::getpid());
+  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".partial" + suffix);
+  const fs::path old = target.parent_path() / ("." + target.filename().string() + ".old" + suffix);
+  fs::remove_all(temp, ec);
+  auto fail = [&](const std::string& message) {
+    fs::remove_all(temp, ec);
+    return Status::fail(message);
+  };
+  if (!target.parent_path().empty()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) return Status::fail(dir + ": cannot create its parent folder: " + ec.message());
+  }
+  fs::create_directories(temp, ec);
+  if (ec) return fail(dir + ": cannot create " + temp.string() + ": " + ec.message());
+  for (const auto& [relative, bytes] : files) {
+    const fs::path p = temp / relative;
+    fs::create_directories(p.parent_path(), ec);
+    if (ec) return fail(dir + ": cannot create " + p.parent_path().string() + ": " + ec.message());
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) return fail((target / relative).string() + ": cannot write");
+  }
+  if (exists) {
+    fs::rename(target, old, ec);
+    if (ec) return fail(dir + ": cannot move the earlier folder aside: " + ec.message());
+  }
+  fs::rename(temp, target, ec);
+  if (ec) {
+    std::error_code back;
+    if (exists) fs::rename(old, target, back);
+    return fail(dir + ": cannot move into place: " + ec.message());
+  }
+  if (exists) fs::remove_all(old, ec);
+  return Status::ok();
+}
+
 }  // namespace bf::io

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/result.h"
@@ -18,6 +19,13 @@ Status writeFileAtomic(const std::string& path, const std::string& bytes);
 std::string tempPathFor(const std::string& path);
 Status commitTempFile(const std::string& temp, const std::string& path);
 void discardTempFile(const std::string& temp);
+
+// A whole folder written at once (a drawer tree of `brainforest neurons`): `files` (paths relative to `dir`,
+// their bytes) are written into a temporary folder beside `dir`, which is then renamed over `dir`.  An
+// earlier `dir` is replaced only if it is empty or holds `marker` (the folder's own index file, so that a
+// mistyped --out never deletes a folder of other files); on any error `dir` is left as it was.
+Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files,
+                            const std::string& marker);
 
 // Create a directory and its parents; fine if it exists.
 Status makeDirectories(const std::string& path);
