@@ -15,7 +15,7 @@ seconds=${1:-60}
 shift || true
 build=build/fuzz
 targets=("$@")
-((${#targets[@]})) || targets=(contour_stack json grid_json points_json label_table anatomy_json ply obj gifti nifti points_csv macro_element_set model)
+((${#targets[@]})) || targets=(contour_stack json grid_json points_json label_table anatomy_json ply obj gifti nifti points_csv macro_element_set model swc)
 
 if ! command -v clang++ > /dev/null; then
   echo "fuzz.sh: clang++ not found (tools/install_deps.sh installs Debian's clang)" >&2

@@ -15,6 +15,7 @@
 #include "io/file_io.h"
 #include "io/gifti_io.h"
 #include "io/nifti_io.h"
+#include "neurons/swc.h"
 
 namespace bf::cli {
 namespace {
@@ -24,7 +25,7 @@ const char* kInspectUsage =
     "Validates FILE and prints a one-line JSON summary of it on stdout.\n"
     "Known kinds: contour stacks (brainforest-contours v1), build reports (brainforest-build-report v1),\n"
     "gyral anatomies (brainforest-anatomy v1), finite-element models (brainforest-model v1), NIfTI-1 volumes (.nii, .nii.gz), GIFTI labels (.label.gii)\n"
-    "and metrics (.func.gii, .shape.gii).\n";
+    "and metrics (.func.gii, .shape.gii), SWC neuron morphologies (.swc: template cells and drawer files, cell by cell).\n";
 
 Result<Json> inspectContours(const std::string& text) {
   auto stack = parseContourStack(text);
@@ -111,6 +112,51 @@ bool endsWith(const std::string& path, const std::string& e) {
 }
 
 bool isNiftiPath(const std::string& path) { return endsWith(path, ".nii") || endsWith(path, ".nii.gz"); }
+
+// An SWC file (template cell or drawer file; docs/formats.md "SWC cells and drawer trees"), validated as
+// neurons assign reads it, then cell by cell: points, cable length, the soma (root) position and whether the
+// root is a soma (type 1), the point count per type.
+Result<Json> inspectSwc(const std::string& path) {
+  auto text = io::readTextFile(path);
+  if (!text) return Result<Json>::failFrom(text);
+  auto file = parseSwc(*text, path);
+  if (!file) return Result<Json>::failFrom(file);
+  std::map<int, size_t> types;
+  size_t points = 0, notSoma = 0;
+  double length = 0;
+  Json cells = Json::array();
+  for (const SwcCell& c : file->cells) {
+    for (const SwcPoint& p : c.points) ++types[p.type];
+    points += c.points.size();
+    const double l = cableLength(c);
+    length += l;
+    const bool somaRoot = c.points[0].type == kSwcSoma;
+    if (!somaRoot) ++notSoma;
+    if (cells.size() < 1000) {
+      const Eigen::Vector3d& x = c.points[0].position;
+      cells.push(Json::object()
+                     .set("points", c.points.size())
+                     .set("cable_length", l)
+                     .set("soma", Json::numbers(x.data(), x.data() + 3))
+                     .set("soma_root", somaRoot));
+    }
+  }
+  Json byType = Json::object();
+  for (const auto& [t, n] : types) byType.set(std::to_string(t), n);
+  std::string units = "um";
+  for (const std::string& c : file->comments)
+    if (c.rfind(" units: mm", 0) == 0) units = "mm";
+  Json summary = Json::object();
+  summary.set("kind", "swc")
+      .set("cells", file->cells.size())
+      .set("points", points)
+      .set("cable_length", length)
+      .set("units", units)
+      .set("roots_not_soma", notSoma)
+      .set("types", std::move(byType))
+      .set("cell_list", std::move(cells));
+  return summary;
+}
 
 // A GIFTI label file: each key of the table with its name and vertex count.
 Result<Json> inspectLabels(const std::string& path) {
@@ -271,6 +317,7 @@ int runInspect(const Argv& argv) {
   if (isNiftiPath(path)) byName = inspectVolume;
   if (endsWith(path, ".label.gii")) byName = inspectLabels;
   if (endsWith(path, ".func.gii") || endsWith(path, ".shape.gii")) byName = inspectMetrics;
+  if (endsWith(path, ".swc") || endsWith(path, ".SWC")) byName = inspectSwc;
   if (byName) {
     auto summary = byName(path);
     if (!summary) return fail(summary.message());

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   }
   const fs::path dir = argv[1];
   for (const char* t : {"contour_stack", "json", "grid_json", "points_json", "label_table", "anatomy_json", "ply",
-                        "obj", "gifti", "nifti", "points_csv", "macro_element_set", "model"})
+                        "obj", "gifti", "nifti", "points_csv", "macro_element_set", "model", "swc"})
     fs::create_directories(dir / t);
   const std::string stack = writeContourStack(squares());
   text(dir / "contour_stack" / "squares.json", stack);
@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
   text(dir / "label_table" / "table.txt", "1 Precentral_L 2001\n2 Precentral_R 2002\n");
   text(dir / "anatomy_json" / "anatomy.json", anatomyJson(twoGyri(), "right", Json::object()).dump(1));
   text(dir / "points_csv" / "points.csv", "x,y,z\n1,2,3\n-4.5,1e-3,7\n\n");
+  text(dir / "swc" / "cell.swc", "# a template cell\n1 1 0 0 0 5 -1\n2 3 10 0 0 1 1\n3 3 20 0.5 0 1 2\n4 4 0 30 0 2 1\n5 2 0 -8 1e-3 0.25 1\n");
+  text(dir / "swc" / "drawer.swc", "# units: mm\r\n1 1 1.5 2 3 0.01 -1\r\n2 1 -4 0 0 0.01 -1\r\n3 4 1.5 2.1 3 0.001 1\r\n4 7 -4 0 1 0 2  # custom\n");
   {
     test::SectorMacroFolder folder;  // two macro elements sharing a side
     folder.sector.meU = 2;
