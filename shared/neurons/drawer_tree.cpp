@@ -79,28 +79,38 @@ DrawerTree buildDrawerTree(const HexModel& model, const std::vector<DrawerCell>&
     const ModelMacroElement& me = model.macroElements[el.macroElement - 1];
     paths[k] = drawerName(lobeName(el.lobe)) + "/" + drawerName(gyrusName(el.gyrus)) + "/" +
                drawerName(me.name) + "/" + drawerFileName(el.id);
-    SwcFile f;
     const size_t b = start[used[k]], n = start[used[k] + 1] - b;
-    f.comments.push_back(" BrainForest drawer: element " + std::to_string(el.id) + ", macro element " +
-                         std::to_string(me.id) + " (" + me.name + "), gyrus " + std::to_string(el.gyrus) +
-                         " (" + gyrusName(el.gyrus) + "), lobe " + std::to_string(el.lobe) + " (" +
-                         lobeName(el.lobe) + ")");
-    f.comments.push_back(" units: mm, world coordinates (RAS) of the model; template cells are in um");
-    f.comments.push_back(" cells: " + std::to_string(n));
-    long long id = 1;
-    f.cells.reserve(n);
+    std::string& out = texts[k];
+    size_t points = 0;
+    for (size_t j = 0; j < n; ++j) points += cells[order[b + j]].cell.points.size();
+    out.reserve(points * 64 + n * 96 + 512);
+    out += "# BrainForest drawer: element " + std::to_string(el.id) + ", macro element " +
+           std::to_string(me.id) + " (" + me.name + "), gyrus " + std::to_string(el.gyrus) + " (" +
+           gyrusName(el.gyrus) + "), lobe " + std::to_string(el.lobe) + " (" + lobeName(el.lobe) + ")\n";
+    out += "# units: mm, world coordinates (RAS) of the model; template cells are in um\n";
+    out += "# cells: " + std::to_string(n) + "\n";
+    // The header lists every cell before the points (SWC readers keep only full-line comments, in order).
     for (size_t j = 0; j < n; ++j) {
       const DrawerCell& c = cells[order[b + j]];
-      const std::string source =
-          c.source >= 0 && static_cast<size_t>(c.source) < sources.size() ? sources[c.source] : "?";
-      f.comments.push_back(" cell " + std::to_string(j + 1) + ": soma (u,v,w) " + number(c.soma.local.x()) +
-                           " " + number(c.soma.local.y()) + " " + number(c.soma.local.z()) + " from " +
-                           source + " cell " + std::to_string(c.sourceCell));
-      SwcCell copy = c.cell;
-      for (SwcPoint& p : copy.points) p.id = id++;
-      f.cells.push_back(std::move(copy));
+      out += "# cell ";
+      out += std::to_string(j + 1);
+      out += ": soma (u,v,w) ";
+      for (int a = 0; a < 3; ++a) {
+        out += number(c.soma.local[a]);
+        out += ' ';
+      }
+      out += "from ";
+      out += c.source >= 0 && static_cast<size_t>(c.source) < sources.size() ? sources[c.source] : "?";
+      out += " cell ";
+      out += std::to_string(c.sourceCell);
+      out += '\n';
     }
-    texts[k] = writeSwc(f);
+    long long id = 1;
+    for (size_t j = 0; j < n; ++j) {
+      const SwcCell& cell = cells[order[b + j]].cell;
+      appendSwcCell(out, cell, id);
+      id += static_cast<long long>(cell.points.size());
+    }
   });
 
   // index.json: the counts per level and the list of drawer files.

@@ -6,6 +6,7 @@
 // missing parent (never defined): three different mistakes of a tracing or conversion tool.
 #include "neurons/swc.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <unordered_map>
@@ -22,6 +23,43 @@ struct Row {
   int type = 0, line = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double radius = 0;
+};
+
+// Ids -> rows.  While the ids rise strictly (the usual file: no duplicate possible), a binary search in
+// them; a hash map from the first id that does not (a million-cell drawer file parses twice as fast).
+class IdIndex {
+ public:
+  // -1 when `id` is new (it gets the next row), else the row that already has it.
+  int insert(long long id) {
+    const int row = static_cast<int>(ids_.size());
+    if (sorted_ && (ids_.empty() || id > ids_.back())) {
+      ids_.push_back(id);
+      return -1;
+    }
+    if (sorted_) {
+      sorted_ = false;
+      map_.reserve(ids_.size() * 2 + 16);
+      for (size_t i = 0; i < ids_.size(); ++i) map_.emplace(ids_[i], static_cast<int>(i));
+    }
+    const auto [it, inserted] = map_.emplace(id, row);
+    if (!inserted) return it->second;
+    ids_.push_back(id);
+    return -1;
+  }
+  // The row of `id`, -1 when none.
+  int find(long long id) const {
+    if (sorted_) {
+      const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+      return it != ids_.end() && *it == id ? static_cast<int>(it - ids_.begin()) : -1;
+    }
+    const auto it = map_.find(id);
+    return it == map_.end() ? -1 : it->second;
+  }
+
+ private:
+  std::vector<long long> ids_;
+  bool sorted_ = true;
+  std::unordered_map<long long, int> map_;
 };
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
@@ -54,7 +92,7 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
   };
   SwcFile file;
   std::vector<Row> rows;
-  std::unordered_map<long long, int> rowOf;  // id -> index into rows
+  IdIndex rowOf;  // id -> index into rows
   int line = 0;
   size_t start = 0;
   static const char* kColumns[] = {"id", "type", "x", "y", "z", "radius", "parent"};
@@ -124,10 +162,9 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
     if (r.parent != -1 && (r.parent < 1 || r.parent > kSwcMaxId))
       return fail(line, "parent " + std::string(tokens[6]) + ": expected -1 (a root) or an id 1.." +
                             std::to_string(kSwcMaxId));
-    const auto [it, inserted] = rowOf.emplace(r.id, static_cast<int>(rows.size()));
-    if (!inserted)
+    if (const int earlier = rowOf.insert(r.id); earlier >= 0)
       return fail(line, "duplicate id " + std::to_string(r.id) + " (first on line " +
-                            std::to_string(rows[it->second].line) + ")");
+                            std::to_string(rows[earlier].line) + ")");
     rows.push_back(r);
   }
   if (rows.empty()) return fail(line == 0 ? 1 : line, "empty file: no points");
@@ -137,6 +174,7 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
   int firstRootLine = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
+    int parentRow = -1;
     if (r.parent == -1) {
       if (singleCell && firstRootLine)
         return fail(r.line, "a second root (parent -1; the first is on line " +
@@ -145,10 +183,8 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
       cellOf[i] = static_cast<int>(file.cells.size());
       file.cells.emplace_back();
     } else {
-      const auto it = rowOf.find(r.parent);
-      if (it == rowOf.end())
-        return fail(r.line, "missing parent: no point has id " + std::to_string(r.parent));
-      const int p = it->second;
+      const int p = rowOf.find(r.parent);
+      if (p < 0) return fail(r.line, "missing parent: no point has id " + std::to_string(r.parent));
       if (p >= static_cast<int>(i)) {
         // Follow the parents from p (each step to an existing row): back to i is a cycle.
         int q = p;
@@ -157,14 +193,15 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
             return fail(r.line, "cycle: point " + std::to_string(r.id) +
                                     " is its own ancestor (through parent " + std::to_string(r.parent) + ")");
           if (rows[q].parent == -1) break;
-          const auto next = rowOf.find(rows[q].parent);
-          if (next == rowOf.end()) break;
-          q = next->second;
+          const int next = rowOf.find(rows[q].parent);
+          if (next < 0) break;
+          q = next;
         }
         return fail(r.line, "child before its parent: parent " + std::to_string(r.parent) +
                                 " is defined later, on line " + std::to_string(rows[p].line));
       }
       cellOf[i] = cellOf[p];
+      parentRow = p;
     }
     SwcCell& cell = file.cells[cellOf[i]];
     SwcPoint point;
@@ -172,7 +209,7 @@ Result<SwcFile> parse(std::string_view text, const std::string& path, bool singl
     point.type = r.type;
     point.position = r.position;
     point.radius = r.radius;
-    point.parent = r.parent == -1 ? -1 : indexInCell[rowOf.find(r.parent)->second];
+    point.parent = parentRow < 0 ? -1 : indexInCell[parentRow];
     indexInCell[i] = static_cast<int>(cell.points.size());
     cell.points.push_back(point);
   }
@@ -186,6 +223,25 @@ Result<SwcFile> parseSwcCell(std::string_view text, const std::string& path) {
   return parse(text, path, true);
 }
 
+namespace {
+
+void appendPoint(std::string& out, long long id, const SwcPoint& p, long long parentId) {
+  appendInteger(out, id);
+  out += ' ';
+  appendInteger(out, p.type);
+  for (int c = 0; c < 3; ++c) {
+    out += ' ';
+    appendNumber(out, p.position[c]);
+  }
+  out += ' ';
+  appendNumber(out, p.radius);
+  out += ' ';
+  appendInteger(out, parentId);
+  out += '\n';
+}
+
+}  // namespace
+
 std::string writeSwc(const SwcFile& file) {
   std::string out;
   size_t points = 0;
@@ -197,21 +253,16 @@ std::string writeSwc(const SwcFile& file) {
     out += '\n';
   }
   for (const SwcCell& cell : file.cells)
-    for (const SwcPoint& p : cell.points) {
-      appendInteger(out, p.id);
-      out += ' ';
-      appendInteger(out, p.type);
-      for (int c = 0; c < 3; ++c) {
-        out += ' ';
-        appendNumber(out, p.position[c]);
-      }
-      out += ' ';
-      appendNumber(out, p.radius);
-      out += ' ';
-      appendInteger(out, p.parent < 0 ? -1 : cell.points[p.parent].id);
-      out += '\n';
-    }
+    for (const SwcPoint& p : cell.points)
+      appendPoint(out, p.id, p, p.parent < 0 ? -1 : cell.points[p.parent].id);
   return out;
+}
+
+void appendSwcCell(std::string& out, const SwcCell& cell, long long firstId) {
+  for (size_t i = 0; i < cell.points.size(); ++i) {
+    const SwcPoint& p = cell.points[i];
+    appendPoint(out, firstId + static_cast<long long>(i), p, p.parent < 0 ? -1 : firstId + p.parent);
+  }
 }
 
 double cableLength(const SwcCell& cell) {

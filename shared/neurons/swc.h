@@ -53,6 +53,10 @@ Result<SwcFile> parseSwcCell(std::string_view text, const std::string& path);
 // must be unique across the file (the reader checks it; the writer does not renumber).
 std::string writeSwc(const SwcFile& file);
 
+// Appends the points of `cell` as SWC lines numbered firstId, firstId + 1, ... in order (parents alike): the
+// drawer files' writer, which renumbers every cell without copying it.
+void appendSwcCell(std::string& out, const SwcCell& cell, long long firstId);
+
 // Total cable length: the sum over non-root points of the distance to the parent (file units).
 double cableLength(const SwcCell& cell);
 

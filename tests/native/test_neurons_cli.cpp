@@ -330,6 +330,53 @@ TEST(NeuronsPlace, SomataInTheirElementsApicalRadialPointsInShellDensityPerGyrus
   EXPECT_FALSE(test::slurp(dir / "a" / file) == test::slurp(dir / "c" / file));
 }
 
+// The real cell (tools/nrn_to_swc.py on Debian's pyramid.nrn: an apical tree rising 0.9 mm, basal dendrites
+// 0.3 mm down) placed in the middle of the 3 mm shell: the same measures as above.
+TEST(NeuronsPlace, RealPyramidalCellFollowsTheShell) {
+  if (!fs::exists("/usr/share/nrn/demo/pyramid.nrn") ||
+      std::system("/usr/bin/python3 -c 'import neuron' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-neuron missing (tools/install_deps.sh installs it)";
+  const ModelFolder& m = modelFolder();
+  ASSERT_TRUE(m.ok);
+  const fs::path dir = test::scratchDir("neurons_place_pyramid");
+  const std::string convert = std::string("/usr/bin/python3 ") + BF_SOURCE_DIR +
+                              "/tools/nrn_to_swc.py --apical dendrite_1 /usr/share/nrn/demo/pyramid.nrn " +
+                              (dir / "pyramid.swc").string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(convert.c_str()), 0);
+  const auto run = test::runCli("neurons place --model '" + m.json.string() + "' --cell '" +
+                                    (dir / "pyramid.swc").string() +
+                                    "' --density 0.5 --layer 0.3:0.5 --out '" + (dir / "o").string() + "'",
+                                dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  Json index;
+  const auto drawers = readDrawers(dir / "o", index);
+  const test::ShellSector s = shell();
+  PointLocator locator(m.model);
+  std::vector<double> angles;
+  size_t neurite = 0, inShell = 0;
+  for (const Drawer& d : drawers)
+    for (const SwcCell& cell : d.file.cells) {
+      const Eigen::Vector3d soma = cell.points[0].position;
+      Eigen::Vector3d p;
+      EXPECT_TRUE(locator.invert(d.element, soma, p, 1e-9));
+      Eigen::Vector3d apical = Eigen::Vector3d::Zero();
+      for (size_t i = 1; i < cell.points.size(); ++i) {
+        const double r = cell.points[i].position.norm();
+        ++neurite;
+        inShell += r >= s.rw - 1e-6 && r <= s.rp + 1e-6;
+        if (cell.points[i].type == kSwcApical) apical += cell.points[i].position - soma;
+      }
+      angles.push_back(degrees(apical, soma));
+    }
+  ASSERT_GT(angles.size(), 100u);
+  std::sort(angles.begin(), angles.end());
+  const double p95 = angles[static_cast<size_t>(0.95 * (angles.size() - 1))];
+  EXPECT_LE(p95, 5.0);
+  EXPECT_GE(static_cast<double>(inShell) / neurite, 0.99);
+  std::printf("pyramid placed: %zu cells, %zu neurite points, apical p95 %.3f deg, %.5f in the shell\n",
+              angles.size(), neurite, p95, static_cast<double>(inShell) / neurite);
+}
+
 TEST(NeuronsPlace, PerElementFillsEveryElementOfTheLayer) {
   const ModelFolder& m = modelFolder();
   ASSERT_TRUE(m.ok);
