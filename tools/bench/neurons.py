@@ -4,7 +4,7 @@
 Model: --model DIR3/model.json, else the analytic spherical-shell model of tools/bench/locate.py (white 40 mm,
 pial 43 mm, 8 x 12 macro elements of 8 x 8 x 1 elements: 6,144 elements, about 27,000 mm^3).
 Rows, each one invocation of the whole command (process start, SWC in, drawer tree out, index.json), timed
-with GNU time (wall, peak resident memory), on the machine's cores:
+with GNU time (wall, CPU = user + sys, peak resident memory), on the machine's cores:
   * assign --somata N (default 1,000,000) single-point cells: somata at random points inside the elements
     (locate.py's sampler), in one SWC file in um; goal <= 5 s;
   * place --cells N (default 100,000) copies of a 48-point template (a soma, a 600 um apical trunk with an
@@ -36,14 +36,15 @@ _spec.loader.exec_module(locate)
 
 
 def timed(cmd, what):
-    """Wall seconds, peak RSS MiB (GNU time) and stdout of one command."""
+    """Wall seconds, CPU seconds (user + sys: what the run costs when other jobs share the cores), peak RSS MiB
+    (GNU time) and stdout of one command."""
     with tempfile.NamedTemporaryFile("r", suffix=".time") as t:
-        full = ["/usr/bin/time", "-f", "%e %M", "-o", t.name] + cmd
+        full = ["/usr/bin/time", "-f", "%e %U %S %M", "-o", t.name] + cmd
         t0 = time.perf_counter()
         out = locate.run(full, what)
         wall = time.perf_counter() - t0
-        _, m = t.read().split()[-2:]
-        return wall, int(m) / 1024.0, out
+        _, u, s, m = t.read().split()[-4:]
+        return (wall, float(u) + float(s)), int(m) / 1024.0, out
 
 
 def write_somata(path, points_mm):
@@ -143,12 +144,15 @@ def main():
         else:
             print(f"pyramid row skipped: {(conv.stderr or conv.stdout).strip()[-200:]}", file=sys.stderr)
 
-        print(f"model: {model}: {elements} elements, {volume:.0f} mm^3; {os.cpu_count()} cores")
-        print(f"{'run':<40} {'cells':>10} {'points':>11} {'drawers':>8} {'time s':>8} {'peak MiB':>9} {'goal s':>7}")
-        for name, cells, points, drawers, t, mem, goal in rows:
+        load = os.getloadavg()[0]
+        print(f"model: {model}: {elements} elements, {volume:.0f} mm^3; {os.cpu_count()} cores, load average {load:.1f}")
+        print(f"{'run':<40} {'cells':>10} {'points':>11} {'drawers':>8} {'wall s':>7} {'cpu s':>7} {'peak MiB':>9} "
+              f"{'goal s':>7}")
+        for name, cells, points, drawers, (wall, cpu), mem, goal in rows:
             g = f"{goal:7.0f}" if goal else f"{'':>7}"
-            ok = "" if goal is None else ("  ok" if t <= goal else "  OVER")
-            print(f"{name:<40} {int(cells):>10,} {int(points):>11,} {int(drawers):>8,} {t:8.2f} {mem:9.0f} {g}{ok}")
+            ok = "" if goal is None else ("  ok" if wall <= goal else "  OVER")
+            print(f"{name:<40} {int(cells):>10,} {int(points):>11,} {int(drawers):>8,} {wall:7.2f} {cpu:7.2f} {mem:9.0f} "
+                  f"{g}{ok}")
     finally:
         if not a.work:
             shutil.rmtree(work, ignore_errors=True)
