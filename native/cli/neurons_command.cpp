@@ -26,22 +26,20 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kNeuronsUsage =
-    "usage: brainforest neurons assign --model DIR3/model.json --swc FILE_OR_DIR [FILE_OR_DIR...] [--units "
-    "um|mm] --out DIR4\n"
-    "       brainforest neurons place --model DIR3/model.json --cell CELL.swc (--density PER_MM3 | "
-    "--per-element N)\n"
-    "                                 [--layer W0:W1] [--seed S] --out DIR4\n"
-    "assign: each cell of the SWC files (a folder: its *.swc files) goes to the element holding its soma "
-    "(the root),\n"
-    "with the soma's local (u, v, w); cells are in world coordinates, in um (--units um, SWC's convention) "
-    "or mm.\n"
-    "place: copies of the template cell (one root, um), somata uniform by volume over the elements (in the "
-    "depth\n"
-    "range W0:W1 of their macro elements, default 0:1, white to pial), apical axis along the local w "
-    "direction,\n"
-    "points mapped through the macro element's (u, v, w) grid; --seed S (default 1) makes it reproducible.\n"
-    "Both write the drawer tree DIR4: <lobe>/<gyrus>/<macro element>/fe-NNNNNN.swc (world mm) and "
-    "DIR4/index.json.\n";
+    "usage: brainforest neurons assign --model DIR3/model.json --swc FILE_OR_DIR [FILE_OR_DIR...]\n"
+    "                                  [--units um|mm] --out DIR4\n"
+    "       brainforest neurons place --model DIR3/model.json --cell CELL.swc\n"
+    "                                 (--density PER_MM3 | --per-element N) [--layer W0:W1] [--seed S] --out "
+    "DIR4\n"
+    "assign: each cell of the SWC files (a folder: its *.swc files) goes to the element holding its soma\n"
+    "(the root), with the soma's local (u, v, w) and every point's element and (u, v, w) "
+    "(fe-NNNNNN.local.csv);\n"
+    "cells are in world coordinates, in um (--units um, SWC's convention) or mm.\n"
+    "place: copies of the template cell (one root, um), somata uniform by volume over the elements (in the\n"
+    "depth range W0:W1 of their macro elements, default 0:1, white to pial), apical axis along the local w\n"
+    "direction, points mapped through the macro element's (u, v, w) grid; --seed S (default 1) reproduces "
+    "it.\n"
+    "Both write the drawer tree DIR4: <lobe>/<gyrus>/<macro element>/fe-NNNNNN.swc (world mm), index.json.\n";
 
 // Bounds a population's memory (about 120 bytes a point in memory and text): a mistyped density is refused.
 constexpr size_t kMaxPoints = 20000000;
@@ -124,8 +122,16 @@ int runAssign(const Argv& argv) {
     }
   }
   PointLocator locator(*model);
-  parallelFor(cells.size(),
-              [&](size_t i) { cells[i].soma = locator.locate(cells[i].cell.points[0].position); });
+  // The soma, then every other point (in the soma's element or elsewhere): the cell in local coordinates.
+  parallelFor(cells.size(), [&](size_t i) {
+    DrawerCell& c = cells[i];
+    c.soma = locator.locate(c.cell.points[0].position);
+    if (!c.soma.element) return;
+    c.pointLocations.resize(c.cell.points.size());
+    c.pointLocations[0] = c.soma;
+    for (size_t k = 1; k < c.cell.points.size(); ++k)
+      c.pointLocations[k] = locator.locate(c.cell.points[k].position);
+  });
   std::vector<std::string> sources;
   for (const std::string& f : files) sources.push_back(fs::path(f).filename().string());
   Json index =

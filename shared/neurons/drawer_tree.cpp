@@ -18,6 +18,9 @@ std::string number(double d) {
   return std::string(buf, r.ptr);
 }
 
+// "a/fe-000345.swc" -> "a/fe-000345.local.csv".
+std::string localPath(const std::string& swc) { return swc.substr(0, swc.size() - 4) + ".local.csv"; }
+
 struct Level {
   long long cells = 0, elements = 0;
 };
@@ -73,7 +76,7 @@ DrawerTree buildDrawerTree(const HexModel& model, const std::vector<DrawerCell>&
   std::vector<int> used;  // elements with a drawer, in id order
   for (size_t e = 1; e <= E; ++e)
     if (start[e + 1] > start[e]) used.push_back(static_cast<int>(e));
-  std::vector<std::string> paths(used.size()), texts(used.size());
+  std::vector<std::string> paths(used.size()), texts(used.size()), locals(used.size());
   parallelFor(used.size(), [&](size_t k) {
     const HexElement& el = model.elements[used[k] - 1];
     const ModelMacroElement& me = model.macroElements[el.macroElement - 1];
@@ -106,10 +109,38 @@ DrawerTree buildDrawerTree(const HexModel& model, const std::vector<DrawerCell>&
       out += '\n';
     }
     long long id = 1;
+    bool local = false;
     for (size_t j = 0; j < n; ++j) {
       const SwcCell& cell = cells[order[b + j]].cell;
       appendSwcCell(out, cell, id);
       id += static_cast<long long>(cell.points.size());
+      local |= !cells[order[b + j]].pointLocations.empty();
+    }
+    if (!local) return;
+    // The points' own elements and (u, v, w), by the drawer's point ids.
+    std::string& csv = locals[k];
+    csv.reserve(points * 72 + 32);
+    csv += "cell,id,element,u,v,w\n";
+    id = 1;
+    for (size_t j = 0; j < n; ++j) {
+      const DrawerCell& c = cells[order[b + j]];
+      for (size_t i = 0; i < c.cell.points.size(); ++i, ++id) {
+        csv += std::to_string(j + 1);
+        csv += ',';
+        csv += std::to_string(id);
+        csv += ',';
+        const Location* l = i < c.pointLocations.size() ? &c.pointLocations[i] : nullptr;
+        if (!l || l->element <= 0) {
+          csv += "-1,,,\n";
+          continue;
+        }
+        csv += std::to_string(l->element);
+        for (int a = 0; a < 3; ++a) {
+          csv += ',';
+          csv += number(l->local[a]);
+        }
+        csv += '\n';
+      }
     }
   });
 
@@ -123,11 +154,13 @@ DrawerTree buildDrawerTree(const HexModel& model, const std::vector<DrawerCell>&
       level->cells += n;
       level->elements += 1;
     }
-    elements.push(Json::object()
-                      .set("id", el.id)
-                      .set("macro_element", el.macroElement)
-                      .set("file", paths[k])
-                      .set("cells", n));
+    Json entry = Json::object()
+                     .set("id", el.id)
+                     .set("macro_element", el.macroElement)
+                     .set("file", paths[k])
+                     .set("cells", n);
+    if (!locals[k].empty()) entry.set("local_file", localPath(paths[k]));
+    elements.push(std::move(entry));
   }
   Json lobeList = Json::array(), gyrusList = Json::array(), meList = Json::array();
   for (const ModelLobe& l : model.lobes) {
@@ -185,7 +218,10 @@ DrawerTree buildDrawerTree(const HexModel& model, const std::vector<DrawerCell>&
       .set("elements", std::move(elements))
       .set("outside_cells", std::move(outside));
   tree.files.reserve(used.size() + 1);
-  for (size_t k = 0; k < used.size(); ++k) tree.files.emplace_back(std::move(paths[k]), std::move(texts[k]));
+  for (size_t k = 0; k < used.size(); ++k) {
+    if (!locals[k].empty()) tree.files.emplace_back(localPath(paths[k]), std::move(locals[k]));
+    tree.files.emplace_back(std::move(paths[k]), std::move(texts[k]));
+  }
   tree.files.emplace_back("index.json", head.dump(1));
   tree.index = std::move(head);
   return tree;

@@ -22,6 +22,9 @@ struct DrawerCell {
   Location soma;       // element 0: no element holds the soma
   int source = 0;      // index into the tree's source names
   int sourceCell = 0;  // 1-based cell number in that source
+  // Optional: the element and (u, v, w) of every point (element 0 outside), written beside the drawer as
+  // fe-NNNNNN.local.csv when the cells of a drawer have them.
+  std::vector<Location> pointLocations;
 };
 
 struct DrawerTree {

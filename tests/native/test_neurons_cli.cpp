@@ -134,9 +134,11 @@ TEST(NeuronsAssign, SomaElementAndUvwEqualLocate) {
       cell.points.push_back(p);
     }
     cells.cells.push_back(cell);
-    const Eigen::Vector3d mm = x * 1e-3;  // the command's conversion, the same double operation
-    somaMm.push_back(mm);
-    csv += number(mm.x()) + "," + number(mm.y()) + "," + number(mm.z()) + "\n";
+    somaMm.push_back(x * 1e-3);  // the command's conversion, the same double operation
+    for (const SwcPoint& p : cell.points) {
+      const Eigen::Vector3d mm = p.position * 1e-3;
+      csv += number(mm.x()) + "," + number(mm.y()) + "," + number(mm.z()) + "\n";
+    }
   }
   ASSERT_TRUE(io::writeFileAtomic((dir / "cells.swc").string(), writeSwc(cells)).isOk());
   ASSERT_TRUE(io::writeFileAtomic((dir / "somata.csv").string(), csv).isOk());
@@ -165,7 +167,7 @@ TEST(NeuronsAssign, SomaElementAndUvwEqualLocate) {
     uvw.emplace_back(std::strtod(f[7].c_str(), nullptr), std::strtod(f[8].c_str(), nullptr),
                      std::strtod(f[9].c_str(), nullptr));
   }
-  ASSERT_EQ(element.size(), 600u);
+  ASSERT_EQ(element.size(), 1800u);  // three points per cell, the soma first
 
   Json index;
   const auto drawers = readDrawers(dir / "drawers", index);
@@ -177,17 +179,45 @@ TEST(NeuronsAssign, SomaElementAndUvwEqualLocate) {
       ASSERT_TRUE(k >= 0 && k < 600);
       ++inDrawers;
       assigned[k] = d.element;
-      EXPECT_EQ(d.element, element[k]) << "cell " << k + 1;
-      for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.somaUvw[c][a], uvw[k][a], 1e-15) << "cell " << k + 1;
+      EXPECT_EQ(d.element, element[3 * k]) << "cell " << k + 1;
+      for (int a = 0; a < 3; ++a) EXPECT_EQ(d.somaUvw[c][a], uvw[3 * k][a]) << "cell " << k + 1;
       // The points in world mm, as given in um.
       for (size_t p = 0; p < 3; ++p)
         for (int a = 0; a < 3; ++a)
           EXPECT_EQ(d.file.cells[c].points[p].position[a], cells.cells[k].points[p].position[a] * 1e-3);
       EXPECT_EQ(d.file.cells[c].points[2].parent, 1);
     }
+  // Every point's element and (u, v, w) in the drawer's local file, as locate finds them.
+  size_t localRows = 0;
+  for (const Json& e : index.find("elements")->asArray()) {
+    ASSERT_TRUE(e.find("local_file"));
+    const Drawer* d = nullptr;
+    for (const Drawer& x : drawers)
+      if (x.element == static_cast<int>(e.find("id")->asNumber())) d = &x;
+    ASSERT_TRUE(d);
+    std::istringstream rows(test::slurp(dir / "drawers" / e.find("local_file")->asString()));
+    std::getline(rows, line);
+    EXPECT_EQ(line, "cell,id,element,u,v,w");
+    while (std::getline(rows, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+      f.resize(6);
+      const int c = std::atoi(f[0].c_str()) - 1, id = std::atoi(f[1].c_str());
+      ASSERT_TRUE(c >= 0 && c < static_cast<int>(d->sourceCell.size())) << line;
+      const int k = d->sourceCell[c] - 1,
+                point = id - 1 - 3 * c;  // 3 points per cell, ids 1.. through the file
+      ASSERT_TRUE(point >= 0 && point < 3) << line;
+      EXPECT_EQ(std::atoi(f[2].c_str()), element[3 * k + point]) << line;
+      if (element[3 * k + point] > 0)
+        for (int a = 0; a < 3; ++a)
+          EXPECT_EQ(std::strtod(f[3 + a].c_str(), nullptr), uvw[3 * k + point][a]) << line;
+      ++localRows;
+    }
+  }
   size_t outside = 0;
   for (int k = 0; k < 600; ++k) {
-    if (element[k] == -1) {
+    if (element[3 * k] == -1) {
       ++outside;
       EXPECT_EQ(assigned[k], -1) << "cell " << k + 1 << " is outside every element";
     }
@@ -202,6 +232,7 @@ TEST(NeuronsAssign, SomaElementAndUvwEqualLocate) {
   }
   EXPECT_GT(outside, 50u);
   EXPECT_GT(inDrawers, 200u);
+  EXPECT_EQ(localRows, 3 * inDrawers);
   EXPECT_EQ(index.find("cells")->asNumber(), 600);
   EXPECT_EQ(index.find("outside")->asNumber(), static_cast<double>(outside));
   EXPECT_EQ(index.find("assigned")->asNumber(), static_cast<double>(inDrawers));
