@@ -106,6 +106,7 @@ int runAssign(const Argv& argv) {
     if (!text) return fail("neurons assign: " + text.message());
     auto swc = parseSwc(*text, files[f]);
     if (!swc) return fail("neurons assign: " + swc.message());
+    cells.reserve(cells.size() + swc->cells.size());
     for (size_t c = 0; c < swc->cells.size(); ++c) {
       points += swc->cells[c].points.size();
       if (points > kMaxPoints)
@@ -144,7 +145,7 @@ int runAssign(const Argv& argv) {
                           .set("assigned", tree.assigned)
                           .set("outside", tree.outside)
                           .set("points", tree.points)
-                          .set("drawers", static_cast<double>(tree.files.size() - 1))
+                          .set("drawers", tree.index.find("elements")->size())
                           .set("out", args->get("out"))
                           .dump()
                           .c_str());
@@ -235,7 +236,7 @@ int runPlace(const Argv& argv) {
                           .set("cells", static_cast<double>(cells.size()))
                           .set("points", tree.points)
                           .set("volume_mm3", volume)
-                          .set("drawers", static_cast<double>(tree.files.size() - 1))
+                          .set("drawers", tree.index.find("elements")->size())
                           .set("out", args->get("out"))
                           .dump()
                           .c_str());

@@ -15,6 +15,18 @@ namespace bf::io {
 Result<std::string> readTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Result<std::string>::fail(path + ": cannot open: " + std::strerror(errno));
+  // A regular file: one read into a string of its size (a stringstream copies a large file three times).
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      std::string bytes(static_cast<size_t>(size), '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(size));
+      if (in.gcount() == static_cast<std::streamsize>(size) && in.peek() == std::char_traits<char>::eof()) return bytes;
+      in.clear();
+      in.seekg(0);  // the file changed while read: read it as a stream
+    }
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return Result<std::string>::fail(path + ": read error");
