@@ -7,15 +7,16 @@
 #include <cstdio>
 #include <map>
 
+#include "core/double_text.h"
 #include "core/parallel.h"
 
 namespace bf {
 namespace {
 
 std::string number(double d) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, d);
-  return std::string(buf, r.ptr);
+  std::string s;
+  appendDouble(s, d);
+  return s;
 }
 
 // "a/fe-000345.swc" -> "a/fe-000345.local.csv".

@@ -6,6 +6,8 @@
 // missing parent (never defined): three different mistakes of a tracing or conversion tool.
 #include "neurons/swc.h"
 
+#include "core/double_text.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -67,17 +69,6 @@ bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' ||
 bool parseInteger(std::string_view s, long long& out) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-bool parseDouble(std::string_view s, double& out) {
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-void appendNumber(std::string& out, double d) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, d);
-  out.append(buf, r.ptr);
 }
 
 void appendInteger(std::string& out, long long v) {
@@ -231,10 +222,10 @@ void appendPoint(std::string& out, long long id, const SwcPoint& p, long long pa
   appendInteger(out, p.type);
   for (int c = 0; c < 3; ++c) {
     out += ' ';
-    appendNumber(out, p.position[c]);
+    appendDouble(out, p.position[c]);
   }
   out += ' ';
-  appendNumber(out, p.radius);
+  appendDouble(out, p.radius);
   out += ' ';
   appendInteger(out, parentId);
   out += '\n';

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "core/double_text.h"
 #include "neurons/swc.h"
 
 namespace bf {
@@ -191,6 +192,45 @@ TEST(Swc, RoundTripIsExactBitForBit) {
     }
   }
   EXPECT_EQ(writeSwc(*back), text);
+}
+
+// The text of a double reads back bit for bit in both implementations (to_chars natively, printf/strtod in
+// WebAssembly), each read by both parsers; printf's form is as short as to_chars's but for rare ties.
+TEST(SwcNumbers, BothDoubleTextFormsRoundTripExactly) {
+  std::mt19937_64 rng(3);
+  size_t longer = 0;
+  for (int i = 0; i < 200000; ++i) {
+    double v;
+    const uint64_t bits = rng();
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    if (i % 4 == 1) v = std::round(v) / 1e3;  // short decimals
+    if (i % 4 == 2) v = static_cast<double>(rng() % 100000) / 64;
+    std::string a, b;
+    appendDouble(a, v);
+    appendDoubleByPrintf(b, v);
+    longer += b.size() > a.size();
+    for (const std::string& t : {a, b}) {
+      double x = 0, y = 0;
+      ASSERT_TRUE(parseDouble(t, x)) << t;
+      ASSERT_TRUE(parseDoubleByStrtod(t, y)) << t;
+      EXPECT_TRUE(sameBits(x, v)) << t;
+      EXPECT_TRUE(sameBits(y, v)) << t;
+    }
+  }
+  EXPECT_LT(longer, 2000u) << "printf's form longer than the shortest";
+  for (const char* bad :
+       {"", "+", "-", ".", "1e", "1e+", "0x10", "1.5f", " 1", "1 ", "--1", "1..2", "1e400", "-1e400"}) {
+    double x;
+    EXPECT_FALSE(parseDouble(bad, x)) << bad;
+    EXPECT_FALSE(parseDoubleByStrtod(bad, x)) << bad;
+  }
+  for (const char* ok : {"+1.5", "-0", ".5", "5.", "1e-400", "4.9406564584124654e-324", "1E5"}) {
+    double x, y;
+    EXPECT_TRUE(parseDouble(ok, x)) << ok;
+    EXPECT_TRUE(parseDoubleByStrtod(ok, y)) << ok;
+    EXPECT_TRUE(sameBits(x, y)) << ok;
+  }
 }
 
 }  // namespace
