@@ -206,6 +206,7 @@ int runPlace(const Argv& argv) {
   if (!somata) return fail("neurons place: " + somata.message());
   CellPlacer placer(*model, templateCell);
   std::vector<DrawerCell> cells(somata->size());
+  std::vector<size_t> clamped(cells.size(), 0);
   parallelFor(cells.size(), [&](size_t i) {
     // The azimuth about the local w axis: one SplitMix64 draw from (seed, cell index), top 53 bits.
     uint64_t h = options.seed * 0x9E3779B97F4A7C15ull + i + 1;
@@ -214,10 +215,12 @@ int runPlace(const Argv& argv) {
     h ^= h >> 31;
     const double azimuth = 2 * M_PI * static_cast<double>(h >> 11) * 0x1.0p-53;
     cells[i].soma = (*somata)[i];
-    cells[i].cell = placer.place((*somata)[i], azimuth);
+    cells[i].cell = placer.place((*somata)[i], azimuth, &clamped[i]);
     cells[i].source = 0;
     cells[i].sourceCell = 1;
   });
+  double clampedPoints = 0;
+  for (size_t n : clamped) clampedPoints += static_cast<double>(n);
   Json index = Json::object()
                    .set("model", args->get("model"))
                    .set("command", "place")
@@ -227,6 +230,7 @@ int runPlace(const Argv& argv) {
     index.set("per_element", options.perElement);
   else
     index.set("density_per_mm3", options.density);
+  index.set("clamped_points", clampedPoints);
   index.set("layer", Json::numbers(&options.w0, &options.w0 + 1).push(options.w1)).set("volume_mm3", volume);
   DrawerTree tree =
       buildDrawerTree(*model, cells, {fs::path(cellPath).filename().string()}, std::move(index));
@@ -236,6 +240,7 @@ int runPlace(const Argv& argv) {
                           .set("cells", static_cast<double>(cells.size()))
                           .set("points", tree.points)
                           .set("volume_mm3", volume)
+                          .set("clamped_points", clampedPoints)
                           .set("drawers", tree.index.find("elements")->size())
                           .set("out", args->get("out"))
                           .dump()

@@ -176,14 +176,18 @@ CellPlacer::CellPlacer(const HexModel& model, const SwcCell& templateCell)
   }
 }
 
-Eigen::Vector3d CellPlacer::mapMe(int macroElement, Eigen::Vector3d P) const {
+Eigen::Vector3d CellPlacer::mapMe(int macroElement, Eigen::Vector3d P, bool& clamped) const {
   const ModelMacroElement& me = model_.macroElements[macroElement - 1];
   const std::vector<double>* cuts[3] = {&cutsU_[macroElement - 1], &cutsV_[macroElement - 1],
                                         &cutsW_[macroElement - 1]};
   int index[3];
   for (int c = 0; c < 3; ++c) {
     const std::vector<double>& t = *cuts[c];
-    P[c] = std::clamp(P[c], t.front(), t.back());
+    const double inside = std::clamp(P[c], t.front(), t.back());
+    if (inside != P[c]) {
+      clamped = true;
+      P[c] = inside;
+    }
     // The element whose range holds P[c] (the last one for P[c] at the far end).
     const auto it = std::upper_bound(t.begin() + 1, t.end() - 1, P[c]);
     index[c] = static_cast<int>(it - t.begin()) - 1;
@@ -196,7 +200,7 @@ Eigen::Vector3d CellPlacer::mapMe(int macroElement, Eigen::Vector3d P) const {
   return mapTricubic(elementNodes(model_, e), p);
 }
 
-SwcCell CellPlacer::place(const Location& soma, double azimuth) const {
+SwcCell CellPlacer::place(const Location& soma, double azimuth, size_t* clampedPoints) const {
   SwcCell out = template_;
   const HexElement& e = model_.elements[soma.element - 1];
   const TricubicSample s = sampleTricubic(elementNodes(model_, e), soma.local);
@@ -215,12 +219,17 @@ SwcCell CellPlacer::place(const Location& soma, double azimuth) const {
       widths.asDiagonal() * s.jacobian.inverse() * world * frame_.axes.transpose() * 1e-3;
   const Eigen::Vector3d somaMe(e.u[0] + soma.local.x() * widths.x(), e.v[0] + soma.local.y() * widths.y(),
                                e.w[0] + soma.local.z() * widths.z());
+  size_t clamped = 0;
   for (size_t i = 0; i < out.points.size(); ++i) {
     SwcPoint& p = out.points[i];
     p.radius *= 1e-3;
+    bool outside = false;
     p.position =
-        i == 0 ? s.x : mapMe(e.macroElement, somaMe + toMe * (template_.points[i].position - frame_.soma));
+        i == 0 ? s.x
+               : mapMe(e.macroElement, somaMe + toMe * (template_.points[i].position - frame_.soma), outside);
+    clamped += outside;
   }
+  if (clampedPoints) *clampedPoints = clamped;
   return out;
 }
 

@@ -54,12 +54,13 @@ class CellPlacer {
  public:
   CellPlacer(const HexModel& model, const SwcCell& templateCell);
   // The copy of the template at `soma` (its world coordinates in mm), turned by `azimuth` (radians) about
-  // the local w direction.
-  SwcCell place(const Location& soma, double azimuth) const;
+  // the local w direction; `clampedPoints` (when given) receives how many of its points were clamped to the
+  // ME.
+  SwcCell place(const Location& soma, double azimuth, size_t* clampedPoints = nullptr) const;
   const CellFrame& frame() const { return frame_; }
 
  private:
-  Eigen::Vector3d mapMe(int macroElement, Eigen::Vector3d P) const;
+  Eigen::Vector3d mapMe(int macroElement, Eigen::Vector3d P, bool& clamped) const;
 
   const HexModel& model_;
   SwcCell template_;

@@ -434,6 +434,37 @@ TEST(NeuronsPlace, PerElementFillsEveryElementOfTheLayer) {
   }
 }
 
+// Somata 0.1 mm under the pial (layer 0.95:1 of a 3 mm shell) with a 600 um apical trunk: the trunk's top
+// leaves the ME and is clamped onto the pial surface (counted in clamped_points), never outside the shell.
+TEST(NeuronsPlace, PointsPastThePialAreClampedOntoIt) {
+  const ModelFolder& m = modelFolder();
+  ASSERT_TRUE(m.ok);
+  const fs::path dir = test::scratchDir("neurons_place_clamped");
+  ASSERT_TRUE(io::writeFileAtomic((dir / "cell.swc").string(), writeSwc(templateCell())).isOk());
+  const auto run =
+      test::runCli("neurons place --model '" + m.json.string() + "' --cell '" + (dir / "cell.swc").string() +
+                       "' --per-element 2 --layer 0.95:1 --out '" + (dir / "o").string() + "'",
+                   dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  Json index;
+  const auto drawers = readDrawers(dir / "o", index);
+  const test::ShellSector s = shell();
+  double maxR = 0;
+  size_t atPial = 0;
+  for (const Drawer& d : drawers)
+    for (const SwcCell& cell : d.file.cells)
+      for (const SwcPoint& p : cell.points) {
+        maxR = std::max(maxR, p.position.norm());
+        atPial += std::abs(p.position.norm() - s.rp) < 1e-3;
+      }
+  EXPECT_GT(index.find("clamped_points")->asNumber(), 0);
+  // Most clamped points lie on the pial; the others at the sector's sides (somata near its border).
+  EXPECT_GE(static_cast<double>(atPial), 0.95 * index.find("clamped_points")->asNumber());
+  EXPECT_LE(maxR, s.rp + 1e-4) << "the tricubic pial face deviates from the sphere by less than this";
+  std::printf("clamped: %g points, max radius %.6f mm (pial %g)\n", index.find("clamped_points")->asNumber(),
+              maxR, s.rp);
+}
+
 TEST(NeuronsCli, RefusesBadInputWithOneLineAndWritesNothing) {
   const ModelFolder& m = modelFolder();
   ASSERT_TRUE(m.ok);
