@@ -15,6 +15,18 @@ namespace bf::io {
 Result<std::string> readTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Result<std::string>::fail(path + ": cannot open: " + std::strerror(errno));
+  // A regular file: one read into a string of its size (a stringstream copies a large file three times).
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      std::string bytes(static_cast<size_t>(size), '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(size));
+      if (in.gcount() == static_cast<std::streamsize>(size) && in.peek() == std::char_traits<char>::eof()) return bytes;
+      in.clear();
+      in.seekg(0);  // the file changed while read: read it as a stream
+    }
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return Result<std::string>::fail(path + ": read error");
@@ -87,6 +99,55 @@ Result<std::vector<std::string>> removeIfPresent(const std::vector<std::string>&
     removed.push_back(path);
   }
   return removed;
+}
+
+Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files,
+                            const std::string& marker) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target = fs::path(dir).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "out/" -> "out"
+  const bool exists = fs::exists(target, ec);
+  if (exists) {
+    if (!fs::is_directory(target, ec)) return Status::fail(dir + ": exists and is not a folder");
+    if (!fs::is_empty(target, ec) && !fs::exists(target / marker, ec))
+      return Status::fail(dir + ": not empty and holds no " + marker + ": refusing to replace it");
+  }
+  const std::string suffix = std::to_string(::getpid());
+  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".partial" + suffix);
+  const fs::path old = target.parent_path() / ("." + target.filename().string() + ".old" + suffix);
+  fs::remove_all(temp, ec);
+  auto fail = [&](const std::string& message) {
+    fs::remove_all(temp, ec);
+    return Status::fail(message);
+  };
+  if (!target.parent_path().empty()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) return Status::fail(dir + ": cannot create its parent folder: " + ec.message());
+  }
+  fs::create_directories(temp, ec);
+  if (ec) return fail(dir + ": cannot create " + temp.string() + ": " + ec.message());
+  for (const auto& [relative, bytes] : files) {
+    const fs::path p = temp / relative;
+    fs::create_directories(p.parent_path(), ec);
+    if (ec) return fail(dir + ": cannot create " + p.parent_path().string() + ": " + ec.message());
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) return fail((target / relative).string() + ": cannot write");
+  }
+  if (exists) {
+    fs::rename(target, old, ec);
+    if (ec) return fail(dir + ": cannot move the earlier folder aside: " + ec.message());
+  }
+  fs::rename(temp, target, ec);
+  if (ec) {
+    std::error_code back;
+    if (exists) fs::rename(old, target, back);
+    return fail(dir + ": cannot move into place: " + ec.message());
+  }
+  if (exists) fs::remove_all(old, ec);
+  return Status::ok();
 }
 
 }  // namespace bf::io
