@@ -23,6 +23,7 @@
 #include "anatomy/surface_nesting.h"
 #include "anatomy/surface_point.h"
 #include "core/parallel.h"
+#include "core/report_timings.h"
 #include "core/union_find.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
@@ -510,7 +511,7 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
                   [&] {
                     Json extra = Json::object();
                     extra.set("nesting", result.nesting).set("report", result.report);
-                    jsonText = anatomyJson(a, in.rightHemisphere ? "right" : "left", extra).dump(1) + "\n";
+                    jsonText = anatomyJson(a, in.rightHemisphere ? "right" : "left", withoutTimings(extra)).dump(1) + "\n";
                   }});
   if (!gifti) return fail(gifti);
   if (auto s = io::writeFileAtomic(tmp + "/anatomy.json", jsonText); !s) return fail(s);

@@ -27,6 +27,7 @@
 #include "contours/contour_stack_io.h"
 #include "contours/section_contours.h"
 #include "core/parallel.h"
+#include "core/report_timings.h"
 #include "features/surface_features.h"
 #include "io/file_io.h"
 #include "io/gltf_writer.h"
@@ -34,8 +35,8 @@
 #include "io/nifti_io.h"
 #include "macro/anatomy_folder.h"
 #include "macro/macro_element_stage.h"
-#include "volume/label_table.h"
 #include "reconstruct/checked_reconstruction.h"
+#include "volume/label_table.h"
 
 namespace bf::cli {
 namespace {
@@ -354,7 +355,8 @@ int runBuild(const Argv& argv) {
   }
 
   report.set("total_s", secondsSince(start));
-  if (auto s = io::writeFileAtomic(out + "/report.json", report.dump(2) + "\n"); !s) return fail(s.message());
+  if (auto s = io::writeFileAtomic(out + "/report.json", withoutTimings(report).dump(2) + "\n"); !s) return fail(s.message());
+  if (auto s = io::writeFileAtomic(out + "/timings.json", timingsOf(report).dump(2) + "\n"); !s) return fail(s.message());
 
   Json summary = Json::object();
   summary.set("out", out).set("report", out + "/report.json").set("total_s", std::round(secondsSince(start) * 100) / 100);

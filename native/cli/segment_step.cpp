@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "cli/default_data.h"
+#include "core/report_timings.h"
 #include "io/file_io.h"
 #include "io/nifti_io.h"
 
@@ -51,6 +52,10 @@ Result<Json> runSegmentStep(const SegmentRequest& request, const std::string& ou
 
   auto seg = segmentHemisphere(*t1, *atlas, *table, request.options, progress);
   if (!seg) return Fail::fail(request.t1 + ": " + seg.message());
+  // Not a failure, but the user must know: quiet silences progress, not this.
+  if (const Json* infra = seg->report.find("infratentorial"))
+    if (const Json* warning = infra->find("warning"))
+      std::fprintf(stderr, "brainforest: warning: %s: %s\n", request.atlasTable.c_str(), warning->asString().c_str());
   // The construction guarantees balls; the independent check must agree
   // before anything is written.
   for (const char* solid : {"white", "pial"}) {
@@ -77,7 +82,7 @@ Result<Json> runSegmentStep(const SegmentRequest& request, const std::string& ou
     outputs.set(name, path);
   }
   seg->report.set("outputs", outputs);
-  if (auto s = io::writeFileAtomic(outDir + "/segment.json", seg->report.dump(2) + "\n"); !s)
+  if (auto s = io::writeFileAtomic(outDir + "/segment.json", withoutTimings(seg->report).dump(2) + "\n"); !s)
     return Fail::fail(s.message());
   Json report = seg->report;
   if (solids) *solids = std::move(*seg);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/report_timings.h"
 #include "elements/macro_element_set.h"
 #include "elements/model_files.h"
 #include "elements/model_properties.h"
@@ -177,7 +178,7 @@ Status writeElements(const std::string& dir, const ElementsResult& r) {
   };
   Json json = modelJson(r.model, "model.geometry.bin");
   json.set("report", r.report);
-  if (auto s = io::writeFileAtomic(tmp + "/model.json", json.dump(1)); !s) return fail(s);
+  if (auto s = io::writeFileAtomic(tmp + "/model.json", withoutTimings(json).dump(1)); !s) return fail(s);
   if (auto s = io::writeFileAtomic(tmp + "/model.geometry.bin", modelGeometryBytes(r.model)); !s) return fail(s);
   if (auto s = io::writeModelVtu(tmp + "/model.vtu", r.model); !s) return fail(s);
   if (auto s = io::writeModelMsh(tmp + "/model.msh", r.model); !s) return fail(s);

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "core/parallel.h"
+#include "core/report_timings.h"
 #include "core/union_find.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
@@ -20,8 +21,8 @@
 #include "macro/flat_triangle_flips.h"
 #include "macro/gyral_faces.h"
 #include "macro/label_border_refinement.h"
-#include "macro/polygon_parameterization.h"
 #include "macro/patch_blending.h"
+#include "macro/polygon_parameterization.h"
 #include "macro/quad_layout.h"
 #include "macro/square_parameterization.h"
 #include "macro/uv_locator.h"
@@ -778,7 +779,7 @@ Status writeMacroElements(const std::string& dir, const AnatomyFolder& folder, c
   if (auto s = io::writeGiftiLabels(tmp + "/pial.macro_elements.label.gii", result.pialLabels, table, structure); !s) return fail(s);
   if (auto s = io::writeGiftiMetrics(tmp + "/white.uv.func.gii", uvArrays(result.whiteU, result.whiteV)); !s) return fail(s);
   if (auto s = io::writeGiftiMetrics(tmp + "/pial.uv.func.gii", uvArrays(result.pialU, result.pialV)); !s) return fail(s);
-  if (auto s = io::writeFileAtomic(tmp + "/macro_elements.json", result.json.dump() + "\n"); !s) return fail(s);
+  if (auto s = io::writeFileAtomic(tmp + "/macro_elements.json", withoutTimings(result.json).dump() + "\n"); !s) return fail(s);
   for (const char* name : {"white.surf.gii", "pial.surf.gii", "white.macro_elements.label.gii",
                            "pial.macro_elements.label.gii", "white.uv.func.gii", "pial.uv.func.gii",
                            "macro_elements.json"}) {

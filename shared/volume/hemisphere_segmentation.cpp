@@ -11,6 +11,7 @@
 #include "volume/digital_topology.h"
 #include "volume/distance_transform.h"
 #include "volume/geodesic_voronoi.h"
+#include "volume/infratentorial_separation.h"
 #include "volume/resample_labels.h"
 #include "volume/slice_hole_fill.h"
 #include "volume/tissue_mixture.h"
@@ -24,6 +25,10 @@ namespace {
 // Region classes of the Voronoi partition (seed "labels" are atlas indices;
 // the class of an index follows from its code).
 enum Region : int { kNoRegion = 0, kLeft = 1, kRight = 2, kInfratentorial = 3 };
+
+// Less cerebellum than this labelled in the brain: the atlas does not label it (AAL's is ~150 ml on Colin27;
+// a misregistered cortical label may touch the cerebellum by a few voxels, far below).
+constexpr double kMinCerebellarLabelMl = 5.0;
 
 int regionOfCode(int code) {
   if (code / 1000 == 9) return kInfratentorial;  // cerebellum and vermis
@@ -122,6 +127,32 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
         size_t s = t1.index(i, j, k);
         if (brain.data[s] && !seeds.data[s] && worldZ(i, j, k) < cerebralFloorZ) seeds.data[s] = kBelowCerebrumSeed;
       }
+  // An atlas without cerebellar labels cannot tell the cerebellum from the cortex above it; the image does.
+  int64_t cerebellarVoxels = 0;
+  for (size_t s = 0; s < seeds.size(); ++s)
+    if (seeds.data[s] > 0 && brain.data[s]) {
+      const AtlasLabel* a = table.find(seeds.data[s]);
+      cerebellarVoxels += a && a->code / 1000 == 9;
+    }
+  const double voxelMl = std::abs(t1.voxelToWorld.block<3, 3>(0, 0).determinant()) / 1000.0;
+  Json infratentorial = Json::object();
+  if (cerebellarVoxels * voxelMl >= kMinCerebellarLabelMl) {
+    infratentorial.set("method", "atlas").set("cerebellar_label_ml", cerebellarVoxels * voxelMl);
+  } else {
+    progress.report("infratentorial separation", 0.0);
+    // The lobes that rest on the tentorium: occipital and temporal (AAL's groups 5 and 8).
+    MaskVolume roof = brain.like<uint8_t>(0);
+    for (size_t s = 0; s < seeds.size(); ++s) {
+      const AtlasLabel* a = seeds.data[s] > 0 ? table.find(seeds.data[s]) : nullptr;
+      roof.data[s] = a && (a->code / 1000 == 5 || a->code / 1000 == 8);
+    }
+    auto separated = seedInfratentorialFromImage(t1, brain, roof, seeds, kBelowCerebrumSeed);
+    if (!separated) return Fail::fail(separated.message());
+    infratentorial = separated->report;
+    infratentorial.set("cerebellar_label_ml", cerebellarVoxels * voxelMl)
+        .set("warning", "the atlas labels no cerebellum (codes 9xxx): cerebrum and cerebellum were told apart by the "
+                        "image (the tentorium's dark gap), not by the atlas");
+  }
   lap("atlas_s");
 
   // Fluid the brain encloses slice by slice (ventricles, some cisterns) joins
@@ -375,6 +406,7 @@ Result<HemisphereSegmentation> segmentHemisphere(const ScalarVolume& t1, const L
   }
   thresholds.set("classes", classes);
   report.set("thresholds", thresholds);
+  report.set("infratentorial", infratentorial);
   Json grid = Json::object();
   grid.set("dims", Json::numbers(dims.begin(), dims.end()));
   grid.set("crop_origin_voxel", Json::numbers(lo.begin(), lo.end()));

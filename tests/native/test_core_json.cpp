@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/json.h"
+#include "core/report_timings.h"
 
 namespace bf {
 namespace {
@@ -92,6 +93,23 @@ TEST(CoreJson, BuildsAndDumpsInInsertionOrder) {
   o.set("z", 1).set("a", Json::numbers(std::begin(values), std::end(values))).set("z", 2);
   EXPECT_EQ(o.dump(), "{\"z\":2,\"a\":[1.5,2]}");
   EXPECT_EQ(o.dump(2), "{\n  \"z\": 2,\n  \"a\": [1.5,2]\n}");
+}
+
+}  // namespace
+}  // namespace bf
+
+namespace bf {
+namespace {
+
+TEST(ReportTimings, SplitsTheSecondsFromTheReportAtEveryDepth) {
+  auto report = parseJson(R"({"a": 1, "total_s": 2.5, "steps_s": {"read": 1}, "nested": {"seconds": 3, "keep": [1,
+    {"time_s": 4, "x": "y"}]}, "kinds_count": 7})");
+  ASSERT_TRUE(report) << report.message();
+  EXPECT_EQ(withoutTimings(*report).dump(), R"({"a":1,"nested":{"keep":[1,{"x":"y"}]},"kinds_count":7})");
+  EXPECT_EQ(timingsOf(*report).dump(), R"({"total_s":2.5,"steps_s":{"read":1},"nested":{"seconds":3,"keep":[null,{"time_s":4}]}})");
+  EXPECT_TRUE(isTimingKey("phase_s"));
+  EXPECT_FALSE(isTimingKey("_s"));
+  EXPECT_FALSE(isTimingKey("steps"));
 }
 
 }  // namespace

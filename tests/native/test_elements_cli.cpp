@@ -243,15 +243,9 @@ TEST(ElementsCli, SameInputGivesTheSameBytes) {
   const auto again = test::runCli("elements --quiet --macro-elements '" + r.macro.string() + "' --out '" +
                                       (dir / "model").string() + "'", dir);
   ASSERT_EQ(again.code, 0) << again.err;
-  for (const char* f : {"model.geometry.bin", "model.vtu", "model.msh", "model.glb", "white.elements.label.gii",
-                        "pial.elements.label.gii"})
+  for (const char* f : {"model.json", "model.geometry.bin", "model.vtu", "model.msh", "model.glb",
+                        "white.elements.label.gii", "pial.elements.label.gii"})
     EXPECT_TRUE(test::slurp(r.model / f) == test::slurp(dir / "model" / f)) << f;
-  // model.json differs only in its steps' timings.
-  auto a = parseJson(test::slurp(r.model / "model.json")), b = parseJson(test::slurp(dir / "model" / "model.json"));
-  ASSERT_TRUE(a && b);
-  a->find("report")->set("steps_s", Json());
-  b->find("report")->set("steps_s", Json());
-  EXPECT_EQ(a->dump(), b->dump());
 }
 
 void expectRefused(const std::string& name, const std::function<void(const fs::path&)>& corrupt,

@@ -152,6 +152,20 @@ void expectRefused(const std::string& name, const std::function<void(const fs::p
   EXPECT_FALSE(fs::exists(out)) << "output written for a refused input";
 }
 
+TEST(MacroElementsCli, SameInputGivesTheSameBytes) {
+  // The stage fits, blends and reparameterizes on threads: its files must not depend on them (nor carry
+  // timings: those are in the stdout summary).
+  const StageRun& r = phantomRun();
+  ASSERT_EQ(r.cli.code, 0) << r.cli.err;
+  const fs::path again = test::scratchDir("macro_elements_cli_again") / "macro";
+  const auto run = test::runCli("macro-elements --quiet --anatomy '" + r.dir.string() + "' --out '" + again.string() + "'",
+                                again.parent_path());
+  ASSERT_EQ(run.code, 0) << run.err;
+  for (const char* f : {"macro_elements.json", "white.surf.gii", "pial.surf.gii", "white.macro_elements.label.gii",
+                        "pial.macro_elements.label.gii", "white.uv.func.gii", "pial.uv.func.gii"})
+    EXPECT_TRUE(test::slurp(r.out / f) == test::slurp(again / f)) << f;
+}
+
 TEST(MacroElementsCli, RefusesAMissingFile) {
   expectRefused("missing", [](const fs::path& d) { fs::remove(d / "white.columns.func.gii"); },
                 "missing white.columns.func.gii");
