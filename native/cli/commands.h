@@ -23,6 +23,7 @@ int runMacroElements(const Argv& args);  // anatomy -> quadrilateral macro eleme
 int runElements(const Argv& args);  // macro elements -> hexahedral finite elements (elements_command.cpp)
 int runLocate(const Argv& args);    // points -> element and local (u, v, w) (elements_command.cpp)
 int runSection(const Argv& args);   // plane -> section polygons of the elements (elements_command.cpp)
+int runNeurons(const Argv& args);   // SWC cells -> drawer tree: assign, place (neurons_command.cpp)
 
 // Print "brainforest: <message>" on stderr and return the failure exit code.
 int fail(const std::string& message);

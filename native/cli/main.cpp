@@ -30,6 +30,7 @@ const Command kCommands[] = {
     {"elements", bf::cli::runElements, "hexahedral finite elements of the macro elements, the model's hierarchy"},
     {"locate", bf::cli::runLocate, "the element and local (u, v, w) of points in a model"},
     {"section", bf::cli::runSection, "the section of a model's elements by a plane: polygons and area"},
+    {"neurons", bf::cli::runNeurons, "SWC cells in the model's drawers: assign traced cells, place a population"},
 };
 
 void usage(FILE* to) {
