@@ -55,6 +55,22 @@ HexModel readModel(const fs::path& dir) {
   return m ? *m : HexModel();
 }
 
+// Recomputed from the nodes (not read from the report): every element's scaled Jacobian (Verdict's, of its
+// 8 corners), sorted, and the smallest Jacobian of any element's tricubic map.
+std::pair<std::vector<double>, double> elementQuality(const HexModel& hex) {
+  std::vector<double> sj;
+  double minDet = 1e300;
+  for (const auto& e : hex.elements) {
+    const auto nodes = elementNodes(hex, e);
+    std::array<Eigen::Vector3d, 8> c;
+    for (int k = 0; k < 8; ++k) c[k] = nodes[HexModel::kCornerNodes[k]];
+    sj.push_back(hexScaledJacobian(c));
+    minDet = std::min(minDet, minTricubicJacobian(nodes));
+  }
+  std::sort(sj.begin(), sj.end());
+  return {sj, minDet};
+}
+
 const StageRun& sectorRun() {
   static const StageRun run = [] {
     StageRun r;
@@ -81,16 +97,7 @@ TEST(ElementsCli, SectorElementsArePositiveWellShapedAndFillTheShell) {
                         "pial.elements.label.gii"})
     EXPECT_TRUE(fs::exists(r.model / f)) << f;
   // Recomputed here from the nodes (not read from the report).
-  std::vector<double> sj;
-  double minDet = 1e300;
-  for (const auto& e : r.hex.elements) {
-    const auto nodes = elementNodes(r.hex, e);
-    std::array<Eigen::Vector3d, 8> c;
-    for (int k = 0; k < 8; ++k) c[k] = nodes[HexModel::kCornerNodes[k]];
-    sj.push_back(hexScaledJacobian(c));
-    minDet = std::min(minDet, minTricubicJacobian(nodes));
-  }
-  std::sort(sj.begin(), sj.end());
+  const auto [sj, minDet] = elementQuality(r.hex);
   EXPECT_GT(minDet, 0.0);
   EXPECT_GE(sj[sj.size() / 20], 0.5) << "scaled Jacobian min " << sj.front() << " median " << sj[sj.size() / 2];
   EXPECT_EQ(r.report.find("quality")->find("inverted")->asNumber(), 0);
@@ -363,16 +370,7 @@ TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
   ASSERT_EQ(run.code, 0) << run.err;
   const HexModel hex = readModel(dir / "model");
   ASSERT_FALSE(hex.elements.empty());
-  std::vector<double> sj;
-  double minDet = 1e300;
-  for (const auto& e : hex.elements) {
-    const auto nodes = elementNodes(hex, e);
-    std::array<Eigen::Vector3d, 8> c;
-    for (int k = 0; k < 8; ++k) c[k] = nodes[HexModel::kCornerNodes[k]];
-    sj.push_back(hexScaledJacobian(c));
-    minDet = std::min(minDet, minTricubicJacobian(nodes));
-  }
-  std::sort(sj.begin(), sj.end());
+  const auto [sj, minDet] = elementQuality(hex);
   EXPECT_GT(minDet, 0.0);
   EXPECT_GE(sj[sj.size() / 20], 0.5);
   // Random shell points 0.2 mm from both surfaces, off the medial wall by 2 degrees of azimuth (the wall's
