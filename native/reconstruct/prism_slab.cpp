@@ -4,6 +4,9 @@
 // each inserted edge the chain of vertices that subdivide it.
 #include "reconstruct/prism_slab.h"
 
+#include "core/edge_key.h"
+#include "core/union_find.h"
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -48,11 +51,6 @@ using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_fa
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
-
-inline std::uint64_t edgeKey(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
@@ -489,22 +487,13 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   const int na = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inA(f); }, la);
   const int nb = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inB(f); }, lb);
   const int nm = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inM(f); }, lm);
-  std::vector<int> parent(na + nb + nm);
-  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  UnionFind pieceSets(na + nb + nm);
   int pieces = na + nb + nm;
-  auto join = [&](int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[a] = b, --pieces;
-  };
   for (auto f : faces) {
     if (!inM(f)) continue;
     const int m = na + nb + lm.at(f);
-    if (inA(f)) join(la.at(f), m);
-    if (inB(f)) join(na + lb.at(f), m);
+    if (inA(f) && pieceSets.unite(la.at(f), m)) --pieces;
+    if (inB(f) && pieceSets.unite(na + lb.at(f), m)) --pieces;
   }
   return {pieces, x};
 }

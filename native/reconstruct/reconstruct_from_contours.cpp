@@ -6,21 +6,21 @@
 // orthonormal and right-handed, so orientation and volume carry over to world.
 #include "reconstruct/reconstruct_from_contours.h"
 
+#include "core/edge_key.h"
 #include "core/parallel.h"
+#include "core/union_find.h"
 #include "reconstruct/prism_slab.h"
 #include "reconstruct/slab_id_table.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Random.h>
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -30,7 +30,7 @@
 #include <memory>
 #include <set>
 #include <string>
-#include <thread>
+#include <mutex>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -51,11 +51,6 @@ using Vb3 = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
 using Cb3 = CGAL::Triangulation_cell_base_with_info_3<int, K, CGAL::Delaunay_triangulation_cell_base_3<K>>;
 using Tds3 = CGAL::Triangulation_data_structure_3<Vb3, Cb3>;
 using Dt3 = CGAL::Delaunay_triangulation_3<K, Tds3>;
-
-inline std::uint64_t edgeKey(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 // One section: its conforming Delaunay triangulation and the regions it bounds.
 struct SectionMesh {
@@ -241,41 +236,34 @@ Status buildSection(const Section& section, int index, SectionMesh& out) {
 template <class InPlane>
 bool planarPatches(const std::vector<std::array<int, 3>>& faces, InPlane inPlane,
                    const std::vector<const std::vector<int>*>& contours, const std::vector<int>& contourBase) {
-  std::unordered_map<int, int> parent;
-  auto find = [&](int x) {
-    int r = x;
-    while (parent.at(r) != r) r = parent.at(r);
-    while (parent.at(x) != r) {
-      const int next = parent.at(x);
-      parent[x] = r;
-      x = next;
-    }
-    return r;
-  };
-  std::unordered_set<std::uint64_t> edges;
-  long f = 0;
-  for (const auto& t : faces) {
-    if (inPlane(t)) continue;
-    ++f;
-    for (int i = 0; i < 3; ++i) {
-      parent.emplace(t[i], t[i]);
-      edges.insert(edgeKey(t[i], t[(i + 1) % 3]));
-    }
-    parent[find(t[1])] = find(t[0]);
-    parent[find(t[2])] = find(t[0]);
+  std::vector<std::array<int, 3>> lateral;
+  for (const auto& t : faces)
+    if (!inPlane(t)) lateral.push_back(t);
+  std::vector<int> ids;  // the lateral vertices, sorted: dense local numbers
+  for (const auto& t : lateral) ids.insert(ids.end(), t.begin(), t.end());
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  auto local = [&](int g) { return static_cast<int>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin()); };
+  UnionFind pieces(static_cast<int>(ids.size()));
+  std::vector<std::uint64_t> edges;
+  for (const auto& t : lateral) {
+    pieces.unite(local(t[0]), local(t[1]));
+    pieces.unite(local(t[0]), local(t[2]));
+    for (int i = 0; i < 3; ++i) edges.push_back(edgeKey(t[i], t[(i + 1) % 3]));
   }
-  const long chi = static_cast<long>(parent.size()) - static_cast<long>(edges.size()) + f;
-  std::unordered_map<int, long> holes;  // component root -> contours on it
-  for (const auto& [v, p] : parent)
-    if (find(v) == v) holes.emplace(v, 0);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const long chi = static_cast<long>(ids.size()) - static_cast<long>(edges.size()) + static_cast<long>(lateral.size());
+  std::vector<long> holes(ids.size(), 0);  // per piece (its root): the contours on it
   for (size_t c = 0; c < contours.size(); ++c) {
     const int g = contourBase[c] + contours[c]->front();
-    if (parent.count(g)) ++holes[find(g)];
+    if (std::binary_search(ids.begin(), ids.end(), g)) ++holes[pieces.find(local(g))];
   }
   long planar = 0;
-  for (const auto& [root, b] : holes) {
-    if (b == 0) return false;  // a closed piece inside the slab
-    planar += 2 - b;
+  for (size_t v = 0; v < ids.size(); ++v) {
+    if (pieces.find(static_cast<int>(v)) != static_cast<int>(v)) continue;
+    if (holes[v] == 0) return false;  // a closed piece inside the slab
+    planar += 2 - holes[v];
   }
   return chi == planar;
 }
@@ -326,20 +314,15 @@ class Reconstructor {
     std::vector<SlabOutput> outputs(slabs);
     std::vector<std::vector<Eigen::Vector3d>> ownPosition(slabs);
     std::vector<std::vector<int>> ownSection(slabs);
-    std::atomic<int> nextSlab{0}, built{0};
-    auto buildSlabs = [&](bool reports) {
-      for (int k; (k = nextSlab++) < slabs;) {
-        SlabIdTable<Eigen::Vector3d>::Binding positions(position_, ownPosition[k]);
-        SlabIdTable<int>::Binding sections(section_, ownSection[k]);
-        outputs[k] = reconstructSlab(k);
-        const int done = ++built;
-        if (reports) progress.report("slab tetrahedra", static_cast<double>(done) / slabs);  // one thread reports
-      }
-    };
-    std::vector<std::function<void()>> workers;
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    for (unsigned i = 0; i < threads; ++i) workers.push_back([&buildSlabs, i] { buildSlabs(i == 0); });
-    parallelInvoke(workers);
+    std::mutex reporting;
+    int built = 0;
+    parallelForDynamic(slabs, [&](size_t k) {
+      SlabIdTable<Eigen::Vector3d>::Binding positions(position_, ownPosition[k]);
+      SlabIdTable<int>::Binding sections(section_, ownSection[k]);
+      outputs[k] = reconstructSlab(static_cast<int>(k));
+      std::lock_guard<std::mutex> lock(reporting);
+      progress.report("slab tetrahedra", static_cast<double>(++built) / slabs);
+    });
     for (int k = 0; k < slabs; ++k) {
       SlabOutput& slab = outputs[k];
       const int shift = static_cast<int>(position_.size()) - sharedIds;
@@ -477,18 +460,20 @@ class Reconstructor {
     std::vector<std::array<int, 3>> faces;
     for (const auto& slab : slabs) faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
     const std::vector<char> drop = cancelledFaces(faces);
-    std::vector<int> root(position_.size());
-    for (size_t i = 0; i < root.size(); ++i) root[i] = static_cast<int>(i);
-    auto find = [&](int x) {
-      while (root[x] != x) x = root[x] = root[root[x]];
-      return x;
-    };
+    UnionFind components(static_cast<int>(position_.size()));
     for (size_t f = 0; f < faces.size(); ++f) {
       if (drop[f]) continue;
-      const int a = find(faces[f][0]), b = find(faces[f][1]), c = find(faces[f][2]);
-      root[b] = a;
-      root[find(c)] = a;
+      components.unite(faces[f][0], faces[f][1]);
+      components.unite(faces[f][0], faces[f][2]);
     }
+    // Each component is named by its smallest vertex id, not by the union-find's root: the labels below
+    // are numbered in that order, and the candidates' ties are broken by label.
+    std::vector<int> smallest(position_.size(), -1);
+    for (int v = 0; v < static_cast<int>(position_.size()); ++v) {
+      int& s = smallest[components.find(v)];
+      if (s < 0) s = v;
+    }
+    auto find = [&](int v) { return smallest[components.find(v)]; };
     std::unordered_map<int, double> volume;  // per component root, in (u, v, w): the frame is orthonormal
     for (size_t f = 0; f < faces.size(); ++f) {
       if (drop[f]) continue;
@@ -546,9 +531,7 @@ class Reconstructor {
     };
     std::stable_sort(largestFirst.begin(), largestFirst.end(),
                      [&](size_t a, size_t b) { return slabSize(a) > slabSize(b); });
-    std::atomic<size_t> next{0};
-    auto findCandidates = [&] {
-      for (size_t j; (j = next++) < wanted.size();) {
+    parallelForDynamic(wanted.size(), [&](size_t j) {
         const size_t i = largestFirst[j];
         const int k = wanted[i];
         ChannelRequest request;
@@ -561,29 +544,18 @@ class Reconstructor {
         auto plain = Result<PrismSlab>::fail("a prism slab already");
         candidates[i] = channelCandidates(prismSection(k), prismSection(k + 1), request, &drops_[k], &plainCounts[i],
                                           slabs[k].prism ? nullptr : &plain, kLocal);
-        if (candidates[i].empty() || slabs[k].prism) continue;
+        if (candidates[i].empty() || slabs[k].prism) return;
         if (plain && lateralSignature(plain->faces, k, kLocal) == lateralSignature(slabs[k].faces, k, kLocal))
           convert[i] = 1;
         else
           candidates[i].clear();
-      }
-    };
-    std::vector<std::function<void()>> workers;
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    for (unsigned t = 0; t < threads; ++t) workers.push_back(findCandidates);
-    parallelInvoke(workers);
+    });
     progress.report("sulcal channels", 0.3);
 
     // 2. Shortest first over the whole stack (Kruskal): a channel between
     // labels already joined would close a loop of the complement.
     // Bridges likewise over the solid's pieces, a loop of which is a tunnel.
-    std::vector<int> parent(cavity.size() + 1), solidParent(island.size() + 1);
-    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-    for (size_t i = 0; i < solidParent.size(); ++i) solidParent[i] = static_cast<int>(i);
-    auto labelRoot = [](std::vector<int>& uf, int x) {
-      while (uf[x] != x) x = uf[x] = uf[uf[x]];
-      return x;
-    };
+    UnionFind complementJoined(static_cast<int>(cavity.size()) + 1), solidJoined(static_cast<int>(island.size()) + 1);
     struct Pick {
       double length;
       size_t slab, index;
@@ -597,27 +569,19 @@ class Reconstructor {
     std::vector<std::vector<ChannelCandidate>> chosen(wanted.size());
     for (const Pick& p : order) {
       const ChannelCandidate& c = candidates[p.slab][p.index];
-      std::vector<int>& uf = c.bridge ? solidParent : parent;
-      const int rx = labelRoot(uf, c.labelX), ry = labelRoot(uf, c.labelY);
-      if (rx == ry) continue;
-      uf[rx] = ry;
+      if (!(c.bridge ? solidJoined : complementJoined).unite(c.labelX, c.labelY)) continue;
       chosen[p.slab].push_back(c);
     }
 
     // 3. The slabs with channels, rebuilt on every core, joined in slab order.
     std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no channel"));
-    next = 0;
-    auto rebuild = [&] {
-      for (size_t j; (j = next++) < wanted.size();) {
-        const size_t i = largestFirst[j];
-        if (chosen[i].empty()) continue;
-        const int k = wanted[i];
-        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i], 0.05, &drops_[k],
-                               &plainCounts[i]);
-      }
-    };
-    workers.assign(threads, rebuild);
-    parallelInvoke(workers);
+    parallelForDynamic(wanted.size(), [&](size_t j) {
+      const size_t i = largestFirst[j];
+      if (chosen[i].empty()) return;
+      const int k = wanted[i];
+      rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, &chosen[i], 0.05, &drops_[k],
+                             &plainCounts[i]);
+    });
     for (size_t i = 0; i < wanted.size(); ++i) {
       if (!rebuilt[i] || rebuilt[i]->channels + rebuilt[i]->bridges == 0) continue;  // the labels stay joined: a count, not a guarantee
       const int k = wanted[i];
@@ -681,30 +645,24 @@ class Reconstructor {
     }
     auto contourRegion = [&](int k, size_t c) { return edgeRegion[k][firstEdge[k][c]]; };
     const int regions = regionBase[n];
-    auto find = [](std::vector<int>& uf, int x) {
-      while (uf[x] != x) x = uf[x] = uf[uf[x]];
-      return x;
-    };
     // Per slab: its overlap links, and for a Delaunay slab the regions its
     // solid pieces group (per region of the two sections, a representative).
     std::vector<std::vector<OverlapLink>> links(n - 1);
     std::vector<char> droppable(n - 1, 0);
     std::vector<std::vector<int>> signatures(n - 1);
-    std::atomic<int> next{0};
-    auto work = [&] {
-      for (int k; (k = next++) < n - 1;) {
+    parallelForDynamic(n - 1, [&](size_t slab) {
+        const int k = static_cast<int>(slab);
         links[k] = overlapLinks(prismSection(k), prismSection(k + 1), edgeRegion[k], edgeRegion[k + 1]);
         if (slabs[k].prism) {
           droppable[k] = 1;
-          continue;
+          return;
         }
         // The Delaunay slab's grouping: regions joined through its lateral pieces.
         signatures[k] = lateralSignature(slabs[k].faces, k, static_cast<int>(position_.size()));
         const std::vector<int>& signature = signatures[k];
-        if (signature.size() == 1 && signature[0] == -1) continue;
+        if (signature.size() == 1 && signature[0] == -1) return;
         const int lo = regionBase[k], count = regionBase[k + 2] - lo;
-        std::vector<int> delaunay(count), prism(count);
-        for (int i = 0; i < count; ++i) delaunay[i] = prism[i] = i;
+        UnionFind delaunay(count), prism(count);
         std::vector<int> pieceRegion;
         size_t c = 0;
         for (int j : {k, k + 1})
@@ -714,19 +672,15 @@ class Reconstructor {
             if (pieceRegion[piece] < 0)
               pieceRegion[piece] = r;
             else
-              delaunay[find(delaunay, r)] = find(delaunay, pieceRegion[piece]);
+              delaunay.unite(r, pieceRegion[piece]);
           }
-        for (const auto& l : links[k]) prism[find(prism, l.regionA - lo)] = find(prism, l.regionB - lo);
+        for (const auto& l : links[k]) prism.unite(l.regionA - lo, l.regionB - lo);
         bool same = true;
         for (int a = 0; a < count && same; ++a)
           for (int b = a + 1; b < count && same; ++b)
-            same = (find(delaunay, a) == find(delaunay, b)) == (find(prism, a) == find(prism, b));
+            same = (delaunay.find(a) == delaunay.find(b)) == (prism.find(a) == prism.find(b));
         droppable[k] = same ? 2 : 0;  // 2: a Delaunay slab the prisms may replace
-      }
-    };
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::vector<std::function<void()>> workers(threads, work);
-    parallelInvoke(workers);
+    });
     progress.report("tunnel cuts", 0.3);
 
     struct Link {
@@ -746,9 +700,8 @@ class Reconstructor {
       bool again = false;
       for (int k = 0; k + 1 < n; ++k)
         if (forced[k]) droppable[k] = 4;
-      std::vector<int> uf(regions);
-      for (int i = 0; i < regions; ++i) uf[i] = i;
-      auto join = [&](int a, int b) { uf[find(uf, a)] = find(uf, b); };
+      UnionFind joined(regions);
+      auto join = [&](int a, int b) { joined.unite(a, b); };
       for (int k = 0; k + 1 < n; ++k) {
         if (droppable[k]) {
           for (const auto& l : links[k])
@@ -767,7 +720,7 @@ class Reconstructor {
               pieceRegion[piece] = r;
             else if (r != pieceRegion[piece]) {
               // A cycle of fixed joins: this slab becomes prisms, whose joins may be cut.
-              if (find(uf, r) == find(uf, pieceRegion[piece]) && !forced[k]) {
+              if (joined.find(r) == joined.find(pieceRegion[piece]) && !forced[k]) {
                 forced[k] = 1;
                 again = true;
               }
@@ -779,10 +732,7 @@ class Reconstructor {
       for (const Link& o : order) {
         const OverlapLink& l = links[o.slab][o.index];
         if (!droppable[o.slab] || !l.disk) continue;
-        if (find(uf, l.regionA) == find(uf, l.regionB))
-          drops[o.slab].push_back(l.inside);
-        else
-          join(l.regionA, l.regionB);
+        if (!joined.unite(l.regionA, l.regionB)) drops[o.slab].push_back(l.inside);
       }
       if (again) continue;
       // A Delaunay slab with drops: the plain prisms must have its lateral pieces.
@@ -807,15 +757,10 @@ class Reconstructor {
     for (int k = 0; k + 1 < n; ++k)
       if (!drops[k].empty() || forced[k]) wanted.push_back(k);
     std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no cut"));
-    next = 0;
-    auto rebuild = [&] {
-      for (int i; (i = next++) < static_cast<int>(wanted.size());) {
-        const int k = wanted[i];
-        rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, nullptr, 0.05, &drops[k]);
-      }
-    };
-    workers.assign(threads, rebuild);
-    parallelInvoke(workers);
+    parallelForDynamic(wanted.size(), [&](size_t i) {
+      const int k = wanted[i];
+      rebuilt[i] = prismSlab(prismSection(k), prismSection(k + 1), kLocal, nullptr, 0.05, &drops[k]);
+    });
     for (size_t i = 0; i < wanted.size(); ++i) {
       const int k = wanted[i];
       if (!rebuilt[i] || (rebuilt[i]->cuts == 0 && !forced[k])) continue;  // the checks failed: the slab keeps its links
@@ -869,10 +814,6 @@ class Reconstructor {
       }
     }
     const int below = regionBase[n], above = below + 1, nodes = above + 1;
-    auto find = [](std::vector<int>& uf, int x) {
-      while (uf[x] != x) x = uf[x] = uf[uf[x]];
-      return x;
-    };
     // A slab's joins, from its lateral pieces: per piece, the regions on
     // either side of the contours it bounds.  Empty for a slab with a closed
     // piece (its checks failed; the guarantees will say so).
@@ -890,8 +831,7 @@ class Reconstructor {
       const int lo = regionBase[k], count = regionBase[k + 2] - lo;
       auto local = [&](int region) { return region == below ? count : region == above ? count + 1 : region - lo; };
       auto global = [&](int i) { return i == count ? below : i == count + 1 ? above : lo + i; };
-      std::vector<int> ufSolid(count + 2), ufComplement(count + 2);
-      for (int i = 0; i < count + 2; ++i) ufSolid[i] = ufComplement[i] = i;
+      UnionFind solidJoined(count + 2), complementJoined(count + 2);
       std::vector<int> solidOf, complementOf;
       size_t c = 0;
       for (int s : {k, k + 1})
@@ -908,42 +848,27 @@ class Reconstructor {
             complementOf[piece] = out;
             continue;
           }
-          const int rs = find(ufSolid, in), ps = find(ufSolid, solidOf[piece]);
-          if (rs != ps) {
-            ufSolid[rs] = ps;
-            j.solid.emplace_back(global(in), global(solidOf[piece]));
-          }
-          const int rc = find(ufComplement, out), pc = find(ufComplement, complementOf[piece]);
-          if (rc != pc) {
-            ufComplement[rc] = pc;
+          if (solidJoined.unite(in, solidOf[piece])) j.solid.emplace_back(global(in), global(solidOf[piece]));
+          if (complementJoined.unite(out, complementOf[piece]))
             j.complement.emplace_back(global(out), global(complementOf[piece]));
-          }
         }
       return j;
     };
     std::vector<Joins> joins(n - 1);
-    std::atomic<int> next{0};
-    auto work = [&] {
-      for (int k; (k = next++) < n - 1;) joins[k] = joinsOf(slabs[k].faces, k, static_cast<int>(position_.size()));
-    };
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::vector<std::function<void()>> workers(threads, work);
-    parallelInvoke(workers);
+    parallelForDynamic(n - 1, [&](size_t k) {
+      joins[k] = joinsOf(slabs[k].faces, static_cast<int>(k), static_cast<int>(position_.size()));
+    });
     // Components and cycle rank of the complement's (or the solid's) graph.
     auto graph = [&](const std::vector<Joins>& all, bool solid = false) {
-      std::vector<int> uf(nodes);
-      for (int i = 0; i < nodes; ++i) uf[i] = i;
+      UnionFind joined(nodes);
       long long rank = 0;
       int components = nodes;
       for (const auto& j : all)
         for (const auto& [a, b] : solid ? j.solid : j.complement) {
-          const int ra = find(uf, a), rb = find(uf, b);
-          if (ra == rb) {
-            ++rank;
-          } else {
-            uf[ra] = rb;
+          if (joined.unite(a, b))
             --components;
-          }
+          else
+            ++rank;
         }
       return std::make_pair(components, rank);
     };
@@ -951,13 +876,12 @@ class Reconstructor {
     // Same partition of the two sections' solid regions?
     auto sameSolid = [&](int k, const Joins& x, const Joins& y) {
       const int lo = regionBase[k], count = regionBase[k + 2] - lo;
-      std::vector<int> ux(count), uy(count);
-      for (int i = 0; i < count; ++i) ux[i] = uy[i] = i;
-      for (const auto& [a, b] : x.solid) ux[find(ux, a - lo)] = find(ux, b - lo);
-      for (const auto& [a, b] : y.solid) uy[find(uy, a - lo)] = find(uy, b - lo);
+      UnionFind ux(count), uy(count);
+      for (const auto& [a, b] : x.solid) ux.unite(a - lo, b - lo);
+      for (const auto& [a, b] : y.solid) uy.unite(a - lo, b - lo);
       std::vector<int> toY(count, -1), toX(count, -1);  // a bijection between the classes
       for (int i = 0; i < count; ++i) {
-        const int rx = find(ux, i), ry = find(uy, i);
+        const int rx = ux.find(i), ry = uy.find(i);
         if (toY[rx] < 0 && toX[ry] < 0) {
           toY[rx] = ry;
           toX[ry] = rx;
@@ -969,18 +893,14 @@ class Reconstructor {
     };
     // The Delaunay slabs whose joins close a cycle after every prism slab's
     // and the Delaunay slabs' before them.
-    std::vector<int> uf(nodes);
-    for (int i = 0; i < nodes; ++i) uf[i] = i;
+    UnionFind joinedBefore(nodes);
     std::vector<int> suspects;
     for (int pass : {0, 1})
       for (int k = 0; k + 1 < n; ++k) {
         if (slabs[k].prism != (pass == 0)) continue;
         bool closes = false;
-        for (const auto& [a, b] : joins[k].complement) {
-          const int ra = find(uf, a), rb = find(uf, b);
-          closes = closes || ra == rb;
-          uf[ra] = rb;
-        }
+        for (const auto& [a, b] : joins[k].complement)
+          if (!joinedBefore.unite(a, b)) closes = true;
         if (closes && pass == 1) suspects.push_back(k);
       }
     constexpr int kLocal = 1 << 30;
@@ -1011,14 +931,21 @@ class Reconstructor {
     // solid's components fall, neither graph gains a cycle and the
     // complement's components stay.
     auto [solidComponents, solidRank] = graph(joins, true);
-    std::vector<int> suf(nodes);
-    for (int i = 0; i < nodes; ++i) suf[i] = i;
+    UnionFind solidJoined(nodes);
     for (const auto& j : joins)
-      for (const auto& [a, b] : j.solid) suf[find(suf, a)] = find(suf, b);
-    std::vector<int> size(nodes, 0);
+      for (const auto& [a, b] : j.solid) solidJoined.unite(a, b);
+    // The main component has the most contours; of equal ones, the one with the smallest region.
+    std::vector<int> size(nodes, 0), smallest(nodes, -1);
+    for (int r = 0; r < nodes; ++r) {
+      int& s = smallest[solidJoined.find(r)];
+      if (s < 0) s = r;
+    }
     for (int k = 0; k < n; ++k)
-      for (int r : insideOf[k]) ++size[find(suf, r)];
-    const int main = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+      for (int r : insideOf[k]) ++size[solidJoined.find(r)];
+    int main = solidJoined.find(0);
+    for (int r = 0; r < nodes; ++r)
+      if (size[r] > size[main] || (size[r] == size[main] && size[r] > 0 && smallest[r] < smallest[main])) main = r;
+
     std::vector<int> islandSlabs;
     // Per contour edge, the region inside it (overlapLinks' labels).
     auto edgeRegions = [&](int s) {
@@ -1031,13 +958,13 @@ class Reconstructor {
       if (slabs[k].prism) continue;
       bool island = false;
       for (int s : {k, k + 1})
-        for (int r : insideOf[s]) island = island || find(suf, r) != main;
+        for (int r : insideOf[s]) island = island || solidJoined.find(r) != main;
       if (!island) continue;
       // Only where the prisms would join two of the solid's components (the
       // overlap, from the contours' arrangement alone, is cheap).
       bool joins = false;
       for (const auto& l : overlapLinks(prismSection(k), prismSection(k + 1), edgeRegions(k), edgeRegions(k + 1)))
-        joins = joins || find(suf, l.regionA) != find(suf, l.regionB);
+        joins = joins || solidJoined.find(l.regionA) != solidJoined.find(l.regionB);
       if (joins) islandSlabs.push_back(k);
     }
     for (const int k : islandSlabs) {
@@ -1082,18 +1009,13 @@ class Reconstructor {
     auto local = [&](int g) {
       return static_cast<int>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
     };
-    std::vector<int> root(ids.size());
-    for (size_t i = 0; i < root.size(); ++i) root[i] = static_cast<int>(i);
-    auto find = [&](int x) {
-      while (root[x] != x) x = root[x] = root[root[x]];
-      return x;
-    };
+    UnionFind pieceSets(static_cast<int>(ids.size()));
+    auto find = [&](int x) { return pieceSets.find(x); };
     std::vector<std::array<int, 3>> dense(lateral.size());
     for (size_t f = 0; f < lateral.size(); ++f) {
       for (int i = 0; i < 3; ++i) dense[f][i] = local(lateral[f][i]);
-      const int r = find(dense[f][0]);
-      root[find(dense[f][1])] = r;
-      root[find(dense[f][2])] = r;
+      pieceSets.unite(dense[f][0], dense[f][1]);
+      pieceSets.unite(dense[f][0], dense[f][2]);
     }
     // Pieces numbered by the first contour (in section order) they bound.
     std::vector<int> piece(ids.size(), -1), signature;
@@ -1123,7 +1045,7 @@ class Reconstructor {
     for (size_t v = 0; v < ids.size(); ++v) chi[piece[find(static_cast<int>(v))]] += 1;
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (std::uint64_t e : edges) chi[piece[find(static_cast<int>(e >> 32))]] -= 1;
+    for (std::uint64_t e : edges) chi[piece[find(edgeKeyFirst(e))]] -= 1;
     for (long long c : chi) signature.push_back(static_cast<int>(c));
     return signature;
   }
@@ -1740,9 +1662,6 @@ class Reconstructor {
 
 Result<ContourReconstruction> reconstructFromContours(const ContourStack& stack, const ReconstructionOptions& options,
                                                       const Progress& progress) {
-  // CGAL's spatial sorting shuffles with its default generator: reseed it so
-  // that the result does not depend on what ran before in the process.
-  CGAL::get_default_random() = CGAL::Random(0);
   Reconstructor r(stack, options);
   return r.run(progress);
 }

@@ -67,7 +67,8 @@ struct SurfaceGuarantees {
   SolidTopology expectedTopology;
   SolidTopology topology() const { return {components, genus, cavities}; }
   void checkExpectedTopology(const SolidTopology& expected);
-  // Filled by the native caller (CGAL Polygon_mesh_processing::does_self_intersect).
+  // Filled by the native caller (reconstruct/self_intersection.h: CGAL's exact predicates by the rule of
+  // Polygon_mesh_processing::does_self_intersect, on our own box sweep; PMP itself is not called).
   bool selfIntersectionChecked = false, selfIntersectionFree = false;
 
   // Name of the first guarantee not met ("closed", "manifold", ...), or "".
