@@ -2,8 +2,9 @@
 // adjacent sections (thesis Chapter II-C; Boissonnat 1988 "Shape reconstruction
 // from planar cross sections", CVGIP 44; Boissonnat & Geiger 1993 "Three
 // dimensional reconstruction of complex shapes based on the Delaunay
-// triangulation", SPIE 1905; Geiger's NUAGES).  CGAL stays inside
-// reconstruct_from_contours.cpp: this header speaks plain structs only.
+// triangulation", SPIE 1905; Geiger's NUAGES).  CGAL stays inside the passes'
+// files (reconstruct_from_contours.cpp lists them): this header speaks plain
+// structs only.
 //
 // What is implemented (docs/formats.md "Surfaces" repeats it):
 //  1. Each section: 2D Delaunay triangulation of its contour points, made

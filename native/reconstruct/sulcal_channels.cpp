@@ -1,0 +1,175 @@
+// Pass 7 of the reconstruction from contours, with openCavities: cavities and
+// islands the sections cut off are reopened by channels and joined by bridges
+// (prism_slab.h), shortest first over the stack with no loop (Kruskal 1956).
+#include "reconstruct/reconstruction_passes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+#include "core/parallel.h"
+#include "core/union_find.h"
+#include "reconstruct/region_graph.h"
+
+namespace bf {
+
+// Sulcal channels and bridges (prism_slab.h): the surface components
+// enclosing negative volume are cavities, those enclosing positive volume
+// but the largest islands; channels reopen the first, bridges join the
+// second.  Cavities are pieces of the complement the slabs cut off
+// (a thin oblique sulcus whose cross-sections do not overlap).  Each prism
+// slab where a contour bounds a cavity is rebuilt with channels through its
+// overlap towards another piece of the complement, or bridges across the
+// gap to another piece of the solid; union-finds over the cavities (label
+// 0 is the outside) and the islands (0 is the main solid) keep either from
+// closing a loop, which would trade the cavity or island for a tunnel.
+SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const Progress& progress) {
+  SulcalChannelCounts counts;
+  std::vector<SlabOutput>& slabs = set.slabs;
+  const int n = static_cast<int>(set.sections.size());
+  std::vector<std::array<int, 3>> faces;
+  for (const auto& slab : slabs) faces.insert(faces.end(), slab.faces.begin(), slab.faces.end());
+  const std::vector<char> drop = set.cancelledFaces(faces);
+  UnionFind components(static_cast<int>(set.position.size()));
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (drop[f]) continue;
+    components.unite(faces[f][0], faces[f][1]);
+    components.unite(faces[f][0], faces[f][2]);
+  }
+  // Each component is named by its smallest vertex id, not by the union-find's root: the labels below
+  // are numbered in that order, and the candidates' ties are broken by label.
+  std::vector<int> smallest(set.position.size(), -1);
+  for (int v = 0; v < static_cast<int>(set.position.size()); ++v) {
+    int& s = smallest[components.find(v)];
+    if (s < 0) s = v;
+  }
+  auto find = [&](int v) { return smallest[components.find(v)]; };
+  std::unordered_map<int, double> volume;  // per component root, in (u, v, w): the frame is orthonormal
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (drop[f]) continue;
+    const auto& t = faces[f];
+    volume[find(t[0])] += set.position[t[0]].dot(set.position[t[1]].cross(set.position[t[2]])) / 6.0;
+  }
+  // Cavities (negative volume) label the complement, islands (positive,
+  // all but the largest) the solid; label 0 is the outside, the main solid.
+  std::unordered_map<int, int> cavity, island;  // component root -> label 1, 2, ...
+  int mainRoot = -1;
+  for (const auto& [r, v] : volume)
+    if (v > 0 && (mainRoot < 0 || v > volume.at(mainRoot) || (v == volume.at(mainRoot) && r < mainRoot)))
+      mainRoot = r;
+  for (const auto& [r, v] : volume) {
+    if (v < 0) cavity.emplace(r, 0);
+    if (v > 0 && r != mainRoot) island.emplace(r, 0);
+  }
+  if (cavity.empty() && island.empty()) return counts;
+  for (auto* labels : {&cavity, &island}) {
+    std::vector<int> roots;
+    for (const auto& [r, label] : *labels) roots.push_back(r);
+    std::sort(roots.begin(), roots.end());
+    for (size_t i = 0; i < roots.size(); ++i) (*labels)[roots[i]] = static_cast<int>(i) + 1;
+  }
+  // The label outside each contour edge, in prismSection's edge order.
+  std::vector<std::vector<int>> edgeLabel(n), solidLabel(n);
+  for (int k = 0; k < n; ++k)
+    for (const auto& c : set.sections[k].contours) {
+      const int r = find(set.base[k] + c.front());
+      const auto it = cavity.find(r), is = island.find(r);
+      edgeLabel[k].insert(edgeLabel[k].end(), c.size(), it == cavity.end() ? 0 : it->second);
+      solidLabel[k].insert(solidLabel[k].end(), c.size(), is == island.end() ? 0 : is->second);
+    }
+  // 1. Candidates per slab at a cavity, on every core.  A Delaunay slab
+  // takes part only where the prisms have its topology: the same lateral
+  // pieces, joining the same contours.
+  constexpr int kLocal = 1 << 30;  // a slab's own new points, renumbered when it is joined
+  std::vector<int> wanted;
+  for (int k = 0; k + 1 < n; ++k) {
+    bool any = false;
+    for (int j : {k, k + 1}) {
+      for (int label : edgeLabel[j]) any = any || label != 0;
+      for (int label : solidLabel[j]) any = any || label != 0;
+    }
+    if (any) wanted.push_back(k);
+  }
+  std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
+  std::vector<PlainRefinementCounts> plainCounts(wanted.size());
+  std::vector<char> convert(wanted.size(), 0);
+  // The largest slabs first (the refinement's crossings grow with the
+  // product of the sections' sizes), so that the threads finish together.
+  std::vector<size_t> largestFirst(wanted.size());
+  for (size_t i = 0; i < wanted.size(); ++i) largestFirst[i] = i;
+  auto slabSize = [&](size_t i) {
+    return static_cast<double>(set.sections[wanted[i]].points.size()) *
+           set.sections[wanted[i] + 1].points.size();
+  };
+  std::stable_sort(largestFirst.begin(), largestFirst.end(),
+                   [&](size_t a, size_t b) { return slabSize(a) > slabSize(b); });
+  parallelForDynamic(wanted.size(), [&](size_t j) {
+    const size_t i = largestFirst[j];
+    const int k = wanted[i];
+    ChannelRequest request;
+    request.outsideLabel[0] = &edgeLabel[k];
+    request.outsideLabel[1] = &edgeLabel[k + 1];
+    request.insideLabel[0] = &solidLabel[k];
+    request.insideLabel[1] = &solidLabel[k + 1];
+    request.maxLength = channelReach * std::abs(set.sections[k + 1].offset - set.sections[k].offset);
+    // The plain prisms (for a Delaunay slab) from the refinement the candidates came from.
+    auto plain = Result<PrismSlab>::fail("a prism slab already");
+    candidates[i] = channelCandidates(set.prismSection(k), set.prismSection(k + 1), request, &set.drops[k],
+                                      &plainCounts[i], slabs[k].prism ? nullptr : &plain, kLocal);
+    if (candidates[i].empty() || slabs[k].prism) return;
+    if (plain &&
+        lateralSignature(set, plain->faces, k, kLocal) == lateralSignature(set, slabs[k].faces, k, kLocal))
+      convert[i] = 1;
+    else
+      candidates[i].clear();
+  });
+  progress.report("sulcal channels", 0.3);
+
+  // 2. Shortest first over the whole stack (Kruskal): a channel between
+  // labels already joined would close a loop of the complement.
+  // Bridges likewise over the solid's pieces, a loop of which is a tunnel.
+  UnionFind complementJoined(static_cast<int>(cavity.size()) + 1),
+      solidJoined(static_cast<int>(island.size()) + 1);
+  struct Pick {
+    double length;
+    size_t slab, index;
+  };
+  std::vector<Pick> order;
+  for (size_t i = 0; i < wanted.size(); ++i)
+    for (size_t j = 0; j < candidates[i].size(); ++j) order.push_back({candidates[i][j].length, i, j});
+  std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
+    return std::tie(a.length, a.slab, a.index) < std::tie(b.length, b.slab, b.index);
+  });
+  std::vector<std::vector<ChannelCandidate>> chosen(wanted.size());
+  for (const Pick& p : order) {
+    const ChannelCandidate& c = candidates[p.slab][p.index];
+    if (!(c.bridge ? solidJoined : complementJoined).unite(c.labelX, c.labelY)) continue;
+    chosen[p.slab].push_back(c);
+  }
+
+  // 3. The slabs with channels, rebuilt on every core, joined in slab order.
+  std::vector<Result<PrismSlab>> rebuilt(wanted.size(), Result<PrismSlab>::fail("no channel"));
+  parallelForDynamic(wanted.size(), [&](size_t j) {
+    const size_t i = largestFirst[j];
+    if (chosen[i].empty()) return;
+    const int k = wanted[i];
+    rebuilt[i] = prismSlab(set.prismSection(k), set.prismSection(k + 1), kLocal, &chosen[i], 0.05,
+                           &set.drops[k], &plainCounts[i]);
+  });
+  for (size_t i = 0; i < wanted.size(); ++i) {
+    if (!rebuilt[i] || rebuilt[i]->channels + rebuilt[i]->bridges == 0)
+      continue;  // the labels stay joined: a count, not a guarantee
+    const int k = wanted[i];
+    PrismSlab& prism = *rebuilt[i];
+    set.install(k, prism, kLocal);
+    if (convert[i]) ++set.converted;
+    counts.channels += prism.channels;
+    counts.bridges += prism.bridges;
+  }
+  progress.report("sulcal channels", 1.0);
+  return counts;
+}
+
+}  // namespace bf
