@@ -41,7 +41,6 @@
 #include <cmath>
 #include <functional>
 #include <string>
-#include <thread>
 #include <unordered_set>
 #include <vector>
 
@@ -193,7 +192,6 @@ Result<SelfIntersection> meshSelfIntersects(const TriangleMesh& mesh) {
   // Cuts at quantiles of the box centres; part i holds the boxes reaching
   // [cut_i, cut_{i+1}] (closed), so boxes meeting at x both lie in the part
   // whose interval contains x.
-  const unsigned cores = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   const int parts = static_cast<int>(std::clamp<size_t>(boxes.size() / 32768, 1, 1024));
   std::vector<double> centre(boxes.size());
   for (size_t i = 0; i < boxes.size(); ++i) centre[i] = 0.5 * (boxes[i].min_coord(axis) + boxes[i].max_coord(axis));
@@ -211,7 +209,6 @@ Result<SelfIntersection> meshSelfIntersects(const TriangleMesh& mesh) {
   boxes.shrink_to_fit();
 
   std::atomic<bool> found{false};
-  std::atomic<int> nextPart{0};
   auto sweep = [&](int i) {
     auto test = [&](const TriangleBox& a, const TriangleBox& b) {
       if (found.load(std::memory_order_relaxed)) throw Found{};
@@ -226,10 +223,7 @@ Result<SelfIntersection> meshSelfIntersects(const TriangleMesh& mesh) {
     } catch (const Found&) {
     }
   };
-  std::vector<std::function<void()>> workers(std::min<unsigned>(cores, parts), [&] {
-    for (int i; (i = nextPart++) < parts;) sweep(i);
-  });
-  parallelInvoke(workers);
+  parallelForDynamic(parts, [&](size_t i) { sweep(static_cast<int>(i)); });
   return found.load() ? SelfIntersection::found : SelfIntersection::none;
 }
 
