@@ -7,10 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <utility>
 
 #include "core/edge_key.h"
-#include "core/union_find.h"
+#include "reconstruct/region_graph.h"
 #include "reconstruct/slab_repair.h"
 
 namespace bf {
@@ -25,39 +26,21 @@ using Point3 = section_triangulation::K::Point_3;
 // holes being the slab's contours, so that V - E + F = 2 - (its contours)
 // for each.  A Delaunay slab that is not has a tunnel between its two
 // planes, or a closed bubble, which the sections do not show.
-template <class InPlane>
-bool planarPatches(const std::vector<std::array<int, 3>>& faces, InPlane inPlane,
+bool planarPatches(const std::vector<std::array<int, 3>>& faces,
+                   const std::function<bool(const std::array<int, 3>&)>& inPlane,
                    const std::vector<const std::vector<int>*>& contours,
                    const std::vector<int>& contourBase) {
-  std::vector<std::array<int, 3>> lateral;
-  for (const auto& t : faces)
-    if (!inPlane(t)) lateral.push_back(t);
-  std::vector<int> ids;  // the lateral vertices, sorted: dense local numbers
-  for (const auto& t : lateral) ids.insert(ids.end(), t.begin(), t.end());
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  auto local = [&](int g) {
-    return static_cast<int>(std::lower_bound(ids.begin(), ids.end(), g) - ids.begin());
-  };
-  UnionFind pieces(static_cast<int>(ids.size()));
-  std::vector<std::uint64_t> edges;
-  for (const auto& t : lateral) {
-    pieces.unite(local(t[0]), local(t[1]));
-    pieces.unite(local(t[0]), local(t[2]));
-    for (int i = 0; i < 3; ++i) edges.push_back(edgeKey(t[i], t[(i + 1) % 3]));
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  const long chi =
-      static_cast<long>(ids.size()) - static_cast<long>(edges.size()) + static_cast<long>(lateral.size());
-  std::vector<long> holes(ids.size(), 0);  // per piece (its root): the contours on it
+  LateralPieces lateral(faces, inPlane);
+  const long chi = static_cast<long>(lateral.ids.size()) - static_cast<long>(lateral.edges.size()) +
+                   static_cast<long>(lateral.faces.size());
+  std::vector<long> holes(lateral.ids.size(), 0);  // per piece (its root): the contours on it
   for (size_t c = 0; c < contours.size(); ++c) {
-    const int g = contourBase[c] + contours[c]->front();
-    if (std::binary_search(ids.begin(), ids.end(), g)) ++holes[pieces.find(local(g))];
+    const int at = lateral.local(contourBase[c] + contours[c]->front());
+    if (at >= 0) ++holes[lateral.sets.find(at)];
   }
   long planar = 0;
-  for (size_t v = 0; v < ids.size(); ++v) {
-    if (pieces.find(static_cast<int>(v)) != static_cast<int>(v)) continue;
+  for (size_t v = 0; v < lateral.ids.size(); ++v) {
+    if (lateral.sets.find(static_cast<int>(v)) != static_cast<int>(v)) continue;
     if (holes[v] == 0) return false;  // a closed piece inside the slab
     planar += 2 - holes[v];
   }

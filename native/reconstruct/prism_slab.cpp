@@ -359,6 +359,46 @@ class SegmentGrid {
   std::vector<std::vector<int>> cells_;
 };
 
+// A boundary segment of a piece (of the complement, or of the solid) that
+// a candidate may join to another piece.
+struct GapSegment {
+  Eigen::Vector2d a, b;
+  int piece = 0;   // below the caller's piece count
+  int label = -1;  // the piece's label (ChannelRequest); -1: none, joins nothing
+  int group = 0;   // only segments of one group are joined (the component of M they border)
+};
+
+// Per pair of pieces with different labels, the first not `skipLabel`, the
+// shortest gap between their segments, longer than 1e-4 mm and at most
+// maxLength, appended to `out`; among equal ones the first in the order of a
+// loop over all pairs.
+void shortestGaps(const std::vector<GapSegment>& segments, int pieces, int skipLabel, bool bridge, double maxLength,
+                  std::vector<ChannelCandidate>& out) {
+  std::vector<std::array<Eigen::Vector2d, 2>> ends;
+  for (const GapSegment& s : segments) ends.push_back({s.a, s.b});
+  const SegmentGrid grid(ends, maxLength);
+  std::unordered_map<long long, size_t> best;  // (piece x, piece y) -> candidate
+  std::vector<int> near;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const GapSegment& s = segments[i];
+    if (s.label < 0 || s.label == skipLabel) continue;
+    grid.near(i, near);
+    for (const int j : near) {
+      const GapSegment& t = segments[j];
+      if (t.group != s.group || t.piece == s.piece || t.label < 0 || t.label == s.label) continue;
+      ChannelCandidate c{0.0, s.label, t.label, s.a, t.a, bridge};
+      c.length = segmentGap(s.a, s.b, t.a, t.b, c.p, c.q);
+      if (!(c.length > 1e-4) || c.length > maxLength) continue;
+      const long long key = static_cast<long long>(std::min(s.piece, t.piece)) * pieces + std::max(s.piece, t.piece);
+      auto [it, fresh] = best.emplace(key, out.size());
+      if (fresh)
+        out.push_back(c);
+      else if (c.length < out[it->second].length)
+        out[it->second] = c;
+    }
+  }
+}
+
 Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
 
 // The regions of a section: its triangles joined across their non-contour
@@ -395,11 +435,7 @@ std::vector<int> triangleRegions(const PrismSection& s, std::unordered_map<std::
 // segment between their contours in projection.
 void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, const ChannelRequest& request,
                       std::vector<ChannelCandidate>& out) {
-  struct Segment {
-    int region;
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Segment> segments;
+  std::vector<GapSegment> segments;  // pieces: the sections' regions
   std::vector<int> regionLabel;
   for (int side = 0; side < 2; ++side) {
     const PrismSection& s = *sections[side];
@@ -416,36 +452,11 @@ void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, cons
       if (tris.empty()) continue;
       const int id = region[tris.front()];
       regionLabel[id] = labels[e];
-      segments.push_back({id, P[s.contourEdges[e][0]], P[s.contourEdges[e][1]]});
+      segments.push_back({P[s.contourEdges[e][0]], P[s.contourEdges[e][1]], id});
     }
   }
-  std::unordered_map<long long, size_t> best;
-  const long long regions = static_cast<long long>(regionLabel.size());
-  std::vector<std::array<Eigen::Vector2d, 2>> ends;
-  for (const Segment& s : segments) ends.push_back({s.a, s.b});
-  const SegmentGrid grid(ends, request.maxLength);
-  std::vector<int> near;
-  for (size_t i = 0; i < segments.size(); ++i) {
-    const Segment& s = segments[i];
-    const int lx = regionLabel[s.region];
-    if (lx < 0 || lx == request.mainSolid) continue;
-    grid.near(i, near);
-    for (const int j : near) {
-      const Segment& t = segments[j];
-      const int ly = regionLabel[t.region];
-      if (t.region == s.region || ly < 0 || ly == lx) continue;
-      Eigen::Vector2d p, q;
-      const double d = segmentGap(s.a, s.b, t.a, t.b, p, q);
-      if (!(d > 1e-4) || d > request.maxLength) continue;
-      const long long key = std::min(s.region, t.region) * regions + std::max(s.region, t.region);
-      ChannelCandidate c{d, lx, ly, p, q, true};
-      auto [it, fresh] = best.emplace(key, out.size());
-      if (fresh)
-        out.push_back(c);
-      else if (d < out[it->second].length)
-        out[it->second] = c;
-    }
-  }
+  for (GapSegment& g : segments) g.label = regionLabel[g.piece];
+  shortestGaps(segments, static_cast<int>(regionLabel.size()), request.mainSolid, true, request.maxLength, out);
   (void)r;
 }
 
@@ -469,11 +480,7 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
   faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
   const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
   std::vector<int> pieceLabel(gaps, -1);
-  struct Side {
-    int gap, m;
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Side> boundary;
+  std::vector<GapSegment> boundary;  // pieces: the gaps (complement components); groups: M's components
   for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) {
     if (!r.inM(f)) continue;
     for (int e = 0; e < 3; ++e) {
@@ -483,35 +490,12 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
       const int gap = gapLabel.at(g);
       if (auto it = edgeLabel.find(edgeKey(r.idx(va), r.idx(vb))); it != edgeLabel.end() && pieceLabel[gap] < 0)
         pieceLabel[gap] = it->second;
-      boundary.push_back({gap, mLabel.at(f), toEigen(va->point()), toEigen(vb->point())});
+      boundary.push_back({toEigen(va->point()), toEigen(vb->point()), gap, -1, mLabel.at(f)});
     }
   }
   std::vector<ChannelCandidate> candidates;
-  std::unordered_map<long long, size_t> best;  // (gap x, gap y) -> candidate
-  std::vector<std::array<Eigen::Vector2d, 2>> ends;
-  for (const Side& s : boundary) ends.push_back({s.a, s.b});
-  const SegmentGrid grid(ends, request.maxLength);
-  std::vector<int> near;
-  for (size_t i = 0; i < boundary.size(); ++i) {
-    const Side& s = boundary[i];
-    const int lx = pieceLabel[s.gap];
-    if (lx < 0 || lx == request.outside) continue;
-    grid.near(i, near);
-    for (const int j : near) {
-      const Side& t = boundary[j];
-      const int ly = pieceLabel[t.gap];
-      if (t.m != s.m || t.gap == s.gap || ly < 0 || ly == lx) continue;
-      Eigen::Vector2d p, q;
-      const double d = segmentGap(s.a, s.b, t.a, t.b, p, q);
-      if (!(d > 1e-4) || d > request.maxLength) continue;
-      const long long key = static_cast<long long>(std::min(s.gap, t.gap)) * gaps + std::max(s.gap, t.gap);
-      auto [it, fresh] = best.emplace(key, candidates.size());
-      if (fresh)
-        candidates.push_back({d, lx, ly, p, q});
-      else if (d < candidates[it->second].length)
-        candidates[it->second] = {d, lx, ly, p, q};
-    }
-  }
+  for (GapSegment& g : boundary) g.label = pieceLabel[g.piece];
+  shortestGaps(boundary, gaps, request.outside, false, request.maxLength, candidates);
   if (request.insideLabel[0] && request.insideLabel[1]) bridgeCandidates(sections, r, request, candidates);
   // In the order of the refinement, not of the hash map.
   std::sort(candidates.begin(), candidates.end(), [](const ChannelCandidate& a, const ChannelCandidate& b) {

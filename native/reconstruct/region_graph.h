@@ -12,11 +12,29 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <functional>
 #include <vector>
+
+#include "core/union_find.h"
 
 #include "reconstruct/slab_set.h"
 
 namespace bf {
+
+// A slab's lateral surface: its faces not in a section plane, their vertices
+// numbered densely by sorting (not hashing: the numbering and everything
+// counted on it are the same whatever the ids' values) and joined into
+// connected pieces.
+struct LateralPieces {
+  LateralPieces(const std::vector<std::array<int, 3>>& slabFaces,
+                const std::function<bool(const std::array<int, 3>&)>& inPlane);
+  int local(int g) const;                 // the dense id of global id g, -1 when no lateral face has it
+  std::vector<int> ids;                   // dense id -> global id, ascending
+  std::vector<std::array<int, 3>> faces;  // the lateral faces, dense ids
+  std::vector<std::uint64_t> edges;       // their edges (edgeKey of dense ids), each once, ascending
+  UnionFind sets;                         // the pieces, over dense ids
+};
 
 // Slab k's lateral surface as pieces: per contour of sections k and k + 1 (in
 // order) the piece it bounds, numbered by first appearance (a contour with no
