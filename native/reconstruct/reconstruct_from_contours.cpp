@@ -45,18 +45,21 @@ BuiltSlab buildSlab(const SlabSet& set, int k, int firstNewId, const Reconstruct
   slab.skeleton = delaunay.skeleton;
   slab.conflicts = delaunay.conflicts;
   slab.repaired = delaunay.repaired;
+  if (delaunay.checked && (!delaunay.stands || options.prismsOnly)) {
+    // The prisms number their points from the same first id: the Delaunay slab's go with it.
+    auto prism = prismSlab(set.prismSection(k), set.prismSection(k + 1), firstNewId);
+    if (prism) {
+      slab.output.faces = std::move(prism->faces);
+      slab.output.tets = std::move(prism->tets);
+      slab.output.prism = true;
+      slab.points = std::move(prism->newPoints);
+      return slab;
+    }
+    // Otherwise the Delaunay slab stays; the guarantees will say what fails.
+  }
   slab.output.faces = std::move(delaunay.faces);
   slab.output.tets = std::move(delaunay.tets);
   slab.points = std::move(delaunay.points);
-  if (!delaunay.checked || (delaunay.stands && !options.prismsOnly)) return slab;
-  // The Delaunay slab's points keep their ids, unused: the prisms number theirs after them.
-  auto prism = prismSlab(set.prismSection(k), set.prismSection(k + 1),
-                         firstNewId + static_cast<int>(slab.points.size()));
-  if (!prism) return slab;  // keep the Delaunay slab; the guarantees will say what fails
-  slab.points.insert(slab.points.end(), prism->newPoints.begin(), prism->newPoints.end());
-  slab.output.faces = std::move(prism->faces);
-  slab.output.tets = std::move(prism->tets);
-  slab.output.prism = true;
   return slab;
 }
 
