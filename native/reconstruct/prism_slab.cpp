@@ -4,6 +4,9 @@
 // each inserted edge the chain of vertices that subdivide it.
 #include "reconstruct/prism_slab.h"
 
+#include "core/edge_key.h"
+#include "core/union_find.h"
+
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -48,11 +51,6 @@ using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_fa
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
-
-inline std::uint64_t edgeKey(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
 
 double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
@@ -287,6 +285,120 @@ double pointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Ei
   return (at - p).norm();
 }
 
+// The gap between two segments that do not cross: the shortest of the four
+// from an end of one to the other, its ends p (on a) and q (on b).
+double segmentGap(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1, const Eigen::Vector2d& b0,
+                  const Eigen::Vector2d& b1, Eigen::Vector2d& p, Eigen::Vector2d& q) {
+  Eigen::Vector2d at, bt;
+  p = a0, q = b0;
+  double d = 1e300;
+  const double d1 = pointSegment(a0, b0, b1, at), d2 = pointSegment(a1, b0, b1, bt);
+  if (d1 < d) d = d1, p = a0, q = at;
+  if (d2 < d) d = d2, p = a1, q = bt;
+  const double d3 = pointSegment(b0, a0, a1, at), d4 = pointSegment(b1, a0, a1, bt);
+  if (d3 < d) d = d3, p = at, q = b0;
+  if (d4 < d) d = d4, p = bt, q = b1;
+  return d;
+}
+
+// The segments within `reach` of each other, from a uniform grid of cells
+// `reach` wide (fixed-radius near neighbours; Bentley, Stanat & Williams
+// 1977) in place of all pairs: near(i) lists every j whose bounding box comes
+// within reach of i's, in ascending order, so that a caller visiting them
+// meets the pairs closer than reach in the order a loop over all pairs
+// would, and keeps the same first of equal candidates.
+class SegmentGrid {
+ public:
+  SegmentGrid(const std::vector<std::array<Eigen::Vector2d, 2>>& segments, double reach) : segments_(segments) {
+    if (segments.empty()) return;
+    lo_ = hi_ = segments[0][0];
+    for (const auto& s : segments)
+      for (const auto& p : s) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
+    const double extent = (hi_ - lo_).maxCoeff();
+    // Rounding of the distances below: a pair at reach must not fall between cells.
+    reach_ = reach * (1 + 1e-9) + 1e-9;
+    if (!(reach_ < 1e300)) reach_ = 1e300;  // unbounded: one cell
+    cell_ = std::max({reach_, extent / 512, 1e-9});
+    nx_ = static_cast<int>((hi_.x() - lo_.x()) / cell_) + 1;
+    ny_ = static_cast<int>((hi_.y() - lo_.y()) / cell_) + 1;
+    cells_.resize(static_cast<size_t>(nx_) * ny_);
+    for (size_t i = 0; i < segments.size(); ++i) {
+      const auto [x0, y0, x1, y1] = range(segments[i], 0.0);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) cells_[static_cast<size_t>(y) * nx_ + x].push_back(static_cast<int>(i));
+    }
+  }
+  void near(size_t i, std::vector<int>& out) const {
+    out.clear();
+    const auto [x0, y0, x1, y1] = range(segments_[i], reach_);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const auto& c = cells_[static_cast<size_t>(y) * nx_ + x];
+        out.insert(out.end(), c.begin(), c.end());
+      }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+ private:
+  std::array<int, 4> range(const std::array<Eigen::Vector2d, 2>& s, double margin) const {
+    auto index = [&](double v, double lo, int n) {  // clamped before the conversion: a margin may be infinite
+      const double c = std::floor((v - lo) / cell_);
+      return c < 0 ? 0 : c >= n - 1 ? n - 1 : static_cast<int>(c);
+    };
+    return {index(std::min(s[0].x(), s[1].x()) - margin, lo_.x(), nx_),
+            index(std::min(s[0].y(), s[1].y()) - margin, lo_.y(), ny_),
+            index(std::max(s[0].x(), s[1].x()) + margin, lo_.x(), nx_),
+            index(std::max(s[0].y(), s[1].y()) + margin, lo_.y(), ny_)};
+  }
+
+  const std::vector<std::array<Eigen::Vector2d, 2>>& segments_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
+  double reach_ = 0, cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+};
+
+// A boundary segment of a piece (of the complement, or of the solid) that
+// a candidate may join to another piece.
+struct GapSegment {
+  Eigen::Vector2d a, b;
+  int piece = 0;   // below the caller's piece count
+  int label = -1;  // the piece's label (ChannelRequest); -1: none, joins nothing
+  int group = 0;   // only segments of one group are joined (the component of M they border)
+};
+
+// Per pair of pieces with different labels, the first not `skipLabel`, the
+// shortest gap between their segments, longer than 1e-4 mm and at most
+// maxLength, appended to `out`; among equal ones the first in the order of a
+// loop over all pairs.
+void shortestGaps(const std::vector<GapSegment>& segments, int pieces, int skipLabel, bool bridge, double maxLength,
+                  std::vector<ChannelCandidate>& out) {
+  std::vector<std::array<Eigen::Vector2d, 2>> ends;
+  for (const GapSegment& s : segments) ends.push_back({s.a, s.b});
+  const SegmentGrid grid(ends, maxLength);
+  std::unordered_map<long long, size_t> best;  // (piece x, piece y) -> candidate
+  std::vector<int> near;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const GapSegment& s = segments[i];
+    if (s.label < 0 || s.label == skipLabel) continue;
+    grid.near(i, near);
+    for (const int j : near) {
+      const GapSegment& t = segments[j];
+      if (t.group != s.group || t.piece == s.piece || t.label < 0 || t.label == s.label) continue;
+      ChannelCandidate c{0.0, s.label, t.label, s.a, t.a, bridge};
+      c.length = segmentGap(s.a, s.b, t.a, t.b, c.p, c.q);
+      if (!(c.length > 1e-4) || c.length > maxLength) continue;
+      const long long key = static_cast<long long>(std::min(s.piece, t.piece)) * pieces + std::max(s.piece, t.piece);
+      auto [it, fresh] = best.emplace(key, out.size());
+      if (fresh)
+        out.push_back(c);
+      else if (c.length < out[it->second].length)
+        out[it->second] = c;
+    }
+  }
+}
+
 Eigen::Vector2d toEigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
 
 // The regions of a section: its triangles joined across their non-contour
@@ -323,11 +435,7 @@ std::vector<int> triangleRegions(const PrismSection& s, std::unordered_map<std::
 // segment between their contours in projection.
 void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, const ChannelRequest& request,
                       std::vector<ChannelCandidate>& out) {
-  struct Segment {
-    int region;
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Segment> segments;
+  std::vector<GapSegment> segments;  // pieces: the sections' regions
   std::vector<int> regionLabel;
   for (int side = 0; side < 2; ++side) {
     const PrismSection& s = *sections[side];
@@ -344,35 +452,11 @@ void bridgeCandidates(const PrismSection* const sections[2], Refinement& r, cons
       if (tris.empty()) continue;
       const int id = region[tris.front()];
       regionLabel[id] = labels[e];
-      segments.push_back({id, P[s.contourEdges[e][0]], P[s.contourEdges[e][1]]});
+      segments.push_back({P[s.contourEdges[e][0]], P[s.contourEdges[e][1]], id});
     }
   }
-  std::unordered_map<long long, size_t> best;
-  const long long regions = static_cast<long long>(regionLabel.size());
-  for (const Segment& s : segments) {
-    const int lx = regionLabel[s.region];
-    if (lx < 0 || lx == request.mainSolid) continue;
-    for (const Segment& t : segments) {
-      const int ly = regionLabel[t.region];
-      if (t.region == s.region || ly < 0 || ly == lx) continue;
-      Eigen::Vector2d at, bt, p = s.a, q = t.a;
-      double d = 1e300;
-      const double d1 = pointSegment(s.a, t.a, t.b, at), d2 = pointSegment(s.b, t.a, t.b, bt);
-      if (d1 < d) d = d1, p = s.a, q = at;
-      if (d2 < d) d = d2, p = s.b, q = bt;
-      const double d3 = pointSegment(t.a, s.a, s.b, at), d4 = pointSegment(t.b, s.a, s.b, bt);
-      if (d3 < d) d = d3, p = at, q = t.a;
-      if (d4 < d) d = d4, p = bt, q = t.b;
-      if (!(d > 1e-4) || d > request.maxLength) continue;
-      const long long key = std::min(s.region, t.region) * regions + std::max(s.region, t.region);
-      ChannelCandidate c{d, lx, ly, p, q, true};
-      auto [it, fresh] = best.emplace(key, out.size());
-      if (fresh)
-        out.push_back(c);
-      else if (d < out[it->second].length)
-        out[it->second] = c;
-    }
-  }
+  for (GapSegment& g : segments) g.label = regionLabel[g.piece];
+  shortestGaps(segments, static_cast<int>(regionLabel.size()), request.mainSolid, true, request.maxLength, out);
   (void)r;
 }
 
@@ -396,11 +480,7 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
   faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && r.inM(f); }, mLabel);
   const int gaps = faceComponents(r, [&](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); }, gapLabel);
   std::vector<int> pieceLabel(gaps, -1);
-  struct Side {
-    int gap, m;
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Side> boundary;
+  std::vector<GapSegment> boundary;  // pieces: the gaps (complement components); groups: M's components
   for (auto f = r.cdt.finite_faces_begin(); f != r.cdt.finite_faces_end(); ++f) {
     if (!r.inM(f)) continue;
     for (int e = 0; e < 3; ++e) {
@@ -410,34 +490,12 @@ std::vector<ChannelCandidate> candidatesFrom(const PrismSection* const sections[
       const int gap = gapLabel.at(g);
       if (auto it = edgeLabel.find(edgeKey(r.idx(va), r.idx(vb))); it != edgeLabel.end() && pieceLabel[gap] < 0)
         pieceLabel[gap] = it->second;
-      boundary.push_back({gap, mLabel.at(f), toEigen(va->point()), toEigen(vb->point())});
+      boundary.push_back({toEigen(va->point()), toEigen(vb->point()), gap, -1, mLabel.at(f)});
     }
   }
   std::vector<ChannelCandidate> candidates;
-  std::unordered_map<long long, size_t> best;  // (gap x, gap y) -> candidate
-  for (const Side& s : boundary) {
-    const int lx = pieceLabel[s.gap];
-    if (lx < 0 || lx == request.outside) continue;
-    for (const Side& t : boundary) {
-      const int ly = pieceLabel[t.gap];
-      if (t.m != s.m || t.gap == s.gap || ly < 0 || ly == lx) continue;
-      Eigen::Vector2d at, bt, p = s.a, q = t.a;
-      double d = 1e300;
-      const double d1 = pointSegment(s.a, t.a, t.b, at), d2 = pointSegment(s.b, t.a, t.b, bt);
-      if (d1 < d) d = d1, p = s.a, q = at;
-      if (d2 < d) d = d2, p = s.b, q = bt;
-      const double d3 = pointSegment(t.a, s.a, s.b, at), d4 = pointSegment(t.b, s.a, s.b, bt);
-      if (d3 < d) d = d3, p = at, q = t.a;
-      if (d4 < d) d = d4, p = bt, q = t.b;
-      if (!(d > 1e-4) || d > request.maxLength) continue;
-      const long long key = static_cast<long long>(std::min(s.gap, t.gap)) * gaps + std::max(s.gap, t.gap);
-      auto [it, fresh] = best.emplace(key, candidates.size());
-      if (fresh)
-        candidates.push_back({d, lx, ly, p, q});
-      else if (d < candidates[it->second].length)
-        candidates[it->second] = {d, lx, ly, p, q};
-    }
-  }
+  for (GapSegment& g : boundary) g.label = pieceLabel[g.piece];
+  shortestGaps(boundary, gaps, request.outside, false, request.maxLength, candidates);
   if (request.insideLabel[0] && request.insideLabel[1]) bridgeCandidates(sections, r, request, candidates);
   // In the order of the refinement, not of the hash map.
   std::sort(candidates.begin(), candidates.end(), [](const ChannelCandidate& a, const ChannelCandidate& b) {
@@ -489,22 +547,13 @@ std::pair<int, long long> slabTopology(Refinement& r) {
   const int na = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inA(f); }, la);
   const int nb = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inB(f); }, lb);
   const int nm = faceComponents(r, [&](CdtPlus::Face_handle f) { return !r.cdt.is_infinite(f) && inM(f); }, lm);
-  std::vector<int> parent(na + nb + nm);
-  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  UnionFind pieceSets(na + nb + nm);
   int pieces = na + nb + nm;
-  auto join = [&](int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[a] = b, --pieces;
-  };
   for (auto f : faces) {
     if (!inM(f)) continue;
     const int m = na + nb + lm.at(f);
-    if (inA(f)) join(la.at(f), m);
-    if (inB(f)) join(na + lb.at(f), m);
+    if (inA(f) && pieceSets.unite(la.at(f), m)) --pieces;
+    if (inB(f) && pieceSets.unite(na + lb.at(f), m)) --pieces;
   }
   return {pieces, x};
 }
