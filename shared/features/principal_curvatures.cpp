@@ -17,6 +17,7 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -193,7 +194,7 @@ NormalEquations normalEquations(const LocalPoints& lp, size_t n) {
 // into an otherwise 1e-4 % fit (they halve order 4's error with noise, but
 // order 2 stays the better choice there).
 //
-// Approximate (CurvatureFit::kApproximate, and the model test of kAuto): a
+// Approximate (CurvatureFit::kApproximate, and a candidate of kAuto): a
 // constant column last, (..., 1), and p itself as one more data point at
 // (0, 0, 0), which adds 1 to the constant's own moment only.  Unweighted:
 // with noise the residual variance is the same everywhere and equal weights
@@ -406,88 +407,86 @@ bool fitHighOrder(const TriangleMesh& mesh, int vertex, const int* nb, size_t co
   return allFinite(out);
 }
 
-// The mesh's choice for CurvatureFit::kAuto, a focused information criterion
-// (Claeskens & Hjort 2003) with the mean curvature as the focus.  At every
-// vertex with enough neighbours for order 4, two nested unweighted
-// approximating fits in the face-normal frame: A of order 2 (6 unknowns) and
-// C of order 4 (15).  With h = c20 + c02 (-2 H, in 1/mm) from each, under
-// noise of variance s2 along the normal the difference D = hA - hC has
-// E[D^2] = bias_A^2 + vC - vA (nested least squares: hA is uncorrelated with
-// D), v = s2 e'(X'X)^-1 e the variance of h (e picks c20 and c02), so the
-// estimated mean squared errors are MSE_A = mean D^2 - mean(vC - vA) +
-// mean vA and MSE_C = mean vC: order 4 wins iff mean D^2 > 2 mean(vC - vA),
-// i.e. iff A's squared bias exceeds C's extra variance.  The mean is taken
-// robustly: t = D^2 / (vC - vA) is chi-square with 1 degree of freedom and
-// non-centrality lambda = bias_A^2 / (vC - vA), whose median is about 1 at
-// lambda = 1, so order 4 wins iff the median of t over the mesh exceeds 1.
-// (The plain sums are ruled by the few nearly just-determined order-4 fits,
-// whose vC is huge: measured, they chose order 4 on the 5 % noisy torus,
-// where order 2 approximating is 10x more accurate.)
-// s2 is pooled over the mesh from C's residuals (RSS / (n + 1 - 15)).  On a
-// clean mesh the residuals are truncation only, s2 is tiny and A's bias shows
-// in D: order 4.  With noise D is mostly the variance difference: order 2
-// approximating.  C stands for the interpolating order 4 that kAuto then
-// fits (noise-free the two agree; with noise C is the better of them, so the
-// test leans to order 4 only where it is clearly right).
-struct AutoDecision {
-  bool order4 = false;
-  double sigma = 0.0;
-};
+// CurvatureFit::kAuto's noise report: the pooled RMS residual of the
+// order-4 approximation (15 unknowns, p a data point, unweighted, in the
+// face-normal frame with the slope terms) at every vertex with degrees of
+// freedom left, over at most kAutoSampleVertices vertices at a fixed stride.
+constexpr int kAutoSampleVertices = 20000;
 
-AutoDecision autoDecision(const TriangleMesh& mesh, const MeshAdjacency& adjacency,
-                          const CurvatureOptions& options, const VertexNormals& normals) {
+double autoNoiseSigma(const TriangleMesh& mesh, const MeshAdjacency& adjacency, const CurvatureOptions& options,
+                      const VertexNormals& normals) {
   const int nv = static_cast<int>(mesh.vertices.size());
+  const int samples = std::min(nv, kAutoSampleVertices);
   NeighbourhoodCollector collector(mesh, adjacency, options.neighbourhood);
   std::vector<int> collected;
   LocalPoints lp;
-  double rss = 0.0, dof = 0.0;    // mm^2, 1
-  std::vector<double> diff2, dv;  // per vertex: D^2 (1/mm^2), (vC - vA) / s2 (1/mm^2 per mm^2)
-  for (int v = 0; v < nv; ++v) {
+  double rss = 0.0, dof = 0.0;  // mm^2, 1
+  Eigen::Matrix<double, Eigen::Dynamic, 15> X;
+  Eigen::VectorXd y;
+  for (int i = 0; i < samples; ++i) {
+    const int v = static_cast<int>(static_cast<long long>(i) * nv / samples);
     collector.collect(v, collected);
-    const size_t count = collected.size();
-    if (count < static_cast<size_t>(kMinNeighboursOrder4)) continue;
+    const Eigen::Index n = static_cast<Eigen::Index>(collected.size());
+    if (n + 1 <= 15) continue;
     const Eigen::Vector3d n0(normals.normals[3 * v], normals.normals[3 * v + 1], normals.normals[3 * v + 2]);
-    toFrame(mesh, v, collected.data(), count, frameFrom(n0), lp);
+    toFrame(mesh, v, collected.data(), collected.size(), frameFrom(n0), lp);
     if (!(lp.scale > 0.0)) continue;
-    HighOrder<2, true> a = highOrderEquations<2, true>(lp, count);
-    HighOrder<4, true> c = highOrderEquations<4, true>(lp, count);
-    double xa[6], xc[15];
-    bool badA = false, badC = false;
-    solveRidge<6>(a, 0, xa, badA);
-    solveRidge<15>(c, 0, xc, badC);
-    if (badA || badC) continue;
-    double dd = 0.0;  // sum of d^2, scaled units
-    for (size_t j = 0; j < count; ++j) dd += lp.d[j] * lp.d[j];
-    dd *= lp.invScale * lp.invScale;
-    double fitted = 0.0;
-    for (int k = 0; k < 15; ++k) fitted += xc[k] * c.rhs[k];
-    const double s2 = lp.scale * lp.scale, i2 = lp.invScale * lp.invScale;
-    rss += std::max(0.0, dd - fitted) * s2;
-    dof += static_cast<double>(count) + 1.0 - 15.0;
-    const double diff = (xa[2] + xa[4] - xc[2] - xc[4]) * lp.invScale;
-    // e'(X'X)^-1 e by one more solve with e as the right-hand side; in 1/mm^2
-    // per mm^2 of noise variance (h = c / scale, the noise / scale).
-    for (double& r : a.rhs) r = 0.0;
-    for (double& r : c.rhs) r = 0.0;
-    a.rhs[2] = a.rhs[4] = c.rhs[2] = c.rhs[4] = 1.0;
-    solveRidge<6>(a, 0, xa, badA);
-    solveRidge<15>(c, 0, xc, badC);
-    diff2.push_back(diff * diff);
-    dv.push_back(std::max(0.0, xc[2] + xc[4] - xa[2] - xa[4]) * i2 * i2);
+    X.resize(n + 1, 15);
+    y.resize(n + 1);
+    for (Eigen::Index j = 0; j <= n; ++j) {  // p last, at (0, 0, 0)
+      const double u = j < n ? lp.u[j] * lp.invScale : 0.0, w = j < n ? lp.v[j] * lp.invScale : 0.0;
+      int c = 0;
+      X(j, c++) = 1.0;
+      for (int m = 1; m <= 4; ++m)
+        for (int k = m; k >= 0; --k) X(j, c++) = std::pow(u, k) * std::pow(w, m - k);
+      y[j] = j < n ? lp.d[j] * lp.invScale : 0.0;
+    }
+    const Eigen::Matrix<double, 15, 15> XtX = X.transpose() * X;
+    Eigen::LDLT<Eigen::Matrix<double, 15, 15>> ldlt(XtX);
+    const Eigen::Matrix<double, 15, 1> d = ldlt.vectorD();
+    if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-12 * d.maxCoeff())) continue;
+    const Eigen::VectorXd e = y - X * ldlt.solve(X.transpose() * y);
+    rss += e.squaredNorm() * lp.scale * lp.scale;
+    dof += static_cast<double>(n + 1 - 15);
   }
-  AutoDecision out;
-  if (diff2.empty()) return out;  // no vertex can have order 4: approximate order 2
-  const double sigma2 = dof > 0.0 ? rss / dof : 0.0;
-  out.sigma = std::sqrt(sigma2);
-  if (!(sigma2 > 0.0)) {  // residuals exactly zero: the surface is a quartic, order 4 is exact
-    out.order4 = true;
-    return out;
+  return dof > 0.0 ? std::sqrt(rss / dof) : 0.0;
+}
+
+// The mean square of what H at a vertex differs from the plane fitted to H
+// over its 1-ring in its tangent plane (u, v): the smooth surface's H is
+// predicted to O(h^2), a fit's error that varies from vertex to vertex is not.
+double curvatureRoughness(const TriangleMesh& mesh, const PrincipalCurvatures& c, const MeshAdjacency& adjacency) {
+  double sum = 0.0;
+  long long counted = 0;
+  const int nv = static_cast<int>(c.k1.size());
+  for (int v = 0; v < nv; ++v) {
+    const int valence = adjacency.valence(v);
+    if (valence < 3) continue;
+    const Frame f = frameFrom(Eigen::Vector3d(c.normal[3 * v], c.normal[3 * v + 1], c.normal[3 * v + 2]));
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    double scale2 = 0.0;
+    for (const int* w = adjacency.neighboursBegin(v); w != adjacency.neighboursEnd(v); ++w) {
+      const Eigen::Vector3d x = mesh.vertices[*w] - mesh.vertices[v];
+      scale2 += x.squaredNorm();
+    }
+    if (!(scale2 > 0.0)) continue;
+    const double inv = 1.0 / std::sqrt(scale2 / valence);
+    for (const int* w = adjacency.neighboursBegin(v); w != adjacency.neighboursEnd(v); ++w) {
+      const Eigen::Vector3d x = (mesh.vertices[*w] - mesh.vertices[v]) * inv;
+      const Eigen::Vector3d row(1.0, x.dot(f.b1), x.dot(f.b2));
+      normal += row * row.transpose();
+      rhs += row * (0.5 * (c.k1[*w] + c.k2[*w]));
+    }
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(normal);
+    const Eigen::Vector3d d = ldlt.vectorD();
+    if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-9 * d.maxCoeff())) continue;
+    const double predicted = ldlt.solve(rhs)[0];
+    const double r = 0.5 * (c.k1[v] + c.k2[v]) - predicted;
+    sum += r * r;
+    ++counted;
   }
-  std::vector<double> t(diff2.size());
-  for (size_t i = 0; i < t.size(); ++i) t[i] = dv[i] > 0.0 ? diff2[i] / (sigma2 * dv[i]) : INFINITY;
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  out.order4 = t[t.size() / 2] > 1.0;
-  return out;
+  return counted ? sum / static_cast<double>(counted) : 0.0;
 }
 
 }  // namespace
@@ -514,13 +513,20 @@ Result<PrincipalCurvatures> principalCurvatures(const TriangleMesh& mesh, const 
         "fitOrder must be 2 with the approximating or automatic fit (got " +
         std::to_string(options.fitOrder) + ")");
   if (options.fit == CurvatureFit::kAuto) {
-    const AutoDecision decision =
-        autoDecision(mesh, adjacency, options, vertexNormals(mesh, options.normalWeighting));
-    CurvatureOptions chosen = options;
-    chosen.fit = decision.order4 ? CurvatureFit::kInterpolate : CurvatureFit::kApproximate;
-    chosen.fitOrder = decision.order4 ? 4 : 2;
-    auto r = principalCurvatures(mesh, adjacency, chosen, progress);
-    if (r) r->noiseSigma = decision.sigma;
+    // Both candidates in full, the smoother H field kept (see the header).
+    CurvatureOptions interpolate = options, approximate = options;
+    interpolate.fit = CurvatureFit::kInterpolate;
+    interpolate.fitOrder = 4;
+    approximate.fit = CurvatureFit::kApproximate;
+    auto rI = principalCurvatures(mesh, adjacency, interpolate, progress);
+    if (!rI) return rI;
+    auto rA = principalCurvatures(mesh, adjacency, approximate, progress);
+    if (!rA) return rA;
+    const double roughI = curvatureRoughness(mesh, *rI, adjacency), roughA = curvatureRoughness(mesh, *rA, adjacency);
+    auto r = roughI < roughA ? std::move(rI) : std::move(rA);
+    r->noiseSigma = autoNoiseSigma(mesh, adjacency, options, vertexNormals(mesh, options.normalWeighting));
+    r->roughnessInterpolate = roughI;
+    r->roughnessApproximate = roughA;
     return r;
   }
   const int nv = static_cast<int>(mesh.vertices.size());

@@ -67,15 +67,36 @@
 // With 5 neighbours (the default minimum) it has as many points as unknowns
 // and interpolates them all: use 2 rings or more.
 //
-// kAuto chooses, per mesh, between the interpolating order-4 fit and the
-// approximating order-2 fit by a focused information criterion on the mean
-// curvature (Claeskens & Hjort 2003): the estimated mean squared error of H
-// of each, bias from the data and variance from the pooled noise estimate
-// (see the .cpp).  Per mesh, not per vertex: the noise is a property of the
-// acquisition, and a per-vertex test has 1-4 degrees of freedom (an order-4
-// fit on a 2-ring is nearly just determined), so its choices would be
-// mostly chance.  PrincipalCurvatures::chosenFit / noiseSigma say what it
-// found.
+// kAuto fits, per mesh, both the interpolating order-4 fit and the
+// approximating order-2 fit, and keeps the one whose mean curvature field is
+// the smoother: the smaller mean square pseudo-residual, H at a vertex minus
+// the plane fitted to H over its 1-ring in its tangent plane (the
+// difference-based estimate of a regression's error variance, Gasser, Sroka
+// & Jennen-Steinmetz 1986, "Residual variance and residual pattern in
+// nonlinear regression", Biometrika 73; Rice 1984).  The true H is smooth and
+// the same under both fits, so it cancels from the comparison (predicted to
+// O(h^2) by the plane); what is left is each fit's own error as far as it
+// varies from vertex to vertex, which is what a fit that follows its points'
+// errors (noise, a marching-cubes mesh's interpolation error) shows and a
+// fit's truncation bias on an irregular mesh shows too.  The criterion is on
+// the curvature itself, the quantity wanted, not on the heights: the
+// heights' raw residual always favours the bigger model; their
+// leave-one-out residual (PRESS, Allen 1974) and the focused information
+// criterion on H with a pooled white-noise variance (Claeskens & Hjort 2003,
+// the rule this replaces) were tried: PRESS chose order 4 on the
+// marching-cubes torus and ellipsoid at 3-4 rings, the old rule on all three
+// marching-cubes meshes at 4 rings, where it is 2.5-7x less accurate (the
+// interpolation error is structured, not white; order 4 fits the heights
+// better and differentiates them worse).  Measured (tools/bench/
+// curvature_accuracy fits; clean and marching-cubes tori 15/5, ellipsoids
+// 12-8-5, spheres R 10, rings 1-4): auto's p95 errors equal those of the
+// better candidate in 23 of the 24 cases; the exception is the clean sphere at
+// 1 ring (7-point neighbourhoods, where the interpolating fit is order 2 or 3),
+// H p95 0.095 % against 0.079 % (the old rule chose right there): the
+// approximation's error there is a smooth bias that a roughness cannot see.  Per mesh, not per vertex: the error
+// level is a property of the acquisition, and one vertex's pseudo-residual is
+// mostly chance.  Costs both fits (about 2.5x one fit).
+// PrincipalCurvatures::chosenFit / noiseSigma / roughness* say what it found.
 //
 // Sign convention: curvatures are measured against the outward normal
 // (counter-clockwise triangles) with k > 0 where the surface bends away from
@@ -113,7 +134,7 @@ enum class NormalRefinement { kNone, kGraph, kRefit };
 // kInterpolate: the height function passes through p (Hamann, the thesis);
 // kApproximate: a constant term, p one data point (order 2 only);
 // kAuto: per mesh, interpolating order 4 or approximating order 2, whichever
-// the data say is more accurate (fitOrder must be left at 2).
+// gives the smoother mean curvature (fitOrder must be left at 2).
 enum class CurvatureFit { kInterpolate, kApproximate, kAuto };
 
 struct CurvatureOptions {
@@ -154,6 +175,8 @@ struct PrincipalCurvatures {
   // (kInterpolate = order 4 interpolating, kApproximate = order 2 approximating).
   CurvatureFit chosenFit = CurvatureFit::kInterpolate;
   double noiseSigma = 0.0;  // kAuto only: pooled RMS residual of the order-4 approximation (mm), else 0
+  // kAuto only (else 0): the mean square pseudo-residual of H (1/mm^2) of each candidate; the smaller won.
+  double roughnessInterpolate = 0.0, roughnessApproximate = 0.0;
 };
 
 // Fails only on invalid options (rings outside 1..4, negative or non-finite

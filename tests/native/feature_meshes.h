@@ -256,6 +256,151 @@ inline TestSurface heightFieldSurface(const std::function<double(double, double)
                            false, false, jitter, seed);
 }
 
+// The zero set of F sampled on a grid of cubes of edge `cell` (origin `lo`,
+// F < 0 inside) as a marching-cubes mesh: one vertex per grid edge that F
+// changes sign on, at the linear interpolation of F along it (Lorensen & Cline
+// 1987), so the vertices are off the surface by the interpolation error and
+// the triangles have the slivers and valences of an isosurface.  Instead of
+// the 256-case table each cube's polygons are traced from its faces' segments
+// (a face's 4 crossings, the ambiguous case, are paired by the sign of the
+// face's centre value, which neighbouring cubes share, so the mesh is closed
+// and manifold) and fanned into triangles.  The truth is evaluated at each
+// vertex moved onto F = 0 by Newton steps along grad F.
+inline TestSurface marchingCubesSurface(const Implicit& F, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                        double cell) {
+  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell)) + 1;
+  const int ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell)) + 1;
+  const int nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / cell)) + 1;
+  auto at = [&](int i, int j, int k) -> Eigen::Vector3d { return lo + cell * Eigen::Vector3d(i, j, k); };
+  std::vector<double> value(static_cast<size_t>(nx) * ny * nz);
+  auto vid = [&](int i, int j, int k) { return (static_cast<size_t>(k) * ny + j) * nx + i; };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double f = F(at(i, j, k));
+        value[vid(i, j, k)] = f == 0.0 ? 1e-300 : f;  // no vertex on a grid point
+      }
+  TestSurface s;
+  s.implicit = F;
+  std::unordered_map<std::uint64_t, int> edgeVertex;  // grid edge (lower grid point, axis) -> vertex
+  auto edgePoint = [&](const std::array<int, 3>& a, int axis) {
+    const std::uint64_t key = static_cast<std::uint64_t>(vid(a[0], a[1], a[2])) * 3 + axis;
+    auto it = edgeVertex.find(key);
+    if (it != edgeVertex.end()) return it->second;
+    std::array<int, 3> b = a;
+    ++b[axis];
+    const double fa = value[vid(a[0], a[1], a[2])], fb = value[vid(b[0], b[1], b[2])];
+    const double t = fa / (fa - fb);
+    const int id = static_cast<int>(s.mesh.vertices.size());
+    s.mesh.vertices.push_back((1 - t) * at(a[0], a[1], a[2]) + t * at(b[0], b[1], b[2]));
+    edgeVertex.emplace(key, id);
+    return id;
+  };
+  // The 6 faces of a cube as (fixed axis, side); corners c0..c3 go around it.
+  for (int k = 0; k + 1 < nz; ++k)
+    for (int j = 0; j + 1 < ny; ++j)
+      for (int i = 0; i + 1 < nx; ++i) {
+        bool neg = false, pos = false;
+        for (int c = 0; c < 8; ++c) (value[vid(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1))] < 0 ? neg : pos) = true;
+        if (!(neg && pos)) continue;
+        std::vector<std::array<int, 2>> segments;
+        for (int axis = 0; axis < 3; ++axis)
+          for (int side = 0; side <= 1; ++side) {
+            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+            std::array<std::array<int, 3>, 4> corner;
+            const int steps[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+            for (int c = 0; c < 4; ++c) {
+              std::array<int, 3> g = {i, j, k};
+              g[axis] += side;
+              g[a1] += steps[c][0];
+              g[a2] += steps[c][1];
+              corner[c] = g;
+            }
+            double f[4];
+            for (int c = 0; c < 4; ++c) f[c] = value[vid(corner[c][0], corner[c][1], corner[c][2])];
+            int crossing[4], count = 0;  // crossing[e]: the point on edge e (corners e, e + 1), or -1
+            for (int e = 0; e < 4; ++e) {
+              crossing[e] = -1;
+              if ((f[e] < 0) == (f[(e + 1) % 4] < 0)) continue;
+              std::array<int, 3> base = corner[e];
+              const std::array<int, 3>& other = corner[(e + 1) % 4];
+              for (int d = 0; d < 3; ++d) base[d] = std::min(base[d], other[d]);
+              crossing[e] = edgePoint(base, e % 2 == 0 ? a1 : a2);  // edges 0, 2 run along a1; 1, 3 along a2
+              ++count;
+            }
+            if (count == 2) {
+              int pair[2], m = 0;
+              for (int e = 0; e < 4; ++e)
+                if (crossing[e] >= 0) pair[m++] = crossing[e];
+              segments.push_back({pair[0], pair[1]});
+            } else if (count == 4) {  // corners 0 and 2 share a sign, 1 and 3 the other
+              const double centre = 0.25 * (f[0] + f[1] + f[2] + f[3]);
+              if ((centre < 0) == (f[0] < 0)) {  // 0 and 2 joined through the centre: cut off 1 and 3
+                segments.push_back({crossing[0], crossing[1]});
+                segments.push_back({crossing[2], crossing[3]});
+              } else {  // cut off 0 and 2
+                segments.push_back({crossing[3], crossing[0]});
+                segments.push_back({crossing[1], crossing[2]});
+              }
+            }
+          }
+        // Chain the segments into loops (every point is on exactly two of them) and fan them.
+        std::vector<bool> used(segments.size(), false);
+        for (size_t first = 0; first < segments.size(); ++first) {
+          if (used[first]) continue;
+          used[first] = true;
+          std::vector<int> loop = {segments[first][0], segments[first][1]};
+          for (bool grown = true; grown;) {
+            grown = false;
+            for (size_t q = 0; q < segments.size(); ++q) {
+              if (used[q]) continue;
+              const int next = segments[q][0] == loop.back()   ? segments[q][1]
+                               : segments[q][1] == loop.back() ? segments[q][0]
+                                                               : -1;
+              if (next < 0) continue;
+              used[q] = true;
+              grown = true;
+              if (next != loop.front()) loop.push_back(next);
+              break;
+            }
+          }
+          for (size_t q = 1; q + 1 < loop.size(); ++q) s.mesh.triangles.push_back({loop[0], loop[q], loop[q + 1]});
+        }
+      }
+  orientByImplicit(s.mesh, F);
+  s.clean = s.mesh.vertices;
+  for (Eigen::Vector3d& x : s.clean)
+    for (int it = 0; it < 6; ++it) {
+      const double h = 1e-5;
+      Eigen::Vector3d g;
+      for (int d = 0; d < 3; ++d) g[d] = (F(x + Eigen::Vector3d::Unit(d) * h) - F(x - Eigen::Vector3d::Unit(d) * h)) / (2 * h);
+      x -= F(x) * g / g.squaredNorm();
+    }
+  return s;
+}
+
+// Marching-cubes meshes of the analytic surfaces (grid origin off every
+// symmetry plane so no grid point is on the surface).
+inline TestSurface marchingCubesTorus(double R, double r, double cell) {
+  const double m = r + 2 * cell;
+  return marchingCubesSurface(
+      [=](const Eigen::Vector3d& p) {
+        const double q = std::hypot(p.x(), p.y()) - R;
+        return std::sqrt(q * q + p.z() * p.z()) - r;
+      },
+      Eigen::Vector3d(-R - m + 0.123 * cell, -R - m + 0.271 * cell, -m + 0.377 * cell), Eigen::Vector3d(R + m, R + m, m),
+      cell);
+}
+
+inline TestSurface marchingCubesEllipsoid(double a, double b, double c, double cell) {
+  return marchingCubesSurface(
+      [=](const Eigen::Vector3d& p) {
+        return 0.5 * (p.x() * p.x() / (a * a) + p.y() * p.y() / (b * b) + p.z() * p.z() / (c * c) - 1.0);
+      },
+      Eigen::Vector3d(-a - 2 * cell + 0.123 * cell, -b - 2 * cell + 0.271 * cell, -c - 2 * cell + 0.377 * cell),
+      Eigen::Vector3d(a + 2 * cell, b + 2 * cell, c + 2 * cell), cell);
+}
+
 // Gaussian noise of standard deviation sigma along the analytic normal.
 inline void addNormalNoise(TestSurface& s, double sigma, unsigned seed) {
   std::mt19937 rng(seed);

@@ -374,6 +374,80 @@ TEST(FeatureCurvature, AutoIsTheBetterOfOrderFourAndApproximation) {
     }
 }
 
+// kAuto on the CLI's neighbourhood (k rings, grown to 5 neighbours) against
+// analytic truth, at every ring count, on marching-cubes meshes (0.4 mm
+// cubes: vertices off the surface by the linear interpolation's error,
+// slivers) and clean jittered ones: never more than 5 % worse (p95 of H, of
+// k1 -- the meridian curvature on the torus -- and of the k1 direction) than
+// the better of its two candidates, interpolating order 4 and approximating
+// order 2.  The old rule (a focused information criterion with a pooled
+// white-noise variance) chose order 4 on the marching-cubes meshes at 4
+// rings: H p95 3.4x (torus) and 2.6x (ellipsoid) the approximation's; this
+// test failed with it.  Left out: the clean sphere
+// at 1 ring, where auto keeps the approximation, 21 % worse in H p95 than the
+// interpolating fit (0.095 % against 0.079 %; see principal_curvatures.h).
+TEST(FeatureCurvature, AutoIsNeverWorseThanTheBetterCandidateOnMarchingCubesAndCleanMeshes) {
+  struct Case {
+    const char* name;
+    TestSurface s;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"marching-cubes torus 15/5", marchingCubesTorus(15, 5, 0.4)});
+  cases.push_back({"marching-cubes ellipsoid 12/8/5", marchingCubesEllipsoid(12, 8, 5, 0.4)});
+  cases.push_back({"torus 15/5", torusSurface(15, 5, 210, 70)});
+  cases.push_back({"ellipsoid 12/8/5", ellipsoidSurface(12, 8, 5, 35)});
+  cases.push_back({"sphere R10", sphereSurface(10, 41)});
+  for (const Case& c : cases) {
+    const MeshAdjacency adj = buildMeshAdjacency(c.s.mesh);
+    for (int rings = 1; rings <= 4; ++rings) {
+      if (std::string(c.name) == "sphere R10" && rings == 1) continue;
+      const PrincipalCurvatures autoFit = fitted(c.s, adj, rings, CurvatureFit::kAuto);
+      const ErrorStats ea = curvatureErrors(c.s, adj, autoFit, 0);
+      const ErrorStats e4 = curvatureErrors(c.s, adj, fitted(c.s, adj, rings, CurvatureFit::kInterpolate, 4), 0);
+      const ErrorStats e2 = curvatureErrors(c.s, adj, fitted(c.s, adj, rings, CurvatureFit::kApproximate), 0);
+      SCOPED_TRACE(std::string(c.name) + ", " + std::to_string(rings) + " rings, auto chose " +
+                   (autoFit.chosenFit == CurvatureFit::kApproximate ? "approximate" : "order 4") + ": H p95 " +
+                   std::to_string(100 * ea.hp95) + " %, order 4 " + std::to_string(100 * e4.hp95) +
+                   " %, approximate " + std::to_string(100 * e2.hp95) + " %");
+      EXPECT_LE(ea.hp95, 1.05 * std::min(e4.hp95, e2.hp95));
+      EXPECT_LE(ea.k1p95, 1.05 * std::min(e4.k1p95, e2.k1p95));
+      if (ea.directionVertices > 0) EXPECT_LE(ea.dirP95, 1.05 * std::min(e4.dirP95, e2.dirP95));
+    }
+  }
+}
+
+// The case: the marching-cubes torus (R 15, r 5, 0.4 mm cubes) at 3
+// rings.  Measured: meridian (k1) p95 2.1 %, directions 0.67 deg, as the
+// approximation (and CGAL's degree-2 jet on the same points); the order-4 fit
+// (which the old rule chose on the marching-cubes torus, not on this
+// one): 13 % and 2.2 deg.
+TEST(FeatureCurvature, AutoOnTheMarchingCubesTorusAtThreeRingsIsTheApproximation) {
+  const TestSurface s = marchingCubesTorus(15, 5, 0.4);
+  const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+  const PrincipalCurvatures a = fitted(s, adj, 3, CurvatureFit::kAuto);
+  EXPECT_EQ(a.chosenFit, CurvatureFit::kApproximate);
+  EXPECT_LT(a.roughnessApproximate, a.roughnessInterpolate);
+  const ErrorStats e = curvatureErrors(s, adj, a, 0);
+  EXPECT_LT(e.k1p95, 0.03);
+  EXPECT_LT(e.dirP95, 1.0);
+}
+
+// The marching-cubes meshes are closed 2-manifolds of the right topology
+// (Euler characteristic 2 for the ellipsoid, 0 for the torus), their vertices
+// within a tenth of a cube of the surface.
+TEST(FeatureCurvature, MarchingCubesTestMeshesAreClosedWithTheRightTopology) {
+  for (const auto& [s, euler] : {std::pair{marchingCubesTorus(15, 5, 0.4), 0},
+                                 std::pair{marchingCubesEllipsoid(12, 8, 5, 0.4), 2}}) {
+    const MeshAdjacency adj = buildMeshAdjacency(s.mesh);
+    for (size_t v = 0; v < s.mesh.vertices.size(); ++v) {
+      ASSERT_FALSE(adj.boundary[v]);
+      ASSERT_LT((s.mesh.vertices[v] - s.clean[v]).norm(), 0.04);
+    }
+    const long long V = static_cast<long long>(s.mesh.vertices.size()), F = static_cast<long long>(s.mesh.triangles.size());
+    EXPECT_EQ(V - F / 2, euler);  // V - E + F with E = 3F / 2
+  }
+}
+
 // Too few neighbours for the order: the next lower order, flagged.  A 1-ring
 // (valence 4..9) never has the 14 neighbours of order 4, and has 9 for order
 // 3 only at valence 9; the result is then exactly order 2's (order 3's).

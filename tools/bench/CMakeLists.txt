@@ -11,6 +11,12 @@ add_executable(curvature_accuracy ${CMAKE_CURRENT_SOURCE_DIR}/curvature_accuracy
 target_include_directories(curvature_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
 target_link_libraries(curvature_accuracy PRIVATE bf_core)
 target_compile_options(curvature_accuracy PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Its fit table sets CGAL's degree-2 jet (Monge_via_jet_fitting, header-only, Eigen's SVD) on the same points.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  target_link_libraries(curvature_accuracy PRIVATE CGAL::CGAL)
+  target_compile_definitions(curvature_accuracy PRIVATE BF_WITH_CGAL_JET CGAL_EIGEN3_ENABLED)
+endif()
 add_executable(bvh_bench ${CMAKE_CURRENT_SOURCE_DIR}/bvh_bench.cpp)
 target_include_directories(bvh_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
 target_link_libraries(bvh_bench PRIVATE bf_core)
