@@ -42,9 +42,10 @@ const char* kCurvatureUsage =
     "--order 3|4 adds cubic (and quartic) terms to the paraboloid (default 2): more accurate on smooth,\n"
     "noise-free meshes, where a vertex has >= 9 / 14 neighbours (others fall back to a lower order),\n"
     "less accurate on noisy ones.\n"
-    "--fit interpolate (default) passes the fit through the vertex (Hamann); approximate adds a constant\n"
-    "term, the vertex one data point (order 2 only): more accurate with noise; auto chooses for the mesh\n"
-    "between order 4 interpolating and order 2 approximating from the fits' residuals (leave --order out).\n"
+    "--fit interpolate passes the fit through the vertex (Hamann; the default with --order); approximate adds\n"
+    "a constant term, the vertex one data point (order 2 only): more accurate with noise; auto (default)\n"
+    "fits both order 4 interpolating and order 2 approximating and keeps the one whose mean curvature is the\n"
+    "smoother (leave --order out).\n"
     "Scale: by default, as build, the features of the folds rather than of the 0.7 mm terraces of a\n"
     "section-based reconstruction: a Taubin-smoothed copy (--smooth 100) and --radius 2. --smooth ITER sets\n"
     "the lambda|mu pairs (0..1000; 0: the input itself), --rings K or --radius R the neighbourhood; every\n"
@@ -198,7 +199,8 @@ int runCurvature(const Argv& argv) {
       return fail("curvature: --order must be 2, 3 or 4 (got '" + order + "')");
     options.curvature.fitOrder = order[0] - '0';
   }
-  const std::string fit = args->get("fit", "interpolate");
+  // Default: auto (millimetreScaleFeatureOptions), or interpolate with an explicit --order.
+  const std::string fit = args->get("fit", args->has("order") ? "interpolate" : "auto");
   if (fit == "interpolate") options.curvature.fit = CurvatureFit::kInterpolate;
   else if (fit == "approximate") options.curvature.fit = CurvatureFit::kApproximate;
   else if (fit == "auto") options.curvature.fit = CurvatureFit::kAuto;

@@ -26,6 +26,11 @@ SurfaceFeatureOptions millimetreScaleFeatureOptions() {
   SurfaceFeatureOptions o;
   o.smoothing.iterations = kFeatureSmoothingIterations;
   o.curvature.neighbourhood.radius = kFeatureRadiusMm;
+  // The more accurate of order 4 interpolating and order 2 approximating for
+  // the mesh (principal_curvatures.h): on clean meshes 100x more accurate
+  // than order 2 interpolating, on marching-cubes ones mostly 1.5-2x
+  // (tools/bench/curvature_accuracy fits).
+  o.curvature.fit = CurvatureFit::kAuto;
   return o;
 }
 

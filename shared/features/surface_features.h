@@ -56,7 +56,8 @@ struct SurfaceFeatureOptions {
 
 constexpr int kMaxFeatureSmoothingIterations = 1000;
 
-// SurfaceFeatureOptions at the millimetre scale above (the build's).
+// SurfaceFeatureOptions at the millimetre scale above (the build's), with the
+// automatic fit (CurvatureFit::kAuto).
 SurfaceFeatureOptions millimetreScaleFeatureOptions();
 
 struct SurfaceFeatures {

@@ -103,7 +103,7 @@ TEST(FeatureCli, OrderFourIsFarMoreAccurateOnTheSphere) {
     return e[e.size() / 2];
   };
   // The raw fits (the premise: the fit's own accuracy, not the millimetre scale's).
-  auto r2 = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "sphere.obj") + " --out " + q(dir / "o2.csv"), dir);
+  auto r2 = runCli("curvature --quiet --smooth 0 --rings 2 --fit interpolate --mesh " + q(dir / "sphere.obj") + " --out " + q(dir / "o2.csv"), dir);
   auto r4 = runCli("curvature --quiet --smooth 0 --rings 2 --mesh " + q(dir / "sphere.obj") + " --order 4 --out " + q(dir / "o4.csv"), dir);
   ASSERT_EQ(r2.code, 0) << r2.err;
   ASSERT_EQ(r4.code, 0) << r4.err;
@@ -117,9 +117,9 @@ TEST(FeatureCli, OrderFourIsFarMoreAccurateOnTheSphere) {
   EXPECT_EQ(r1.out.find("\"lower_order_fits\":0"), std::string::npos) << r1.out;
 }
 
-// --fit: on a noisy sphere approximate beats the default (measured, H median
-// error 2x lower at 2 rings); auto chooses approximate there and order 4 on the
-// clean sphere, and says so in the summary.
+// --fit: on a noisy sphere approximate beats interpolate (measured, H median
+// error 2x lower at 2 rings); auto, the default, chooses approximate there and
+// order 4 on the clean sphere, and says so in the summary.
 TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
   const auto dir = scratchDir("feature_cli_fit");
   test::TestSurface s = test::sphereSurface(10, 24);
@@ -138,7 +138,7 @@ TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
     EXPECT_EQ(r.code, 0) << r.err;
     return r.out;
   };
-  run("noisy.obj", "", "i.csv");
+  run("noisy.obj", " --fit interpolate", "i.csv");
   const std::string approx = run("noisy.obj", " --fit approximate", "a.csv");
   EXPECT_NE(approx.find("\"fit\":\"approximate\""), std::string::npos) << approx;
   EXPECT_LT(medianError("a.csv"), 0.7 * medianError("i.csv"));
@@ -148,6 +148,14 @@ TEST(FeatureCli, FitApproximateAndAutoOnNoisyAndCleanSpheres) {
   const std::string clean = run("clean.obj", " --fit auto", "c.csv");
   EXPECT_NE(clean.find("\"fit\":\"interpolate\""), std::string::npos) << clean;
   EXPECT_NE(clean.find("\"fit_order\":4"), std::string::npos) << clean;
+  // No --fit: auto (no --order: with one, interpolate as before).
+  const std::string byDefault = run("noisy.obj", "", "d.csv");
+  EXPECT_NE(byDefault.find("\"fit\":\"approximate\""), std::string::npos) << byDefault;
+  EXPECT_EQ(test::slurp(dir / "d.csv"), test::slurp(dir / "n.csv"));
+  const std::string cleanDefault = run("clean.obj", "", "e.csv");
+  EXPECT_NE(cleanDefault.find("\"fit_order\":4"), std::string::npos) << cleanDefault;
+  run("clean.obj", " --fit interpolate", "ci.csv");
+  EXPECT_LT(medianError("e.csv"), 0.1 * medianError("ci.csv"));  // against the sphere's 1/R, as above
 }
 
 // The default is the build's millimetre scale (features/surface_features.h): the
