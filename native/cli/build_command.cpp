@@ -311,6 +311,8 @@ int runBuild(const Argv& argv) {
       Status status;
       std::size_t bytes = 0;
       double seconds = 0;
+      std::string fit;   // the curvature fit auto chose: interpolate (order 4) or approximate (order 2)
+      int fitOrder = 0;
     };
     std::vector<GlbJob> glbJobs;
     for (SurfaceJob& job : surfaceJobs)
@@ -323,7 +325,7 @@ int runBuild(const Argv& argv) {
                                                                               : &anatomy->anatomy.pialLabels)
                                    : nullptr,
                            macro ? (job.stack->name == std::string("white") ? &whiteElements : &pialElements) : nullptr,
-                           out + "/" + job.stack->name + ".glb", Status::ok(), 0, 0});
+                           out + "/" + job.stack->name + ".glb", Status::ok(), 0, 0, "", 0});
     std::vector<std::function<void()>> glbTasks;
     for (GlbJob& job : glbJobs)
       glbTasks.push_back([&job, quiet] {
@@ -335,6 +337,9 @@ int runBuild(const Argv& argv) {
           job.status = Status::fail("features of the " + job.name + " surface: " + features.message());
           return;
         }
+        const bool approximated = features->curvatures.chosenFit == CurvatureFit::kApproximate;
+        job.fit = approximated ? "approximate" : "interpolate";
+        job.fitOrder = approximated ? 2 : 4;
         io::GlbStats stats;
         io::GlbSurface surface = io::glbSurfaceOf(job.name, *job.mesh, *features, options.curvature.neighbourhood);
         surface.gyrusIds = job.gyri;
@@ -348,7 +353,9 @@ int runBuild(const Argv& argv) {
       if (!job.status) return fail(job.status.message());
       if (Json* j = surfacesJson.find(job.name)) j->set("glb", job.path).set("glb_bytes", job.bytes).set("features_s", job.seconds)
                                                     .set("features_smoothing_iterations", kFeatureSmoothingIterations)
-                                                    .set("features_radius_mm", kFeatureRadiusMm);
+                                                    .set("features_radius_mm", kFeatureRadiusMm)
+                                                    .set("features_fit", job.fit)
+                                                    .set("features_fit_order", job.fitOrder);
     }
     report.set("surfaces", surfacesJson);
   }

@@ -787,6 +787,10 @@ TEST(GltfBuild, WrittenSurfacesGetAGlbListedInTheReport) {
     EXPECT_EQ(at(s, "glb").asString(), glb.string());
     ASSERT_TRUE(fs::exists(glb));
     EXPECT_EQ(at(s, "glb_bytes").asNumber(), static_cast<double>(fs::file_size(glb)));
+    // The curvature fit the default (auto) chose for this surface.
+    const std::string fit = at(s, "features_fit").asString();
+    EXPECT_TRUE(fit == "interpolate" || fit == "approximate") << fit;
+    EXPECT_EQ(at(s, "features_fit_order").asNumber(), fit == "approximate" ? 2 : 4);
     auto bytes = io::readTextFile(glb.string());
     ASSERT_TRUE(bytes.isOk());
     Glb g = parseGlb(*bytes);
