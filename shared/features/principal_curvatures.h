@@ -93,9 +93,10 @@
 // better candidate in 23 of the 24 cases; the exception is the clean sphere at
 // 1 ring (7-point neighbourhoods, where the interpolating fit is order 2 or 3),
 // H p95 0.095 % against 0.079 % (the old rule chose right there): the
-// approximation's error there is a smooth bias that a roughness cannot see.  Per mesh, not per vertex: the error
-// level is a property of the acquisition, and one vertex's pseudo-residual is
-// mostly chance.  Costs both fits (about 2.5x one fit).
+// approximation's error there is a smooth bias that a roughness cannot see.
+// Per mesh, not per vertex: the error level is a property of the
+// acquisition, and one vertex's pseudo-residual is mostly chance.  Costs both
+// fits (about 2.5x one fit).
 // PrincipalCurvatures::chosenFit / noiseSigma / roughness* say what it found.
 //
 // Sign convention: curvatures are measured against the outward normal
