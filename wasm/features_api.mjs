@@ -46,8 +46,9 @@ export function featuresApi(raw) {
     // as `brainforest curvature [--rings K | --radius R] [--order N] [--fit F]`: options {rings:
     // 1..4 (default 2) | radius: mm > 0 (the vertices within R, connected through such vertices;
     // not both), order: 2 | 3 | 4 (default 2: degree of the height function fitted), fit:
-    // 'interpolate' (default) | 'approximate' | 'auto' (the last two with order 2 only; auto
-    // chooses order 4 interpolating or order 2 approximating for the mesh)}; a number is taken as
+    // 'interpolate' (the default with an order) | 'approximate' | 'auto' (the default without one;
+    // the last two with order 2 only; auto fits order 4 interpolating and order 2 approximating and
+    // keeps the one with the smoother mean curvature)}; a number is taken as
     // {rings}.  Returns {k1, k2, mean, gauss, curvedness, shapeIndex, eMax, eMin: Float64Array
     // (#V, 1/mm, 1/mm^2 for gauss and e*), region: Int32Array (#V, vertex region type as the
     // CLI's `region` column), regionId: Int32Array (#V), d1, d2, normal: Float32Array (3 #V,
@@ -81,7 +82,7 @@ export function featuresApi(raw) {
       const order = o.order === undefined ? 2 : o.order;
       if (![2, 3, 4].includes(order))
         throw new BrainForestError(`${what}: option order must be 2, 3 or 4, got ${JSON.stringify(order)}`);
-      const fit = o.fit === undefined ? 'interpolate' : o.fit;
+      const fit = o.fit === undefined ? (o.order === undefined ? 'auto' : 'interpolate') : o.fit;
       if (!['interpolate', 'approximate', 'auto'].includes(fit))
         throw new BrainForestError(
           `${what}: option fit must be 'interpolate', 'approximate' or 'auto', got ${JSON.stringify(fit)}`,

@@ -251,14 +251,16 @@ describe('computeCurvature', () => {
       assert.equal(w.fitOrder, summary.fit_order, 'fit order');
       assert.equal(w.lowerOrderFits, summary.lower_order_fits, 'lower order fits');
       assert.equal(w.grownNeighbourhoods, summary.grown_neighbourhoods, 'grown neighbourhoods');
-      if (options.fit === 'auto') {
+      // The fit asked for: auto by default, interpolate with an order (the CLI's rule too).
+      const fit = options.fit ?? (options.order === undefined ? 'auto' : 'interpolate');
+      if (fit === 'auto') {
         assert.ok(w.noiseSigma > 0, `auto reports a noise estimate, got ${w.noiseSigma}`);
         // The summary's JSON number is the exact double (core/json.cpp formatNumber); 1e-7 relative is the
         // builds' rounding in auto's pooled order-4 residuals (measured 1.3e-8, see above).
         assert.ok(Math.abs(w.noiseSigma - summary.noise_sigma_mm) <= 1e-7 * summary.noise_sigma_mm,
           `noise sigma: WASM ${w.noiseSigma}, native ${summary.noise_sigma_mm}`);
       } else assert.equal(w.noiseSigma, 0, 'noise sigma without auto');
-      if (options.fit === undefined) assert.equal(w.fitOrder, options.order ?? 2);
+      if (fit === 'interpolate') assert.equal(w.fitOrder, options.order ?? 2);
       if (options.fit === 'approximate') assert.equal(w.fit, 'approximate');
       const sigmaRel = summary.noise_sigma_mm > 0 ? Math.abs(w.noiseSigma - summary.noise_sigma_mm) / summary.noise_sigma_mm : 0;
       t.diagnostic(`${name} ${label(options)}: max rel difference over 6 metrics ${worst.toExponential(2)}; ` +
@@ -280,7 +282,8 @@ describe('computeCurvature', () => {
     const { positions, indices } = bumpyTorus(10, 3, 60, 30, 0.4);
     const byNumber = bf.raw.computeCurvature(positions, indices, 3);
     const byObject = bf.raw.computeCurvature(positions, indices, { rings: 3, order: 2, fit: 'interpolate' });
-    const api = bf.computeCurvature(positions, indices, { rings: 3 });
+    // The raw binding's defaults are interpolate, order 2; the API's is auto: asked for explicitly here.
+    const api = bf.computeCurvature(positions, indices, { rings: 3, fit: 'interpolate' });
     assert.equal(byNumber.ok, true, byNumber.error);
     assert.equal(byObject.ok, true, byObject.error);
     for (const key of ['k1', 'k2', 'mean', 'shapeIndex', 'region', 'crest', 'valley']) {

@@ -13,9 +13,9 @@
 //   recompute(rings, {order, fit}) -> {ms, rings, order, fit, crestPoints, valleyPoints, values: {k1,
 //     k2, mean, gauss, shapeIndex, curvedness, ..., crest, valley, fit, fitOrder, noiseSigma},
 //     surfaces: [{name, values, crestPoints, fit, fitOrder, noiseSigma, ...}]}  (order 2|3|4,
-//     default 2; fit 'interpolate' (default) | 'approximate' | 'auto', the last two order 2 only;
-//     recompute(rings) is {order: 2, fit: 'interpolate'}; the glyphs are redrawn from the
-//     recomputed crest/valley points)
+//     default 2; fit 'interpolate' (the default with an order) | 'approximate' | 'auto' (the default
+//     without one), the last two order 2 only; recompute(rings) is {order: 2, fit: 'auto'}; the
+//     glyphs are redrawn from the recomputed crest/valley points)
 //   slice(axis, offset) | slice({normal, offset | point}) -> {plane, polylines: [{surface, closed,
 //     length, points}], ms};  pick(x, y) -> {vertex, regionId, regionType, areaMm2, ...} | null
 //   setGlyphs(visible), view([dx, dy, dz]), project([x, y, z]) -> client {x, y}, meshData(name)

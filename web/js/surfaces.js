@@ -92,7 +92,7 @@ function checkFitOptions(given) {
     if (key !== 'order' && key !== 'fit')
       throw new Error(`recompute: unknown option "${key}" (known: order, fit)`);
   const order = given.order ?? 2;
-  const fit = given.fit ?? 'interpolate';
+  const fit = given.fit ?? (given.order === undefined ? 'auto' : 'interpolate');  // the CLI's defaults
   if (![2, 3, 4].includes(order))
     throw new Error(`recompute: order must be 2, 3 or 4, got ${JSON.stringify(given.order)}`);
   if (!['interpolate', 'approximate', 'auto'].includes(fit))
@@ -281,7 +281,8 @@ export class SurfaceController {
   }
 
   // Curvature of every surface again, in the worker, with `rings` (1..4) and the fit {order: 2 | 3
-  // | 4 (default 2), fit: 'interpolate' (default) | 'approximate' | 'auto'} (the core's
+  // | 4 (default 2), fit: 'interpolate' (the default with an order) | 'approximate' | 'auto' (the
+  // default without one)} (the core's
   // computeCurvature options, as `brainforest curvature --rings K --order N --fit F`; approximate
   // and auto fit order 2); recolours and redraws the crest/valley glyphs from the new extremal
   // points.  All or nothing: if a surface fails, every surface keeps what it showed.
