@@ -11,6 +11,7 @@
 #include <emscripten/val.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -87,9 +88,15 @@ val parseContours(const std::string& text) {
 
 std::string version() { return BF_VERSION; }
 
+// Kills the module on purpose, the way a failed check or an uncaught C++ throw does (Emscripten's
+// abort: the module is dead afterwards), so that the viewer's browser tests can check that a worker
+// whose core died is restarted (issue 19).  Only the workers' debug message calls it.
+void debugAbort() { std::abort(); }
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(brainforest) {
   emscripten::function("parseContours", &parseContours);
   emscripten::function("version", &version);
+  emscripten::function("debugAbort", &debugAbort);
 }

@@ -25,13 +25,19 @@ export function unwrap(result) {
 }
 
 // A C++ exception escaping the core (std::bad_alloc when the 2 GiB heap is full; built with
-// -sDISABLE_EXCEPTION_CATCHING=1 it reaches JS as a bare number) as a BrainForestError.
+// -sDISABLE_EXCEPTION_CATCHING=1 it reaches JS as a bare number) as a BrainForestError marked
+// `fatal`: the throw unwound no C++ frame, so the module's state is undefined afterwards and its
+// host must replace it (the viewer's workers do: web/js/worker_host.js).
 export function coreCall(what, f) {
   try {
     return f();
   } catch (e) {
     if (e instanceof Error) throw e;
-    throw new BrainForestError(`${what}: the WASM core failed (out of memory?): C++ exception ${String(e)}`);
+    const error = new BrainForestError(
+      `${what}: the WASM core failed (out of memory?): C++ exception ${String(e)}`,
+    );
+    error.fatal = true;
+    throw error;
   }
 }
 

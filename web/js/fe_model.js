@@ -10,18 +10,18 @@
 // element; {lobe: name | id}.  Positions k, j count from 1 in the order of model.json (the MEs of a
 // gyrus by id; the elements of an ME by id, u fastest, then v, then w).
 import { gyrusColor } from './fe_model_view.js';
+import { WorkerClient } from './worker_client.js';
 
 const kHashKeys = ['lobe', 'gyrus', 'me', 'fe'];
 
 export class FeModelController {
-  constructor({ layer, panel, ui, runQueued }) {
+  constructor({ layer, panel, ui, runQueued, workerDied = () => {} }) {
+    this.workerDied = workerDied; // (message): the page shows what failed
     this.layer = layer; // FeModelLayer or null (no WebGL)
     this.panel = panel;
     this.ui = ui;
     this.runQueued = runQueued;
     this.worker = null;
-    this.pending = new Map();
-    this.nextId = 1;
     this.model = null; // {url, summary, parents, volume, scaledJacobian}
     this.selection = null;
     this.drawer = null;
@@ -30,26 +30,19 @@ export class FeModelController {
   }
 
   #call(op, args = {}, transfer = []) {
-    if (!this.worker) {
-      this.worker = new Worker(new URL('./model_worker.js', import.meta.url), { type: 'module' });
-      this.worker.onmessage = ({ data }) => {
-        const p = this.pending.get(data.id);
-        if (!p) return;
-        if (data.progress) return p.progress?.(data.progress);
-        this.pending.delete(data.id);
-        if (data.ok) p.resolve(data.result);
-        else p.reject(new Error(data.error));
-      };
-      this.worker.onerror = (e) => {
-        for (const p of this.pending.values()) p.reject(new Error(`the model worker failed: ${e.message}`));
-        this.pending.clear();
-      };
-    }
-    const id = this.nextId++;
-    return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, progress: (p) => this.ui.setStatus(`Model: ${p.stage}…`) });
-      this.worker.postMessage({ id, op, ...args }, transfer);
+    // A worker whose core died is replaced (worker_client.js) and loads the model shown again, so
+    // that the next request answers as before.
+    this.worker ??= new WorkerClient(new URL('./model_worker.js', import.meta.url), {
+      name: 'the model worker',
+      onDied: (message) => this.workerDied(message),
+      onRestart: (worker) => {
+        if (this.model) worker.request({ op: 'load', url: this.model.url }).catch(() => {});
+      },
     });
+    return this.worker.request(
+      { op, ...args },
+      { transfer, onProgress: (p) => this.ui.setStatus(`Model: ${p.stage}…`) },
+    );
   }
 
   #need(what) {

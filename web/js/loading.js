@@ -1,6 +1,7 @@
-// Loading contour stacks: from a URL, from text, from a dropped or chosen file.  Parsing and
-// validation happen in the WASM core; this module only fetches text and turns the core's flat
-// arrays into a StackModel the views can use.
+// Loading contour stacks: from a URL, from text, from a dropped or chosen file.  Reading, parsing
+// and validation happen in the WASM core of the file worker (file_worker.js, issue 19: never on the
+// page's thread); this module tells text from URLs, finds the default stacks, and turns the core's
+// flat arrays into a StackModel the views can use.
 
 const kPalette = ['#f0a35e', '#8fc7ff', '#9be07b', '#e38ad6', '#f5e26b', '#7fe0d8'];
 const kNamedColors = { pial: '#f0a35e', white: '#8fc7ff' };
@@ -17,17 +18,6 @@ export function looksLikeText(s) {
 export function nameFromUrl(url) {
   const file = String(url).split(/[?#]/)[0].split('/').pop() || 'contours';
   return decodeURIComponent(file).replace(/\.json$/i, '');
-}
-
-export async function fetchText(url) {
-  let response;
-  try {
-    response = await fetch(url, { cache: 'no-cache' });
-  } catch (e) {
-    throw new Error(`${url}: could not fetch (${e.message})`);
-  }
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status} ${response.statusText}`.trim());
-  return response.text();
 }
 
 // Which default stacks exist on the server; missing ones are simply absent.
@@ -99,9 +89,4 @@ export class StackModel {
     gaps.sort((a, b) => a - b);
     return 0.5 * gaps[gaps.length >> 1];
   }
-}
-
-// Parse text with the WASM core (throws BrainForestError with the core's message).
-export function parseStack(core, text, { name, colorIndex } = {}) {
-  return new StackModel(core.parseContours(text), { name, colorIndex });
 }

@@ -49,6 +49,11 @@
 //   The model is loaded at start with ?feModel=URL, or out/model/model.json with ?mode=model or a deep
 //   link hash (#gyrus=NAME&me=K&fe=J, #fe=ID); the hash then restores the selection.
 // stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
+// Workers (issue 19; docs/architecture.md "Workers"): contour stacks and SPLINE.json are read and parsed
+//   in file_worker.js; stats().parsing: {count, last: {kind, label, bytes, ms, scope, postedAt,
+//   receivedAt}}; stats().workers: {files, surfaces, model: {name, running, starts, deaths,
+//   lastDeath}}; a worker whose core dies is reported in #error and replaced.  With ?debug:
+//   debug.killWorker('surfaces' | 'model' | 'files', 'abort' | 'error') -> that worker's stats.
 // `ready` resolves once the core is loaded and the initial stacks (?contours=URL, repeatable or
 // comma-separated, else out/contours/{pial,white}.json when present) and surfaces (?model=URL,
 // else out/pial.glb and out/white.glb when present) were tried, and anatomy/anatomy.json next to
@@ -56,7 +61,8 @@
 // macro_elements/macro_elements.json (?macroElements=URL).  Without that file the macro-element
 // panel is not offered.
 import { loadCore } from './core.js';
-import { fetchText, findDefaultSources, looksLikeText, nameFromUrl, parseStack } from './loading.js';
+import { StackModel, findDefaultSources, looksLikeText, nameFromUrl } from './loading.js';
+import { WorkerClient } from './worker_client.js';
 import { ContourScene } from './scene.js';
 import { SectionView } from './section_view.js';
 import { Ui } from './ui.js';
@@ -89,6 +95,57 @@ let macroElements = null;
 let feModel = null;
 const timings = {};
 let queue = Promise.resolve();
+let lastParse = null; // the last file parsed by the file worker (stats().parsing)
+let parses = 0;
+
+// A worker whose WASM core died (worker_client.js): the page says which and why; a new worker is
+// already started, and the view stays as it was.
+function workerDied(message) {
+  lastError = message;
+  ui.showError(message);
+  ui.setStatus(message);
+}
+
+// Contour stacks and SPLINE.json are read and parsed in file_worker.js, never on the page's thread.
+const files = new WorkerClient(new URL('./file_worker.js', import.meta.url), {
+  name: 'the file worker',
+  onDied: workerDied,
+});
+
+// Parses `source` ({url} | {file} | {text}) of `kind` ('contours' | 'spline') in the file worker;
+// `label` names the file in parse errors.  Resolves to the parsed value (flat typed arrays).
+async function parseInWorker(kind, source, label) {
+  const postedAt = performance.now();
+  const r = await files.request(
+    { op: kind, source, label },
+    {
+      onProgress: (p) => {
+        if (p.stage === 'parsing') ui.setStatus(`Parsing ${label} (${(p.bytes / 1e6).toFixed(1)} MB)…`);
+      },
+    },
+  );
+  parses += 1;
+  // postedAt / receivedAt: performance.now() of the page around the request, so that a test can
+  // see the page's thread was free meanwhile; scope: the global scope the parse ran in.
+  lastParse = {
+    kind,
+    label,
+    bytes: r.bytes,
+    ms: r.ms,
+    scope: r.scope,
+    postedAt,
+    receivedAt: performance.now(),
+  };
+  return r.parsed;
+}
+
+// A source the file worker can read: an absolute URL (the worker's base is its own script), a File
+// (cloned to the worker, read there) or the text itself.
+function sourceOf(x) {
+  if (typeof File !== 'undefined' && x instanceof File) return { file: x };
+  if (looksLikeText(x)) return { text: x };
+  return { url: new URL(x, location.href).href };
+}
 
 // The section shown: index into the first stack's sections; the other stacks show their section
 // at the same offset (within half a section spacing), if any.
@@ -159,6 +216,13 @@ function stats() {
     frames: scene?.renderer.info.render.frame ?? 0,
     error: lastError,
     timings: { ...timings },
+    // Files parsed in the file worker (contour stacks, SPLINE.json) and the last one; the workers.
+    parsing: { count: parses, last: lastParse ? { ...lastParse } : null },
+    workers: {
+      files: files.stats(),
+      surfaces: surfaces?.worker?.stats() ?? null,
+      model: feModel?.worker?.stats() ?? null,
+    },
   };
 }
 
@@ -199,11 +263,12 @@ function showPatchModel(spline, { name, isoLines } = {}) {
 function loadSpline(source, { name, isoLines } = {}) {
   return runQueued(async () => {
     if (typeof source !== 'string') throw new Error('loadSpline: expected a URL or the text of SPLINE.json');
-    const text = looksLikeText(source) ? source : await fetchText(source);
     const label = name ?? (looksLikeText(source) ? 'spline' : nameFromUrl(source));
+    const spline = await parseInWorker('spline', sourceOf(source), label);
     try {
-      return showPatchModel(core.splineFromJson(text), { name: label, isoLines });
+      return showPatchModel(spline, { name: label, isoLines });
     } catch (e) {
+      // The core's checks of the parsed spline (knots, sizes) name the file too.
       throw Object.assign(e, { message: `${label}: ${e.message}` });
     }
   });
@@ -228,35 +293,28 @@ function patchVertex(i) {
   return patchLayer?.vertex(i) ?? null;
 }
 
-// Resolve sources (URL strings, text strings, File objects) to parsed stacks.  All or nothing: one
-// bad source leaves what is shown unchanged and shows the error.
+// Resolve sources (URL strings, text strings, File objects) to parsed stacks, each read and parsed
+// in the file worker.  All or nothing: one bad source leaves what is shown unchanged and shows the
+// error.
 async function parseSources(sources, { name } = {}) {
   const parsed = [];
   for (const source of sources) {
-    let text;
     let label;
+    let where;
     if (typeof File !== 'undefined' && source instanceof File) {
       label = source.name.replace(/\.json$/i, '');
-      text = await source.text();
+      where = label;
     } else if (typeof source === 'string' && looksLikeText(source)) {
       label = name;
-      text = source;
+      where = label ?? 'contour stack';
     } else if (typeof source === 'string') {
       label = name ?? nameFromUrl(source);
-      text = await fetchText(source);
+      where = label;
     } else {
       throw new Error('loadContours: expected a URL, the text of a contour stack, or a File');
     }
-    // Parsing a whole hemisphere blocks for a few seconds: say so, and let the page paint first.
-    ui.setStatus(`Parsing ${label ?? 'contour stack'} (${(text.length / 1e6).toFixed(1)} MB)…`);
-    await new Promise((resolve) => requestAnimationFrame(() => setTimeout(resolve, 0)));
-    try {
-      parsed.push(parseStack(core, text, { name: label, colorIndex: stacks.length + parsed.length }));
-    } catch (e) {
-      const where =
-        label ?? (typeof source === 'string' && !looksLikeText(source) ? source : 'contour stack');
-      throw Object.assign(e, { message: `${where}: ${e.message}` });
-    }
+    const stack = await parseInWorker('contours', sourceOf(source), where);
+    parsed.push(new StackModel(stack, { name: label, colorIndex: stacks.length + parsed.length }));
   }
   return parsed;
 }
@@ -306,7 +364,15 @@ const isGlb = (file) => /\.glb$/i.test(file.name);
 
 function wireSurfaces(surfaceLayer) {
   const panel = new SurfacePanel();
-  surfaces = new SurfaceController({ layer: surfaceLayer, panel, ui, runQueued, timings, sectionView });
+  surfaces = new SurfaceController({
+    layer: surfaceLayer,
+    panel,
+    ui,
+    runQueued,
+    timings,
+    sectionView,
+    workerDied,
+  });
   panel.onColorMap((map, range) => {
     try {
       surfaces.setColorMap(map, { range });
@@ -371,6 +437,7 @@ function wireFeModel() {
     panel,
     ui,
     runQueued,
+    workerDied,
   });
   // Dragging the slider asks for many sections; only the latest one waiting is made.
   let wanted = null;
@@ -502,5 +569,16 @@ window.brainforest = {
   setMacroElementSides: (visible) => macroElements.setSidesVisible(visible),
   ready: null,
 };
+// Tests only, with ?debug in the URL: kill a worker's WASM core ('abort': abort() inside the module)
+// or the worker ('error': an uncaught error in it) to check that the page says so, starts a new one
+// and keeps working.  which: 'surfaces' | 'model' | 'files'; resolves to that worker's stats().
+if (new URLSearchParams(location.search).has('debug'))
+  window.brainforest.debug = {
+    killWorker(which = 'surfaces', how = 'abort') {
+      const client = { surfaces: surfaces?.worker, model: feModel?.worker, files }[which];
+      if (!client) return Promise.reject(new Error(`killWorker: no ${which} worker running`));
+      return client.kill(how);
+    },
+  };
 window.brainforest.ready = boot();
 window.brainforest.ready.catch((e) => console.error(e));

@@ -12,24 +12,11 @@
 //               {id, op: 'drawer', fe, rings}              (the element and k rings, and their faces)
 //               {id, op: 'faces', elements: Int32Array}     (all faces of those elements, for highlights)
 // Messages out: {id, progress: {stage}} while loading, then {id, ok: true, result} or
-//               {id, ok: false, error: message}.
-let corePromise = null;
+//               {id, ok: false, error: message}; {id, crashed} when the core died (worker_host.js:
+//               the page then starts a new worker and loads the model into it again).
+import { core, serve } from './worker_host.js';
+
 let model = null;
-
-function core() {
-  corePromise ??= import('/wasm/brainforest.mjs').then((m) => m.loadBrainForest());
-  return corePromise;
-}
-
-const buffersOf = (obj) => {
-  const out = [];
-  const visit = (x) => {
-    if (ArrayBuffer.isView(x)) out.push(x.buffer);
-    else if (x && typeof x === 'object' && !Array.isArray(x)) Object.values(x).forEach(visit);
-  };
-  visit(obj);
-  return [...new Set(out)];
-};
 
 async function fetchBytes(url, what) {
   let response;
@@ -104,9 +91,17 @@ function loaded(op) {
   return model;
 }
 
-async function handle({ id, op, ...args }) {
-  const progress = (stage) => postMessage({ id, progress: { stage } });
-  if (op === 'load') return load(args.url, progress);
+// The load in progress: requests that come during it (a restarted worker reloads the model while
+// the page may already ask for a section) wait for it rather than find no model.
+let loading = Promise.resolve();
+
+async function handle({ op, ...args }, progress) {
+  const say = (stage) => progress({ stage });
+  if (op === 'load') {
+    loading = load(args.url, say);
+    return loading;
+  }
+  await loading.catch(() => {});
   const m = loaded(op);
   const t0 = performance.now();
   let result;
@@ -129,12 +124,4 @@ async function handle({ id, op, ...args }) {
   return { ...result, workerMs: performance.now() - t0 };
 }
 
-self.onmessage = async (event) => {
-  const { id } = event.data;
-  try {
-    const result = await handle(event.data);
-    postMessage({ id, ok: true, result }, buffersOf(result));
-  } catch (e) {
-    postMessage({ id, ok: false, error: e?.message ?? String(e) });
-  }
-};
+serve(handle);

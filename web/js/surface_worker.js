@@ -10,22 +10,14 @@
 //               {id, op: 'slice', key, point: [3], normal: [3]}
 //               {id, op: 'forget', keep: [keys]}   (drops every other mesh)
 // Messages out: {id, progress: {stage, ...}} while working, then {id, ok: true, result} or
-//               {id, ok: false, error: message}.
-let corePromise = null;
+//               {id, ok: false, error: message}; {id, crashed} when the core died (worker_host.js:
+//               the page then starts a new worker and sends it the meshes again).
+import { core, serve } from './worker_host.js';
+
 const meshes = new Map();
 
-function core() {
-  corePromise ??= import('/wasm/brainforest.mjs').then((m) => m.loadBrainForest());
-  return corePromise;
-}
-
-const buffersOf = (obj) =>
-  Object.values(obj)
-    .filter((x) => ArrayBuffer.isView(x))
-    .map((x) => x.buffer);
-
-async function handle({ id, op, key, ...args }) {
-  const progress = (stage, extra = {}) => postMessage({ id, progress: { stage, ...extra } });
+async function handle({ op, key, ...args }, progress) {
+  const say = (stage, extra = {}) => progress({ stage, ...extra });
   if (op === 'setMesh') {
     meshes.set(key, { positions: args.positions, indices: args.indices });
     return { vertices: args.positions.length / 3 };
@@ -36,13 +28,13 @@ async function handle({ id, op, key, ...args }) {
   }
   const mesh = meshes.get(key);
   if (!mesh) throw new Error(`${op}: no mesh "${key}" in the worker`);
-  progress('loading the WASM core');
+  say('loading the WASM core');
   const bf = await core();
   if (op === 'curvature') {
     const options = { rings: args.rings };
     if (args.order !== undefined) options.order = args.order;
     if (args.fit !== undefined) options.fit = args.fit;
-    progress('computing curvature', { vertices: mesh.positions.length / 3, ...options });
+    say('computing curvature', { vertices: mesh.positions.length / 3, ...options });
     const t0 = performance.now();
     const values = bf.computeCurvature(mesh.positions, mesh.indices, options);
     return { values, ms: performance.now() - t0 };
@@ -55,14 +47,4 @@ async function handle({ id, op, key, ...args }) {
   throw new Error(`unknown operation "${op}"`);
 }
 
-self.onmessage = async (event) => {
-  const { id } = event.data;
-  try {
-    const result = await handle(event.data);
-    // Typed arrays of the result are transferred, not copied (values of a big surface are MBs).
-    const transfer = [...buffersOf(result), ...(result.values ? buffersOf(result.values) : [])];
-    postMessage({ id, ok: true, result }, transfer);
-  } catch (e) {
-    postMessage({ id, ok: false, error: e?.message ?? String(e) });
-  }
-};
+serve(handle);

@@ -1,10 +1,12 @@
 // The surface viewer's actions behind window.brainforest (main.js): loadModel, setColorMap,
 // recompute, slice, pick, and the hover readout.  Curvature and cuts run in the WASM core inside a
 // module worker (surface_worker.js), so the page keeps drawing and answering while a big surface
-// is processed; the results come back as the same typed arrays features_api.mjs documents.
+// is processed; the results come back as the same typed arrays features_api.mjs documents.  A
+// worker whose core dies is replaced (worker_client.js) and given the surfaces shown again.
 import { kColorMaps, kRegionTypes } from './color_maps.js';
 import { loadSurfaceGlb } from './surface_loading.js';
 import { formatValue } from './surface_ui.js';
+import { WorkerClient } from './worker_client.js';
 
 export const kSliceStepMm = 2; // the thesis's coronal section spacing for the Mesh Viewer
 
@@ -16,36 +18,6 @@ const kAxes = {
   coronal: [0, 1, 0],
   axial: [0, 0, 1],
 };
-
-// Requests to the module worker, answered by id; progress messages go to the request's callback.
-class FeatureWorker {
-  constructor() {
-    this.worker = new Worker(new URL('./surface_worker.js', import.meta.url), { type: 'module' });
-    this.pending = new Map();
-    this.next = 1;
-    this.worker.onmessage = ({ data }) => {
-      const p = this.pending.get(data.id);
-      if (!p) return;
-      if (data.progress) return p.onProgress?.(data.progress);
-      this.pending.delete(data.id);
-      if (data.ok) p.resolve(data.result);
-      else p.reject(new Error(data.error));
-    };
-    // A worker that fails to start (module not found, syntax) fails every pending request.
-    this.worker.onerror = (e) => {
-      const error = new Error(`the curvature worker failed: ${e.message || 'could not start'}`);
-      for (const p of this.pending.values()) p.reject(error);
-      this.pending.clear();
-    };
-  }
-  request(message, { transfer = [], onProgress } = {}) {
-    const id = this.next++;
-    return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, onProgress });
-      this.worker.postMessage({ id, ...message }, transfer);
-    });
-  }
-}
 
 // Length of a polyline of points[3a .. 3b), closed back to its start if `closed`.
 function polylineLength(points, a, b, closed) {
@@ -92,7 +64,7 @@ function checkFitOptions(given) {
     if (key !== 'order' && key !== 'fit')
       throw new Error(`recompute: unknown option "${key}" (known: order, fit)`);
   const order = given.order ?? 2;
-  const fit = given.fit ?? (given.order === undefined ? 'auto' : 'interpolate');  // the CLI's defaults
+  const fit = given.fit ?? (given.order === undefined ? 'auto' : 'interpolate'); // the CLI's defaults
   if (![2, 3, 4].includes(order))
     throw new Error(`recompute: order must be 2, 3 or 4, got ${JSON.stringify(given.order)}`);
   if (!['interpolate', 'approximate', 'auto'].includes(fit))
@@ -127,7 +99,8 @@ function autoChoice(surfaces) {
 }
 
 export class SurfaceController {
-  constructor({ layer, panel, ui, runQueued, timings, sectionView }) {
+  constructor({ layer, panel, ui, runQueued, timings, sectionView, workerDied = () => {} }) {
+    this.workerDied = workerDied; // (message): the page shows what failed
     this.layer = layer; // SurfaceLayer or null (no WebGL)
     this.sectionView = sectionView; // the 2D view shows the cut too
     this.panel = panel;
@@ -145,8 +118,24 @@ export class SurfaceController {
   }
 
   ensureWorker() {
-    this.worker ??= new FeatureWorker();
+    this.worker ??= new WorkerClient(new URL('./surface_worker.js', import.meta.url), {
+      name: 'the curvature worker',
+      onDied: (message) => this.workerDied(message),
+      onRestart: (worker) => this.models.forEach((m) => this.sendMesh(worker, m)),
+    });
     return this.worker;
+  }
+
+  // The worker gets its own copy of a surface's arrays, transferred.  Failures here (a worker that
+  // cannot start) reach the user through the next recompute or slice, which fail with its message.
+  sendMesh(worker, m) {
+    const [positions, indices] = [m.positions.slice(), m.indices.slice()];
+    worker
+      .request(
+        { op: 'setMesh', key: m.name, positions, indices },
+        { transfer: [positions.buffer, indices.buffer] },
+      )
+      .catch(() => {});
   }
 
   summary() {
@@ -180,22 +169,11 @@ export class SurfaceController {
       this.sectionView?.setCut(null, null);
       this.lastPick = null;
       const worker = this.ensureWorker();
-      // The worker keeps only the meshes shown (a replaced hemisphere is tens of MB) and gets its
-      // own copies, transferred.  Failures here (a worker that cannot start) reach the user through
-      // the next recompute or slice, which fail with the worker's message.
-      const quiet = () => {};
+      // The worker keeps only the meshes shown (a replaced hemisphere is tens of MB).
       worker
         .request({ op: 'forget', keep: models.filter((m) => !loaded.includes(m)).map((m) => m.name) })
-        .catch(quiet);
-      for (const m of loaded) {
-        const [positions, indices] = [m.positions.slice(), m.indices.slice()];
-        worker
-          .request(
-            { op: 'setMesh', key: m.name, positions, indices },
-            { transfer: [positions.buffer, indices.buffer] },
-          )
-          .catch(quiet);
-      }
+        .catch(() => {});
+      for (const m of loaded) this.sendMesh(worker, m);
       // One frame for the new surfaces: the camera fit, the colours and the anatomy's lines each
       // ask for one, and on a software GPU a frame of two Colin27 surfaces costs seconds.
       this.layer.scene.batch(() => {
