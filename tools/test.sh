@@ -9,6 +9,9 @@
 #               full Colin27 build; a sanitizer report fails its test
 #   fuzz        tools/fuzz.sh: every reader of user files under libFuzzer, BF_FUZZ_RUNS inputs each (default
 #               200000, from a fixed seed: the same inputs every run)
+#   faults      tests/faults/kill_build.py: `brainforest build` killed by SIGKILL BF_KILLS times (default 1; the
+#               issue's 10 by hand: each costs a build and a half) at random moments, out/ checked file by
+#               file, then run to completion and compared byte for byte with the pipeline run above
 # BF_LAYERS (e.g. "native wasm browser") runs some of them.
 # Exits non-zero if anything failed, or if a layer could not run.
 set -uo pipefail
@@ -17,7 +20,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 logs=build/test-logs
 failed=0
 declare -A passed_of failed_of skipped_of note_of
-layers=(native wasm browser sanitizers fuzz)
+layers=(native wasm browser sanitizers fuzz faults)
 read -r -a wanted <<< "${BF_LAYERS:-${layers[*]}}"
 want() { [[ " ${wanted[*]} " == *" $1 "* ]]; }
 
@@ -138,6 +141,14 @@ if want sanitizers; then
 fi
 if want fuzz; then
   BF_FUZZ_RUNS=${BF_FUZZ_RUNS:-200000} run_layer fuzz tools/fuzz.sh
+fi
+if want faults; then
+  if ((native_built)) && [[ -f $BF_BUILD_OUT/report.json ]]; then
+    run_layer faults /usr/bin/python3 tests/faults/kill_build.py --brainforest "$BF_CLI" --reference "$BF_BUILD_OUT" \
+      --kills "${BF_KILLS:-1}" --seed "${BF_KILL_SEED:-$RANDOM}" --work build/kill_test
+  else
+    skip_layer faults "no pipeline output to compare with"
+  fi
 fi
 
 echo

@@ -79,6 +79,10 @@ int runBuild(const Argv& argv) {
   const auto start = std::chrono::steady_clock::now();
   Json report = Json::object();
   report.set("format", "brainforest-build-report").set("version", 1);
+  // A run killed before renaming its outputs into place leaves hidden temporaries; this run's own replace them.
+  if (const auto stale = io::removeStaleTemporaries(out); !stale.empty() && !quiet)
+    std::fprintf(stderr, "build: removed %zu temporary file(s) of an interrupted run under %s\n", stale.size(),
+                 out.c_str());
 
   // Stage 1: segmentation.
   ProgressPrinter segmentPrinter("segment", quiet);

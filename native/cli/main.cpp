@@ -1,12 +1,14 @@
 // `brainforest`: the command-line program.  Dispatches to one subcommand per
 // pipeline stage (commands.h).
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <cstring>
 #include <string>
 
 #include "cli/commands.h"
+#include "core/parallel.h"
 
 namespace {
 
@@ -37,6 +39,7 @@ void usage(FILE* to) {
   std::fprintf(to, "usage: brainforest <command> [options]\n\ncommands:\n");
   for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
   std::fprintf(to, "\n`brainforest <command> --help` describes a command's options.\n");
+  std::fprintf(to, "BRAINFOREST_THREADS=N limits the threads to N (default: the cores); outputs are the same.\n");
 }
 
 }  // namespace
@@ -52,6 +55,18 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     usage(stderr);
     return 2;
+  }
+  // Every output is the same at any thread count (the byte-identity tests run 1 and 8); the variable lets a
+  // shared machine's user, or those tests, choose.
+  if (const char* threads = std::getenv("BRAINFOREST_THREADS"); threads && *threads) {
+    char* end = nullptr;
+    const long n = std::strtol(threads, &end, 10);
+    if (*end != '\0' || n < 1 || n > 256) {
+      std::fprintf(stderr, "brainforest: BRAINFOREST_THREADS=%s: expected a whole number of threads from 1 to 256\n",
+                   threads);
+      return 2;
+    }
+    bf::setThreadLimit(static_cast<unsigned>(n));
   }
   std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {

@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -148,6 +150,43 @@ Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<
   }
   if (exists) fs::remove_all(old, ec);
   return Status::ok();
+}
+
+namespace {
+
+// ".NAME" + marker + digits (+ anything: an extension): the shapes tempPathFor and writeDirectoryAtomic make.
+bool markedWithPid(const std::string& name, const std::string& marker) {
+  for (size_t at = name.find(marker, 1); at != std::string::npos; at = name.find(marker, at + 1)) {
+    const size_t digits = at + marker.size();
+    if (digits < name.size() && std::isdigit(static_cast<unsigned char>(name[digits]))) return true;
+  }
+  return false;
+}
+
+bool isStaleTemporary(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return false;
+  if (markedWithPid(name, ".tmp") || markedWithPid(name, ".partial") || markedWithPid(name, ".old")) return true;
+  const std::string suffix = "-partial";
+  return name.size() > suffix.size() + 1 && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+std::vector<std::string> removeStaleTemporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> found;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return found;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!isStaleTemporary(it->path().filename().string())) continue;
+    found.push_back(it->path().string());
+    if (it->is_directory(ec)) it.disable_recursion_pending();
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> removed;
+  for (const std::string& path : found)
+    if (fs::remove_all(path, ec) > 0 && !ec) removed.push_back(path);
+  return removed;
 }
 
 }  // namespace bf::io

@@ -36,4 +36,10 @@ Status makeDirectories(const std::string& path);
 // it are removed then).
 Result<std::vector<std::string>> removeIfPresent(const std::vector<std::string>& paths);
 
+// Under `dir` (recursively), the temporaries a killed run left: files named by tempPathFor
+// (".NAME.tmpPID[.ext]"), writeDirectoryAtomic's ".NAME.partialPID" / ".NAME.oldPID" folders and the stage
+// writers' ".STAGE-partial" folders.  Removed at the start of `build`, so that a run after a kill leaves no
+// trace of it; returns what was removed (nothing else is touched: only names of these shapes, hidden).
+std::vector<std::string> removeStaleTemporaries(const std::string& dir);
+
 }  // namespace bf::io

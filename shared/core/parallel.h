@@ -16,6 +16,27 @@
 
 namespace bf {
 
+// The most threads the project's loops use: the cores unless set (by the CLI from BRAINFOREST_THREADS, a
+// test, a benchmark).  Every result must be the same at any setting: the byte-identity tests run the stages at
+// 1 and at 8 and compare the files (tests/native/test_*_cli.cpp "SameBytes").
+inline std::atomic<unsigned>& threadLimit() {
+  static std::atomic<unsigned> limit{0};  // 0: the cores
+  return limit;
+}
+inline void setThreadLimit(unsigned threads) { threadLimit() = threads; }
+
+// How many threads may run at once: 1 without threads.
+inline unsigned threadCount() {
+#ifdef BF_HAVE_THREADS
+  const unsigned set = threadLimit().load();
+  if (set > 0) return set;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores < 1 ? 1 : cores;
+#else
+  return 1;
+#endif
+}
+
 // Every task runs to its end; an exception thrown in one (std::bad_alloc, a CGAL precondition) is caught on
 // its thread and the first one, in task order, is rethrown here on the caller's thread once all have
 // finished: an exception never escapes a worker (which would call std::terminate) and never leaves threads
@@ -30,7 +51,7 @@ inline void parallelInvoke(const std::vector<std::function<void()>>& tasks) {
     }
   };
 #ifdef BF_HAVE_THREADS
-  if (tasks.size() > 1 && std::thread::hardware_concurrency() > 1) {
+  if (tasks.size() > 1 && threadCount() > 1) {
     std::vector<std::thread> threads;
     for (size_t i = 1; i < tasks.size(); ++i) threads.emplace_back(guarded, i);
     guarded(0);
@@ -44,14 +65,10 @@ inline void parallelInvoke(const std::vector<std::function<void()>>& tasks) {
     if (e) std::rethrow_exception(e);
 }
 
-// How many pieces parallelRanges splits work into: the cores (at most 8), 1 without threads.
+// How many pieces parallelRanges splits work into: the threads (at most 8), 1 without threads.
 inline unsigned parallelParts() {
-#ifdef BF_HAVE_THREADS
-  const unsigned cores = std::thread::hardware_concurrency();
-  return cores < 1 ? 1 : cores > 8 ? 8 : cores;
-#else
-  return 1;
-#endif
+  const unsigned threads = threadCount();
+  return threads > 8 ? 8 : threads;
 }
 
 // Splits [0, n) into parallelParts() contiguous ranges and runs body(begin, end, part) on each at once.

@@ -50,15 +50,16 @@ std::string anatomyArgs(const fs::path& dir, const std::string& extra = "") {
 
 TEST(AnatomyCli, SameInputGivesTheSameBytes) {
   // The stage runs threads (the GIFTI files beside anatomy.json, the parallel steps): two runs into two
-  // folders, every file compared byte for byte (the timings are in the stdout summary, not in the files).
+  // folders, at 8 threads and at 1, every file compared byte for byte (the timings are in the stdout summary,
+  // not in the files).
   const test::AnatomyPhantom& ph = phantom();
   ASSERT_TRUE(ph.status.isOk()) << ph.status.message();
   const fs::path dir = test::scratchDir("anatomy_bytes");
   writePhantom(dir, ph.white, ph.pial, ph.tableText);
-  const test::CliRun first = test::runCli(anatomyArgs(dir), dir);
+  const test::CliRun first = test::runCli(anatomyArgs(dir), dir, "BRAINFOREST_THREADS=8 ");
   ASSERT_EQ(first.code, 0) << first.err;
   fs::rename(dir / "out", dir / "first");
-  const test::CliRun second = test::runCli(anatomyArgs(dir), dir);
+  const test::CliRun second = test::runCli(anatomyArgs(dir), dir, "BRAINFOREST_THREADS=1 ");
   ASSERT_EQ(second.code, 0) << second.err;
   for (const char* f : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
                         "white.columns.func.gii", "anatomy.json"})

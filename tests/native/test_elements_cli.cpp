@@ -243,12 +243,12 @@ TEST(ElementsCli, SectorExportsAgreeWithVtkGmshAndTheGltfValidator) {
 
 TEST(ElementsCli, SameInputGivesTheSameBytes) {
   // The stage runs threads (sampling, quality, the properties' point location): its files must not depend on
-  // them.  A second run into another folder, compared byte for byte with the first.
+  // them.  A second run on one thread into another folder, compared byte for byte with the first (the cores).
   const StageRun& r = sectorRun();
   ASSERT_TRUE(r.ok) << r.cli.err;
   const fs::path dir = test::scratchDir("elements_cli_again");
   const auto again = test::runCli("elements --quiet --macro-elements '" + r.macro.string() + "' --out '" +
-                                      (dir / "model").string() + "'", dir);
+                                      (dir / "model").string() + "'", dir, "BRAINFOREST_THREADS=1 ");
   ASSERT_EQ(again.code, 0) << again.err;
   for (const char* f : {"model.json", "model.geometry.bin", "model.vtu", "model.msh", "model.glb",
                         "white.elements.label.gii", "pial.elements.label.gii"})

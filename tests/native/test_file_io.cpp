@@ -56,5 +56,34 @@ TEST(FileIo, RemoveIfPresentFailsNamingWhatItCouldNotRemove) {
   EXPECT_TRUE(fs::exists(blocked + "/inside"));
 }
 
+TEST(FileIo, RemoveStaleTemporariesTakesOnlyAKilledRunsLeftovers) {
+  // What SIGKILL can leave under out/: a writer's temporary (tempPathFor's name, as niftiio writes it), a
+  // drawer tree's partial and old folders, a stage writer's partial folder.  Nothing else may go.
+  const fs::path dir = freshDir("file_io_stale");
+  ASSERT_TRUE(makeDirectories((dir / "segment").string()));
+  ASSERT_TRUE(makeDirectories((dir / "anatomy/.anatomy-partial").string()));
+  ASSERT_TRUE(makeDirectories((dir / ".drawers.partial4242/lobe").string()));
+  ASSERT_TRUE(makeDirectories((dir / ".drawers.old4242").string()));
+  const std::vector<fs::path> kept = {dir / "segment/pial.nii.gz", dir / ".keep", dir / ".tmpfiles",
+                                      dir / ".config.old", dir / "anatomy/notes-partial", dir / "x.tmp12"};
+  for (const fs::path& f : kept) ASSERT_TRUE(writeFileAtomic(f.string(), "keep"));
+  // (after them: writing segment/pial.nii.gz goes through the very temporary name made below)
+  const std::string temp = tempPathFor((dir / "segment/pial.nii.gz").string());
+  EXPECT_EQ(fs::path(temp).filename().string().rfind(".pial.nii.gz.tmp", 0), 0u) << temp;
+  for (const fs::path& f : {fs::path(temp), dir / "segment/.segment.json.tmp17.json", dir / ".pial.glb.tmp9",
+                            dir / "anatomy/.anatomy-partial/anatomy.json", dir / ".drawers.partial4242/lobe/x.swc"})
+    ASSERT_TRUE(writeFileAtomic(f.string(), "partial"));
+  const std::vector<std::string> removed = removeStaleTemporaries(dir.string());
+  std::string listed;
+  for (const std::string& r : removed) listed += r + "\n";
+  EXPECT_EQ(removed.size(), 6u) << listed;
+  EXPECT_FALSE(fs::exists(temp));
+  EXPECT_FALSE(fs::exists(dir / "anatomy/.anatomy-partial"));
+  EXPECT_FALSE(fs::exists(dir / ".drawers.partial4242"));
+  EXPECT_FALSE(fs::exists(dir / ".drawers.old4242"));
+  for (const fs::path& f : kept) EXPECT_TRUE(fs::exists(f)) << f;
+  EXPECT_TRUE(removeStaleTemporaries((dir / "missing").string()).empty());
+}
+
 }  // namespace
 }  // namespace bf::io

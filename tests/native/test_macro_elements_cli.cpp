@@ -154,12 +154,12 @@ void expectRefused(const std::string& name, const std::function<void(const fs::p
 
 TEST(MacroElementsCli, SameInputGivesTheSameBytes) {
   // The stage fits, blends and reparameterizes on threads: its files must not depend on them (nor carry
-  // timings: those are in the stdout summary).
+  // timings: those are in the stdout summary).  The second run on one thread, the first on the cores.
   const StageRun& r = phantomRun();
   ASSERT_EQ(r.cli.code, 0) << r.cli.err;
   const fs::path again = test::scratchDir("macro_elements_cli_again") / "macro";
   const auto run = test::runCli("macro-elements --quiet --anatomy '" + r.dir.string() + "' --out '" + again.string() + "'",
-                                again.parent_path());
+                                again.parent_path(), "BRAINFOREST_THREADS=1 ");
   ASSERT_EQ(run.code, 0) << run.err;
   for (const char* f : {"macro_elements.json", "white.surf.gii", "pial.surf.gii", "white.macro_elements.label.gii",
                         "pial.macro_elements.label.gii", "white.uv.func.gii", "pial.uv.func.gii"})

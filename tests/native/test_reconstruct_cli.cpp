@@ -136,6 +136,35 @@ TEST(ReconstructCli, SphereToEveryFormat) {
   }
 }
 
+TEST(ReconstructCli, SameBytesAtAnyThreadCount) {
+  // The slabs are built, cut and checked on threads: the surface and the solid must not depend on how many.
+  const auto dir = scratchDir("reconstruct_cli_threads");
+  const fs::path stack = dir / "sphere.json";
+  writeText(stack, sphereStack());
+  std::string files[2];
+  for (int t : {1, 8}) {
+    const std::string tag = std::to_string(t);
+    auto r = runCli("reconstruct --quiet --open-cavities --cut-tunnels --contours '" + stack.string() + "' --out '" +
+                        (dir / (tag + ".ply")).string() + "' --solid '" + (dir / (tag + ".vtu")).string() + "'",
+                    dir, "BRAINFOREST_THREADS=" + tag + " ");
+    ASSERT_EQ(r.code, 0) << r.err;
+    files[t == 8] = test::slurp(dir / (tag + ".ply")) + test::slurp(dir / (tag + ".vtu"));
+  }
+  EXPECT_GT(files[0].size(), 1000u);
+  EXPECT_TRUE(files[0] == files[1]);
+}
+
+TEST(ReconstructCli, RefusesABadThreadCount) {
+  const auto dir = scratchDir("reconstruct_cli_bad_threads");
+  for (const char* bad : {"0", "two", "-3", "1e3", "9999"}) {
+    auto r = runCli("--help", dir, std::string("BRAINFOREST_THREADS=") + bad + " ");
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string("BRAINFOREST_THREADS=") + bad + ": expected a whole number of threads"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 // A solid torus around the section axis: every section an annulus, genus 1
 // (analytic).  Declared a ball it must fail the solid-topology guarantee and
 // write nothing; declared a torus it passes.

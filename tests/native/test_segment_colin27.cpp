@@ -84,6 +84,15 @@ TEST(Colin27Segmentation, ACorticalOnlyAtlasLeavesTheCerebellumOutByTheImage) {
   EXPECT_LT(cerebellar * voxelMl, 5.0);
   // The cerebrum stays: AAL whole gives 717 ml (the cerebellar leak removed, the midbrain is the difference).
   EXPECT_GT(inside * voxelMl, 700.0);
+
+  // Same input, one thread instead of the cores: the same bytes in every file (the segmentation grows and
+  // measures on threads; its timings are in the stdout summary, not in the files).
+  const auto again = test::runCli("segment --quiet --atlas-table '" + (dir / "cortical.txt").string() + "' --out '" +
+                                      (dir / "seg1").string() + "'",
+                                  dir, "BRAINFOREST_THREADS=1 ");
+  ASSERT_EQ(again.code, 0) << again.err;
+  for (const char* f : {"white.nii.gz", "pial.nii.gz", "ribbon.nii.gz", "segment.json"})
+    EXPECT_TRUE(test::slurp(dir / "seg" / f) == test::slurp(dir / "seg1" / f)) << f;
 }
 
 }  // namespace
