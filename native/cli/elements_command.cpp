@@ -87,7 +87,7 @@ bool vector3(const std::string& text, Eigen::Vector3d& out) {
 
 // model.json and the model.geometry.bin beside it, parsed.
 Result<HexModel> readModel(const std::string& modelPath) {
-  auto json = io::readTextFile(modelPath);
+  auto json = io::readJsonFile(modelPath);
   if (!json) return Result<HexModel>::failFrom(json);
   const size_t slash = modelPath.find_last_of('/');
   const std::string geometryPath =

@@ -63,7 +63,7 @@ int runFitSurface(const Argv& argv) {
   auto s = smoothingOption(*args, relative, kFitSurfaceUsage, "fit-surface");
   if (!s) return fail(s.message());
   const std::string path = args->get("grid");
-  auto text = io::readTextFile(path);
+  auto text = io::readJsonFile(path);
   if (!text) return fail("fit-surface: " + text.message());
   auto grid = parseGridJson(*text, path);
   if (!grid) return fail("fit-surface: " + grid.message());
@@ -102,7 +102,7 @@ int runFitCurve(const Argv& argv) {
   if (!s) return fail(s.message());
   const bool periodic = args->has("periodic");
   const std::string path = args->get("points");
-  auto text = io::readTextFile(path);
+  auto text = io::readJsonFile(path);
   if (!text) return fail("fit-curve: " + text.message());
   auto input = parsePointsJson(*text, path);
   if (!input) return fail("fit-curve: " + input.message());

@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "contours/contour_stack_io.h"
 #include "core/json.h"
+#include "core/json_cursor.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
 #include "io/nifti_io.h"
@@ -327,18 +328,23 @@ int runInspect(const Argv& argv) {
   auto text = io::readTextFile(path);
   if (!text) return fail(text.message());
 
-  auto json = parseJson(*text);
-  if (!json) return fail(path + ": not JSON: " + json.message());
-  const Json* format = json->isObject() ? json->find("format") : nullptr;
-  if (!format || !format->isString()) return fail(path + ": unknown kind of file (no \"format\" key)");
+  // The kind from the top level's "format" without a document tree of the file (a contour stack is read as
+  // a stream, with no size limit); the other kinds parse into a tree and are refused above --max-json-mb.
+  if (Status s = validateJson(*text); !s) return fail(path + ": not JSON: " + s.message());
+  Json format;
+  if (auto span = JsonCursor::member(*text, "format"); span && JsonCursor(*span).peekType() == Json::Type::String)
+    if (auto parsed = parseJson(*span)) format = std::move(*parsed);
+  if (!format.isString()) return fail(path + ": unknown kind of file (no \"format\" key)");
   for (const Kind& kind : kKinds) {
-    if (format->asString() != kind.format) continue;
+    if (format.asString() != kind.format) continue;
+    if (kind.summarize != inspectContours)
+      if (Status s = io::checkJsonSize(path, text->size()); !s) return fail(s.message());
     auto summary = kind.summarize(*text);
     if (!summary) return fail(path + ": " + summary.message());
     std::printf("%s\n", summary->dump().c_str());
     return 0;
   }
-  return fail(path + ": unknown format \"" + format->asString() + "\"");
+  return fail(path + ": unknown format \"" + format.asString() + "\"");
 }
 
 }  // namespace bf::cli

@@ -3,10 +3,13 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
 #include "cli/commands.h"
+#include "io/file_io.h"
 
 namespace {
 
@@ -37,6 +40,9 @@ void usage(FILE* to) {
   std::fprintf(to, "usage: brainforest <command> [options]\n\ncommands:\n");
   for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
   std::fprintf(to, "\n`brainforest <command> --help` describes a command's options.\n");
+  std::fprintf(to, "Every command also takes --max-json-mb N: the largest JSON file read whole into a document tree\n"
+                   "(model.json, anatomy.json, macro_elements.json, GRID/PTS JSON; default %g MB; contour stacks are\n"
+                   "streamed and have no limit).\n", bf::io::kDefaultJsonLimitMb);
 }
 
 }  // namespace
@@ -62,7 +68,22 @@ int main(int argc, char** argv) {
     std::printf("brainforest %s\n", BF_VERSION);
     return 0;
   }
-  bf::cli::Argv rest(argv + 2, argv + argc);
+  bf::cli::Argv rest;
+  // --max-json-mb N, global: taken out before the command parses its own options (file_io.h).
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--max-json-mb") != 0) {
+      rest.emplace_back(argv[i]);
+      continue;
+    }
+    char* end = nullptr;
+    const double mb = i + 1 < argc ? std::strtod(argv[i + 1], &end) : 0.0;
+    if (i + 1 >= argc || end == argv[i + 1] || *end != '\0' || !std::isfinite(mb) || mb <= 0) {
+      std::fprintf(stderr, "brainforest: --max-json-mb: expected a positive number of MB\n");
+      return 2;
+    }
+    bf::io::setJsonLimitMb(mb);
+    ++i;
+  }
   for (const auto& c : kCommands)
     if (name == c.name) {
       // Errors are values; what still throws (memory exhausted, a library's exception, a worker's exception

@@ -45,7 +45,7 @@ const char* kNeuronsUsage =
 constexpr size_t kMaxPoints = 20000000;
 
 Result<HexModel> loadModel(const std::string& modelPath) {
-  auto json = io::readTextFile(modelPath);
+  auto json = io::readJsonFile(modelPath);
   if (!json) return Result<HexModel>::failFrom(json);
   const std::string geometryPath = (fs::path(modelPath).parent_path() / "model.geometry.bin").string();
   auto geometry = io::readTextFile(geometryPath);

@@ -86,7 +86,7 @@ Result<ElementsResult> runElements(const std::string& dir, const SubdivisionOpti
     if (!std::filesystem::exists(dir + "/" + f))
       return R::fail(dir + ": missing " + f + " (not a macro-elements folder)");
   progress.report("elements: reading macro elements", 0.0);
-  auto text = io::readTextFile(jsonPath);
+  auto text = io::readJsonFile(jsonPath);
   if (!text) return R::failFrom(text);
   auto set = parseMacroElementSet(*text, jsonPath);
   if (!set) return R::failFrom(set);

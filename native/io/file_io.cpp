@@ -33,6 +33,35 @@ Result<std::string> readTextFile(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+double gJsonLimitMb = kDefaultJsonLimitMb;
+}  // namespace
+
+void setJsonLimitMb(double mb) { gJsonLimitMb = mb; }
+double jsonLimitMb() { return gJsonLimitMb; }
+
+Status checkJsonSize(const std::string& path, size_t bytes) {
+  if (static_cast<double>(bytes) <= gJsonLimitMb * 1e6) return Status::ok();
+  char size[64], limit[64];
+  std::snprintf(size, sizeof size, "%.1f", static_cast<double>(bytes) / 1e6);
+  std::snprintf(limit, sizeof limit, "%g", gJsonLimitMb);
+  return Status::fail(path + ": " + size + " MB is over the " + limit +
+                      " MB limit of a JSON file read whole (--max-json-mb N raises it)");
+}
+
+Result<std::string> readJsonFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec)
+      if (Status s = checkJsonSize(path, static_cast<size_t>(size)); !s) return Result<std::string>::failFrom(s);
+  }
+  auto text = readTextFile(path);
+  if (text)
+    if (Status s = checkJsonSize(path, text->size()); !s) return Result<std::string>::failFrom(s);  // a pipe, a grown file
+  return text;
+}
+
 std::string tempPathFor(const std::string& path) {
   std::filesystem::path p(path);
   std::string name = "." + p.filename().string() + ".tmp" + std::to_string(::getpid());

@@ -12,6 +12,19 @@
 namespace bf::io {
 
 Result<std::string> readTextFile(const std::string& path);
+
+// JSON files that a reader parses into a document tree (core/json.h: about 8-12 bytes of memory per byte of
+// text) are refused above a size limit, with one line naming the file, its size and the limit, instead of
+// the program running out of memory: model.json, anatomy.json, macro_elements.json, GRID/PTS JSON, build
+// reports.  Contour stacks are read as a stream (contour_stack_io.h) and have no limit.  The limit is
+// kDefaultJsonLimitMb (MB = 10^6 bytes) unless the global option `--max-json-mb N` (main.cpp) sets it.
+constexpr double kDefaultJsonLimitMb = 512;
+void setJsonLimitMb(double mb);
+double jsonLimitMb();
+// "PATH: 612.3 MB is over the 512 MB limit of a JSON file read whole (--max-json-mb N raises it)".
+[[nodiscard]] Status checkJsonSize(const std::string& path, size_t bytes);
+// readTextFile of a file checked against the limit first (by its size on disk, before reading it).
+Result<std::string> readJsonFile(const std::string& path);
 Status writeFileAtomic(const std::string& path, const std::string& bytes);
 
 // For writers that need a path of their own (niftiio): write to tempPathFor(p),

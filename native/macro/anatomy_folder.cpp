@@ -162,7 +162,7 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
 
   AnatomyFolder folder;
   // anatomy.json first: the other checks need its gyri.
-  auto text = io::readTextFile(path(json));
+  auto text = io::readJsonFile(path(json));
   if (!text) return R::failFrom(text);
   auto document = parseJson(*text);
   if (!document) return R::fail(path(json) + ": invalid anatomy: " + document.message());

@@ -1,6 +1,9 @@
 // Contour stack format v1: reader with full validation, writer, summary.
 // The format and every error message are documented in docs/formats.md
-// ("Contour stack (brainforest-contours v1)").
+// ("Contour stack (brainforest-contours v1)").  The reader builds no document
+// tree of the file: validateJson checks the syntax, then a JsonCursor reads the
+// points straight into the stack (a stack of hundreds of MB needs about its
+// size in memory, not ten times it).
 #include "contours/contour_stack_io.h"
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 
 #include "contours/contour_nesting.h"
 #include "contours/polygon_geometry.h"
+#include "core/json_cursor.h"
 
 namespace bf {
 namespace {
@@ -23,8 +27,8 @@ constexpr double kFrameTolerance = 1e-6;
 std::string num(double d) { return formatNumber(d); }
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
-const char* typeName(const Json& j) {
-  switch (j.type()) {
+const char* typeName(Json::Type type) {
+  switch (type) {
     case Json::Type::Null: return "null";
     case Json::Type::Bool: return "a boolean";
     case Json::Type::Number: return "a number";
@@ -33,6 +37,18 @@ const char* typeName(const Json& j) {
     case Json::Type::Object: return "an object";
   }
   return "a value";
+}
+const char* typeName(const Json& j) { return typeName(j.type()); }
+
+// A small value of the top level (format, version, ...) or a link, as a tree.  An array or object of more
+// than kSmallValue bytes is not parsed (it could be most of the file): an empty one stands for it, which
+// fails the same checks with the same message (a link is 3 numbers, format/version/units/name are scalars).
+constexpr size_t kSmallValue = 64 * 1024;
+Json smallValue(std::string_view span) {
+  if (span.size() > kSmallValue && (span.front() == '[' || span.front() == '{'))
+    return span.front() == '[' ? Json::array() : Json::object();
+  auto parsed = parseJson(span);
+  return parsed ? std::move(*parsed) : Json();
 }
 
 Result<Eigen::Vector3d> readVector3(const Json& frame, const char* key) {
@@ -82,18 +98,28 @@ struct ReadContour {
   std::vector<int> original;
 };
 
-Result<ReadContour> readContour(const Json& j, const std::string& where) {
-  if (!j.isArray()) return Result<ReadContour>::fail(where + ": " + typeName(j) + ", not an array of points");
+// The contour at the cursor, its points converted where they lie in the text.
+Result<ReadContour> readContour(JsonCursor& cursor, const std::string& where) {
+  const Json::Type type = cursor.peekType();
+  if (type != Json::Type::Array)
+    return Result<ReadContour>::fail(where + ": " + typeName(type) + ", not an array of points");
   ReadContour c;
-  c.points.reserve(j.size());
-  c.original.reserve(j.size());
-  for (size_t i = 0; i < j.size(); ++i) {
-    const Json& p = j[i];
-    if (!p.isArray() || p.size() != 2 || !p[0].isNumber() || !p[1].isNumber())
-      return Result<ReadContour>::fail(where + ", point " + std::to_string(i) + ": expected [u, v] numbers");
-    Eigen::Vector2d q(p[0].asNumber(), p[1].asNumber());
-    if (!q.allFinite())
-      return Result<ReadContour>::fail(where + ", point " + std::to_string(i) + ": non-finite coordinate");
+  cursor.enter();
+  for (size_t i = 0; cursor.next(); ++i) {
+    const auto bad = [&](const char* what) {
+      return Result<ReadContour>::fail(where + ", point " + std::to_string(i) + ": " + what);
+    };
+    if (cursor.peekType() != Json::Type::Array) return bad("expected [u, v] numbers");
+    double uv[2];
+    size_t n = 0;
+    cursor.enter();
+    while (cursor.next()) {
+      if (n == 2 || cursor.peekType() != Json::Type::Number || !cursor.readNumber(uv[n])) return bad("expected [u, v] numbers");
+      ++n;
+    }
+    if (n != 2) return bad("expected [u, v] numbers");
+    const Eigen::Vector2d q(uv[0], uv[1]);
+    if (!q.allFinite()) return bad("non-finite coordinate");
     if (!c.points.empty() && c.points.back() == q) continue;
     c.points.push_back(q);
     c.original.push_back(static_cast<int>(i));
@@ -134,13 +160,14 @@ Status checkSectionGeometry(const std::vector<ReadContour>& read, const std::vec
                       std::to_string(c.contourB) + " " + verb + ")");
 }
 
-Result<std::vector<ContourLink>> readLinks(const Json& root, const std::vector<Section>& sections) {
+Result<std::vector<ContourLink>> readLinks(std::string_view span, const std::vector<Section>& sections) {
   std::vector<ContourLink> links;
-  const Json* j = root.find("links");
-  if (!j) return links;
-  if (!j->isArray()) return Result<std::vector<ContourLink>>::fail(std::string("\"links\" is ") + typeName(*j) + ", not an array");
-  for (size_t i = 0; i < j->size(); ++i) {
-    const Json& l = (*j)[i];
+  JsonCursor cursor(span);
+  if (cursor.peekType() != Json::Type::Array)
+    return Result<std::vector<ContourLink>>::fail(std::string("\"links\" is ") + typeName(cursor.peekType()) + ", not an array");
+  cursor.enter();
+  for (size_t i = 0; cursor.next(); ++i) {
+    const Json l = smallValue(cursor.skipValue());
     const std::string where = "links[" + std::to_string(i) + "]";
     bool ok = l.isArray() && l.size() == 3;
     for (size_t e = 0; ok && e < 3; ++e)
@@ -167,10 +194,31 @@ Result<std::vector<ContourLink>> readLinks(const Json& root, const std::vector<S
 
 Result<ContourStack> parseContourStack(std::string_view text) {
   using R = Result<ContourStack>;
-  auto parsed = parseJson(text);
-  if (!parsed) return R::fail("not JSON: " + parsed.message());
-  const Json& root = *parsed;
-  if (!root.isObject()) return R::fail(std::string("not a contour stack: the top level is ") + typeName(root) + ", not an object");
+  // Syntax first, as a whole (the same messages as parseJson), then one pass over the text that converts the
+  // points where they lie: no document tree of the file is built (docs/formats.md, "Big files").
+  if (Status s = validateJson(text); !s) return R::fail("not JSON: " + s.message());
+  JsonCursor top(text);
+  if (top.peekType() != Json::Type::Object)
+    return R::fail(std::string("not a contour stack: the top level is ") + typeName(top.peekType()) + ", not an object");
+  // The top level's members; a repeated key's last value counts, as in parseJson.
+  Json root = Json::object();
+  std::string_view sectionsSpan, linksSpan;
+  bool hasSections = false, hasLinks = false;
+  std::string key;
+  top.enter();
+  while (top.nextMember(key)) {
+    const std::string_view value = top.skipValue();
+    if (key == "sections") {
+      sectionsSpan = value, hasSections = true;
+    } else if (key == "links") {
+      linksSpan = value, hasLinks = true;
+    } else if (key == "format" || key == "version" || key == "units" || key == "name") {
+      root.set(key, smallValue(value));
+    } else if (key == "frame") {
+      auto frame = parseJson(value);
+      root.set(key, frame ? std::move(*frame) : Json());
+    }
+  }
   const Json* format = root.find("format");
   if (!format) return R::fail("missing key \"format\"");
   if (!format->isString() || format->asString() != kFormatName)
@@ -196,42 +244,54 @@ Result<ContourStack> parseContourStack(std::string_view text) {
   if (!frame) return R::failFrom(frame);
   stack.frame = *frame;
 
-  const Json* sections = root.find("sections");
-  if (!sections) return R::fail("missing key \"sections\"");
-  if (!sections->isArray()) return R::fail(std::string("\"sections\" is ") + typeName(*sections) + ", not an array");
-  stack.sections.reserve(sections->size());
-  for (size_t k = 0; k < sections->size(); ++k) {
-    const Json& js = (*sections)[k];
+  if (!hasSections) return R::fail("missing key \"sections\"");
+  JsonCursor cursor(sectionsSpan);
+  if (cursor.peekType() != Json::Type::Array)
+    return R::fail(std::string("\"sections\" is ") + typeName(cursor.peekType()) + ", not an array");
+  cursor.enter();
+  for (size_t k = 0; cursor.next(); ++k) {
     const std::string where = "section " + std::to_string(k);
-    if (!js.isObject()) return R::fail(where + ": " + typeName(js) + ", not an object");
-    const Json* offset = js.find("offset");
-    if (!offset) return R::fail(where + ": missing key \"offset\"");
-    if (!offset->isNumber()) return R::fail(where + ": \"offset\" is " + typeName(*offset) + ", not a number");
-    if (!std::isfinite(offset->asNumber())) return R::fail(where + ": non-finite offset");
+    if (cursor.peekType() != Json::Type::Object) return R::fail(where + ": " + typeName(cursor.peekType()) + ", not an object");
+    // Offset before contours whatever their order in the file: find both, then read.
+    std::string_view offsetSpan, contoursSpan;
+    bool hasOffset = false, hasContours = false;
+    cursor.enter();
+    while (cursor.nextMember(key)) {
+      const std::string_view value = cursor.skipValue();
+      if (key == "offset") offsetSpan = value, hasOffset = true;
+      if (key == "contours") contoursSpan = value, hasContours = true;
+    }
+    if (!hasOffset) return R::fail(where + ": missing key \"offset\"");
+    JsonCursor offset(offsetSpan);
     Section section;
-    section.offset = offset->asNumber();
+    if (offset.peekType() != Json::Type::Number || !offset.readNumber(section.offset))
+      return R::fail(where + ": \"offset\" is " + typeName(offset.peekType()) + ", not a number");
+    if (!std::isfinite(section.offset)) return R::fail(where + ": non-finite offset");
     if (k > 0 && !(section.offset > stack.sections.back().offset))
       return R::fail(where + ": offset " + num(section.offset) + " does not increase (section " + std::to_string(k - 1) +
                      " has offset " + num(stack.sections.back().offset) + ")");
-    const Json* contours = js.find("contours");
-    if (!contours) return R::fail(where + ": missing key \"contours\"");
-    if (!contours->isArray()) return R::fail(where + ": \"contours\" is " + typeName(*contours) + ", not an array");
+    if (!hasContours) return R::fail(where + ": missing key \"contours\"");
+    JsonCursor contours(contoursSpan);
+    if (contours.peekType() != Json::Type::Array)
+      return R::fail(where + ": \"contours\" is " + typeName(contours.peekType()) + ", not an array");
     std::vector<ReadContour> read;
-    read.reserve(contours->size());
-    for (size_t i = 0; i < contours->size(); ++i) {
-      auto c = readContour((*contours)[i], where + ", contour " + std::to_string(i));
+    contours.enter();
+    for (size_t i = 0; contours.next(); ++i) {
+      auto c = readContour(contours, where + ", contour " + std::to_string(i));
       if (!c) return R::failFrom(c);
       read.push_back(std::move(*c));
     }
     section.contours.reserve(read.size());
-    for (const auto& c : read) section.contours.push_back(c.points);
+    for (const auto& c : read) section.contours.push_back(c.points);  // a copy of exactly the points' size
     if (Status s = checkSectionGeometry(read, section.contours, k); !s) return R::failFrom(s);
     normalizeSection(section);
     stack.sections.push_back(std::move(section));
   }
-  auto links = readLinks(root, stack.sections);
-  if (!links) return R::failFrom(links);
-  stack.links = std::move(*links);
+  if (hasLinks) {
+    auto links = readLinks(linksSpan, stack.sections);
+    if (!links) return R::failFrom(links);
+    stack.links = std::move(*links);
+  }
   return stack;
 }
 

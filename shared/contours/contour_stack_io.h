@@ -18,6 +18,8 @@ namespace bf {
 // non-increasing offsets, a frame that is not orthonormal/right-handed.
 // Unknown keys are ignored.  The result is normalized: nesting (depth,
 // parent) computed by even-odd containment, outer boundaries CCW, holes CW.
+// Streaming: no Json tree of the text is built, so memory is the text plus the
+// stack (no size limit); the messages are those of a parseJson-based reader.
 Result<ContourStack> parseContourStack(std::string_view text);
 
 // Write format v1 (pretty-printed JSON).

@@ -169,7 +169,8 @@ namespace {
 
 class Parser {
  public:
-  explicit Parser(std::string_view t) : text_(t) {}
+  // build = false checks the syntax only (validateJson): the same grammar and messages, no tree.
+  Parser(std::string_view t, bool build) : text_(t), build_(build) {}
 
   Result<Json> parseDocument() {
     skipSpace();
@@ -247,7 +248,11 @@ class Parser {
       if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) ++pos_;
       if (!digits()) return fail("invalid number: digits expected in exponent");
     }
-    std::string token(text_.substr(start, pos_ - start));
+    // Without an exponent, at most 308 integer digits cannot overflow a double: checking syntax only,
+    // such a number needs no conversion.
+    const std::string_view span = text_.substr(start, pos_ - start);
+    if (!build_ && span.size() <= 300 && span.find_first_of("eE") == std::string_view::npos) return true;
+    std::string token(span);
     double d = std::strtod(token.c_str(), nullptr);
     if (!std::isfinite(d)) {
       pos_ = start;
@@ -334,7 +339,7 @@ class Parser {
       skipSpace();
       Json v;
       if (!parseValue(v, depth + 1)) return false;
-      out.asArray().push_back(std::move(v));
+      if (build_) out.asArray().push_back(std::move(v));
       skipSpace();
       if (pos_ >= text_.size()) return fail("unterminated array");
       if (text_[pos_] == ',') { ++pos_; continue; }
@@ -359,7 +364,7 @@ class Parser {
       skipSpace();
       Json v;
       if (!parseValue(v, depth + 1)) return false;
-      out.set(std::move(key), std::move(v));
+      if (build_) out.set(std::move(key), std::move(v));
       skipSpace();
       if (pos_ >= text_.size()) return fail("unterminated object");
       if (text_[pos_] == ',') { ++pos_; continue; }
@@ -369,12 +374,15 @@ class Parser {
   }
 
   std::string_view text_;
+  bool build_ = true;
   size_t pos_ = 0;
   std::string error_;
 };
 
 }  // namespace
 
-Result<Json> parseJson(std::string_view text) { return Parser(text).parseDocument(); }
+Result<Json> parseJson(std::string_view text) { return Parser(text, true).parseDocument(); }
+
+Status validateJson(std::string_view text) { return Parser(text, false).parseDocument().status(); }
 
 }  // namespace bf

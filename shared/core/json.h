@@ -90,6 +90,11 @@ class Json {
 // Parse JSON text.  On failure the message reads "line L, column C: problem".
 Result<Json> parseJson(std::string_view text);
 
+// Check that text is one JSON value, as parseJson would, without building it (memory O(nesting depth)):
+// the same grammar and the same failure message.  Readers of big files (contour stacks) validate first,
+// then read the text with a JsonCursor (core/json_cursor.h).
+[[nodiscard]] Status validateJson(std::string_view text);
+
 // Shortest round-trip decimal form of a finite double ("1", "0.1", "1e-10").
 std::string formatNumber(double d);
 
