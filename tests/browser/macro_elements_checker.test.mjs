@@ -1,11 +1,15 @@
-// The viewer's check of macro_elements.json (web/js/macro_elements.js, docs/formats.md "Macro
-// elements"), under plain Node: the cube-sphere layout of tests/support/macro_element_fixtures.mjs
-// passes, its summary has the file's numbers and no patch, the side segments are counted, and
-// each corruption is refused with a message naming the key.
+// The viewer's check of macro_elements.json (web/js/macro_elements_file.js, run by the file worker;
+// docs/formats.md "Macro elements"), under plain Node: the cube-sphere layout of
+// tests/support/macro_element_fixtures.mjs passes, what the worker sends the page has the file's
+// numbers and no patch (the sides as flat polyline sets equal to the file's), its summary
+// (web/js/macro_elements.js) likewise, the side segments are counted, and each corruption is
+// refused with a message naming the key.
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 
-import { checkMacroElements, sideSegments, summarizeMacroElements } from '../../web/js/macro_elements.js';
+import { sideSegments, summarizeMacroElements } from '../../web/js/macro_elements.js';
+import { checkMacroElements, packMacroElements } from '../../web/js/macro_elements_file.js';
+import { polylineAt, polylineCount } from '../../web/js/polylines.js';
 import { cubeSphereLayout, sideSegmentCount } from '../support/macro_element_fixtures.mjs';
 
 const layout = cubeSphereLayout();
@@ -16,7 +20,25 @@ describe('macro_elements.json checker', () => {
     const m = checkMacroElements(fresh(), 'me.json');
     assert.equal(m.macro_elements.length, 20);
     assert.equal(m.layout.sides.length, 44); // 5 faces x 4 inner sides + 16 half edges + 8 on the border
-    const segments = sideSegments(m);
+    const packed = packMacroElements(m);
+    assert.equal(packed.sides.count, 44);
+    for (const s of ['pial', 'white']) {
+      assert.ok(packed.sides[s].points instanceof Float64Array, s);
+      assert.equal(polylineCount(packed.sides[s]), 44, s);
+      m.layout.sides.forEach((side, i) =>
+        assert.deepEqual(polylineAt(packed.sides[s], i), side[s], `${s} ${i}`),
+      );
+    }
+    assert.deepEqual(
+      Array.from(packed.sides.macroElements),
+      m.layout.sides.flatMap((side) => [side.macro_elements[0], side.macro_elements[1] ?? 0]),
+    );
+    assert.ok(
+      packed.macro_elements.every((e) => e.patch === undefined),
+      'no patch coefficients for the page',
+    );
+    assert.deepEqual(summarizeMacroElements(packed), summarizeMacroElements(m));
+    const segments = sideSegments(packed);
     assert.deepEqual(segments, { pial: sideSegmentCount(layout), white: sideSegmentCount(layout) });
     assert.equal(segments.white, 44 * 8);
     const names = { gyrus: (id) => `G${id}`, lobe: (id) => `L${id}` };

@@ -1,5 +1,7 @@
 // The viewer's workers in headless Chromium (issue 19): a big contour stack (~40 MB, made here) is
-// read and parsed in the file worker, not on the page's thread, and a worker whose WASM core dies
+// read and parsed in the file worker, not on the page's thread; so are anatomy.json and
+// macro_elements.json (the page neither fetches nor JSON.parses them), with the same messages as
+// before; and a worker whose WASM core dies
 // (abort() inside the module, or an uncaught error in the worker) is reported in the page and
 // replaced, after which the same request gives the same answer as before: curvature and cuts of a
 // surface (the curvature worker), sections of a finite-element model (the model worker), contour
@@ -13,6 +15,7 @@ import { after, before, describe, test } from 'node:test';
 import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
 import { sphereFixture, tubeFixture } from '../support/contour_fixtures.mjs';
 import { icosphere, makeSurfaceGlb } from '../support/surface_fixtures.mjs';
+import { writeLayoutOut } from '../support/macro_element_fixtures.mjs';
 import { makeSectorModel, meridianPlane } from './model_fixture.mjs';
 
 // 1199 sections of 512 points: ~40 MB of text, seconds of parsing in the core.
@@ -36,8 +39,26 @@ const recomputeAndCut = (page) =>
 
 const errorText = (page) => page.evaluate(() => document.getElementById('error').textContent);
 
+// With ?watchPageIo in the URL: the URLs the page's own thread fetches with GET, and the start of
+// every text it JSON.parses, in window.__pageIo (the file worker's fetch and JSON.parse are its own).
+function watchPageIo() {
+  if (typeof window === 'undefined' || !new URLSearchParams(location.search).has('watchPageIo')) return;
+  const io = (window.__pageIo = { gets: [], parsed: [] });
+  const fetch = window.fetch;
+  window.fetch = (input, init) => {
+    if ((init?.method ?? input?.method ?? 'GET').toUpperCase() === 'GET')
+      io.gets.push(String(input?.url ?? input));
+    return fetch(input, init);
+  };
+  const parse = JSON.parse;
+  JSON.parse = (text, reviver) => {
+    io.parsed.push(String(text).slice(0, 80));
+    return parse(text, reviver);
+  };
+}
+
 describe('viewer workers', () => {
-  let dir, out, server, browser;
+  let dir, out, server, browser, layout;
   before(async () => {
     dir = fs.mkdtempSync(path.join(os.tmpdir(), 'bf-workers-'));
     out = path.join(dir, 'out');
@@ -46,7 +67,15 @@ describe('viewer workers', () => {
     fs.mkdirSync(path.join(out, 'surfaces'));
     makeSurfaceGlb(path.join(out, 'surfaces'), 'sphere', icosphere(20, 4));
     makeSectorModel(out, { spans: 16 });
+    // In a folder of its own: the viewer started on out/ finds no surfaces, anatomy or MEs.
+    layout = writeLayoutOut(path.join(out, 'layout'));
+    fs.writeFileSync(
+      path.join(out, 'layout', 'truncated.json'),
+      JSON.stringify(layout.anatomy).slice(0, 300),
+    );
+    fs.writeFileSync(path.join(out, 'layout', 'wrong.json'), JSON.stringify({ format: 'x' }));
     [server, browser] = await Promise.all([startServer({ outDir: out }), launchBrowser()]);
+    await browser.context.addInitScript(watchPageIo);
   });
   after(async () => {
     await Promise.all([server?.close(), browser?.close()]);
@@ -118,6 +147,92 @@ describe('viewer workers', () => {
     assert.match(missing, /nothing\.json: HTTP 404/);
     const after = await page.evaluate(() => window.brainforest.stats());
     assert.equal(after.stacks[0].name, tube.expected.name, 'the stack shown stays');
+    await page.close();
+  });
+
+  test('anatomy.json and macro_elements.json are fetched, parsed and checked in the file worker', async () => {
+    const dirUrl = '/out/layout';
+    const { page, problems } = await openViewer(
+      browser.context,
+      `${server.url}?watchPageIo&model=${dirUrl}/pial.glb,${dirUrl}/white.glb`,
+    );
+    const size = (f) => fs.readFileSync(path.join(out, 'layout', f), 'utf8').length;
+    const files = {
+      anatomy: { url: `${dirUrl}/anatomy/anatomy.json`, bytes: size('anatomy/anatomy.json') },
+      macroElements: {
+        url: `${dirUrl}/macro_elements/macro_elements.json`,
+        bytes: size('macro_elements/macro_elements.json'),
+      },
+    };
+    // At start both were found next to the glbs and loaded: anatomy.json first, then the MEs.
+    const start = await page.evaluate(() => window.brainforest.stats());
+    assert.equal(start.anatomy.gyri, layout.anatomy.gyri.length);
+    assert.equal(start.macroElements.macroElements, layout.macroElements.length);
+    assert.equal(start.parsing.count, 2);
+    assert.deepEqual(
+      { kind: start.parsing.last.kind, label: start.parsing.last.label, bytes: start.parsing.last.bytes },
+      { kind: 'macroElements', label: files.macroElements.url, bytes: files.macroElements.bytes },
+    );
+    assert.equal(start.parsing.last.scope, 'DedicatedWorkerGlobalScope');
+    // Loaded again through the API: each parse recorded, in the worker, the whole file read there.
+    let count = start.parsing.count;
+    for (const [kind, { url, bytes }] of Object.entries(files)) {
+      const load = kind === 'anatomy' ? 'loadAnatomy' : 'loadMacroElements';
+      const p = await page.evaluate(
+        async ([load, url]) => {
+          await window.brainforest[load](url);
+          return window.brainforest.stats().parsing;
+        },
+        [load, url],
+      );
+      count += 1;
+      assert.equal(p.count, count, kind);
+      assert.deepEqual(
+        { kind: p.last.kind, label: p.last.label, bytes: p.last.bytes },
+        { kind, label: url, bytes },
+      );
+      assert.equal(p.last.scope, 'DedicatedWorkerGlobalScope', `${kind} parsed in a worker`);
+    }
+    assert.equal((await page.evaluate(() => window.brainforest.macroElements())).length, 20);
+    assert.equal(
+      (await page.evaluate(() => window.brainforest.anatomy())).gyri.length,
+      layout.anatomy.gyri.length,
+    );
+    // The page's own thread never fetched either file (HEAD probes aside) nor parsed its text.
+    const io = await page.evaluate(() => window.__pageIo);
+    assert.ok(io, 'the page I/O watcher ran');
+    assert.deepEqual(
+      io.gets.filter((u) => /(anatomy|macro_elements)\.json/.test(u)),
+      [],
+    );
+    assert.deepEqual(
+      io.parsed.filter((t) => /brainforest-(anatomy|macro-elements)/.test(t)),
+      [],
+    );
+    assert.deepEqual(problems, []);
+    // The messages the page gave when it read the files itself, now from the worker.
+    const refused = (url) =>
+      page.evaluate(
+        (u) =>
+          window.brainforest.loadAnatomy(u).then(
+            () => null,
+            (e) => e.message,
+          ),
+        url,
+      );
+    assert.equal(
+      await refused(`${dirUrl}/wrong.json`),
+      `${dirUrl}/wrong.json: format: expected "brainforest-anatomy", got "x"`,
+    );
+    assert.match(await refused(`${dirUrl}/truncated.json`), /^\/out\/layout\/truncated\.json: not JSON \(/);
+    assert.equal(
+      await refused(`${dirUrl}/nothing.json`),
+      `${dirUrl}/nothing.json: could not fetch (HTTP 404)`,
+    );
+    const s = await page.evaluate(() => window.brainforest.stats());
+    assert.equal(s.error, `${dirUrl}/nothing.json: could not fetch (HTTP 404)`);
+    assert.equal(s.anatomy.source, files.anatomy.url, 'the anatomy shown stays');
+    assert.equal(s.parsing.count, count, 'a refused file is no parse');
     await page.close();
   });
 

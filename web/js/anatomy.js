@@ -2,7 +2,9 @@
 // setGyrusVisible(id, visible), findGyrus(id | name), and the gyrus / lobe of a vertex for the
 // hover readout.  anatomy.json (docs/formats.md "Gyral anatomy", written by `brainforest anatomy`
 // and by `build` as out/anatomy/anatomy.json) gives names, lobes, areas and lines; the surfaces'
-// own _GYRUS_ID attribute (surface_loading.js) says which vertex is in which gyrus.
+// own _GYRUS_ID attribute (surface_loading.js) says which vertex is in which gyrus.  The file is
+// read, parsed and checked in the file worker (anatomy_file.js, issue 19); the page gets the names
+// and areas, and the lines as flat polyline sets.
 import { AnatomyLayer } from './anatomy_view.js';
 
 export const kDefaultAnatomySource = '/out/anatomy/anatomy.json';
@@ -22,36 +24,15 @@ export async function findAnatomyNextTo(urls) {
   return null;
 }
 
-// The keys the viewer uses, checked so that a wrong file fails with a message naming the place
-// (shared/anatomy/anatomy_json.h checks the whole contract; this is the viewer's part of it).
-function checkAnatomy(a, label) {
-  const fail = (what) => {
-    throw new Error(`${label}: ${what}`);
-  };
-  if (!a || typeof a !== 'object') fail('not a JSON object');
-  if (a.format !== 'brainforest-anatomy')
-    fail(`format: expected "brainforest-anatomy", got ${JSON.stringify(a.format)}`);
-  if (a.version !== 1) fail(`version: ${a.version} is not supported (this viewer reads version 1)`);
-  for (const key of ['lobes', 'gyri', 'sulcal_boundaries'])
-    if (!Array.isArray(a[key])) fail(`missing array "${key}"`);
-  const lobes = new Map(a.lobes.map((l) => [l.id, l]));
-  a.gyri.forEach((g, i) => {
-    if (!Number.isInteger(g.id) || g.id < 1) fail(`gyri[${i}].id: expected an integer >= 1`);
-    if (typeof g.name !== 'string') fail(`gyri[${i}]: missing "name"`);
-    if (!lobes.has(g.lobe)) fail(`gyri[${i}].lobe: lobe ${g.lobe} does not exist`);
-    if (!g.area_mm2 || !Number.isFinite(g.area_mm2.pial) || !Number.isFinite(g.area_mm2.white))
-      fail(`gyri[${i}].area_mm2: expected {pial, white}`);
-  });
-  return a;
-}
-
 export class AnatomyController {
-  constructor({ surfaces, panel, runQueued }) {
+  // readInWorker(kind, url) -> the file worker's result for that file (main.js parseInWorker).
+  constructor({ surfaces, panel, runQueued, readInWorker }) {
     this.surfaces = surfaces; // SurfaceController
     this.layer = null; // AnatomyLayer, made by the first anatomy.json (none without a 3D view)
     this.panel = panel; // AnatomyPanel or null
     this.runQueued = runQueued;
-    this.data = null; // parsed anatomy.json
+    this.readInWorker = readInWorker;
+    this.data = null; // packAnatomy's result (anatomy_file.js)
     this.source = null;
     this.gyrusById = new Map();
     this.lobeById = new Map();
@@ -67,21 +48,8 @@ export class AnatomyController {
   loadAnatomy(url) {
     return this.runQueued(async () => {
       if (typeof url !== 'string') throw new Error('loadAnatomy: expected the URL of anatomy.json');
-      let text;
-      try {
-        const r = await fetch(url, { cache: 'no-cache' });
-        if (!r.ok) throw new Error(`HTTP ${r.status}`);
-        text = await r.text();
-      } catch (e) {
-        throw new Error(`${url}: could not fetch (${e.message})`);
-      }
-      let parsed;
-      try {
-        parsed = JSON.parse(text);
-      } catch (e) {
-        throw new Error(`${url}: not JSON (${e.message})`);
-      }
-      this.data = checkAnatomy(parsed, url);
+      // Fetched, parsed and checked in the file worker, with the messages the page gave.
+      this.data = await this.readInWorker('anatomy', url);
       this.source = url;
       this.gyrusById = new Map(this.data.gyri.map((g) => [g.id, g]));
       this.lobeById = new Map(this.data.lobes.map((l) => [l.id, l]));

@@ -10,29 +10,39 @@ const kRibColor = 0x3b2bd9;
 const kFundusColor = 0xffffff;
 const kBorderColor = 0xff9a1f;
 
-// A polyline (array of [x, y, z]) as line segments.  `split`: break where a step is far longer than
-// the polyline's median step (sulcal boundaries concatenate their pieces; docs/formats.md).
-function appendPolyline(points, split, positions, pairs) {
+// Polyline i of `set` (a flat polyline set, polylines.js) as line segments.  `split`: break where a
+// step is far longer than the polyline's median step (sulcal boundaries concatenate their pieces;
+// docs/formats.md).
+function appendPolyline(set, i, split, positions, pairs) {
+  const { points, starts } = set;
+  const first = starts[i];
+  const n = starts[i + 1] - first;
   const base = positions.length / 3;
-  for (const p of points) positions.push(p[0], p[1], p[2]);
+  for (let k = 3 * first; k < 3 * (first + n); ++k) positions.push(points[k]);
+  const step = (v) =>
+    Math.hypot(
+      points[3 * v] - points[3 * v - 3],
+      points[3 * v + 1] - points[3 * v - 2],
+      points[3 * v + 2] - points[3 * v - 1],
+    );
   let limit = Infinity;
-  if (split && points.length > 2) {
+  if (split && n > 2) {
     const steps = [];
-    for (let i = 1; i < points.length; ++i)
-      steps.push(Math.hypot(...points[i].map((c, k) => c - points[i - 1][k])));
+    for (let v = first + 1; v < first + n; ++v) steps.push(step(v));
     steps.sort((a, b) => a - b);
     limit = 5 * steps[Math.floor(steps.length / 2)];
   }
-  for (let i = 1; i < points.length; ++i) {
-    if (Math.hypot(...points[i].map((c, k) => c - points[i - 1][k])) > limit) continue;
-    pairs.push(base + i - 1, base + i);
+  for (let j = 1; j < n; ++j) {
+    if (step(first + j) > limit) continue;
+    pairs.push(base + j - 1, base + j);
   }
 }
 
-function lineObject(polylines, color, name, split = false) {
+// The polylines `indices` of `set` as one LineSegments.
+function lineObject(set, indices, color, name, split = false) {
   const positions = [];
   const pairs = [];
-  for (const p of polylines) appendPolyline(p, split, positions, pairs);
+  for (const i of indices) appendPolyline(set, i, split, positions, pairs);
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
   g.setIndex(pairs);
@@ -42,6 +52,8 @@ function lineObject(polylines, color, name, split = false) {
   line.userData.points = positions.length / 3;
   return line;
 }
+
+const range = (begin, end) => Array.from({ length: end - begin }, (_, k) => begin + k);
 
 export class AnatomyLayer {
   constructor(surfaceLayer) {
@@ -66,9 +78,10 @@ export class AnatomyLayer {
     this.boundaries = [];
   }
 
-  // The lines of `anatomy` (parsed anatomy.json) on the surfaces shown whose name is a surface of
-  // the file (pial, white), with the gyri of `hidden` hidden; one redraw, none if no line was or is
-  // drawn and no triangle changes (no surfaces shown yet).
+  // The lines of `anatomy` (anatomy.json as the file worker packed it: anatomy_file.js) on the
+  // surfaces shown whose name is a surface of the file (pial, white), with the gyri of `hidden`
+  // hidden; one redraw, none if no line was or is drawn and no triangle changes (no surfaces shown
+  // yet).
   setAnatomy(anatomy, hidden = []) {
     const drawn = this.group.children.length > 0;
     this.clear();
@@ -83,28 +96,32 @@ export class AnatomyLayer {
       .map((e) => e.model.name)
       .filter((n) => n === 'pial' || n === 'white');
     if (!names.length) return;
-    for (const gyrus of anatomy.gyri) {
+    anatomy.gyri.forEach((gyrus, i) => {
       const lines = [];
       for (const s of names) {
-        const symmetry = gyrus.line_of_symmetry?.[s] ?? [];
-        const l = lineObject([symmetry], kSymmetryColor, `symmetry:${s}:${gyrus.id}`);
+        const { symmetry, ribs } = anatomy.lines[s];
+        const l = lineObject(symmetry, [i], kSymmetryColor, `symmetry:${s}:${gyrus.id}`);
         Object.assign(l.userData, { surface: s, kind: 'symmetry', gyrus: gyrus.id });
-        const ribs = lineObject(
-          (gyrus.ribs ?? []).map((r) => r[s] ?? []),
+        const r = lineObject(
+          ribs,
+          range(anatomy.ribStarts[i], anatomy.ribStarts[i + 1]),
           kRibColor,
           `ribs:${s}:${gyrus.id}`,
         );
-        Object.assign(ribs.userData, { surface: s, kind: 'ribs', gyrus: gyrus.id });
-        lines.push(l, ribs);
+        Object.assign(r.userData, { surface: s, kind: 'ribs', gyrus: gyrus.id });
+        lines.push(l, r);
       }
       this.perGyrus.set(gyrus.id, lines);
       this.group.add(...lines);
-    }
+    });
     for (const s of names)
       for (const fundus of [true, false]) {
-        const list = anatomy.sulcal_boundaries.filter((b) => Boolean(b.on_fundus) === fundus);
+        const list = range(0, anatomy.boundaries.length).filter(
+          (j) => anatomy.boundaries[j].onFundus === fundus,
+        );
         const l = lineObject(
-          list.map((b) => b[s] ?? []),
+          anatomy.lines[s].boundaries,
+          list,
           fundus ? kFundusColor : kBorderColor,
           `${fundus ? 'fundus' : 'border'}:${s}`,
           true,
@@ -112,7 +129,7 @@ export class AnatomyLayer {
         Object.assign(l.userData, {
           surface: s,
           kind: fundus ? 'fundus' : 'border',
-          pairs: list.map((b) => b.gyri),
+          pairs: list.map((j) => anatomy.boundaries[j].gyri),
         });
         this.boundaries.push(l);
         this.group.add(l);

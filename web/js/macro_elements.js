@@ -4,8 +4,13 @@
 // and by `build` as out/macro_elements/macro_elements.json; thesis V-C/D, VI-B/C/D) gives the MEs,
 // their neighbours, fits and the layout's sides; the surfaces' own _MACRO_ELEMENT_ID attribute
 // (surface_loading.js) says which vertex is in which ME; names of gyri and lobes come from
-// anatomy.json (anatomy.js).  No three.js here: the drawing is macro_elements_view.js, made by
-// the `makeLayer` main.js passes, so the file checker runs under plain Node too.
+// anatomy.json (anatomy.js).  The file is read, parsed and checked in the file worker
+// (macro_elements_file.js, issue 19); the page gets the MEs and the sides as flat polyline sets.
+// No three.js here: the drawing is macro_elements_view.js, made by the `makeLayer` main.js
+// passes, so the summary runs under plain Node too.
+import { pointsOf, polylineCount } from './polylines.js';
+
+const kSurfaces = ['pial', 'white'];
 
 export const kDefaultMacroElementsSource = '/out/macro_elements/macro_elements.json';
 
@@ -24,98 +29,10 @@ export async function findMacroElementsNextTo(urls) {
   return null;
 }
 
-const kSurfaces = ['pial', 'white'];
-
-// The keys the viewer uses, checked so that a wrong file fails with a message naming the key
-// (`label: macro_elements[3].neighbours[1]: ...`); the native stage checks the whole contract, this
-// is the viewer's part of it (the patches' coefficients are not read here).
-export function checkMacroElements(m, label) {
-  const fail = (what) => {
-    throw new Error(`${label}: ${what}`);
-  };
-  const isObject = (x) => x !== null && typeof x === 'object' && !Array.isArray(x);
-  const isPoint = (p) => Array.isArray(p) && p.length === 3 && p.every(Number.isFinite);
-  const describe = (x) =>
-    Array.isArray(x) ? `an array of ${x.length}` : x === null ? 'null' : JSON.stringify(x);
-  const points = (list, where, count) => {
-    if (!Array.isArray(list)) fail(`${where}: expected an array of [x, y, z], got ${describe(list)}`);
-    if (count !== undefined && list.length !== count)
-      fail(`${where}: expected ${count} points [x, y, z], got ${list.length}`);
-    list.forEach((p, i) => {
-      if (!isPoint(p)) fail(`${where}[${i}]: expected [x, y, z] of finite numbers, got ${describe(p)}`);
-    });
-  };
-  const number = (x, where) => {
-    if (!Number.isFinite(x)) fail(`${where}: expected a number, got ${describe(x)}`);
-  };
-  if (!isObject(m)) fail('not a JSON object');
-  if (m.format !== 'brainforest-macro-elements')
-    fail(`format: expected "brainforest-macro-elements", got ${JSON.stringify(m.format)}`);
-  if (m.version !== 1) fail(`version: ${m.version} is not supported (this viewer reads version 1)`);
-  if (m.hemisphere !== 'left' && m.hemisphere !== 'right')
-    fail(`hemisphere: expected "left" or "right", got ${JSON.stringify(m.hemisphere)}`);
-  if (!Array.isArray(m.macro_elements)) fail('missing array "macro_elements"');
-  if (!isObject(m.layout)) fail('missing object "layout"');
-  const ids = new Set();
-  m.macro_elements.forEach((e, i) => {
-    const at = `macro_elements[${i}]`;
-    if (!isObject(e)) fail(`${at}: expected an object`);
-    if (e.id !== i + 1) fail(`${at}.id: expected ${i + 1} (ids 1..M in order), got ${describe(e.id)}`);
-    ids.add(e.id);
-    for (const key of ['gyrus', 'lobe'])
-      if (!Number.isInteger(e[key]) || e[key] < 1)
-        fail(`${at}.${key}: expected an integer >= 1, got ${describe(e[key])}`);
-    if (typeof e.name !== 'string' || !e.name) fail(`${at}.name: expected a string`);
-    if (!isObject(e.corners)) fail(`${at}: missing object "corners"`);
-    for (const s of kSurfaces) points(e.corners[s], `${at}.corners.${s}`, 4);
-    if (!Array.isArray(e.neighbours) || e.neighbours.length !== 4)
-      fail(`${at}.neighbours: expected 4 entries (an id or null), got ${describe(e.neighbours)}`);
-    if (!isObject(e.fit)) fail(`${at}: missing object "fit"`);
-    for (const s of kSurfaces) {
-      if (!isObject(e.fit[s])) fail(`${at}.fit.${s}: expected {p95_mm, max_mm, vertices}`);
-      number(e.fit[s].p95_mm, `${at}.fit.${s}.p95_mm`);
-      number(e.fit[s].max_mm, `${at}.fit.${s}.max_mm`);
-      if (!Number.isInteger(e.fit[s].vertices) || e.fit[s].vertices < 0)
-        fail(`${at}.fit.${s}.vertices: expected an integer >= 0, got ${describe(e.fit[s].vertices)}`);
-    }
-    if (!isObject(e.alignment_deg)) fail(`${at}: missing object "alignment_deg"`);
-    number(e.alignment_deg.before, `${at}.alignment_deg.before`);
-    number(e.alignment_deg.after, `${at}.alignment_deg.after`);
-  });
-  const byId = new Map(m.macro_elements.map((e) => [e.id, e]));
-  // Neighbours exist and are symmetric (formats.md: B lists A across exactly one side).
-  m.macro_elements.forEach((e, i) =>
-    e.neighbours.forEach((n, k) => {
-      const at = `macro_elements[${i}].neighbours[${k}]`;
-      if (n === null) return;
-      if (!ids.has(n)) fail(`${at}: macro element ${describe(n)} does not exist (ids 1..${ids.size})`);
-      if (n === e.id) fail(`${at}: macro element ${n} is its own neighbour`);
-      const back = byId.get(n).neighbours.filter((x) => x === e.id).length;
-      if (back !== 1) fail(`${at}: macro element ${n} lists ${e.id} across ${back} sides, not exactly one`);
-    }),
-  );
-  const sides = m.layout.sides;
-  if (!Array.isArray(sides)) fail('layout: missing array "sides"');
-  sides.forEach((side, i) => {
-    const at = `layout.sides[${i}]`;
-    if (!isObject(side)) fail(`${at}: expected an object`);
-    const pair = side.macro_elements;
-    if (!Array.isArray(pair) || pair.length !== 2)
-      fail(`${at}.macro_elements: expected [a, b or null], got ${describe(pair)}`);
-    if (!ids.has(pair[0])) fail(`${at}.macro_elements[0]: macro element ${describe(pair[0])} does not exist`);
-    if (pair[1] !== null && !ids.has(pair[1]))
-      fail(`${at}.macro_elements[1]: macro element ${describe(pair[1])} does not exist (null: the border)`);
-    for (const s of kSurfaces) {
-      points(side[s], `${at}.${s}`);
-      if (side[s].length < 2) fail(`${at}.${s}: a side needs at least 2 points, got ${side[s].length}`);
-    }
-  });
-  return m;
-}
-
 // The list window.brainforest.macroElements() returns (the file's numbers as read; no patch
 // coefficients): [{id, name, gyrus, gyrusName, lobe, lobeName, neighbours, fit, alignment_deg,
-// corners}].  names: {gyrus(id), lobe(id)} -> name or null.
+// corners}].  data: packMacroElements' result (or the file itself: the same keys per ME);
+// names: {gyrus(id), lobe(id)} -> name or null.
 export function summarizeMacroElements(data, names = {}) {
   return data.macro_elements.map((e) => ({
     id: e.id,
@@ -136,24 +53,29 @@ export function summarizeMacroElements(data, names = {}) {
   }));
 }
 
-// Line segments each surface's sides make: sum over sides of (points - 1).
+// Line segments each surface's sides make: sum over sides of (points - 1).  data: packMacroElements'.
 export function sideSegments(data) {
   const out = { pial: 0, white: 0 };
-  for (const side of data.layout.sides) for (const s of kSurfaces) out[s] += side[s].length - 1;
+  for (const s of kSurfaces) {
+    const set = data.sides[s];
+    for (let i = 0; i < polylineCount(set); ++i) out[s] += pointsOf(set, i) - 1;
+  }
   return out;
 }
 
 export class MacroElementController {
   // surfaces: SurfaceController; anatomy: AnatomyController (names of gyri and lobes); panel:
-  // MacroElementPanel or null; makeLayer(surfaceLayer) -> MacroElementLayer.
-  constructor({ surfaces, anatomy, panel, runQueued, makeLayer }) {
+  // MacroElementPanel or null; makeLayer(surfaceLayer) -> MacroElementLayer; readInWorker(kind,
+  // url) -> the file worker's result for that file (main.js parseInWorker).
+  constructor({ surfaces, anatomy, panel, runQueued, makeLayer, readInWorker }) {
     this.surfaces = surfaces;
     this.anatomy = anatomy;
     this.panel = panel;
     this.runQueued = runQueued;
     this.makeLayer = makeLayer;
+    this.readInWorker = readInWorker;
     this.layer = null;
-    this.data = null;
+    this.data = null; // packMacroElements' result
     this.source = null;
     this.byId = new Map();
     this.sidesVisible = true;
@@ -170,21 +92,8 @@ export class MacroElementController {
     return this.runQueued(async () => {
       if (typeof url !== 'string')
         throw new Error('loadMacroElements: expected the URL of macro_elements.json');
-      let text;
-      try {
-        const r = await fetch(url, { cache: 'no-cache' });
-        if (!r.ok) throw new Error(`HTTP ${r.status}`);
-        text = await r.text();
-      } catch (e) {
-        throw new Error(`${url}: could not fetch (${e.message})`);
-      }
-      let parsed;
-      try {
-        parsed = JSON.parse(text);
-      } catch (e) {
-        throw new Error(`${url}: not JSON (${e.message})`);
-      }
-      this.data = checkMacroElements(parsed, url);
+      // Fetched, parsed and checked in the file worker, with the messages the page gave.
+      this.data = await this.readInWorker('macroElements', url);
       this.source = url;
       this.byId = new Map(this.data.macro_elements.map((e) => [e.id, e]));
       this.picked = null;
@@ -272,7 +181,7 @@ export class MacroElementController {
     return {
       source: this.source,
       macroElements: this.data.macro_elements.length,
-      sides: this.data.layout.sides.length,
+      sides: this.data.sides.count,
       sidesVisible: this.sidesVisible,
       picked: this.picked,
       segments: sideSegments(this.data),

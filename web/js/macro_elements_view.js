@@ -10,13 +10,15 @@ const kPickedColor = 0xfff04d;
 const kTintColor = 0xffffff; // over any gyrus colour
 const kSurfaces = ['pial', 'white'];
 
-function segmentsObject(polylines, color, name) {
+// The polylines `indices` of `set` (a flat polyline set, polylines.js) as one LineSegments.
+function segmentsObject(set, indices, color, name) {
+  const { points, starts } = set;
   const positions = [];
   const pairs = [];
-  for (const points of polylines) {
+  for (const i of indices) {
     const base = positions.length / 3;
-    for (const p of points) positions.push(p[0], p[1], p[2]);
-    for (let i = 1; i < points.length; ++i) pairs.push(base + i - 1, base + i);
+    for (let k = 3 * starts[i]; k < 3 * starts[i + 1]; ++k) positions.push(points[k]);
+    for (let j = 1; j < starts[i + 1] - starts[i]; ++j) pairs.push(base + j - 1, base + j);
   }
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
@@ -57,9 +59,10 @@ export class MacroElementLayer {
     return this.surfaceLayer.entries.filter((e) => kSurfaces.includes(e.model.name));
   }
 
-  // The sides of `data` (checked macro_elements.json) on the surfaces shown, ME `picked` (or null)
-  // highlighted; one frame, none if nothing was or is drawn (no surfaces shown yet: main.js loads
-  // the file before the surfaces, whose one frame then draws the sides too).
+  // The sides of `data` (macro_elements.json as the file worker packed it: macro_elements_file.js)
+  // on the surfaces shown, ME `picked` (or null) highlighted; one frame, none if nothing was or is
+  // drawn (no surfaces shown yet: main.js loads the file before the surfaces, whose one frame then
+  // draws the sides too).
   setMacroElements(data, picked = null) {
     this.data = data;
     const drawn = this.group.children.length > 0;
@@ -67,7 +70,8 @@ export class MacroElementLayer {
       this.clear(this.sides);
       for (const { model } of this.entries()) {
         const l = segmentsObject(
-          data.layout.sides.map((s) => s[model.name]),
+          data.sides[model.name],
+          Array.from({ length: data.sides.count }, (_, i) => i),
           kSideColor,
           `sides:${model.name}`,
         );
@@ -121,9 +125,12 @@ export class MacroElementLayer {
           this.picked.push(tint);
           this.group.add(tint);
         }
-        const own = this.data.layout.sides.filter((s) => s.macro_elements.includes(id));
+        const { count, macroElements: pairs } = this.data.sides;
+        const own = [];
+        for (let i = 0; i < count; ++i) if (pairs[2 * i] === id || pairs[2 * i + 1] === id) own.push(i);
         const l = segmentsObject(
-          own.map((s) => s[model.name]),
+          this.data.sides[model.name],
+          own,
           kPickedColor,
           `picked-sides:${model.name}`,
         );

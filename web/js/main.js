@@ -49,8 +49,9 @@
 //   The model is loaded at start with ?feModel=URL, or out/model/model.json with ?mode=model or a deep
 //   link hash (#gyrus=NAME&me=K&fe=J, #fe=ID); the hash then restores the selection.
 // stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
-// Workers (issue 19; docs/architecture.md "Workers"): contour stacks and SPLINE.json are read and parsed
-//   in file_worker.js; stats().parsing: {count, last: {kind, label, bytes, ms, scope, postedAt,
+// Workers (issue 19; docs/architecture.md "Workers"): contour stacks, SPLINE.json, anatomy.json and
+//   macro_elements.json are read and parsed in file_worker.js (kind 'contours' | 'spline' | 'anatomy' |
+//   'macroElements'); stats().parsing: {count, last: {kind, label, bytes, ms, scope, postedAt,
 //   receivedAt}}; stats().workers: {files, surfaces, model: {name, running, starts, deaths,
 //   lastDeath}}; a worker whose core dies is reported in #error and replaced.  With ?debug:
 //   debug.killWorker('surfaces' | 'model' | 'files', 'abort' | 'error') -> that worker's stats.
@@ -106,21 +107,25 @@ function workerDied(message) {
   ui.setStatus(message);
 }
 
-// Contour stacks and SPLINE.json are read and parsed in file_worker.js, never on the page's thread.
+// Contour stacks, SPLINE.json, anatomy.json and macro_elements.json are read and parsed in
+// file_worker.js, never on the page's thread.
 const files = new WorkerClient(new URL('./file_worker.js', import.meta.url), {
   name: 'the file worker',
   onDied: workerDied,
 });
 
-// Parses `source` ({url} | {file} | {text}) of `kind` ('contours' | 'spline') in the file worker;
-// `label` names the file in parse errors.  Resolves to the parsed value (flat typed arrays).
-async function parseInWorker(kind, source, label) {
+// Parses `source` ({url} | {file} | {text}) of `kind` ('contours' | 'spline' | 'anatomy' |
+// 'macroElements') in the file worker; `label` names the file in parse errors.  Resolves to the
+// parsed value (flat typed arrays).  `status`: say "Parsing …" in the status line meanwhile (the
+// contour stacks' loader then replaces it; anatomy.json and macro_elements.json never set it).
+async function parseInWorker(kind, source, label, { status = true } = {}) {
   const postedAt = performance.now();
   const r = await files.request(
     { op: kind, source, label },
     {
       onProgress: (p) => {
-        if (p.stage === 'parsing') ui.setStatus(`Parsing ${label} (${(p.bytes / 1e6).toFixed(1)} MB)…`);
+        if (status && p.stage === 'parsing')
+          ui.setStatus(`Parsing ${label} (${(p.bytes / 1e6).toFixed(1)} MB)…`);
       },
     },
   );
@@ -145,6 +150,18 @@ function sourceOf(x) {
   if (typeof File !== 'undefined' && x instanceof File) return { file: x };
   if (looksLikeText(x)) return { text: x };
   return { url: new URL(x, location.href).href };
+}
+
+// anatomy.json or macro_elements.json at `url` (as given: the messages name it), read, parsed and
+// checked in the file worker (kind 'anatomy' | 'macroElements'); resolves to what the page keeps.
+function readInWorker(kind, url) {
+  let absolute;
+  try {
+    absolute = new URL(url, location.href).href; // the worker's base is its own script
+  } catch (e) {
+    return Promise.reject(new Error(`${url}: could not fetch (${e.message})`));
+  }
+  return parseInWorker(kind, { url: absolute }, url, { status: false });
 }
 
 // The section shown: index into the first stack's sections; the other stacks show their section
@@ -216,7 +233,8 @@ function stats() {
     frames: scene?.renderer.info.render.frame ?? 0,
     error: lastError,
     timings: { ...timings },
-    // Files parsed in the file worker (contour stacks, SPLINE.json) and the last one; the workers.
+    // Files parsed in the file worker (contour stacks, SPLINE.json, anatomy.json,
+    // macro_elements.json) and the last one; the workers.
     parsing: { count: parses, last: lastParse ? { ...lastParse } : null },
     workers: {
       files: files.stats(),
@@ -398,7 +416,7 @@ function wireSurfaces(surfaceLayer) {
   });
   panel.onModelFiles((files) => surfaces.loadModel(files).catch(() => {}));
   const anatomyPanel = new AnatomyPanel();
-  anatomy = new AnatomyController({ surfaces, panel: anatomyPanel, runQueued });
+  anatomy = new AnatomyController({ surfaces, panel: anatomyPanel, runQueued, readInWorker });
   anatomyPanel.wire({
     toggle: (id, visible) => anatomy.setGyrusVisible(id, visible),
     find: (id) => anatomy.findGyrus(id),
@@ -411,6 +429,7 @@ function wireSurfaces(surfaceLayer) {
     panel: macroPanel,
     runQueued,
     makeLayer: (layer) => new MacroElementLayer(layer),
+    readInWorker,
   });
   macroPanel.wire({ sides: (visible) => macroElements.setSidesVisible(visible) });
   wireFeModel();
