@@ -91,8 +91,13 @@ TEST(Colin27Segmentation, ACorticalOnlyAtlasLeavesTheCerebellumOutByTheImage) {
                                       (dir / "seg1").string() + "'",
                                   dir, "BRAINFOREST_THREADS=1 ");
   ASSERT_EQ(again.code, 0) << again.err;
-  for (const char* f : {"white.nii.gz", "pial.nii.gz", "ribbon.nii.gz", "segment.json"})
+  for (const char* f : {"white.nii.gz", "pial.nii.gz", "ribbon.nii.gz"})
     EXPECT_TRUE(test::slurp(dir / "seg" / f) == test::slurp(dir / "seg1" / f)) << f;
+  // segment.json names its outputs: the second run's folder is another.
+  std::string second = test::slurp(dir / "seg1" / "segment.json");
+  const std::string from = (dir / "seg1").string() + "/", to = (dir / "seg").string() + "/";
+  for (size_t at; (at = second.find(from)) != std::string::npos;) second.replace(at, from.size(), to);
+  EXPECT_TRUE(test::slurp(dir / "seg" / "segment.json") == second);
 }
 
 }  // namespace
