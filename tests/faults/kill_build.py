@@ -9,8 +9,8 @@ the next complete run gives the same bytes as an uninterrupted one, at any threa
    data size, the PLY header's counts against the body, GIFTI's XML and each DataArray's decoded size, the glb
    header and chunk lengths); hidden temporaries (".NAME.tmpPID", ".STAGE-partial") may be there, any other
    file must parse.  Then a complete run (at 8 threads every other time, else the cores) into the same folder.
-3. After each complete run: the files (timings.json aside: wall times) are byte-identical to the reference's,
-   the same set, and no temporary is left.
+3. After each complete run: the files (timings.json aside: wall times) are byte-identical to the reference's
+   (in the JSON reports, the --out folder they name read as this run's), the same set, and no temporary is left.
 
 usage: tests/faults/kill_build.py [--brainforest PATH] [--kills 10] [--seed 1] [--work DIR] [--reference DIR]
                                   [-- BUILD ARGS...]
@@ -220,6 +220,12 @@ def main():
     ref_bytes = {k: open(p, "rb").read() for k, p in ref_files.items()}
     killed = os.path.join(a.work, "killed")
     subprocess.run(["rm", "-rf", killed], check=True)
+
+    def expected(rel):
+        # The reports name the run's --out folder (report.json, segment.json): the reference's, read as this one's.
+        if rel.endswith(".json"):
+            return ref_bytes[rel].replace(reference.encode(), killed.encode())
+        return ref_bytes[rel]
     print("%-4s %9s %7s %8s %6s %11s %9s %8s  %s" % ("kill", "at_s", "files", "corrupt", "temps", "complete_s",
                                                    "threads", "same", "problems"), flush=True)
     failures = 0
@@ -243,7 +249,7 @@ def main():
         if set(after) != set(ref_files):
             problems.append("file set differs: only here %s, only in the reference %s" % (
                 sorted(set(after) - set(ref_files))[:3], sorted(set(ref_files) - set(after))[:3]))
-        differ = [k for k in sorted(set(after) & set(ref_files)) if open(after[k], "rb").read() != ref_bytes[k]]
+        differ = [k for k in sorted(set(after) & set(ref_files)) if open(after[k], "rb").read() != expected(k)]
         if differ:
             problems.append("bytes differ from the reference: %s" % ", ".join(differ[:5]))
         failures += bool(problems)
