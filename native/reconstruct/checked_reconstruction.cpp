@@ -57,6 +57,7 @@ Json CheckedReconstruction::toJson() const {
   j.set("tunnel_cuts", r.tunnelCuts);
   j.set("complement_loop_slabs", r.complementLoopSlabs);
   j.set("island_slabs", r.islandSlabs);
+  j.set("complement_caps", r.complementCaps);
   j.set("components", guarantees.components);
   j.set("genus", guarantees.genus);
   j.set("cavities", guarantees.cavities);

@@ -30,7 +30,7 @@ using section_triangulation::Dt2;
 // only through their overlap, provided the prisms group the solid's regions
 // the same way (the tunnel cuts' forest stands) and the cycle rank of the
 // complement graph falls without a component more (no new cavity).
-ComplementLoopCounts closeComplementLoops(SlabSet& set, const Progress& progress) {
+ComplementLoopCounts closeComplementLoops(SlabSet& set, const Progress& progress, ComplementGraph* out) {
   ComplementLoopCounts counts;
   std::vector<SlabOutput>& slabs = set.slabs;
   const int n = static_cast<int>(set.sections.size());
@@ -237,6 +237,17 @@ ComplementLoopCounts closeComplementLoops(SlabSet& set, const Progress& progress
     } else {
       std::swap(joins[k], candidate);
     }
+  }
+  if (out) {
+    out->known = true;
+    out->nodes = nodes;
+    out->below = below;
+    out->above = above;
+    out->outsideOf = outsideOf;
+    out->exterior.resize(n);
+    for (int k = 0; k < n; ++k) out->exterior[k] = k == 0 ? below : k == n - 1 ? above : regionBase[k];
+    out->joins.resize(n - 1);
+    for (int k = 0; k + 1 < n; ++k) out->joins[k] = joins[k].complement;
   }
   return counts;
 }

@@ -72,7 +72,7 @@ std::vector<int> sectionRegions(const PrismSection& s) {
 }
 
 std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection& B, const std::vector<int>& regionA,
-                                      const std::vector<int>& regionB) {
+                                      const std::vector<int>& regionB, bool complement) {
   if (A.contourEdges.empty() || B.contourEdges.empty()) return {};
   const PrismSection* const sections[2] = {&A, &B};
   const std::vector<int>* labels[2] = {&regionA, &regionB};
@@ -124,12 +124,16 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
       queue.push_back(g);
     }
   }
-  // Per face inside a section, its region there: from the contour edges it borders, flooded across the others.
+  // Per face inside a section (outside it, for the complement), its region
+  // there: from the contour edges it borders, flooded across the others.
   std::unordered_map<CdtPlus::Face_handle, int> region[2];
+  auto member = [&](CdtPlus::Face_handle f, int bit) {
+    return complement ? !(parity.at(f) & bit) : !cdt.is_infinite(f) && (parity.at(f) & bit);
+  };
   for (int side = 0; side < 2; ++side) {
     const int bit = 1 << side;
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      if (!(parity.at(f) & bit) || region[side].count(f)) continue;
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+      if (!member(f, bit) || region[side].count(f)) continue;
       int label = -1;
       std::vector<CdtPlus::Face_handle> members{f}, stack{f};
       region[side].emplace(f, -1);
@@ -143,7 +147,7 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
             continue;
           }
           auto h = g->neighbor(e);
-          if (cdt.is_infinite(h) || !(parity.at(h) & bit) || region[side].count(h)) continue;
+          if (!member(h, bit) || region[side].count(h)) continue;
           region[side].emplace(h, -1);
           members.push_back(h);
           stack.push_back(h);
@@ -155,8 +159,9 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
   // The components of A n B.
   std::vector<OverlapLink> links;
   std::unordered_set<CdtPlus::Face_handle> seen;
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (parity.at(f) != 3 || seen.count(f)) continue;
+  const int both = complement ? 0 : 3;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+    if (parity.at(f) != both || seen.count(f)) continue;
     OverlapLink link;
     link.regionA = region[0].at(f);
     link.regionB = region[1].at(f);
@@ -164,11 +169,21 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
     std::unordered_set<std::uint64_t> edges;
     long long chi = 0;
     double largest = -1.0;
+    bool unbounded = false;
     std::vector<CdtPlus::Face_handle> stack{f};
     seen.insert(f);
     while (!stack.empty()) {
       auto g = stack.back();
       stack.pop_back();
+      if (cdt.is_infinite(g)) {
+        unbounded = true;
+        for (int e = 0; e < 3; ++e) {
+          auto h = g->neighbor(e);
+          if (parity.at(h) != both || !seen.insert(h).second) continue;
+          stack.push_back(h);
+        }
+        continue;
+      }
       const Eigen::Vector2d p0 = toEigen(g->vertex(0)->point()), p1 = toEigen(g->vertex(1)->point()),
                             p2 = toEigen(g->vertex(2)->point());
       const double area = 0.5 * std::abs(orient2d(p0, p1, p2));
@@ -179,11 +194,11 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& A, const PrismSection&
         if (vertices.insert(idx(g->vertex(e))).second) ++chi;
         if (edges.insert(edgeOf(g, e)).second) --chi;
         auto h = g->neighbor(e);
-        if (cdt.is_infinite(h) || parity.at(h) != 3 || !seen.insert(h).second) continue;
+        if ((cdt.is_infinite(h) && !complement) || parity.at(h) != both || !seen.insert(h).second) continue;
         stack.push_back(h);
       }
     }
-    link.disk = chi == 1;
+    link.disk = chi == 1 && !unbounded;
     if (link.regionA >= 0 && link.regionB >= 0) links.push_back(link);
   }
   return links;

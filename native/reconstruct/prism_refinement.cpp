@@ -17,6 +17,64 @@
 
 namespace bf::prism {
 
+namespace {
+
+// A complement cap (complement_caps.cpp): the component of the faces outside
+// both sections that f lies in, and around it the faces of exactly one
+// section that share a vertex with it, so that the lid sits on that
+// section's solid (or under it) along a ring instead of touching it along an
+// edge.  Where M would then meet a vertex in more than one fan (the ring
+// reaching towards A n B), the faces of one section around that vertex
+// join the ring too, a few times; the checks (cutValid) decide the rest.
+void addCap(Refinement& r, CdtPlus::Face_handle f) {
+  auto outside = [&](CdtPlus::Face_handle g) { return !r.cdt.is_infinite(g) && !r.inA(g) && !r.inB(g); };
+  auto single = [&](CdtPlus::Face_handle g) { return !r.cdt.is_infinite(g) && r.inA(g) != r.inB(g); };
+  std::vector<CdtPlus::Face_handle> lid{f}, stack{f};
+  r.capped.insert(f);
+  while (!stack.empty()) {
+    auto g = stack.back();
+    stack.pop_back();
+    for (int e = 0; e < 3; ++e) {
+      auto h = g->neighbor(e);
+      if (!outside(h) || !r.capped.insert(h).second) continue;
+      lid.push_back(h);
+      stack.push_back(h);
+    }
+  }
+  ++r.caps;
+  std::vector<CdtPlus::Vertex_handle> around;
+  for (auto g : lid)
+    for (int i = 0; i < 3; ++i) around.push_back(g->vertex(i));
+  for (int round = 0; round < 4 && !around.empty(); ++round) {
+    std::vector<CdtPlus::Vertex_handle> next;
+    for (auto v : around) {
+      auto g = r.cdt.incident_faces(v), done = g;
+      do {
+        if (single(g) && r.capped.insert(g).second)
+          for (int i = 0; i < 3; ++i) next.push_back(g->vertex(i));
+      } while (++g != done);
+    }
+    // The ring's outer vertices where M meets in more than one fan.
+    around.clear();
+    for (auto v : next) {
+      if (r.cdt.is_infinite(v)) continue;
+      auto g = r.cdt.incident_faces(v), done = g;
+      int changes = 0;
+      do {
+        auto h = g;
+        ++h;
+        const bool mg = !r.cdt.is_infinite(g) && r.inM(g), mh = !r.cdt.is_infinite(h) && r.inM(h);
+        changes += mg != mh;
+      } while (++g != done);
+      if (changes > 2) around.push_back(v);
+    }
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+  }
+}
+
+}  // namespace
+
 bool buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
                      const std::vector<Quad>& bridges, Refinement& r,
                      const std::vector<Eigen::Vector2d>* drops) {
@@ -97,6 +155,10 @@ bool buildRefinement(const PrismSection* const sections[2], const std::vector<Qu
   if (drops)
     for (const Eigen::Vector2d& p : *drops) {
       auto f = r.cdt.locate(K::Point_2(p.x(), p.y()));
+      if (!r.cdt.is_infinite(f) && !r.inA(f) && !r.inB(f)) {
+        if (!r.capped.count(f)) addCap(r, f);
+        continue;
+      }
       if (r.cdt.is_infinite(f) || !r.inA(f) || !r.inB(f)) return false;
       if (!r.dropped.insert(f).second) continue;
       std::vector<CdtPlus::Face_handle> stack{f};

@@ -120,6 +120,11 @@ struct Refinement {
   int indexed = 0;  // vertices numbered by idx
   FaceMap owner[2];
   std::unordered_set<CdtPlus::Face_handle> channel, bridge, dropped;
+  // Complement caps (complement_caps.cpp): faces outside both sections (a
+  // component of the complement at mid-height) and the faces of one section
+  // around them, added to M as a lid; `caps` counts the components capped.
+  std::unordered_set<CdtPlus::Face_handle> capped;
+  int caps = 0;
 
   int idx(CdtPlus::Vertex_handle v) {
     if (v->info().index < 0) v->info().index = indexed++;
@@ -134,15 +139,18 @@ struct Refinement {
   bool inA(CdtPlus::Face_handle f) const { return owner[0].count(f) > 0; }
   bool inB(CdtPlus::Face_handle f) const { return owner[1].count(f) > 0; }
   bool inM(CdtPlus::Face_handle f) const {
-    return (inA(f) && inB(f) && !channel.count(f) && !dropped.count(f)) || bridge.count(f) > 0;
+    return (inA(f) && inB(f) && !channel.count(f) && !dropped.count(f)) || bridge.count(f) > 0 || capped.count(f) > 0;
   }
 };
 
 using Quad = std::array<Eigen::Vector2d, 4>;  // counter-clockwise
 
 // The refinement of both sections, the channel strips `quads` and the bridge
-// strips `bridges` (prism_refinement.cpp).  False when a drop point does not
-// lie in A n B.
+// strips `bridges` (prism_refinement.cpp).  `drops`: a point in A n B drops
+// its component of A n B from M (a tunnel cut); a point outside both
+// sections caps its component of the complement (a complement cap: M gets
+// the component and a ring of the faces of one section around it).  False
+// when a point lies in one section only.
 bool buildRefinement(const PrismSection* const sections[2], const std::vector<Quad>& quads,
                      const std::vector<Quad>& bridges, Refinement& r,
                      const std::vector<Eigen::Vector2d>* drops = nullptr);
@@ -200,10 +208,11 @@ std::vector<int> triangleRegions(const PrismSection& s, std::unordered_map<std::
 // (prism_topology.cpp).
 PlainRefinementCounts plainCounts(Refinement& plain);
 
-// Whether the cut refinement, with these many channel and bridge strips and
-// drops that `plain` does not have, gives a slab of the intended topology
-// whose surface is a manifold (prism_topology.cpp).
-bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges, int drops);
+// Whether the cut refinement, with these many channel and bridge strips,
+// drops and caps that `plain` does not have, gives a slab of the intended
+// topology whose surface is a manifold (prism_topology.cpp).
+bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges, int drops,
+              int caps = 0);
 
 // The slab from a refinement: two layers meeting at mid-height (no
 // channels), or three with the middle layer M = A n B minus the channels

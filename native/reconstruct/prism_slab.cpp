@@ -56,15 +56,17 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     if (quads.empty() && bridges.empty() && dropCount == 0) return false;
     Refinement cut;
     if (!buildRefinement(sections, quads, bridges, cut, drops)) return false;
+    // Points of `drops` outside both sections are complement caps (complement_caps.cpp).
     if (!cutValid(useKnown ? *known : base, cut, static_cast<int>(quads.size()), static_cast<int>(bridges.size()),
-                  useKnown ? 0 : dropCount))
+                  useKnown ? 0 : dropCount - cut.caps, useKnown ? 0 : cut.caps))
       return false;
     auto built = buildSlab(sections, cut, firstNewId, true);
     if (!built) return false;
     slab = std::move(*built);
     slab.channels = static_cast<int>(quads.size());
     slab.bridges = static_cast<int>(bridges.size());
-    slab.cuts = dropCount;
+    slab.caps = cut.caps;
+    slab.cuts = dropCount - cut.caps;
     return true;
   };
   PrismSlab slab;

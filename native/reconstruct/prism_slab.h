@@ -67,6 +67,7 @@ struct PrismSlab {
   int channels = 0;                        // sulcal channels cut (three layers when > 0)
   int bridges = 0;                         // bridges added (three layers when > 0)
   int cuts = 0;                            // overlap components dropped from M (three layers when > 0)
+  int caps = 0;                            // complement components capped by M (three layers when > 0)
 };
 
 // A channel through the overlap between two pieces of the complement, with
@@ -140,8 +141,12 @@ struct OverlapLink {
   Eigen::Vector2d inside = Eigen::Vector2d::Zero();
   bool disk = false;
 };
+// With `complement`, the same for the complement: the components of the
+// faces outside both sections (the unbounded one too, never a disk, its
+// area that of its finite faces), and the labels are per contour edge the
+// complement region outside it.
 std::vector<OverlapLink> overlapLinks(const PrismSection& a, const PrismSection& b, const std::vector<int>& regionA,
-                                      const std::vector<int>& regionB);
+                                      const std::vector<int>& regionB, bool complement = false);
 
 // Errors: a degenerate column (zero-volume tetrahedron), which happens only
 // for a degenerate section triangle or coincident planes.  With `channels`
@@ -159,6 +164,12 @@ std::vector<OverlapLink> overlapLinks(const PrismSection& a, const PrismSection&
 // channelCandidates, of the refinement with the drops) the plain refinement
 // is not built, and where the channels are rejected the result is an error
 // instead (the caller's slab already has the drops).
+//
+// Complement caps are the dual of the drops, and travel with them: a point
+// of `drops` outside both sections names a component of the complement at
+// mid-height that M covers (with a ring of one section's faces around it),
+// a lid over a section's hole that makes it a pit (complement_caps.cpp).
+// Each must join no pieces and raise the Euler characteristic by one.
 Result<PrismSlab> prismSlab(const PrismSection& a, const PrismSection& b, int firstNewId,
                             const std::vector<ChannelCandidate>* channels = nullptr, double halfWidth = 0.05,
                             const std::vector<Eigen::Vector2d>* drops = nullptr,

@@ -80,16 +80,28 @@ PlainRefinementCounts plainCounts(Refinement& plain) {
 // in a point), and no edge with the section's solid on one side only and M
 // on the other only (four faces at the edge).  `drops`: overlap components
 // left out of the cut that `plain` has.
-bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges, int drops) {
+//
+// A cap (a lid over a component of the complement at mid-height, its ring on
+// one section's solid) joins no pieces and raises the Euler characteristic by
+// one (a ball glued on along an annulus: the loop of the solid around the
+// hole now bounds the lid).  The complement at mid-height loses the
+// component when M surrounded it; the ring may split a gap (a band of one
+// section's solid beside the hole), which changes the slab's topology only
+// if it cuts a join of the complement, and that the Euler characteristic
+// would show (b0 - b1 + b2 with the pieces kept), so the gaps are only
+// bounded below.
+bool cutValid(const PlainRefinementCounts& plain, Refinement& cut, int channels, int bridges, int drops,
+              int caps) {
   FaceMap label;
   auto gap = [](const Refinement& r) {
     return [&r](CdtPlus::Face_handle f) { return r.cdt.is_infinite(f) || !r.inM(f); };
   };
-  if (faceComponents(cut, gap(cut), label) + channels != plain.gaps) return false;
+  const int gaps = faceComponents(cut, gap(cut), label) + channels;
+  if ((caps == 0 && gaps != plain.gaps) || gaps + caps < plain.gaps) return false;
   const auto after = slabTopology(cut);
   // A drop splits at most one piece (its two regions joined elsewhere in the slab, or not).
   if (after.first + bridges < plain.pieces || after.first + bridges > plain.pieces + drops ||
-      after.second + channels + bridges - drops != plain.euler)
+      after.second + channels + bridges - drops - caps != plain.euler)
     return false;
   auto m = [&](CdtPlus::Face_handle f) { return !cut.cdt.is_infinite(f) && cut.inM(f); };
   for (auto v = cut.cdt.finite_vertices_begin(); v != cut.cdt.finite_vertices_end(); ++v) {

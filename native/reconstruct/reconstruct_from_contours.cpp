@@ -8,6 +8,7 @@
 //   4. slab_set               the slabs joined into one numbering
 //   5. tunnel_cuts            (cutTunnels) on the region graph (region_graph.h)
 //   6. complement_loops       (cutTunnels) the dual graph, and islands
+//      complement_caps        (cutTunnels) the dual graph's loops through prism slabs, capped
 //   7. sulcal_channels        (openCavities) cavities reopened, islands bridged
 //   8. assembly               the surface and the solid
 #include "reconstruct/reconstruct_from_contours.h"
@@ -117,10 +118,13 @@ Result<ContourReconstruction> run(const ContourStack& stack, const Reconstructio
   if (options.cutTunnels) {
     result.tunnelCuts = cutTunnels(set, progress);
     lap("tunnel_cuts");
-    const ComplementLoopCounts loops = closeComplementLoops(set, progress);
+    ComplementGraph graph;
+    const ComplementLoopCounts loops = closeComplementLoops(set, progress, &graph);
     result.complementLoopSlabs = loops.replaced;
     result.islandSlabs = loops.islands;
     lap("complement_loops");
+    result.complementCaps = capComplementLoops(set, graph, progress);
+    lap("complement_caps");
   }
   if (options.openCavities) {
     const SulcalChannelCounts channels = cutSulcalChannels(set, options.channelReach, progress);

@@ -110,6 +110,7 @@ struct ContourReconstruction {
   int tunnelCuts = 0;           // overlap components dropped to open tunnels (prism_slab.h)
   int complementLoopSlabs = 0;  // Delaunay slabs replaced by prisms to close a loop of the complement (step 5a)
   int islandSlabs = 0;          // Delaunay slabs replaced by prisms that join an island through the overlap (5a)
+  int complementCaps = 0;       // holes capped at mid-height in prism slabs to close a loop of the complement
   // Wall-clock seconds of each step, in run order (the report's "phase_s").
   std::vector<std::pair<std::string, double>> phaseSeconds;
 };

@@ -4,6 +4,9 @@
 // prisms (SlabSet::install), so that later passes see its result.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include "contours/contour_stack.h"
 #include "core/result.h"
 #include "reconstruct/reconstruct_from_contours.h"
@@ -19,7 +22,22 @@ struct ComplementLoopCounts {
   int replaced = 0;  // Delaunay slabs replaced by prisms to close a loop of the complement
   int islands = 0;   // Delaunay slabs replaced by prisms that join an island through the overlap
 };
-ComplementLoopCounts closeComplementLoops(SlabSet& set, const Progress& progress);
+// The complement's graph as closeComplementLoops leaves it, for the caps:
+// per section, per contour, the complement region outside it (a node; the
+// end sections' open onto the half-spaces beyond, `below` and `above`), per
+// section the node of its unbounded region, and per slab its joins.
+struct ComplementGraph {
+  bool known = false;
+  int nodes = 0, below = 0, above = 0;
+  std::vector<std::vector<int>> outsideOf;
+  std::vector<int> exterior;
+  std::vector<std::vector<std::pair<int, int>>> joins;
+};
+ComplementLoopCounts closeComplementLoops(SlabSet& set, const Progress& progress, ComplementGraph* graph = nullptr);
+
+// Complement caps (complement_caps.cpp): the loops of the complement through
+// prism slabs, each closed by lids over a section's hole; returns the holes capped.
+int capComplementLoops(SlabSet& set, const ComplementGraph& graph, const Progress& progress);
 
 // Sulcal channels and bridges (sulcal_channels.cpp); channelReach in section
 // spacings (ReconstructionOptions::channelReach).

@@ -339,6 +339,58 @@ TEST(ReconstructShapes, ForkedBorePitClosedByComplementLoops) {
   expectOneBall(g);
 }
 
+// A lens whose widest section (2, radius 6 mm) has a small hole (radius
+// 0.5 mm at (4.5, 0)) beyond the reach of its neighbours (radius 3.5 mm):
+// in the prism slabs on both sides the hole's column opens into the
+// neighbours' outside, so the ring of section 2 around the hole is a
+// handle (genus 1), which an object known to be genus 0 cannot have: with
+// cutTunnels one side's middle layer caps the hole (complement_caps.cpp)
+// and it ends as a pit: genus 0, one cap.
+ContourStack holedLens() {
+  ContourStack stack;
+  stack.name = "holed-lens";
+  const double radius[5] = {2.0, 3.5, 6.0, 3.5, 2.0};
+  auto circle = [](double cx, double r, int m) {
+    Contour c;
+    for (int i = 0; i < m; ++i) c.emplace_back(cx + r * std::cos(2 * M_PI * i / m), r * std::sin(2 * M_PI * i / m));
+    return c;
+  };
+  for (int j = 0; j < 5; ++j) {
+    Section s;
+    s.offset = j * kSpacing;
+    s.contours.push_back(circle(0.0, radius[j], 96));
+    if (j == 2) s.contours.push_back(circle(4.5, 0.5, 24));
+    normalizeSection(s);
+    stack.sections.push_back(std::move(s));
+  }
+  return stack;
+}
+
+TEST(ReconstructShapes, HoledLensIsAHandleWithoutCuts) {
+  ReconstructionOptions options;
+  options.prismsOnly = true;
+  auto r = reconstructAndCheck(holedLens(), options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  EXPECT_EQ(r->guarantees.firstFailure(), "");
+  EXPECT_EQ(r->guarantees.components, 1);
+  EXPECT_EQ(r->guarantees.genus, 1);  // the test below is not vacuous
+  EXPECT_EQ(r->reconstruction.complementCaps, 0);
+}
+
+TEST(ReconstructShapes, HoledLensHoleCappedAsAPit) {
+  ReconstructionOptions options;
+  options.prismsOnly = true;
+  options.cutTunnels = true;
+  options.openCavities = true;
+  auto r = reconstructAndCheck(holedLens(), options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[holed lens] prism slabs %d, complement caps %d, components %d, genus %d, cavities %d\n",
+              r->reconstruction.prismSlabs, r->reconstruction.complementCaps, g.components, g.genus, g.cavities);
+  expectOneBall(g);
+  EXPECT_EQ(r->reconstruction.complementCaps, 1);
+}
+
 // A ball (radius 6 mm) with a blob (radius 0.3 mm) beside its section 2,
 // 0.3 mm off the next section's circle, which a thin spike (0.2 mm wide)
 // from that circle reaches 0.1 mm into: one piece.  The Delaunay slabs cap
