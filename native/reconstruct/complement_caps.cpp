@@ -14,6 +14,7 @@
 #include "core/parallel.h"
 #include "core/union_find.h"
 #include "reconstruct/reconstruction_passes.h"
+#include "reconstruct/region_graph.h"
 
 namespace bf {
 
@@ -53,11 +54,16 @@ struct LocalSets {
 // (the dual of a tunnel cut's drop, carried in the same list: prism_slab.h),
 // a lid at mid-height joined to the ring around the hole.
 //
-// The unit of a cut is a hole in one prism slab (all its overlaps there: two
+// A Delaunay slab at a hole takes part where its complement pieces join the
+// regions as the overlaps do (complement_loops.cpp replaces the others
+// where that lowers the cycle rank): a cap there makes it prisms, kept only
+// when the plain prisms have its lateral pieces (as a tunnel cut's are).
+//
+// The unit of a cut is a hole in one slab (all its overlaps there: two
 // overlaps with the same region are one piece of the slab's complement, a
-// loop inside one slab that is not the graph's).  The joins of Delaunay
-// slabs, of overlaps between unbounded regions and of holes with an overlap
-// that is not a disk are fixed and taken first; the holes' joins then
+// loop inside one slab that is not the graph's).  The joins of the other
+// Delaunay slabs, of overlaps between unbounded regions and of holes with an
+// overlap that is not a disk are fixed and taken first; the holes' joins then
 // largest total overlap first, so each cycle loses its smallest (the likelier
 // cap).  A cap that fails its slab's checks (prismSlab: pieces kept, the
 // Euler characteristic up by one per overlap capped, a manifold) is left out,
@@ -88,8 +94,30 @@ int capComplementLoops(SlabSet& set, const ComplementGraph& graph, const Progres
   std::vector<std::vector<OverlapLink>> links(n - 1);
   parallelForDynamic(n - 1, [&](size_t slab) {
     const int k = static_cast<int>(slab);
-    if (!slabs[k].prism || !(holed[k] || holed[k + 1])) return;
+    if (!(holed[k] || holed[k + 1])) return;
     links[k] = overlapLinks(set.prismSection(k), set.prismSection(k + 1), edgeNode[k], edgeNode[k + 1], true);
+    if (slabs[k].prism) return;
+    // A Delaunay slab takes part where its complement pieces join the
+    // regions as the overlaps do (its tetrahedra open no hole sideways):
+    // then capping one is converting it to prisms that keep its lateral
+    // pieces, checked when it is rebuilt.
+    LocalSets byLinks, byJoins;
+    std::vector<int> nodes;
+    for (const auto& l : links[k]) {
+      byLinks.unite(l.regionA, l.regionB);
+      nodes.push_back(l.regionA);
+      nodes.push_back(l.regionB);
+    }
+    for (const auto& [a, b] : graph.joins[k]) {
+      byJoins.unite(a, b);
+      nodes.push_back(a);
+      nodes.push_back(b);
+    }
+    bool same = true;
+    for (size_t i = 0; i < nodes.size() && same; ++i)
+      for (size_t j = i + 1; j < nodes.size() && same; ++j)
+        same = (byLinks.find(nodes[i]) == byLinks.find(nodes[j])) == (byJoins.find(nodes[i]) == byJoins.find(nodes[j]));
+    if (!same) links[k].clear();
   });
   progress.report("complement caps", 0.3);
   // The units: per prism slab, each hole of either section with its overlaps there.
@@ -204,7 +232,12 @@ int capComplementLoops(SlabSet& set, const ComplementGraph& graph, const Progres
             ++more;
           }
         auto slab = prismSlab(set.prismSection(k), set.prismSection(k + 1), kLocal, nullptr, 0.05, &trial);
-        if (slab && slab->caps == caps[k] + more && slab->cuts == drops) {
+        bool keeps = true;  // a Delaunay slab: its plain prisms have its lateral pieces
+        if (slab && !slabs[k].prism && caps[k] == 0) {
+          auto plain = prismSlab(set.prismSection(k), set.prismSection(k + 1), kLocal);
+          keeps = plain && lateralSignature(set, plain->faces, k, kLocal) == lateralSignature(set, slabs[k].faces, k, kLocal);
+        }
+        if (slab && keeps && slab->caps == caps[k] + more && slab->cuts == drops) {
           points[k] = std::move(trial);
           caps[k] += more;
           ++holes[k];
@@ -222,6 +255,7 @@ int capComplementLoops(SlabSet& set, const ComplementGraph& graph, const Progres
   int total = 0;
   for (int k = 0; k + 1 < n; ++k) {
     if (caps[k] == 0 || !built[k]) continue;
+    if (!slabs[k].prism) ++set.converted;
     set.install(k, *built[k], kLocal);
     set.drops[k] = std::move(points[k]);  // the sulcal channels rebuild the slab with its caps
     total += holes[k];

@@ -343,9 +343,9 @@ TEST(ReconstructShapes, ForkedBorePitClosedByComplementLoops) {
 // 0.5 mm at (4.5, 0)) beyond the reach of its neighbours (radius 3.5 mm):
 // in the prism slabs on both sides the hole's column opens into the
 // neighbours' outside, so the ring of section 2 around the hole is a
-// handle (genus 1), which an object known to be genus 0 cannot have: with
-// cutTunnels one side's middle layer caps the hole (complement_caps.cpp)
-// and it ends as a pit: genus 0, one cap.
+// handle (genus 1; the Delaunay slabs open it alike), which an object known
+// to be genus 0 cannot have: with cutTunnels one side's middle layer caps
+// the hole (complement_caps.cpp) and it ends as a pit: genus 0, one cap.
 ContourStack holedLens() {
   ContourStack stack;
   stack.name = "holed-lens";
@@ -367,28 +367,36 @@ ContourStack holedLens() {
 }
 
 TEST(ReconstructShapes, HoledLensIsAHandleWithoutCuts) {
-  ReconstructionOptions options;
-  options.prismsOnly = true;
-  auto r = reconstructAndCheck(holedLens(), options);
-  ASSERT_TRUE(r.isOk()) << r.message();
-  EXPECT_EQ(r->guarantees.firstFailure(), "");
-  EXPECT_EQ(r->guarantees.components, 1);
-  EXPECT_EQ(r->guarantees.genus, 1);  // the test below is not vacuous
-  EXPECT_EQ(r->reconstruction.complementCaps, 0);
+  for (bool prismsOnly : {true, false}) {
+    ReconstructionOptions options;
+    options.prismsOnly = prismsOnly;
+    auto r = reconstructAndCheck(holedLens(), options);
+    ASSERT_TRUE(r.isOk()) << r.message();
+    EXPECT_EQ(r->guarantees.firstFailure(), "");
+    EXPECT_EQ(r->guarantees.components, 1);
+    EXPECT_EQ(r->guarantees.genus, 1) << "prisms only " << prismsOnly;  // the test below is not vacuous
+    EXPECT_EQ(r->reconstruction.complementCaps, 0);
+  }
 }
 
 TEST(ReconstructShapes, HoledLensHoleCappedAsAPit) {
-  ReconstructionOptions options;
-  options.prismsOnly = true;
-  options.cutTunnels = true;
-  options.openCavities = true;
-  auto r = reconstructAndCheck(holedLens(), options);
-  ASSERT_TRUE(r.isOk()) << r.message();
-  const SurfaceGuarantees& g = r->guarantees;
-  std::printf("[holed lens] prism slabs %d, complement caps %d, components %d, genus %d, cavities %d\n",
-              r->reconstruction.prismSlabs, r->reconstruction.complementCaps, g.components, g.genus, g.cavities);
-  expectOneBall(g);
-  EXPECT_EQ(r->reconstruction.complementCaps, 1);
+  // Prism slabs, and Delaunay slabs (whose complement pieces join the
+  // regions as the overlaps do: a cap converts one to prisms).
+  for (bool prismsOnly : {true, false}) {
+    ReconstructionOptions options;
+    options.prismsOnly = prismsOnly;
+    options.cutTunnels = true;
+    options.openCavities = true;
+    auto r = reconstructAndCheck(holedLens(), options);
+    ASSERT_TRUE(r.isOk()) << r.message();
+    const SurfaceGuarantees& g = r->guarantees;
+    std::printf("[holed lens, prisms only %d] prism slabs %d, complement caps %d, components %d, genus %d, "
+                "cavities %d\n",
+                prismsOnly, r->reconstruction.prismSlabs, r->reconstruction.complementCaps, g.components, g.genus,
+                g.cavities);
+    expectOneBall(g);
+    EXPECT_EQ(r->reconstruction.complementCaps, 1);
+  }
 }
 
 // A ball (radius 6 mm) with a blob (radius 0.3 mm) beside its section 2,
