@@ -10,6 +10,16 @@
 #include <sstream>
 #include <string>
 
+// AddressSanitizer reserves terabytes of shadow address space at start: under it `ulimit -v` cannot cap a
+// program, so the tests that cap memory that way do not (BF_UNDER_ASAN).
+#if defined(__SANITIZE_ADDRESS__)
+#define BF_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BF_UNDER_ASAN 1
+#endif
+#endif
+
 namespace bf::test {
 
 struct CliRun {

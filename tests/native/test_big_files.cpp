@@ -175,8 +175,13 @@ TEST(BigFiles, ABigStackIsInspectedInAboutItsSizeOfMemory) {
   // (~80 MB).  The address space is capped at the text's size x 4 plus the program's own (libraries,
   // threads).
   const size_t limitKb = static_cast<size_t>(text.size() * 4 / 1024) + 200000;
-  auto r = test::runCli("inspect '" + (dir / "big.json").string() + "'", dir,
-                        "ulimit -v " + std::to_string(limitKb) + "; ");
+#ifdef BF_UNDER_ASAN
+  const std::string cap;  // the stream is still read; its memory is not capped (see cli_runner.h)
+  (void)limitKb;
+#else
+  const std::string cap = "ulimit -v " + std::to_string(limitKb) + "; ";
+#endif
+  auto r = test::runCli("inspect '" + (dir / "big.json").string() + "'", dir, cap);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"points\":" + std::to_string(points)), std::string::npos) << r.out;
   // Truncated: one line naming the file, exit 1, no crash.

@@ -13,14 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__)
-#define BF_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define BF_UNDER_ASAN 1
-#endif
-#endif
-
 TEST(CliMain, OutOfMemoryIsOneLineAndExitOne) {
 #ifdef BF_UNDER_ASAN
   GTEST_SKIP() << "AddressSanitizer maps terabytes of shadow memory at start: ulimit -v cannot cap the program";
