@@ -1,7 +1,10 @@
 // Loading surface glbs (docs/formats.md, written by `brainforest curvature --out X.glb` and by
-// `brainforest build` as out/pial.glb, out/white.glb): three.js GLTFLoader with DRACOLoader, the
-// Draco decoder served locally from node_modules/three/examples/jsm/libs/draco/ (/three/...), so
-// nothing is fetched beyond the viewer's own server.
+// `brainforest build` as out/pial.glb, out/white.glb).  The whole parse runs in glb workers
+// (glb_worker.js, glb_file.js; issues 17 and 19): fetching, the container and its JSON chunk
+// (~2.7 MB on Colin27), the Draco decode with three.js's decoder (served locally from
+// node_modules/three/examples/jsm/libs/draco/, /three/...), the checks.  The page gets
+// transferred typed arrays and only wraps them in SurfaceModels, so it keeps drawing and answering
+// while two ~1 M-vertex hemispheres load.
 //
 // The contract: one node + mesh per surface named after it, one TRIANGLES primitive (Draco
 // compressed), POSITION, NORMAL and float scalars _SHAPE_INDEX, _CURVEDNESS, _MEAN, _GAUSS, _K1,
@@ -9,24 +12,27 @@
 // ids), and mesh.extras {surface, rings, flatness,
 // regions: [{id, type, area_mm2, vertices}], crest_points, valley_points, metric_ranges}.
 // A file that breaks it is rejected with a message that names the file and what is wrong.
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
-import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
-
 import { kMetricAttributes } from './color_maps.js';
+import { WorkerClient } from './worker_client.js';
 
 export const kDefaultModelSources = ['/out/pial.glb', '/out/white.glb'];
 
-let loader = null;
-function gltfLoader() {
-  if (!loader) {
-    const draco = new DRACOLoader();
-    // DRACOLoader picks the wasm decoder of that folder (the viewer needs WebAssembly anyway).
-    draco.setDecoderPath('/three/examples/jsm/libs/draco/');
-    loader = new GLTFLoader();
-    loader.setDRACOLoader(draco);
-  }
-  return loader;
+// Up to two glb workers (each holds a Draco decoder, whose heap stays grown after a hemisphere):
+// pial and white decode side by side, as DRACOLoader's pool of workers did.  A dead one is
+// replaced by WorkerClient; the next file goes to it.
+const kWorkers = Math.max(1, Math.min(2, globalThis.navigator?.hardwareConcurrency ?? 2));
+const workers = [];
+let nextWorker = 0;
+function glbWorker() {
+  const i = nextWorker++ % kWorkers;
+  workers[i] ??= new WorkerClient(new URL('./glb_worker.js', import.meta.url), {
+    name: 'the glb worker',
+  });
+  return workers[i];
 }
+
+// The glb workers' WorkerClient stats (stats().glbWorkers).
+export const glbWorkerStats = () => workers.filter(Boolean).map((w) => w.stats());
 
 // Which default models exist on the server.
 export async function findDefaultModels() {
@@ -54,6 +60,7 @@ export class SurfaceModel {
     macroElementIds = null,
     extras,
     source,
+    workerCopy = null,
   }) {
     this.name = name;
     this.positions = positions; // Float32Array 3 #V, mm (world: node transforms applied)
@@ -66,6 +73,14 @@ export class SurfaceModel {
     this.source = source;
     this.values = null; // computeCurvature's result after recompute(), else null
     this.rings = extras?.rings ?? null;
+    this.workerCopy = workerCopy; // {positions, indices}: a second copy for the curvature worker
+  }
+  // The second copy of positions and indices the glb worker made, once (then null): the page hands
+  // it on to the curvature worker without copying on its own thread.
+  takeWorkerCopy() {
+    const copy = this.workerCopy;
+    this.workerCopy = null;
+    return copy;
   }
   get vertexCount() {
     return this.positions.length / 3;
@@ -90,135 +105,37 @@ export class SurfaceModel {
   }
 }
 
-async function fetchBytes(url) {
-  let response;
-  try {
-    response = await fetch(url, { cache: 'no-cache' });
-  } catch (e) {
-    throw new Error(`${url}: could not fetch (${e.message})`);
-  }
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status} ${response.statusText}`.trim());
-  return response.arrayBuffer();
-}
-
-function parseGltf(bytes, label) {
-  const view = new Uint8Array(bytes, 0, Math.min(4, bytes.byteLength));
-  if (bytes.byteLength < 12 || String.fromCharCode(...view) !== 'glTF')
-    throw new Error(`${label}: not a glb file (no 'glTF' magic; ${bytes.byteLength} bytes)`);
-  return new Promise((resolve, reject) => {
-    try {
-      gltfLoader().parse(bytes, '', resolve, (e) =>
-        reject(new Error(`${label}: corrupt glb (${e?.message ?? e})`)),
-      );
-    } catch (e) {
-      reject(new Error(`${label}: corrupt glb (${e?.message ?? e})`));
-    }
-  });
-}
-
-// The surfaces of a parsed glTF, checked against the contract.
-function surfacesOf(gltf, label) {
-  const meshes = [];
-  gltf.scene.updateMatrixWorld(true);
-  gltf.scene.traverse((o) => {
-    if (o.isMesh) meshes.push(o);
-  });
-  if (!meshes.length) throw new Error(`${label}: the glb holds no mesh`);
-  return meshes.map((mesh) => {
-    const g = mesh.geometry;
-    // GLTFLoader puts mesh.extras (and the node's raw name) in userData; mesh.name may carry a
-    // '_1' suffix that makes names unique across meshes and nodes.
-    const extras = mesh.userData ?? {};
-    const name = String(extras.surface || extras.name || mesh.name || 'surface');
-    const where = `${label}: mesh "${name}"`;
-    if (mesh.isSkinnedMesh || mesh.isInstancedMesh) throw new Error(`${where}: not a plain mesh`);
-    const position = g.getAttribute('position');
-    if (!position || position.itemSize !== 3) throw new Error(`${where}: no POSITION attribute`);
-    if (
-      !(position.array instanceof Float32Array) ||
-      position.isInterleavedBufferAttribute ||
-      position.normalized
-    )
-      throw new Error(`${where}: POSITION must be float32 (not quantized or interleaved)`);
-    const n = position.count;
-    let positions = position.array.slice(0, 3 * n);
-    if (!mesh.matrixWorld.equals(mesh.matrixWorld.clone().identity())) {
-      const e = mesh.matrixWorld.elements;
-      for (let i = 0; i < positions.length; i += 3) {
-        const [x, y, z] = [positions[i], positions[i + 1], positions[i + 2]];
-        positions[i] = e[0] * x + e[4] * y + e[8] * z + e[12];
-        positions[i + 1] = e[1] * x + e[5] * y + e[9] * z + e[13];
-        positions[i + 2] = e[2] * x + e[6] * y + e[10] * z + e[14];
-      }
-    }
-    const index = g.getIndex();
-    if (!index) throw new Error(`${where}: the primitive has no indices (TRIANGLES with indices expected)`);
-    if (index.count % 3 !== 0 || index.count === 0)
-      throw new Error(`${where}: ${index.count} indices is not a positive multiple of 3`);
-    const indices = Uint32Array.from(index.array);
-    for (let i = 0; i < indices.length; ++i)
-      if (indices[i] >= n) throw new Error(`${where}: index ${indices[i]} is out of range (${n} vertices)`);
-    const normal = g.getAttribute('normal');
-    const metrics = {};
-    const missing = [];
-    for (const attribute of Object.keys(kMetricAttributes)) {
-      const a = g.getAttribute(attribute);
-      if (!a) {
-        missing.push(attribute.toUpperCase());
-        continue;
-      }
-      if (a.itemSize !== 1 || a.count !== n)
-        throw new Error(`${where}: ${attribute.toUpperCase()} must be one float per vertex`);
-      metrics[attribute] = a.array instanceof Float32Array ? a.array.slice(0, n) : Float32Array.from(a.array);
-    }
-    if (missing.length) throw new Error(`${where}: missing attribute(s) ${missing.join(', ')}`);
-    // Optional _GYRUS_ID (extras.gyri) and _MACRO_ELEMENT_ID (extras.macro_elements): integers,
-    // exact in the file.
-    const ids = (attribute, what) => {
-      const a = g.getAttribute(attribute.toLowerCase());
-      if (!a) return null;
-      if (a.itemSize !== 1 || a.count !== n)
-        throw new Error(`${where}: ${attribute} must be one float per vertex`);
-      const out = new Int32Array(n);
-      for (let v = 0; v < n; ++v) {
-        const id = a.array[v];
-        if (!Number.isInteger(id) || id < 0)
-          throw new Error(`${where}: ${attribute} of vertex ${v} is ${id}, not a ${what} id (integer >= 0)`);
-        out[v] = id;
-      }
-      return out;
-    };
-    const gyrusIds = ids('_GYRUS_ID', 'gyrus');
-    const macroElementIds = ids('_MACRO_ELEMENT_ID', 'macro element');
-    return new SurfaceModel({
-      name,
-      positions,
-      indices,
-      normals: normal ? Float32Array.from(normal.array) : null,
-      metrics,
-      gyrusIds,
-      macroElementIds,
-      extras,
-      source: label,
-    });
-  });
-}
-
-// Surfaces of the glb at `url` (or of an ArrayBuffer / File, with `label` naming it in errors).
-export async function loadSurfaceGlb(source, label) {
-  let bytes;
+// Surfaces of the glb at `url` (or of an ArrayBuffer / File, with `label` naming it in errors),
+// read and checked in a glb worker.  `parses` (optional array) gets the worker's account of it:
+// {label, scope, bytes, jsonBytes, draco, ms (the parse in the worker), steps (its parts), surfaces
+// (names)}.
+export async function loadSurfaceGlb(source, label, parses = null) {
+  let message;
   if (typeof File !== 'undefined' && source instanceof File) {
     label ??= source.name;
-    bytes = await source.arrayBuffer();
+    message = { file: source };
   } else if (source instanceof ArrayBuffer) {
     label ??= 'glb';
-    bytes = source;
+    // Copied (structured clone), not transferred: the caller keeps its bytes.
+    message = { bytes: source };
   } else if (typeof source === 'string') {
     label ??= source;
-    bytes = await fetchBytes(source);
+    // Absolute: the worker would resolve a relative URL against its own script's.
+    message = { url: new URL(source, location.href).href };
   } else {
     throw new Error('loadModel: expected the URL of a .glb, its bytes (ArrayBuffer) or a File');
   }
-  const gltf = await parseGltf(bytes, label);
-  return surfacesOf(gltf, label);
+  const r = await glbWorker().request({ op: 'glb', source: message, label });
+  const list = Array.from({ length: r.count }, (_, i) => r.surfaces[i]);
+  parses?.push({
+    label,
+    scope: r.scope,
+    bytes: r.bytes,
+    jsonBytes: r.jsonBytes,
+    draco: r.draco,
+    ms: r.ms,
+    steps: r.steps,
+    surfaces: list.map((s) => s.name),
+  });
+  return list.map((s) => new SurfaceModel({ ...s, source: label }));
 }

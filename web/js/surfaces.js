@@ -4,7 +4,7 @@
 // is processed; the results come back as the same typed arrays features_api.mjs documents.  A
 // worker whose core dies is replaced (worker_client.js) and given the surfaces shown again.
 import { kColorMaps, kRegionTypes } from './color_maps.js';
-import { loadSurfaceGlb } from './surface_loading.js';
+import { glbWorkerStats, loadSurfaceGlb } from './surface_loading.js';
 import { formatValue } from './surface_ui.js';
 import { WorkerClient } from './worker_client.js';
 
@@ -115,6 +115,7 @@ export class SurfaceController {
     this.lastPick = null;
     this.areas = new Map(); // surface name -> Map(regionId -> mm^2) of a recompute
     this.hoverPending = false;
+    this.glbParsing = { count: 0, last: [] }; // stats().glbParsing: what the glb workers parsed
   }
 
   ensureWorker() {
@@ -126,10 +127,15 @@ export class SurfaceController {
     return this.worker;
   }
 
-  // The worker gets its own copy of a surface's arrays, transferred.  Failures here (a worker that
-  // cannot start) reach the user through the next recompute or slice, which fail with its message.
+  // The worker gets its own copy of a surface's arrays, transferred: the one the glb worker made
+  // (SurfaceModel.takeWorkerCopy; copying ~40 MB of a hemisphere here would hold the page's thread),
+  // else a copy made now.  Failures here (a worker that cannot start) reach the user through the
+  // next recompute or slice, which fail with its message.
   sendMesh(worker, m) {
-    const [positions, indices] = [m.positions.slice(), m.indices.slice()];
+    const { positions, indices } = m.takeWorkerCopy() ?? {
+      positions: m.positions.slice(),
+      indices: m.indices.slice(),
+    };
     worker
       .request(
         { op: 'setMesh', key: m.name, positions, indices },
@@ -148,11 +154,18 @@ export class SurfaceController {
     return this.runQueued(async () => {
       if (!this.layer) throw new Error('loadModel: the 3D view is unavailable (no WebGL)');
       const t0 = performance.now();
-      // All files at once: DRACOLoader decodes each in its own worker (pial and white in parallel).
+      // All files at once: each is read and decoded in a glb worker (pial and white in parallel).
       this.ui.setStatus(
         `Loading ${list.map((x) => (typeof x === 'string' ? x : (x.name ?? 'surface'))).join(', ')}…`,
       );
-      const loaded = (await Promise.all(list.map((source) => loadSurfaceGlb(source)))).flat();
+      const parses = [];
+      const loaded = (
+        await Promise.all(list.map((source) => loadSurfaceGlb(source, undefined, parses)))
+      ).flat();
+      this.glbParsing = { count: this.glbParsing.count + parses.length, last: parses };
+      // A task of its own for building the meshes: the arrays arrive in the worker's message task,
+      // and the page may answer (draw, hover) between the two.
+      await new Promise((resolve) => setTimeout(resolve, 0));
       const models = append ? [...this.models, ...loaded] : loaded;
       const names = new Set();
       for (const m of models) {
@@ -510,6 +523,7 @@ export class SurfaceController {
       name: m.name,
       positions: m.positions,
       indices: m.indices,
+      normals: m.normals, // the file's NORMAL, or null
       metrics: m.metrics,
       values: m.values,
       extras: m.extras,
@@ -542,6 +556,10 @@ export class SurfaceController {
         : null,
       pick: this.lastPick,
       hover: this.lastHover ?? null,
+      // {count, last: [{label, scope, bytes, jsonBytes, draco, ms, surfaces}]}: the files of the
+      // last loadModel, parsed in glb workers (scope 'DedicatedWorkerGlobalScope').
+      glbParsing: { count: this.glbParsing.count, last: this.glbParsing.last.map((p) => ({ ...p })) },
+      glbWorkers: glbWorkerStats(),
     };
   }
 }
