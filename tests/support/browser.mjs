@@ -103,7 +103,7 @@ export async function openViewer(context, url) {
     const { pathname } = new URL(r.url());
     const probe =
       r.request().method() === 'HEAD' &&
-      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb|(.+\/)?anatomy\/anatomy\.json|(.+\/)?macro_elements\/macro_elements\.json)$/.test(
+      /^\/out\/(contours\/(pial|white)\.json|(pial|white)\.glb|(.+\/)?anatomy\/anatomy\.json|(.+\/)?macro_elements\/macro_elements\.json|(.+\/)?neurons\/index\.json)$/.test(
         pathname,
       );
     if (r.status() >= 400 && !probe) problems.push(`HTTP ${r.status()}: ${pathname}`);

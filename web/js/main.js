@@ -41,11 +41,17 @@
 //     elements, gyri: [{id, name, elements, macroElements: [{id, name, elements, firstElement, grid}]}]}]};
 //   select({fe} | {me, fe?} | {gyrus, me?, fe?} | {lobe}) -> {level, lobe, gyrus, me, fe, hash, elements}
 //     (me, fe relative to the parent named with them, ids when alone: fe_model.js); neighbours(fe) ->
-//     {neighbours, faces, byDirection}; openDrawer(fe, {rings}) -> {elements: [ids], ms};
+//     {neighbours, faces, byDirection}; openDrawer(fe, {rings}) -> {elements: [ids], ms, and with a
+//     drawer tree neurons, points, neuronsMs: its cells drawn in it};
 //     locate([x, y, z] | [[x, y, z], ...]) -> {fe, me, gyrus, lobe, uvw, names, ms} (| {points, ms});
 //     sliceModel({normal, offset, resolution}) -> {polygons: [{element, points}], area_mm2, elements, ms};
 //     pickAt(clientX, clientY) -> the selection of the element under the cursor | null;
 //     stats().feModel: {url, counts, selection, drawer, section, timings} | null.
+// Neurons in the drawers (drawer_neurons.js; issue 18): the drawer tree of `brainforest neurons` next to
+//   the model (../neurons/index.json beside model/, or ?neurons=URL) is read by the neuron worker;
+//   loadNeurons(url) -> its counts {cells, elements, points, lobes, gyri, macroElements};
+//   drawerNeurons(fe) -> {fe, neurons, points, segments, typeCounts, ms} (that element's file fetched,
+//   parsed and drawn); stats().neurons: {index, shown, drawn, lastMs}.
 //   The model is loaded at start with ?feModel=URL, or out/model/model.json with ?mode=model or a deep
 //   link hash (#gyrus=NAME&me=K&fe=J, #fe=ID); the hash then restores the selection.
 // stats().frames: frames the 3D view drew (one per load or change; docs/architecture.md "Frames").
@@ -80,6 +86,7 @@ import { MacroElementPanel } from './macro_elements_ui.js';
 import { FeModelController } from './fe_model.js';
 import { FeModelLayer } from './fe_model_view.js';
 import { FeModelPanel } from './fe_model_ui.js';
+import { DrawerNeurons, findNeuronsNextTo } from './drawer_neurons.js';
 
 const ui = new Ui();
 let core = null;
@@ -94,6 +101,7 @@ let surfaces = null;
 let anatomy = null;
 let macroElements = null;
 let feModel = null;
+let neurons = null; // DrawerNeurons: the cells of the open drawer (issue 18)
 const timings = {};
 let queue = Promise.resolve();
 let lastParse = null; // the last file parsed by the file worker (stats().parsing)
@@ -228,6 +236,7 @@ function stats() {
     anatomy: anatomy?.stats() ?? null,
     macroElements: macroElements?.stats() ?? null,
     feModel: feModel?.stats() ?? null,
+    neurons: neurons?.stats() ?? null,
     // Frames the 3D view drew so far: it renders on demand, one frame per load or change, since on
     // a software GPU each frame of a cortex costs seconds.
     frames: scene?.renderer.info.render.frame ?? 0,
@@ -240,6 +249,7 @@ function stats() {
       files: files.stats(),
       surfaces: surfaces?.worker?.stats() ?? null,
       model: feModel?.worker?.stats() ?? null,
+      neurons: neurons?.worker?.stats() ?? null,
     },
   };
 }
@@ -458,6 +468,7 @@ function wireFeModel() {
     runQueued,
     workerDied,
   });
+  neurons = new DrawerNeurons({ layer: feModel.layer, workerDied });
   // Dragging the slider asks for many sections; only the latest one waiting is made.
   let wanted = null;
   let cutting = false;
@@ -465,9 +476,12 @@ function wireFeModel() {
     select: (path) => feModel.select(path).catch(() => {}),
     openDrawer: (rings) => {
       const fe = feModel.selection?.fe?.id;
-      if (fe) feModel.openDrawer(fe, { rings }).catch(() => {});
+      if (fe) openDrawer(fe, { rings }).catch(() => {});
     },
-    closeDrawer: () => feModel.closeDrawer(),
+    closeDrawer: () => {
+      feModel.closeDrawer();
+      neurons.closeDrawer();
+    },
     step: (direction) => feModel.step(direction).catch(() => {}),
     slice: async (y) => {
       wanted = y;
@@ -481,6 +495,32 @@ function wireFeModel() {
       cutting = false;
     },
   });
+}
+
+// A drawer opened with its cells (when a drawer tree is loaded): {elements, ms, neurons, points}.
+async function openDrawer(fe, options) {
+  const r = await feModel.openDrawer(fe, options);
+  const n = await neurons.openDrawer(r.elements).catch((e) => {
+    ui.showError(e.message);
+    return null;
+  });
+  if (!n) return r;
+  ui.setStatus(
+    `Drawer of element ${fe}: ${n.neurons.toLocaleString('en-US')} neurons, ${n.points.toLocaleString('en-US')} points.`,
+  );
+  return { ...r, neurons: n.neurons, points: n.points, neuronsMs: n.ms };
+}
+
+// A finite-element model and the drawer tree next to it (?neurons=URL, else ../neurons/index.json).
+async function loadFeModel(url) {
+  const counts = await feModel.load(url);
+  const source = new URLSearchParams(location.search).get('neurons') ?? (await findNeuronsNextTo(url));
+  if (source)
+    await neurons.setIndex(source).catch((e) => {
+      lastError = e.message;
+      ui.showError(e.message);
+    });
+  return counts;
 }
 
 const isFeModelUrl = (source) => typeof source === 'string' && /\.json([?#].*)?$/i.test(source);
@@ -543,7 +583,7 @@ async function boot() {
   if (models.length) await surfaces.loadModel(models).catch(() => {});
   const feSource = initialFeModel();
   if (feSource) {
-    const loaded = await feModel.load(feSource).then(
+    const loaded = await loadFeModel(feSource).then(
       () => true,
       () => false,
     );
@@ -561,11 +601,13 @@ window.brainforest = {
   showPatch,
   patchVertex,
   loadModel: (sources, options) =>
-    isFeModelUrl(sources) ? feModel.load(sources) : surfaces.loadModel(sources, options),
+    isFeModelUrl(sources) ? loadFeModel(sources) : surfaces.loadModel(sources, options),
   hierarchy: () => feModel.hierarchy(),
   select: (path) => feModel.select(path),
   neighbours: (fe) => feModel.neighbours(fe),
-  openDrawer: (fe, options) => feModel.openDrawer(fe, options),
+  openDrawer: (fe, options) => openDrawer(fe, options),
+  loadNeurons: (url) => neurons.setIndex(url),
+  drawerNeurons: (fe) => neurons.drawerNeurons(fe),
   locate: (point) => feModel.locate(point),
   sliceModel: (plane) => feModel.sliceModel(plane),
   pickAt: (x, y) => feModel.pickAt(x, y),
