@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -476,27 +475,19 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
 }
 
 Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const AnatomyResult& result) {
-  namespace fs = std::filesystem;
   const GyralAnatomy& a = result.anatomy;
-  if (auto s = io::makeDirectories(dir); !s) return s;
-  const std::string tmp = dir + "/.anatomy-partial";
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  if (auto s = io::makeDirectories(tmp); !s) return s;
-  auto fail = [&](const Status& s) {
-    fs::remove_all(tmp, ec);
-    return s;
-  };
+  auto staged = io::StagedFiles::open(dir, "anatomy");
+  if (!staged) return staged.status();
   const char* structure = in.rightHemisphere ? "CortexRight" : "CortexLeft";
   // The JSON text (10 MB on Colin27) is built while the GIFTI files are written (libgiftiio is not thread-safe,
   // so those go one after the other).
   std::string jsonText;
   auto writeGifti = [&]() -> Status {
-    if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", result.pial, structure); !s) return s;
-    if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return s;
+    if (auto s = io::writeGiftiSurface(staged->path("pial.surf.gii"), result.pial, structure); !s) return s;
+    if (auto s = io::writeGiftiSurface(staged->path("white.surf.gii"), result.white, structure); !s) return s;
     const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
-    if (auto s = io::writeGiftiLabels(tmp + "/pial.gyri.label.gii", a.pialLabels, table, structure); !s) return s;
-    if (auto s = io::writeGiftiLabels(tmp + "/white.gyri.label.gii", a.whiteLabels, table, structure); !s) return s;
+    if (auto s = io::writeGiftiLabels(staged->path("pial.gyri.label.gii"), a.pialLabels, table, structure); !s) return s;
+    if (auto s = io::writeGiftiLabels(staged->path("white.gyri.label.gii"), a.whiteLabels, table, structure); !s) return s;
     std::vector<io::NamedVertexArray> xyz(3);
     const char* names[3] = {"x", "y", "z"};
     for (int c = 0; c < 3; ++c) {
@@ -504,7 +495,7 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
       xyz[c].values.resize(a.columnEnds.size());
       for (size_t v = 0; v < a.columnEnds.size(); ++v) xyz[c].values[v] = a.columnEnds[v][c];
     }
-    return io::writeGiftiMetrics(tmp + "/white.columns.func.gii", xyz);
+    return io::writeGiftiMetrics(staged->path("white.columns.func.gii"), xyz);
   };
   Status gifti = Status::ok();
   parallelInvoke({[&] { gifti = writeGifti(); },
@@ -513,15 +504,9 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
                     extra.set("nesting", result.nesting).set("report", result.report);
                     jsonText = anatomyJson(a, in.rightHemisphere ? "right" : "left", withoutTimings(extra)).dump(1) + "\n";
                   }});
-  if (!gifti) return fail(gifti);
-  if (auto s = io::writeFileAtomic(tmp + "/anatomy.json", jsonText); !s) return fail(s);
-  for (const char* name : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
-                           "white.columns.func.gii", "anatomy.json"}) {
-    fs::rename(tmp + "/" + name, dir + "/" + name, ec);
-    if (ec) return fail(Status::fail(dir + "/" + name + ": " + ec.message()));
-  }
-  fs::remove_all(tmp, ec);
-  return Status::ok();
+  if (!gifti) return gifti;
+  if (auto s = io::writeFileAtomic(staged->path("anatomy.json"), jsonText); !s) return s;
+  return staged->commit();
 }
 
 }  // namespace bf

@@ -166,23 +166,15 @@ Result<ElementsResult> runElements(const std::string& dir, const SubdivisionOpti
 }
 
 Status writeElements(const std::string& dir, const ElementsResult& r) {
-  namespace fs = std::filesystem;
-  if (auto s = io::makeDirectories(dir); !s) return s;
-  const std::string tmp = dir + "/.elements-partial";
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  if (auto s = io::makeDirectories(tmp); !s) return s;
-  auto fail = [&](const Status& s) {
-    fs::remove_all(tmp, ec);
-    return s;
-  };
+  auto staged = io::StagedFiles::open(dir, "elements");
+  if (!staged) return staged.status();
   Json json = modelJson(r.model, "model.geometry.bin");
   json.set("report", r.report);
-  if (auto s = io::writeFileAtomic(tmp + "/model.json", withoutTimings(json).dump(1)); !s) return fail(s);
-  if (auto s = io::writeFileAtomic(tmp + "/model.geometry.bin", modelGeometryBytes(r.model)); !s) return fail(s);
-  if (auto s = io::writeModelVtu(tmp + "/model.vtu", r.model); !s) return fail(s);
-  if (auto s = io::writeModelMsh(tmp + "/model.msh", r.model); !s) return fail(s);
-  if (auto s = io::writeModelGlb(tmp + "/model.glb", r.model); !s) return fail(s);
+  if (auto s = io::writeFileAtomic(staged->path("model.json"), withoutTimings(json).dump(1)); !s) return s;
+  if (auto s = io::writeFileAtomic(staged->path("model.geometry.bin"), modelGeometryBytes(r.model)); !s) return s;
+  if (auto s = io::writeModelVtu(staged->path("model.vtu"), r.model); !s) return s;
+  if (auto s = io::writeModelMsh(staged->path("model.msh"), r.model); !s) return s;
+  if (auto s = io::writeModelGlb(staged->path("model.glb"), r.model); !s) return s;
   std::vector<io::GiftiLabel> table;
   table.push_back(io::labelWithColour(0, "non-neocortex"));
   for (const auto& e : r.model.elements) {
@@ -191,16 +183,9 @@ Status writeElements(const std::string& dir, const ElementsResult& r) {
                                                   std::to_string(e.index[1] + 1) + "." + std::to_string(e.index[2] + 1)));
   }
   const char* structure = r.model.hemisphere == "left" ? "CortexLeft" : "CortexRight";
-  if (auto s = io::writeGiftiLabels(tmp + "/white.elements.label.gii", r.whiteLabels, table, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiLabels(tmp + "/pial.elements.label.gii", r.pialLabels, table, structure); !s) return fail(s);
-  // Move into place: each file renamed over its old version (the folder may hold other files).
-  for (const char* f : {"model.json", "model.geometry.bin", "model.vtu", "model.msh", "model.glb", "white.elements.label.gii",
-                        "pial.elements.label.gii"}) {
-    fs::rename(tmp + "/" + f, dir + "/" + f, ec);
-    if (ec) return fail(Status::fail(dir + "/" + f + ": cannot move into place: " + ec.message()));
-  }
-  fs::remove_all(tmp, ec);
-  return Status::ok();
+  if (auto s = io::writeGiftiLabels(staged->path("white.elements.label.gii"), r.whiteLabels, table, structure); !s) return s;
+  if (auto s = io::writeGiftiLabels(staged->path("pial.elements.label.gii"), r.pialLabels, table, structure); !s) return s;
+  return staged->commit();
 }
 
 }  // namespace bf

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace bf::io {
 
@@ -178,6 +179,38 @@ Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<
     return fail(dir + ": cannot move into place: " + ec.message());
   }
   if (exists) fs::remove_all(old, ec);
+  return Status::ok();
+}
+
+Result<StagedFiles> StagedFiles::open(const std::string& dir, const std::string& stage) {
+  if (auto s = makeDirectories(dir); !s) return Result<StagedFiles>::failFrom(s);
+  StagedFiles staged(dir, dir + "/." + stage + "-partial");
+  std::error_code ec;
+  std::filesystem::remove_all(staged.tmp_, ec);
+  if (auto s = makeDirectories(staged.tmp_); !s) return Result<StagedFiles>::failFrom(s);
+  return staged;
+}
+
+StagedFiles::StagedFiles(StagedFiles&& other) noexcept
+    : dir_(std::move(other.dir_)), tmp_(std::exchange(other.tmp_, std::string())), names_(std::move(other.names_)) {}
+
+StagedFiles::~StagedFiles() {
+  if (tmp_.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove_all(tmp_, ec);
+}
+
+std::string StagedFiles::path(const std::string& name) {
+  names_.push_back(name);
+  return tmp_ + "/" + name;
+}
+
+Status StagedFiles::commit() {
+  std::error_code ec;
+  for (const std::string& name : names_) {
+    std::filesystem::rename(tmp_ + "/" + name, dir_ + "/" + name, ec);
+    if (ec) return Status::fail(dir_ + "/" + name + ": cannot move into place: " + ec.message());
+  }
   return Status::ok();
 }
 

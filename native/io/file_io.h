@@ -40,6 +40,28 @@ void discardTempFile(const std::string& temp);
 Status writeDirectoryAtomic(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files,
                             const std::string& marker);
 
+// A stage's output files (anatomy, macro elements, elements) written into DIR/.STAGE-partial and, once every
+// one of them is, each renamed over its old version in DIR (which may hold other files: those stay).  A failure
+// before commit() leaves DIR's earlier files as they were and the destructor removes the partial folder; a kill
+// leaves it for removeStaleTemporaries.
+class StagedFiles {
+ public:
+  [[nodiscard]] static Result<StagedFiles> open(const std::string& dir, const std::string& stage);
+  StagedFiles(StagedFiles&& other) noexcept;
+  StagedFiles& operator=(StagedFiles&&) = delete;
+  StagedFiles(const StagedFiles&) = delete;
+  ~StagedFiles();
+  // Where to write DIR/name for now; commit() moves it into place.
+  std::string path(const std::string& name);
+  // Renames every file asked for by path(), in that order; names the one that could not be moved.
+  [[nodiscard]] Status commit();
+
+ private:
+  StagedFiles(std::string dir, std::string tmp) : dir_(std::move(dir)), tmp_(std::move(tmp)) {}
+  std::string dir_, tmp_;
+  std::vector<std::string> names_;
+};
+
 // Create a directory and its parents; fine if it exists.
 Status makeDirectories(const std::string& path);
 

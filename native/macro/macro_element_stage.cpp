@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -752,16 +751,8 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
 }
 
 Status writeMacroElements(const std::string& dir, const AnatomyFolder& folder, const MacroElementResult& result) {
-  namespace fs = std::filesystem;
-  if (auto s = io::makeDirectories(dir); !s) return s;
-  const std::string tmp = dir + "/.macro-elements-partial";
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  if (auto s = io::makeDirectories(tmp); !s) return s;
-  auto fail = [&](const Status& s) {
-    fs::remove_all(tmp, ec);
-    return s;
-  };
+  auto staged = io::StagedFiles::open(dir, "macro-elements");
+  if (!staged) return staged.status();
   const char* structure = folder.hemisphere == "left" ? "CortexLeft" : "CortexRight";
   std::vector<io::GiftiLabel> table = {io::labelWithColour(0, "non-neocortex")};
   for (size_t k = 0; k < result.names.size(); ++k) table.push_back(io::labelWithColour(static_cast<int>(k + 1), result.names[k]));
@@ -773,21 +764,14 @@ Status writeMacroElements(const std::string& dir, const AnatomyFolder& folder, c
     a[1].values.assign(v.begin(), v.end());
     return a;
   };
-  if (auto s = io::writeGiftiSurface(tmp + "/white.surf.gii", result.white, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiSurface(tmp + "/pial.surf.gii", *result.pial, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiLabels(tmp + "/white.macro_elements.label.gii", result.whiteLabels, table, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiLabels(tmp + "/pial.macro_elements.label.gii", result.pialLabels, table, structure); !s) return fail(s);
-  if (auto s = io::writeGiftiMetrics(tmp + "/white.uv.func.gii", uvArrays(result.whiteU, result.whiteV)); !s) return fail(s);
-  if (auto s = io::writeGiftiMetrics(tmp + "/pial.uv.func.gii", uvArrays(result.pialU, result.pialV)); !s) return fail(s);
-  if (auto s = io::writeFileAtomic(tmp + "/macro_elements.json", withoutTimings(result.json).dump() + "\n"); !s) return fail(s);
-  for (const char* name : {"white.surf.gii", "pial.surf.gii", "white.macro_elements.label.gii",
-                           "pial.macro_elements.label.gii", "white.uv.func.gii", "pial.uv.func.gii",
-                           "macro_elements.json"}) {
-    fs::rename(tmp + "/" + name, dir + "/" + name, ec);
-    if (ec) return fail(Status::fail(dir + "/" + name + ": " + ec.message()));
-  }
-  fs::remove_all(tmp, ec);
-  return Status::ok();
+  if (auto s = io::writeGiftiSurface(staged->path("white.surf.gii"), result.white, structure); !s) return s;
+  if (auto s = io::writeGiftiSurface(staged->path("pial.surf.gii"), *result.pial, structure); !s) return s;
+  if (auto s = io::writeGiftiLabels(staged->path("white.macro_elements.label.gii"), result.whiteLabels, table, structure); !s) return s;
+  if (auto s = io::writeGiftiLabels(staged->path("pial.macro_elements.label.gii"), result.pialLabels, table, structure); !s) return s;
+  if (auto s = io::writeGiftiMetrics(staged->path("white.uv.func.gii"), uvArrays(result.whiteU, result.whiteV)); !s) return s;
+  if (auto s = io::writeGiftiMetrics(staged->path("pial.uv.func.gii"), uvArrays(result.pialU, result.pialV)); !s) return s;
+  if (auto s = io::writeFileAtomic(staged->path("macro_elements.json"), withoutTimings(result.json).dump() + "\n"); !s) return s;
+  return staged->commit();
 }
 
 }  // namespace bf

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -83,6 +85,48 @@ TEST(FileIo, RemoveStaleTemporariesTakesOnlyAKilledRunsLeftovers) {
   EXPECT_FALSE(fs::exists(dir / ".drawers.old4242"));
   for (const fs::path& f : kept) EXPECT_TRUE(fs::exists(f)) << f;
   EXPECT_TRUE(removeStaleTemporaries((dir / "missing").string()).empty());
+}
+
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(FileIo, StagedFilesReplaceTheirOldVersionsOnlyOnCommit) {
+  const fs::path dir = freshDir("staged");
+  ASSERT_TRUE(writeFileAtomic(fs::path(dir / "a.json").string(), "old a"));
+  ASSERT_TRUE(writeFileAtomic(fs::path(dir / "other.txt").string(), "not ours"));
+  {
+    // Abandoned before commit (a failed stage): the old files stay, the partial folder goes.
+    auto staged = StagedFiles::open(dir.string(), "stage");
+    ASSERT_TRUE(staged) << staged.message();
+    ASSERT_TRUE(writeFileAtomic(fs::path(staged->path("a.json")).string(), "new a"));
+    EXPECT_TRUE(fs::exists(dir / ".stage-partial" / "a.json"));
+  }
+  EXPECT_EQ(readAll(dir / "a.json"), "old a");
+  EXPECT_FALSE(fs::exists(dir / ".stage-partial"));
+  {
+    auto staged = StagedFiles::open(dir.string(), "stage");
+    ASSERT_TRUE(staged) << staged.message();
+    ASSERT_TRUE(writeFileAtomic(fs::path(staged->path("a.json")).string(), "new a"));
+    ASSERT_TRUE(writeFileAtomic(fs::path(staged->path("b.bin")).string(), "new b"));
+    EXPECT_EQ(readAll(dir / "a.json"), "old a");  // nothing moved before commit
+    EXPECT_TRUE(staged->commit());
+  }
+  EXPECT_EQ(readAll(dir / "a.json"), "new a");
+  EXPECT_EQ(readAll(dir / "b.bin"), "new b");
+  EXPECT_EQ(readAll(dir / "other.txt"), "not ours");
+  EXPECT_FALSE(fs::exists(dir / ".stage-partial"));
+}
+
+TEST(FileIo, StagedFilesNameTheFileThatCannotBeMoved) {
+  const fs::path dir = freshDir("staged-fail");
+  auto staged = StagedFiles::open(dir.string(), "stage");
+  ASSERT_TRUE(staged) << staged.message();
+  staged->path("never-written.json");  // asked for, not written: the rename fails
+  const Status s = staged->commit();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("never-written.json: cannot move into place"), std::string::npos) << s.message();
 }
 
 }  // namespace
