@@ -11,6 +11,9 @@
 //   pick          locate([x, y, z]) of one point of the shell (round trip)
 //   drawer        openDrawer(fe, {rings: 1}) of random elements (rings, all their faces, drawn)
 //   long tasks    main-thread tasks over 50 ms after ready (PerformanceObserver 'longtask'), and the longest
+// with the breakdowns of ready (the worker's fetch / parse / core / loadModel / surface stages, the page's
+// geometry build and first frame) and of a slice (the worker's section, the round trip, the drawing), from
+// stats().feModel.timings, indented under their rows, and the load average at the end (a shared machine).
 // Issue 17's targets on this 2-core machine: ready <= 5 s, slice <= 50 ms, pick <= 5 ms, drawer <= 100 ms, no
 // main-thread task over 100 ms after load.
 // Usage: node tools/bench/drawers.mjs [--dir DIR] [--me-u N] [--me-v N] [--spans N] [--repeats N] [--json]
@@ -46,6 +49,14 @@ function parseArgs(argv) {
   return o;
 }
 
+// {a: 1, b: {c: 2}} -> {a: 1, 'b.c': 2}: the viewer's timing breakdowns (stats().feModel.timings) as rows.
+function flatten(obj, prefix = '', out = {}) {
+  for (const [k, v] of Object.entries(obj))
+    if (v && typeof v === 'object') flatten(v, `${prefix}${k}.`, out);
+    else if (typeof v === 'number') out[`${prefix}${k}`] = v;
+  return out;
+}
+
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
   return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
@@ -67,6 +78,7 @@ async function main() {
   const rows = {};
   try {
     const ready = [];
+    const readyParts = [];
     let page = null;
     for (let r = 0; r < Math.min(3, o.repeats); ++r) {
       page?.close();
@@ -75,8 +87,11 @@ async function main() {
       const s = await page.evaluate(() => window.brainforest.stats());
       if (!s.feModel) throw new Error(`the model did not load: ${s.error}`);
       ready.push(opened.loadMs);
+      readyParts.push(flatten(s.feModel.timings.loadParts ?? {}));
     }
     rows['model ready (navigation -> ready)'] = { ms: median(ready), n: ready.length, target: 5000 };
+    for (const k of Object.keys(readyParts[0]))
+      rows[`  ready: ${k}`] = { ms: median(readyParts.map((p) => p[k])), n: readyParts.length };
     await page.evaluate(() => {
       window.__longTasks = [];
       new PerformanceObserver((list) =>
@@ -92,7 +107,12 @@ async function main() {
     for (let r = 0; r < o.repeats; ++r) {
       const y = 8 + ((r * 2) % 28);
       const cut = await page.evaluate(
-        (p) => window.brainforest.sliceModel(p).then((c) => ({ ms: c.ms, elements: c.elements.length })),
+        (p) =>
+          window.brainforest.sliceModel(p).then((c) => ({
+            ms: c.ms,
+            elements: c.elements.length,
+            parts: window.brainforest.stats().feModel.timings.sliceParts,
+          })),
         {
           normal: [0, 1, 0],
           offset: y,
@@ -106,6 +126,9 @@ async function main() {
       target: 50,
       note: `${median(slices.map((c) => c.elements))} elements cut`,
     };
+    const sliceParts = slices.map((c) => flatten(c.parts ?? {}));
+    for (const k of Object.keys(sliceParts[0]))
+      rows[`  slice: ${k}`] = { ms: median(sliceParts.map((p) => p[k])), n: sliceParts.length };
     const picks = [];
     for (let r = 0; r < o.repeats; ++r) {
       const th = s.theta0 + ((r + 0.5) / o.repeats) * (s.theta1 - s.theta0),
@@ -158,8 +181,16 @@ async function main() {
   );
   for (const [k, r] of Object.entries(rows))
     console.log(
-      `${k.padEnd(w)}  ${r.ms.toFixed(1).padStart(9)}  ${String(r.n).padStart(3)}  ${`<= ${r.target}`.padStart(7)}  ${r.ms <= r.target ? 'ok' : 'OVER'}${r.note ? ` (${r.note})` : ''}`,
+      r.target === undefined
+        ? `${k.padEnd(w)}  ${r.ms.toFixed(1).padStart(9)}  ${String(r.n).padStart(3)}`
+        : `${k.padEnd(w)}  ${r.ms.toFixed(1).padStart(9)}  ${String(r.n).padStart(3)}  ${`<= ${r.target}`.padStart(7)}  ${r.ms <= r.target ? 'ok' : 'OVER'}${r.note ? ` (${r.note})` : ''}`,
     );
+  console.log(
+    `load average: ${os
+      .loadavg()
+      .map((x) => x.toFixed(2))
+      .join(' ')}`,
+  );
 }
 
 main().catch((e) => {

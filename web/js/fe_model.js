@@ -59,6 +59,7 @@ export class FeModelController {
       let r;
       try {
         r = await this.#call('load', { url: absolute });
+        this.timings.loadParts = { ...r.ms, workerCallMs: performance.now() - t0 };
       } catch (e) {
         this.ui.setStatus('The finite-element model could not be loaded.');
         if (this.model) await this.#call('load', { url: this.model.url }).catch(() => {});
@@ -73,10 +74,15 @@ export class FeModelController {
         detail: r.surface.detail,
         faces: r.surface.indices.length / 3,
       };
+      const t1 = performance.now();
       this.#index();
       this.selection = this.drawer = this.section = null;
       this.layer?.setModel(r.surface, (e) => this.model.parents.gyrus[e - 1]);
+      this.timings.loadParts.draw = { ...this.layer?.timings };
+      const t2 = performance.now();
       this.panel.setHierarchy(this.hierarchy());
+      this.timings.loadParts.panelMs = performance.now() - t2;
+      this.timings.loadParts.pageMs = performance.now() - t1;
       if (r.summary.bbox) this.panel.setBounds(r.summary.bbox.min[1], r.summary.bbox.max[1]);
       this.timings.loadMs = performance.now() - t0;
       this.timings.indexMs = r.indexMs;
@@ -240,7 +246,7 @@ export class FeModelController {
       const { surface } = await this.#call('faces', { elements: Int32Array.from(ids) });
       this.selection = { ...this.#describe(sel), elements: ids.length };
       this.layer?.setHighlight(surface);
-      if (frame) this.layer?.frameOn(surface.positions);
+      if (frame) this.layer?.frameOn(surface.positions, surface.bounds);
       this.panel.setSelection(this.selection);
       if (writeHash)
         history.replaceState(null, '', `${location.pathname}${location.search}${this.selection.hash}`);
@@ -366,8 +372,15 @@ export class FeModelController {
     const m = this.#need('sliceModel');
     const t0 = performance.now();
     const r = await this.#call('section', { normal, offset, resolution });
+    const t1 = performance.now();
     this.layer?.setSection(r, (e) => gyrusColor(m.parents.gyrus[e - 1]));
     const ms = performance.now() - t0;
+    this.timings.sliceParts = {
+      workerMs: r.workerMs,
+      callMs: t1 - t0,
+      drawMs: ms - (t1 - t0),
+      draw: { ...this.layer?.timings },
+    };
     this.timings.lastSliceMs = ms;
     this.section = {
       normal: r.normal,

@@ -6,20 +6,31 @@
 // draws.  Lives in the ContourScene (scene.js) and renders on demand as it does.
 import * as THREE from 'three';
 
+import { gyrusRgb } from './fe_model_geometry.js';
+
 const kSelectColor = new THREE.Color(1.0, 0.1, 0.85); // magenta, as surface_view.js's highlight
 const kDrawerColor = new THREE.Color(1.0, 0.78, 0.2);
 
 // A categorical colour per gyrus id: golden-ratio hues, so neighbouring ids differ.
 export function gyrusColor(id) {
-  const c = new THREE.Color();
-  c.setHSL((id * 0.618033988749895) % 1, 0.55, 0.55);
-  return c;
+  return new THREE.Color(...gyrusRgb(id));
 }
 
+// The faces as a BufferGeometry.  The worker sends their normals, colours and bounds ready
+// (fe_model_geometry.js) so that none of the passes over the vertices runs here; without them they are
+// computed here.
 function facesGeometry(surface, colorOf) {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(surface.positions, 3));
   g.setIndex(new THREE.BufferAttribute(surface.indices, 1));
+  if (surface.normals && surface.bounds) {
+    if (surface.colors) g.setAttribute('color', new THREE.BufferAttribute(surface.colors, 3));
+    g.setAttribute('normal', new THREE.BufferAttribute(surface.normals, 3));
+    const b = surface.bounds;
+    g.boundingBox = new THREE.Box3(new THREE.Vector3(...b.min), new THREE.Vector3(...b.max));
+    g.boundingSphere = new THREE.Sphere(new THREE.Vector3(...b.center), b.radius);
+    return g;
+  }
   if (colorOf) {
     const colors = new Float32Array(surface.positions.length);
     const cache = new Map();
@@ -55,6 +66,13 @@ export class FeModelLayer {
     this.drawer = null;
     this.section = null;
     this.raycaster = new THREE.Raycaster();
+    this.timings = {}; // the last draw's {geometryMs, renderMs}
+  }
+
+  #render(t0) {
+    const t1 = performance.now();
+    this.scene.render();
+    this.timings = { geometryMs: t1 - t0, renderMs: performance.now() - t1 };
   }
 
   #dispose(object) {
@@ -76,6 +94,7 @@ export class FeModelLayer {
 
   // surface: {positions, element, indices} of the boundary faces; gyrusOf(element id) -> gyrus id.
   setModel(surface, gyrusOf) {
+    const t0 = performance.now();
     this.clear();
     this.group.add(this.light);
     const g = facesGeometry(surface, (e) => gyrusColor(gyrusOf(e)));
@@ -95,7 +114,9 @@ export class FeModelLayer {
     this.elementIds = surface.element;
     this.group.add(this.boundary);
     this.box = g.boundingBox.clone();
-    this.scene.fit(this.box);
+    const t1 = performance.now();
+    this.scene.fit(this.box); // draws the frame (the controls' change event)
+    this.timings = { geometryMs: t1 - t0, renderMs: performance.now() - t1 };
   }
 
   // All faces of the selected elements, drawn over the boundary (null: none).
@@ -145,6 +166,7 @@ export class FeModelLayer {
   // section: {polygons: {points, starts, element}}; colorOf(element id) -> THREE.Color.  Each polygon is
   // filled as a fan from its first point (an element's section is a convex-ish quadrilateral-like loop).
   setSection(section, colorOf) {
+    const t0 = performance.now();
     this.#dispose(this.section);
     this.section = null;
     if (section && section.polygons.element.length) {
@@ -179,7 +201,7 @@ export class FeModelLayer {
       this.section.add(fill, outline);
       this.group.add(this.section);
     }
-    this.scene.render();
+    this.#render(t0);
   }
 
   // The element id under client (x, y), or 0: a ray against the boundary faces.
@@ -201,9 +223,12 @@ export class FeModelLayer {
   }
 
   // Frames the part whose faces are `positions`, with at least a quarter of the model around it for context.
-  frameOn(positions) {
+  // bounds: the worker's {min, max} of them, when sent (fe_model_geometry.js), saves a pass here.
+  frameOn(positions, bounds = null) {
     if (!this.box || !positions.length) return;
-    const box = new THREE.Box3().setFromArray(positions);
+    const box = bounds
+      ? new THREE.Box3(new THREE.Vector3(...bounds.min), new THREE.Vector3(...bounds.max))
+      : new THREE.Box3().setFromArray(positions);
     const least = 0.25 * this.box.getSize(new THREE.Vector3()).length();
     const size = box.getSize(new THREE.Vector3()).length();
     if (size < least) box.expandByScalar((least - size) / 2);

@@ -14,6 +14,7 @@
 // Messages out: {id, progress: {stage}} while loading, then {id, ok: true, result} or
 //               {id, ok: false, error: message}; {id, crashed} when the core died (worker_host.js:
 //               the page then starts a new worker and loads the model into it again).
+import { bounds, gyrusRgb, vertexColors, vertexNormals } from './fe_model_geometry.js';
 import { core, serve } from './worker_host.js';
 
 let model = null;
@@ -54,25 +55,41 @@ function elementColumns(text, name) {
 async function load(url, progress) {
   model?.delete();
   model = null;
+  // Where the load's time goes (stats().feModel.timings.worker, tools/bench/drawers.mjs's breakdown).
+  const ms = {};
+  let mark = performance.now();
+  const lap = (key) => {
+    const now = performance.now();
+    ms[key] = now - mark;
+    mark = now;
+  };
   const name = decodeURIComponent(new URL(url, self.location.href).pathname.split('/').pop() || 'model.json');
   progress('fetching model.json');
   const jsonBytes = await fetchBytes(url, name);
+  lap('fetchJson');
   const text = new TextDecoder().decode(jsonBytes);
   const columns = elementColumns(text, name);
+  lap('parseJson');
   if (!/^[^/\\]+$/.test(columns.geometry))
     throw new Error(`${name}: geometry: expected a file name beside model.json, got "${columns.geometry}"`);
   const geometryUrl = new URL(columns.geometry, new URL(url, self.location.href)).href;
   progress('fetching the geometry');
   const geometry = await fetchBytes(geometryUrl, columns.geometry);
+  lap('fetchGeometry');
   progress('loading the WASM core');
   const bf = await core();
+  lap('core');
   progress('indexing the elements');
   const t0 = performance.now();
   model = bf.loadModel(jsonBytes, geometry, { jsonName: name, geometryName: columns.geometry });
+  lap('loadModel');
   const parents = model.parents();
+  lap('parents');
   const detail = model.summary.counts.elements > kFullDetailElements ? 1 : 3;
-  const surface = model.surface({ detail });
+  const surface = drawable(model.surface({ detail }), (e) => gyrusRgb(parents.gyrus[e - 1]));
+  lap('surface');
   return {
+    ms,
     summary: model.summary,
     parents: {
       macroElement: parents.macroElement.slice(),
@@ -84,6 +101,18 @@ async function load(url, progress) {
     surface: { ...surface, detail },
     indexMs: performance.now() - t0,
   };
+}
+
+// A surface of ElementModel.surface with what the page draws it with (fe_model_geometry.js): normals,
+// bounds and, given colorOf(element id) -> [r, g, b], per-vertex colours.
+function drawable(surface, colorOf) {
+  const out = {
+    ...surface,
+    normals: vertexNormals(surface.positions, surface.indices),
+    bounds: bounds(surface.positions),
+  };
+  if (colorOf) out.colors = vertexColors(surface.element, colorOf);
+  return out;
 }
 
 function loaded(op) {
@@ -115,9 +144,9 @@ async function handle({ op, ...args }, progress) {
     result = m.neighbours(args.fe);
   } else if (op === 'drawer') {
     const elements = m.rings(args.fe, args.rings);
-    result = { elements, surface: m.surface({ elements: elements.slice(), boundaryOnly: false }) };
+    result = { elements, surface: drawable(m.surface({ elements: elements.slice(), boundaryOnly: false })) };
   } else if (op === 'faces') {
-    result = { surface: m.surface({ elements: args.elements, boundaryOnly: false }) };
+    result = { surface: drawable(m.surface({ elements: args.elements, boundaryOnly: false })) };
   } else {
     throw new Error(`unknown operation "${op}"`);
   }

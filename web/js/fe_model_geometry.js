@@ -1,0 +1,105 @@
+// Drawing attributes of the finite-element model's faces, computed where the faces are made (the model
+// worker, model_worker.js) so that the page only wraps the arrays it is sent (transferred, not copied) in
+// three.js buffers: a per-vertex colour by gyrus, area-weighted vertex normals, and the bounding box and
+// sphere.  Issue 17: on the page's thread these passes over ~10^6 vertices of a 10^5-element model were part
+// of the load's one long task.  No three.js here (a worker has no import map): the colour is the HSL
+// conversion of THREE.Color.setHSL (CSS Color 3, "HSL colors"), the normals those of
+// BufferGeometry.computeVertexNormals (each triangle's cross product, so its area weights it, summed per
+// vertex and normalized), so that the page draws the same as when it computed them itself.
+
+// A categorical colour per gyrus id: golden-ratio hues, so neighbouring ids differ.  [r, g, b] in [0, 1].
+export function gyrusRgb(id) {
+  const h = (((id * 0.618033988749895) % 1) + 1) % 1,
+    s = 0.55,
+    l = 0.55;
+  const p = l <= 0.5 ? l * (1 + s) : l + s - l * s,
+    q = 2 * l - p;
+  const hue = (t) => {
+    if (t < 0) t += 1;
+    if (t > 1) t -= 1;
+    if (t < 1 / 6) return q + (p - q) * 6 * t;
+    if (t < 1 / 2) return p;
+    if (t < 2 / 3) return q + (p - q) * 6 * (2 / 3 - t);
+    return q;
+  };
+  return [hue(h + 1 / 3), hue(h), hue(h - 1 / 3)];
+}
+
+// Per-vertex colours (Float32Array, 3 per vertex) of the faces' vertices by colourOf(element id) ->
+// [r, g, b], asked once per element.
+export function vertexColors(element, colorOf) {
+  const colors = new Float32Array(3 * element.length);
+  let last = -1;
+  let c = null;
+  const cache = new Map();
+  for (let v = 0; v < element.length; ++v) {
+    const e = element[v];
+    if (e !== last) {
+      c = cache.get(e);
+      if (!c) cache.set(e, (c = colorOf(e)));
+      last = e;
+    }
+    colors[3 * v] = c[0];
+    colors[3 * v + 1] = c[1];
+    colors[3 * v + 2] = c[2];
+  }
+  return colors;
+}
+
+// Unit vertex normals (Float32Array) of an indexed triangle mesh, as three.js computes them.
+export function vertexNormals(positions, indices) {
+  const n = new Float32Array(positions.length);
+  const p = positions;
+  for (let t = 0; t < indices.length; t += 3) {
+    const a = 3 * indices[t],
+      b = 3 * indices[t + 1],
+      c = 3 * indices[t + 2];
+    // (C - B) x (A - B), three.js's order.
+    const cbx = p[c] - p[b],
+      cby = p[c + 1] - p[b + 1],
+      cbz = p[c + 2] - p[b + 2];
+    const abx = p[a] - p[b],
+      aby = p[a + 1] - p[b + 1],
+      abz = p[a + 2] - p[b + 2];
+    const x = cby * abz - cbz * aby,
+      y = cbz * abx - cbx * abz,
+      z = cbx * aby - cby * abx;
+    for (const v of [a, b, c]) {
+      n[v] += x;
+      n[v + 1] += y;
+      n[v + 2] += z;
+    }
+  }
+  for (let v = 0; v < n.length; v += 3) {
+    const l = Math.hypot(n[v], n[v + 1], n[v + 2]);
+    if (l > 0) {
+      n[v] /= l;
+      n[v + 1] /= l;
+      n[v + 2] /= l;
+    }
+  }
+  return n;
+}
+
+// {min: [3], max: [3], center: [3], radius}: the box of the positions and the sphere about its centre
+// holding them (three.js's computeBoundingBox / computeBoundingSphere); null without positions.
+export function bounds(positions) {
+  if (!positions.length) return null;
+  const min = [Infinity, Infinity, Infinity],
+    max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < positions.length; i += 3)
+    for (let d = 0; d < 3; ++d) {
+      const x = positions[i + d];
+      if (x < min[d]) min[d] = x;
+      if (x > max[d]) max[d] = x;
+    }
+  const center = [0, 1, 2].map((d) => (min[d] + max[d]) / 2);
+  let r2 = 0;
+  for (let i = 0; i < positions.length; i += 3) {
+    const dx = positions[i] - center[0],
+      dy = positions[i + 1] - center[1],
+      dz = positions[i + 2] - center[2];
+    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+  }
+  return { min, max, center, radius: Math.sqrt(r2) };
+}
