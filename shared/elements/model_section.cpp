@@ -111,6 +111,11 @@ class ElementSectioner {
           const std::array<int, 8> corner = {
               base,         base + 1,         base + s,         base + s + 1,
               base + s * s, base + s * s + 1, base + s * s + s, base + s * s + s + 1};
+          // A sub-cube the plane misses (most of them) has corners of one sign: none of its tetrahedra is
+          // cut.
+          int positives = 0;
+          for (int c : corner) positives += f_[c] >= 0;
+          if (positives == 0 || positives == 8) continue;
           for (const auto& t : kKuhnTets)
             tetrahedron({corner[t[0]], corner[t[1]], corner[t[2]], corner[t[3]]}, out);
         }
@@ -174,33 +179,84 @@ class ElementSectioner {
       Eigen::Vector3d x = x_[p] + t * (x_[q] - x_[p]);
       // Only the points of the element's boundary loop are refined: its triangles tile the loop whatever the
       // inner points are, so they do not change the area (and inner edges outnumber boundary ones R to 1).
-      const int iterations = onCubeFace(p, q) ? 6 : 0;
-      // Quadratic convergence from the linear guess (already O(h^2) off): 1e-10 of the edge's f span takes
-      // 1-2 steps.
-      const double tolerance = 1e-10 * (f_[p] - f_[q]);
-      for (int iter = 0; iter < iterations; ++iter) {
-        const TricubicSample at = sampleTricubic(*nodes_, pp + t * dp);
-        x = at.x;
-        const double g = n_.dot(at.x) - d_;
-        if (std::fabs(g) <= tolerance) break;
-        (g >= 0 ? lo : hi) = t;
-        const double slope = n_.dot(at.jacobian * dp);
-        double next = slope != 0 ? t - g / slope : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // bisect when Newton leaves the bracket
-        t = next;
+      const int axis = faceAxis(p, q);
+      if (axis >= 0) {
+        // The edge lies on a face of the cube, where the map is the bicubic patch of the face's 16
+        // (contracted) nodes: Newton on it costs 16 terms a step instead of the tricubic's 64 with its
+        // Jacobian, the same iterates (the edge does not move along the fixed axis).
+        const FacePatch& face = facePatch(axis, p);
+        const int d1 = (axis + 1) % 3, d2 = (axis + 2) % 3;
+        // Quadratic convergence from the linear guess (already O(h^2) off): 1e-10 of the edge's f span takes
+        // 1-2 steps.
+        const double tolerance = 1e-10 * (f_[p] - f_[q]);
+        double l1[4], dl1[4], l2[4], dl2[4];
+        for (int iter = 0; iter < 6; ++iter) {
+          const Eigen::Vector3d at = pp + t * dp;
+          lagrangeCubic(at[d1], l1, dl1);
+          lagrangeCubic(at[d2], l2, dl2);
+          double g = -d_, slope = 0;
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) {
+              const double fab = face.f[a + 4 * b];
+              g += l1[a] * l2[b] * fab;
+              slope += (dl1[a] * l2[b] * dp[d1] + l1[a] * dl2[b] * dp[d2]) * fab;
+            }
+          x.setZero();  // the map at this t: the point kept when the loop ends here
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) x += (l1[a] * l2[b]) * face.x[a + 4 * b];
+          if (std::fabs(g) <= tolerance) break;
+          (g >= 0 ? lo : hi) = t;
+          double next = slope != 0 ? t - g / slope : 0.5 * (lo + hi);
+          if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // bisect when Newton leaves the bracket
+          t = next;
+        }
       }
       out.points.push_back(x);
     }
     return slotPoint_[slot];
   }
 
-  // Whether sub-grid edge (p, q) lies on a face of the element's parameter cube.
-  bool onCubeFace(int p, int q) const {
+  // The axis (0 u, 1 v, 2 w) of a face of the element's parameter cube that sub-grid edge (p, q) lies on, or
+  // -1.
+  int faceAxis(int p, int q) const {
     const int s = r_ + 1;
     const int a[3] = {p % s, (p / s) % s, p / (s * s)}, b[3] = {q % s, (q / s) % s, q / (s * s)};
     for (int d = 0; d < 3; ++d)
-      if (a[d] == b[d] && (a[d] == 0 || a[d] == r_)) return true;
-    return false;
+      if (a[d] == b[d] && (a[d] == 0 || a[d] == r_)) return d;
+    return -1;
+  }
+
+  // The map on the cube face axis = 0 or 1 (the one sub-grid point p is on): the 16 points P_ab (a along the
+  // axis after it, b along the next, cyclically) contracted over the fixed axis with its basis, and n . P_ab.
+  // Made once per element and face.
+  struct FacePatch {
+    std::array<Eigen::Vector3d, 16> x;
+    std::array<double, 16> f;
+    unsigned stamp = 0;
+  };
+  const FacePatch& facePatch(int axis, int p) {
+    const int s = r_ + 1;
+    const int index[3] = {p % s, (p / s) % s, p / (s * s)};
+    const int side = index[axis] == 0 ? 0 : 1;
+    FacePatch& face = faces_[2 * axis + side];
+    if (face.stamp == stamp_) return face;
+    face.stamp = stamp_;
+    const std::array<double, 4>& basis = basis_[side ? r_ : 0];
+    const int d1 = (axis + 1) % 3, d2 = (axis + 2) % 3;
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a) {
+        Eigen::Vector3d x = Eigen::Vector3d::Zero();
+        for (int c = 0; c < 4; ++c) {
+          int node[3];
+          node[axis] = c;
+          node[d1] = a;
+          node[d2] = b;
+          x += basis[c] * (*nodes_)[node[0] + 4 * node[1] + 16 * node[2]];
+        }
+        face.x[a + 4 * b] = x;
+        face.f[a + 4 * b] = n_.dot(x);
+      }
+    return face;
   }
 
   Eigen::Vector3d parameter(int index) const {
@@ -253,6 +309,7 @@ class ElementSectioner {
   std::vector<int> slotPoint_;
   unsigned stamp_ = 0;
   const ElementNodes* nodes_ = nullptr;
+  std::array<FacePatch, 6> faces_;  // per element (stamp_), filled on first use
 };
 
 // The closed loops of a cut: its triangles' directed edges not cancelled by the reverse edge of a neighbour
