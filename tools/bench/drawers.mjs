@@ -87,7 +87,14 @@ async function main() {
       const s = await page.evaluate(() => window.brainforest.stats());
       if (!s.feModel) throw new Error(`the model did not load: ${s.error}`);
       ready.push(opened.loadMs);
-      readyParts.push(flatten(s.feModel.timings.loadParts ?? {}));
+      const page0 = await page.evaluate(() => window.brainforest.stats().timings);
+      readyParts.push(
+        flatten({
+          pageCoreMs: page0.coreMs,
+          beforeModelMs: page0.readyMs - s.feModel.timings.loadMs,
+          ...(s.feModel.timings.loadParts ?? {}),
+        }),
+      );
     }
     rows['model ready (navigation -> ready)'] = { ms: median(ready), n: ready.length, target: 5000 };
     for (const k of Object.keys(readyParts[0]))
@@ -120,6 +127,7 @@ async function main() {
       );
       slices.push(cut);
     }
+    const longAfterSlices = await page.evaluate(() => window.__longTasks.length);
     rows['slice (coronal, round trip + draw)'] = {
       ms: median(slices.map((c) => c.ms)),
       n: slices.length,
@@ -140,6 +148,7 @@ async function main() {
       );
     }
     if (picks.some((p) => !p.fe)) throw new Error('a pick of a shell point found no element');
+    const longAfterPicks = await page.evaluate(() => window.__longTasks.length);
     rows['pick (locate one point, round trip)'] = {
       ms: median(picks.map((p) => p.ms)),
       n: picks.length,
@@ -162,7 +171,7 @@ async function main() {
       ms: long.length ? Math.max(...long) : 0,
       n: long.length,
       target: 100,
-      note: 'longest (ms) / count',
+      note: `longest (ms) / count; ${longAfterSlices} during the slices, ${longAfterPicks - longAfterSlices} the picks, ${long.length - longAfterPicks} the drawers`,
     };
     await page.close();
   } finally {

@@ -103,3 +103,35 @@ export function bounds(positions) {
   }
   return { min, max, center, radius: Math.sqrt(r2) };
 }
+
+// The drawing of a section (ElementModel.section's polygons {points, starts, element}): positions
+// (Float32Array), per-point colours by colorOf(element id) -> [r, g, b], each polygon filled as a fan from
+// its first point (an element's section loop is star-shaped from it in practice: a quadrilateral-like loop)
+// and its outline as line segments (Uint32Array indices both).
+export function sectionDrawing({ points, starts, element }, colorOf) {
+  const positions = Float32Array.from(points);
+  const colors = new Float32Array(points.length);
+  const total = starts[element.length] ?? 0;
+  const fill = new Uint32Array(3 * Math.max(0, total - 2 * element.length));
+  const lines = new Uint32Array(2 * total);
+  let nf = 0,
+    nl = 0;
+  for (let p = 0; p < element.length; ++p) {
+    const a = starts[p],
+      b = starts[p + 1];
+    const c = colorOf(element[p]);
+    for (let i = a; i < b; ++i) {
+      colors[3 * i] = c[0];
+      colors[3 * i + 1] = c[1];
+      colors[3 * i + 2] = c[2];
+      lines[nl++] = i;
+      lines[nl++] = i + 1 < b ? i + 1 : a;
+    }
+    for (let i = a + 1; i + 1 < b; ++i) {
+      fill[nf++] = a;
+      fill[nf++] = i;
+      fill[nf++] = i + 1;
+    }
+  }
+  return { positions, colors, fill: fill.subarray(0, nf), lines: lines.subarray(0, nl) };
+}

@@ -169,7 +169,23 @@ export class FeModelLayer {
     const t0 = performance.now();
     this.#dispose(this.section);
     this.section = null;
-    if (section && section.polygons.element.length) {
+    if (section?.drawing && section.polygons.element.length) {
+      // Made by the worker (fe_model_geometry.js sectionDrawing): wrapped, not walked, here.
+      const d = section.drawing;
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(d.positions, 3));
+      g.setAttribute('color', new THREE.BufferAttribute(d.colors, 3));
+      g.setIndex(new THREE.BufferAttribute(d.fill, 1));
+      const lg = new THREE.BufferGeometry();
+      lg.setAttribute('position', g.getAttribute('position'));
+      lg.setIndex(new THREE.BufferAttribute(d.lines, 1));
+      this.section = new THREE.Group();
+      this.section.add(
+        new THREE.Mesh(g, new THREE.MeshBasicMaterial({ vertexColors: true, side: THREE.DoubleSide })),
+        new THREE.LineSegments(lg, new THREE.LineBasicMaterial({ color: 0x111111 })),
+      );
+      this.group.add(this.section);
+    } else if (section && section.polygons.element.length) {
       const { points, starts, element } = section.polygons;
       const positions = new Float32Array(points);
       const colors = new Float32Array(points.length);

@@ -14,7 +14,7 @@
 // Messages out: {id, progress: {stage}} while loading, then {id, ok: true, result} or
 //               {id, ok: false, error: message}; {id, crashed} when the core died (worker_host.js:
 //               the page then starts a new worker and loads the model into it again).
-import { bounds, gyrusRgb, vertexColors, vertexNormals } from './fe_model_geometry.js';
+import { bounds, gyrusRgb, sectionDrawing, vertexColors, vertexNormals } from './fe_model_geometry.js';
 import { core, serve } from './worker_host.js';
 
 let model = null;
@@ -64,6 +64,9 @@ async function load(url, progress) {
     mark = now;
   };
   const name = decodeURIComponent(new URL(url, self.location.href).pathname.split('/').pop() || 'model.json');
+  // The core compiles while the files come (both take seconds on a busy machine).
+  const corePending = core();
+  corePending.catch(() => {});
   progress('fetching model.json');
   const jsonBytes = await fetchBytes(url, name);
   lap('fetchJson');
@@ -77,7 +80,7 @@ async function load(url, progress) {
   const geometry = await fetchBytes(geometryUrl, columns.geometry);
   lap('fetchGeometry');
   progress('loading the WASM core');
-  const bf = await core();
+  const bf = await corePending;
   lap('core');
   progress('indexing the elements');
   const t0 = performance.now();
@@ -136,7 +139,10 @@ async function handle({ op, ...args }, progress) {
   let result;
   if (op === 'section') {
     const cut = m.section(args.normal, args.offset, { resolution: args.resolution ?? 4 });
-    result = { ...cut };
+    const parents = m.parents();
+    // Drawn as it comes (fe_model_view.js setSection): the page only wraps these arrays.
+    const drawing = sectionDrawing(cut.polygons, (e) => gyrusRgb(parents.gyrus[e - 1]));
+    result = { ...cut, drawing };
   } else if (op === 'locate') {
     const { element, local } = m.locate(args.points);
     result = { element, local };
