@@ -9,8 +9,8 @@
 //   model.neighbours(12); model.rings(12, 1);            // face neighbours, a drawer of 1 ring
 //   model.delete();
 //
-// Lifetime: a model lives in the WASM heap (the nodes, every element's 64 nodes and the locator's
-// grid: ~3 KB per element) until model.delete() frees it; JS garbage collection does not (embind
+// Lifetime: a model lives in the WASM heap (the nodes, every element's 64 node indices and the locator's
+// grid: ~1.5 KB per element) until model.delete() frees it; JS garbage collection does not (embind
 // objects are not collected).  Load a model once and call locate / mapPoints as often as needed:
 // the locator is built by loadModel, not per call.  Any call after delete() is a BrainForestError.
 //

@@ -12,14 +12,12 @@ namespace bf {
 
 PointLocator::PointLocator(const HexModel& model) : model_(model) {
   const size_t n = model.elements.size();
-  nodes_.resize(n);
   boxes_.resize(n);
   Eigen::AlignedBox3d all;
   std::vector<double> sizes(n);
   for (size_t i = 0; i < n; ++i) {
-    nodes_[i] = elementNodes(model, model.elements[i]);
     Eigen::AlignedBox3d b;
-    for (const auto& p : nodes_[i]) b.extend(p);
+    for (int node : model.elements[i].nodes) b.extend(model.nodes[node]);
     // A cubic Lagrange interpolant overshoots its nodes' hull by a fraction of a node spacing; 10 % of the
     // box is ample for elements of positive Jacobian.
     const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.1 * b.sizes().maxCoeff() + 1e-9);
@@ -56,7 +54,8 @@ PointLocator::PointLocator(const HexModel& model) : model_(model) {
     range(boxes_[i], lo, hi);
     for (int z = lo[2]; z <= hi[2]; ++z)
       for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x) ++cellStart_[x + dims_[0] * (y + static_cast<size_t>(dims_[1]) * z) + 1];
+        for (int x = lo[0]; x <= hi[0]; ++x)
+          ++cellStart_[x + dims_[0] * (y + static_cast<size_t>(dims_[1]) * z) + 1];
   }
   for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
   cellElements_.resize(cellStart_[cells]);
@@ -87,7 +86,7 @@ void PointLocator::candidates(const Eigen::Vector3d& x, Visit&& visit) const {
 }
 
 bool PointLocator::invert(int element, const Eigen::Vector3d& x, Eigen::Vector3d& p, double tolerance) const {
-  const ElementNodes& nodes = nodes_[element - 1];
+  const ElementNodes nodes = elementNodes(model_, model_.elements[element - 1]);
   p = Eigen::Vector3d::Constant(0.5);
   const double scale = boxes_[element - 1].sizes().maxCoeff();
   for (int it = 0; it < 30; ++it) {
@@ -130,9 +129,9 @@ std::vector<Location> PointLocator::locateAll(const Eigen::Vector3d& x, double t
     if (invert(i + 1, x, p, tolerance)) out.push_back({i + 1, p});
     return true;
   });
-  std::sort(out.begin(), out.end(), [](const Location& a, const Location& b) { return a.element < b.element; });
+  std::sort(out.begin(), out.end(),
+            [](const Location& a, const Location& b) { return a.element < b.element; });
   return out;
 }
 
 }  // namespace bf
-

@@ -19,7 +19,7 @@
 namespace bf {
 
 struct Location {
-  int element = 0;  // id, 0 when no element holds the point
+  int element = 0;                                         // id, 0 when no element holds the point
   Eigen::Vector3d local = Eigen::Vector3d::Constant(0.5);  // (u, v, w) in [0, 1]^3
 };
 
@@ -42,7 +42,9 @@ class PointLocator {
   void candidates(const Eigen::Vector3d& x, Visit&& visit) const;
 
   const HexModel& model_;
-  std::vector<ElementNodes> nodes_;  // per element, copied once: the inner loop reads them contiguously
+  // No copy of the elements' 64 nodes here: gathered from the model per candidate (64 loads against Newton's
+  // ~10 tricubic samples), since a copy of every element's was 1.5 KB an element, 150 MB of a 10^5-element
+  // model's WASM heap, written at every load (issue 17).
   std::vector<Eigen::AlignedBox3d> boxes_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double cell_ = 1;
