@@ -66,6 +66,11 @@
 //     closes a loop (which would trade the cavity for a tunnel).  Islands
 //     (components but the largest with positive volume) are joined back by
 //     bridges across the gap, under a union-find over the islands.
+//     A cavity left at Delaunay slabs whose plain prisms differ from them
+//     (a hole seen by one section, capped by tetrahedra on both sides) is
+//     opened by rebuilding such a slab as prisms with its channels, kept
+//     only when a recount of the whole surface has fewer cavities and no
+//     more islands or genus.
 //     The slabs rebuilt with channels or bridges keep their tunnel cuts.
 //  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are

@@ -1,6 +1,11 @@
 // Pass 7 of the reconstruction from contours, with openCavities: cavities and
 // islands the sections cut off are reopened by channels and joined by bridges
-// (prism_slab.h), shortest first over the stack with no loop (Kruskal 1956).
+// (prism_slab.h), shortest first over the stack with no loop (Kruskal 1956);
+// then, for the cavities left, Delaunay slabs whose plain prisms differ from
+// them are tried as prisms with channels, each kept only when the recount of
+// the whole surface (Euler characteristic and components: a closed surface's
+// genus is (2C - chi) / 2) shows it opened cavities and made no tunnel or
+// island (a guarded local move: try, count, keep or undo).
 #include "reconstruct/reconstruction_passes.h"
 
 #include <algorithm>
@@ -8,12 +13,68 @@
 #include <tuple>
 #include <unordered_map>
 #include <utility>
+#include <vector>
+
+#include "core/edge_key.h"
 
 #include "core/parallel.h"
 #include "core/union_find.h"
 #include "reconstruct/region_graph.h"
 
 namespace bf {
+
+namespace {
+
+// The topology of the set's surface: its components by volume sign and its genus.
+struct SurfaceCounts {
+  int cavities = 0, islands = 0, genus = 0;
+  std::vector<char> atCavity;  // per slab: some face of a cavity in it
+};
+
+SurfaceCounts countSurface(const SlabSet& set) {
+  std::vector<std::array<int, 3>> faces;
+  std::vector<int> slabOf;
+  for (size_t k = 0; k < set.slabs.size(); ++k) {
+    faces.insert(faces.end(), set.slabs[k].faces.begin(), set.slabs[k].faces.end());
+    slabOf.insert(slabOf.end(), set.slabs[k].faces.size(), static_cast<int>(k));
+  }
+  const std::vector<char> drop = set.cancelledFaces(faces);
+  UnionFind components(static_cast<int>(set.position.size()));
+  std::vector<char> used(set.position.size(), 0);
+  std::vector<std::uint64_t> edges;
+  long long chi = 0;
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (drop[f]) continue;
+    const auto& t = faces[f];
+    components.unite(t[0], t[1]);
+    components.unite(t[0], t[2]);
+    ++chi;
+    for (int c = 0; c < 3; ++c) {
+      used[t[c]] = 1;
+      edges.push_back(edgeKey(t[c], t[(c + 1) % 3]));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  chi -= std::unique(edges.begin(), edges.end()) - edges.begin();
+  std::unordered_map<int, double> volume;
+  for (size_t v = 0; v < used.size(); ++v) chi += used[v];
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (drop[f]) continue;
+    const auto& t = faces[f];
+    volume[components.find(t[0])] +=
+        set.position[t[0]].dot(set.position[t[1]].cross(set.position[t[2]])) / 6.0;
+  }
+  SurfaceCounts counts;
+  for (const auto& [r, v] : volume) (v < 0 ? counts.cavities : counts.islands) += 1;
+  counts.islands -= 1;  // the main solid
+  counts.genus = static_cast<int>((2 * static_cast<long long>(volume.size()) - chi) / 2);
+  counts.atCavity.assign(set.slabs.size(), 0);
+  for (size_t f = 0; f < faces.size(); ++f)
+    if (!drop[f] && volume.at(components.find(faces[f][0])) < 0) counts.atCavity[slabOf[f]] = 1;
+  return counts;
+}
+
+}  // namespace
 
 // Sulcal channels and bridges (prism_slab.h): the surface components
 // enclosing negative volume are cavities, those enclosing positive volume
@@ -95,6 +156,8 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
   std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
   std::vector<PlainRefinementCounts> plainCounts(wanted.size());
   std::vector<char> convert(wanted.size(), 0);
+  // The candidates of Delaunay slabs whose plain prisms differ, for step 4.
+  std::vector<std::vector<ChannelCandidate>> deferred(wanted.size());
   // The largest slabs first (the refinement's crossings grow with the
   // product of the sections' sizes), so that the threads finish together.
   std::vector<size_t> largestFirst(wanted.size());
@@ -123,7 +186,7 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
         lateralSignature(set, plain->faces, k, kLocal) == lateralSignature(set, slabs[k].faces, k, kLocal))
       convert[i] = 1;
     else
-      candidates[i].clear();
+      deferred[i] = std::move(candidates[i]), candidates[i].clear();
   });
   progress.report("sulcal channels", 0.3);
 
@@ -167,6 +230,42 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
     if (convert[i]) ++set.converted;
     counts.channels += prism.channels;
     counts.bridges += prism.bridges;
+  }
+
+  // 4. The cavities left at Delaunay slabs whose plain prisms differ from
+  // them (another lateral piece or join elsewhere in the slab, so that the
+  // prisms' topology is not known to be the slab's): a small hole seen by
+  // one section only, capped on both sides by tetrahedra, whose pocket opens
+  // to the outside between sections.  Such a slab is rebuilt as prisms with
+  // its channels (and bridges), shortest first under the same union-finds,
+  // and kept only when the whole surface, recounted, has fewer cavities, no
+  // more islands and no more genus; otherwise it is restored.
+  SurfaceCounts now = countSurface(set);
+  for (size_t i = 0; i < wanted.size() && now.cavities > 0; ++i) {
+    const int k = wanted[i];
+    if (deferred[i].empty() || slabs[k].prism || !now.atCavity[k]) continue;
+    UnionFind complementTried = complementJoined, solidTried = solidJoined;
+    std::vector<ChannelCandidate> picked;
+    for (const ChannelCandidate& c : deferred[i])  // shortest first (channelCandidates' order)
+      if ((c.bridge ? solidTried : complementTried).unite(c.labelX, c.labelY)) picked.push_back(c);
+    if (picked.empty()) continue;
+    auto prism = prismSlab(set.prismSection(k), set.prismSection(k + 1), kLocal, &picked, 0.05, &set.drops[k],
+                           &plainCounts[i]);
+    if (!prism || prism->channels + prism->bridges == 0) continue;
+    SlabOutput saved = slabs[k];
+    const int channelsHere = prism->channels, bridgesHere = prism->bridges;
+    set.install(k, *prism, kLocal);
+    const SurfaceCounts after = countSurface(set);
+    if (after.cavities < now.cavities && after.islands <= now.islands && after.genus <= now.genus) {
+      now = after;
+      complementJoined = complementTried;
+      solidJoined = solidTried;
+      ++set.converted;
+      counts.channels += channelsHere;
+      counts.bridges += bridgesHere;
+    } else {
+      slabs[k] = std::move(saved);  // its prisms' points stay appended, used by no face
+    }
   }
   progress.report("sulcal channels", 1.0);
   return counts;

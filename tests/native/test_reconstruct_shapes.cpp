@@ -226,6 +226,52 @@ TEST(ReconstructShapes, ObliqueBladeJoinedByBridges) {
   expectOneBall(g);
 }
 
+// The oblique blade's ball, its blade 11 mm long, with a pocket (issue 19,
+// Colin27's pial across x): a bubble of radius 0.35 mm centred on section
+// 13's plane, so that only that section cuts it (a closed hole, which the
+// slabs alone cap into a cavity), open to the outside through a slit 0.2 mm
+// thick lying between sections 13 and 14 that no section cuts.  One piece,
+// genus 0.  A regression test of the pocket seen as a closed hole: here
+// step 3's channels (sulcal_channels.cpp) already open it, as they do most
+// of the pial's; the pial's remaining case (both slabs at the hole Delaunay
+// slabs whose plain prisms differ, opened by step 4) is not reproduced by
+// this shape.
+AnalyticSolid bladeWithPocket() {
+  return {[](const V& p) {
+            const double theta = 25.0 * M_PI / 180.0;
+            const V n(std::sin(theta), 0.0, std::cos(theta));
+            const V along(std::cos(theta), 0.0, -std::sin(theta));
+            const double blade = std::max({std::abs(p.dot(n)) - 0.15, std::abs(p.y()) - 3.0, -p.dot(along),
+                                           p.norm() - 11.0});
+            const double plane = -11.5 + 13.5 * kSpacing;  // section 13 (sections at lo + (k + 1/2) h)
+            const V centre(-2.5, 0.0, plane);
+            const double pocket = (p - centre).norm() - 0.35;
+            const double slit = std::max({std::abs(p.z() - (plane + 0.35)) - 0.1, std::abs(p.y()) - 0.3,
+                                          p.x() + 2.3});
+            return std::max(std::min(p.norm() - 5.0, blade), -std::min(pocket, slit));
+          },
+          V(-11.5, -11.5, -11.5), V(11.5, 11.5, 11.5), 1, 0};
+}
+
+TEST(ReconstructShapes, PocketBetweenSectionsOpenedAtBladeSlabs) {
+  const ContourStack stack = test::stackFromSolid(bladeWithPocket(), kSpacing, kStep);
+  auto closed = reconstructAndCheck(stack, ReconstructionOptions{});
+  ASSERT_TRUE(closed.isOk()) << closed.message();
+  EXPECT_EQ(closed->guarantees.cavities, 1);  // the slabs cap the pocket: the test below is not vacuous
+  ReconstructionOptions options;
+  options.openCavities = true;
+  options.cutTunnels = true;
+  auto r = reconstructAndCheck(stack, options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[blade with pocket] prism slabs %d, channels %d, bridges %d, components %d, genus %d, cavities %d, "
+              "first failure '%s'\n",
+              r->reconstruction.prismSlabs, r->reconstruction.sulcalChannels, r->reconstruction.bridges,
+              g.components, g.genus, g.cavities, g.firstFailure().c_str());
+  EXPECT_TRUE(g.selfIntersectionChecked && g.selfIntersectionFree);
+  expectOneBall(g);
+}
+
 // A ball split by a thin slot (0.3 mm, 25 degrees to the sections) from one
 // side to the other and from its top down to 4 mm below the centre: one
 // piece, genus 0.  Where the slot crosses a section, the section has two
