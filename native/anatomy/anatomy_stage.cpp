@@ -17,6 +17,7 @@
 #include "anatomy/gyral_ribs.h"
 #include "anatomy/neocortex_mask.h"
 #include "anatomy/nesting_repair.h"
+#include "anatomy/pial_offset_intersections.h"
 #include "anatomy/sulcal_depth.h"
 #include "anatomy/surface_atlas_labels.h"
 #include "anatomy/surface_nesting.h"
@@ -254,9 +255,77 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   // ---- Columns ------------------------------------------------------------
   t0 = Clock::now();
   progress.report("anatomy: columns", 0.4);
-  const SurfaceTrees trees{repair->whiteTree.get(), repair->pialTree.get()};  // of the repaired surfaces
-  auto columns = corticalColumns(white, pial, {}, {}, trees);
-  if (!columns) return R::fail("columns: " + columns.message());
+  Json offsetReport;
+  std::unique_ptr<TriangleBvh> offsetTree;
+  Result<CorticalColumns> columns = Result<CorticalColumns>::fail("not run");
+  SurfaceTrees trees{repair->whiteTree.get(), repair->pialTree.get()};  // of the repaired surfaces
+  if (options.columns == AnatomyOptions::Columns::laplace) {
+    columns = corticalColumns(white, pial, {}, {}, trees);
+    if (!columns) return R::fail("columns: " + columns.message());
+  } else {
+    // The pial surface grown from the white (anatomy/pial_offset.h): one straight column per white vertex.
+    auto offset = offsetPial(white, whiteAdjacency, whiteSmooth, *repair->whiteTree, *repair->pialTree, options.offset);
+    if (!offset) return R::fail(in.pialPath + ": " + offset.message());
+    auto crossings = removeOffsetIntersections(white, whiteAdjacency, *offset, options.offset);
+    if (!crossings) return R::fail(in.pialPath + ": " + crossings.message());
+    if (offset->invalidPrisms > 0)
+      return R::fail(in.pialPath + ": the offset pial surface turns over above " + std::to_string(offset->invalidPrisms) +
+                     " white triangles (guarantee oriented)");
+    result.inputPial = pial;
+    pial.vertices = offset->pialVertices(white.vertices);
+    pial.triangles = white.triangles;
+    offsetTree = std::make_unique<TriangleBvh>(pial);
+    trees.pial = offsetTree.get();
+    CorticalColumns c;
+    c.whiteToPial = pial.vertices;
+    c.pialToWhite = white.vertices;
+    c.whiteLengthMm = offset->thicknessMm;
+    c.pialLengthMm = offset->thicknessMm;
+    c.whiteToPialTriangle.resize(white.vertices.size());
+    for (size_t v = 0; v < white.vertices.size(); ++v)
+      c.whiteToPialTriangle[v] = whiteAdjacency.vertexTriangles[whiteAdjacency.triangleOffsets[v]];
+    c.pialToWhiteTriangle = c.whiteToPialTriangle;
+    c.whiteFellBack.assign(white.vertices.size(), 0);
+    c.pialFellBack = c.whiteFellBack;
+    columns = std::move(c);
+    // Over the neocortex: what set the thickness, and how far the input pial is from the grown one.
+    int byLimit[6] = {0, 0, 0, 0, 0, 0};
+    std::vector<double> thickness, inputDistance;
+    int neocortexVertices = 0, shrunk = 0;
+    for (size_t v = 0; v < white.vertices.size(); ++v) {
+      if (!neocortexMask[v]) continue;
+      ++neocortexVertices;
+      ++byLimit[static_cast<int>(offset->limit[v])];
+      shrunk += offset->shrunk[v];
+      thickness.push_back(offset->thicknessMm[v]);
+    }
+    std::vector<double> distance(white.vertices.size(), -1);
+    parallelFor(white.vertices.size(), [&](size_t v) {
+      if (neocortexMask[v]) distance[v] = repair->pialTree->closestPoint(pial.vertices[v]).distance;
+    });
+    for (double x : distance)
+      if (x >= 0) inputDistance.push_back(x);
+    const char* limitNames[6] = {"pial", "midline", "white", "maximum", "minimum", "slope"};
+    Json limits = Json::object();
+    for (int k = 0; k < 6; ++k) limits.set(limitNames[k], byLimit[k]);
+    offsetReport = Json::object();
+    offsetReport.set("neocortex_vertices", neocortexVertices)
+        .set("limited_by", limits)
+        .set("directions_blended", offset->directionsBlended)
+        .set("rays_without_pial", offset->noPialHit)
+        .set("shrunk_vertices", shrunk)
+        .set("shrink_rounds", offset->shrinkRounds)
+        .set("intersecting_triangles_before", crossings->firstTriangles)
+        .set("intersection_rounds", crossings->rounds)
+        .set("thickness_mm", Json::object()
+                                 .set("p5", percentile(thickness, 0.05))
+                                 .set("median", percentile(thickness, 0.5))
+                                 .set("p95", percentile(thickness, 0.95)))
+        .set("distance_to_input_pial_mm", Json::object()
+                                              .set("median", percentile(inputDistance, 0.5))
+                                              .set("p95", percentile(inputDistance, 0.95)))
+        .set("seconds", Json::object().set("offset", offset->seconds).set("intersections", crossings->seconds));
+  }
   const ColumnCheck columnCheck = checkColumns(white, pial, *columns, trees);
   timed("columns_s", t0);
 
@@ -461,6 +530,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
                           .set("crossing_pial", columnCheck.crossingPial)
                           .set("folded_triangles", columnCheck.foldedTriangles)
                           .set("length_median_mm", percentile(columns->whiteLengthMm, 0.5)))
+      .set("pial_offset", offsetReport.isNull() ? Json() : offsetReport)
       .set("non_neocortex_mm2", Json::object().set("pial", a.nonNeocortexPialMm2).set("white", a.nonNeocortexWhiteMm2))
       .set("smoothing_iterations", options.smoothingIterations)
       .set("label_radius_mm", options.labelRadiusMm)
@@ -485,6 +555,8 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
   auto writeGifti = [&]() -> Status {
     if (auto s = io::writeGiftiSurface(staged->path("pial.surf.gii"), result.pial, structure); !s) return s;
     if (auto s = io::writeGiftiSurface(staged->path("white.surf.gii"), result.white, structure); !s) return s;
+    if (!result.inputPial.vertices.empty())
+      if (auto s = io::writeGiftiSurface(staged->path("pial.input.surf.gii"), result.inputPial, structure); !s) return s;
     const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
     if (auto s = io::writeGiftiLabels(staged->path("pial.gyri.label.gii"), a.pialLabels, table, structure); !s) return s;
     if (auto s = io::writeGiftiLabels(staged->path("white.gyri.label.gii"), a.whiteLabels, table, structure); !s) return s;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "anatomy/gyral_anatomy.h"
+#include "anatomy/pial_offset.h"
 #include "core/json.h"
 #include "core/result.h"
 #include "surfaces/triangle_mesh.h"
@@ -42,13 +43,21 @@ struct AnatomyOptions {
   double seedErosionMm = 3.0;
   // Of the neocortex's white area, at most this much may stay unnested after the repair (its defects).
   double maxNestingDefectFraction = 0.005;
+  // The columns and the pial surface the later stages use: `laplace` (the default), streamlines to the
+  // reconstructed pial surface (anatomy/cortical_columns.h), which fold under fused sulci; or `offset`, the white
+  // pushed outward with the white's triangles (anatomy/pial_offset.h), which does not fold but is refused on
+  // Colin27 today (columns that cannot be made to clear the surfaces; docs/formats.md).
+  enum class Columns { offset, laplace } columns = Columns::laplace;
+  PialOffsetOptions offset;
 };
 
 struct AnatomyResult {
   GyralAnatomy anatomy;
   // The surfaces the labels index: the inputs, with the vertices where the two crossed or touched pushed apart
   // (anatomy/nesting_repair.h: the white inwards, the pial outwards); same vertices, same triangles.
-  TriangleMesh white, pial;
+  // With Columns::offset the pial is the white pushed outward (white's triangles, vertex i the pial end of white
+  // vertex i's column) and `inputPial` the repaired reconstruction it was measured against.
+  TriangleMesh white, pial, inputPial;
   // White vertices of the neocortex the repair left on or outside the pial surface or on a triangle crossing it,
   // ascending (anatomy.json nesting.defects); the rest of the neocortex is strictly inside.
   std::vector<int> nestingDefects;

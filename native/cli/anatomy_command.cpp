@@ -21,13 +21,17 @@ namespace {
 
 const char* kAnatomyUsage =
     "usage: brainforest anatomy --pial PIAL --white WHITE --atlas ATLAS.nii.gz --atlas-table TABLE\n"
-    "                           [--atlas-shift DX,DY,DZ] [--hemisphere left|right] --out DIR [--quiet]\n"
+    "                           [--atlas-shift DX,DY,DZ] [--hemisphere left|right] [--columns offset|laplace]\n"
+    "                           --out DIR [--quiet]\n"
     "Divides both cortical surfaces of one hemisphere (closed PLY, OBJ or GIFTI surfaces, the white inside the\n"
     "pial) into lobes and gyri: atlas labels (AAL codes: thousands digit = lobe group) as seeds, borders moved onto\n"
     "the sulcal fundi, the non-neocortex (medial wall, deep grey, hippocampus, amygdala) left out, every gyrus a\n"
     "disk, its line of symmetry and ribs, and a column from each white vertex to the pial surface. Writes\n"
     "DIR/{pial,white}.surf.gii, {pial,white}.gyri.label.gii, white.columns.func.gii and anatomy.json.\n"
-    "--atlas-shift: added to surface coordinates to look the atlas up (mm; default 0).\n";
+    "--atlas-shift: added to surface coordinates to look the atlas up (mm; default 0).\n"
+    "--columns: laplace (default): PIAL itself, with Laplace streamlines as columns; offset: the pial surface\n"
+    "  written is the white pushed outward along straight columns, their length read from PIAL and stopped at\n"
+    "  the midline of fused sulci (the input kept as pial.input.surf.gii).\n";
 
 Result<Eigen::Vector3d> parseShift(const std::string& text) {
   Eigen::Vector3d shift;
@@ -41,7 +45,7 @@ Result<Eigen::Vector3d> parseShift(const std::string& text) {
 }  // namespace
 
 int runAnatomy(const Argv& argv) {
-  auto args = Args::parse(argv, {"pial", "white", "atlas", "atlas-table", "atlas-shift", "hemisphere", "out"},
+  auto args = Args::parse(argv, {"pial", "white", "atlas", "atlas-table", "atlas-shift", "hemisphere", "columns", "out"},
                           {"help", "quiet"});
   if (!args) return fail("anatomy: " + args.message() + "\n" + kAnatomyUsage);
   if (args->has("help")) {
@@ -65,6 +69,11 @@ int runAnatomy(const Argv& argv) {
     if (!shift) return fail("anatomy: " + shift.message());
     in.atlasShift = *shift;
   }
+  AnatomyOptions options;
+  const std::string columns = args->get("columns", "laplace");
+  if (columns != "offset" && columns != "laplace")
+    return fail("anatomy: --columns must be offset or laplace, got '" + columns + "'");
+  options.columns = columns == "offset" ? AnatomyOptions::Columns::offset : AnatomyOptions::Columns::laplace;
   const auto readStart = std::chrono::steady_clock::now();
   auto seconds = [](std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -93,7 +102,7 @@ int runAnatomy(const Argv& argv) {
 
   const double readSeconds = seconds(readStart);
   ProgressPrinter printer("anatomy", args->has("quiet"));
-  auto result = computeAnatomy(in, {}, printer.progress());
+  auto result = computeAnatomy(in, options, printer.progress());
   if (!result) return fail(result.message());
   const std::string out = args->get("out");
   const auto writeStart = std::chrono::steady_clock::now();
