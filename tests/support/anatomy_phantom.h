@@ -54,6 +54,69 @@
 // meridian arc of the mid-surface (h = t / 2) is uniform; white and pial share
 // the connectivity.  Triangles counter-clockwise seen from outside.
 //
+// Fused variant (options.fusedFundus = j >= 0).  In a real brain many sulci
+// are fused: the grey matter of the two banks touches, the pial surface does
+// not enter the sulcus, and the pial is then not the normal offset of the
+// white.  Here the thickness is raised smoothly around fundus j,
+//     t(theta) = t + (T - t) S(|theta - theta_j| / w),  S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 after
+// (C2; T = fusedThickness, w = fusedHalfWidthDeg), with T above the fundus's
+// concave meridian radius r^2 / (r'' - r) = (R - A)^2 / (4 N^2 A - (R - A))
+// (5.205 mm at the defaults; the parallel curvature is convex there), so
+// the offset white + t(theta) n folds over itself across the cone
+// theta = theta_j (a swallowtail: the two banks' offsets cross on it, then
+// run on past it to two cusps).  The profile r and t are mirror-symmetric
+// about the cone, which is therefore the sulcal midline.  The fused pial is
+// each bank's offset trimmed at the cone: the upper bank's white + t(theta) n
+// for theta in [0, theta_c], where theta_c < theta_j is where that offset
+// first meets the cone, and the mirror image below; the two meet in a crease
+// circle on the cone (fusedCrease).  At the defaults (T 6, w 12 deg, j = 2)
+// theta_j - theta_c = 2.46 deg, t(theta_c) = 5.78 mm, the crease lies
+// 42.80 mm from the centre (5.80 mm beyond the white fundus along the cone;
+// the untrimmed offset's fundus point would be at 43) and each bank meets the
+// cone at about 46 deg (a 92 deg V).  The white normals of
+// (theta_c, 2 theta_j - theta_c) cross the cone before their own offset: no
+// pial point is their column end; their normal ray meets the other bank.
+// makeAnatomyPhantom checks that the kept profile is star-shaped about the
+// centre (its polar angle strictly increasing: a simple curve, so the
+// surface of revolution is embedded) and outside the white.
+//
+// Fused pial mesh: NOT the white's connectivity (pial vertex v is no longer
+// white vertex v's column end, so vertexTheta does not describe it; use
+// pialVertexTheta / pialVertexPhi).  Mapping white vertices to the trimmed
+// profile would collapse the trimmed band onto the crease, and triangles of a
+// geodesic sphere straddling the crease would cut its 92 deg corner by up to
+// ~0.15 mm; instead the pial is meshed in rings of latitude along its own
+// arc, one ring exactly on the crease (fusedPialMesh).  The white is the
+// non-fused phantom's, vertex for vertex.
+//
+// Truth for an algorithm that builds the pial by pushing each white vertex
+// out along its normal, limited by the sulcal midline (all in the meridian
+// plane: a white point's normal stays in it):
+//   midlineHeight(theta): distance along the white normal to the cone, for
+//     the two banks of fundus j (between its neighbouring crests), +inf
+//     elsewhere; at the fundus itself (normal in the cone) its limit, the
+//     concave radius: the normals near the fundus meet the cone at the focal
+//     circle, 5.205 mm out, below the crease (5.80).
+//   fusedHeight(theta) = min(t(theta), midlineHeight(theta) - g / 2), g =
+//     fusedGap.  It is t(theta) up to near theta_c and midlineHeight - g / 2
+//     across it: from 5.68 mm at theta_c down to 5.105 at the fundus, so
+//     white + fusedHeight n runs down beside the cone from the crease to the
+//     focal circle and back up the other side: a slit ~0.6 mm deep and at
+//     most g/2 wide below the crease, not the crease itself.
+//   pialHeight(theta): distance along the white normal to the fused pial:
+//     t(theta) on the kept parts, the other bank's hit across the trimmed one.
+// Other truth in the fused variant: the white's queries are unchanged; the
+// pial circles (fundi, crests, atlasBorders [1]) are the white circles'
+// normal rays' hits (the fused fundus's is the crease); columnEnd uses
+// pialHeight; gyrusAt / slopeAt decide points whose foot is on the fused
+// banks by their side of the cone (footOf's default shell grows to
+// max(t, T) + atlasOutside; beyond the focal distance the foot of smallest
+// |h| may be on the other bank, so for such points footOf's theta is not
+// their bank); geodesicDistanceToFundus is valid on the white only;
+// foldDepth is at a fundus other than j (the pial's over the fused profile);
+// the atlas is the non-fused one (a shell up to t + atlasOutside along the
+// normals): it does not label the thicker grey around fundus j.
+//
 // Header-only, core types only (no CGAL, no native IO).
 #pragma once
 
@@ -84,6 +147,14 @@ struct PhantomOptions {
   double atlasInside = 1, atlasOutside = 1;  // mm: the atlas shell around [white, pial]
   double voxelSize = 1;                      // mm, atlas grid
   Eigen::Vector3d centre{50, 0, 0};          // world mm; x > 0 puts the phantom in a right hemisphere
+  // The fused sulcus (see "Fused variant" above): fundus `fusedFundus` (0..N-1; -1 none) gets thickness
+  // t(theta) = t + (fusedThickness - t) S(|theta - theta_j| / w), S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on
+  // [0, 1], 0 beyond (C2), w = fusedHalfWidthDeg; fusedThickness must exceed the fundus's concave radius
+  // (5.2 mm at the defaults) and w stay below 180 / N deg (the raise ends before the neighbouring fundi).
+  int fusedFundus = -1;
+  double fusedThickness = 6;      // mm, t(theta_j)
+  double fusedHalfWidthDeg = 12;  // w, deg of polar angle
+  double fusedGap = 0.2;          // g, mm: the gap fusedHeight() keeps between the banks
 };
 
 enum class PhantomSurface { White, Pial };
@@ -117,8 +188,12 @@ struct AnatomyPhantom {
   Status status;
   TriangleMesh white, pial;
   LabelVolume atlas;
-  // Per vertex (#V, both surfaces): the white foot's polar angle and azimuth.
+  // Per white vertex (and per pial vertex when not fused: then pial vertex v is white vertex v's column end):
+  // the white foot's polar angle and azimuth.
   std::vector<double> vertexTheta, vertexPhi;
+  // Per pial vertex: the white parameter of the bank it is the offset of, and its azimuth (equal to the
+  // above when not fused; fused, the pial has its own mesh and the crease ring gets theta_c, the upper bank).
+  std::vector<double> pialVertexTheta, pialVertexPhi;
   std::string tableText;  // "index name code" per line (aal.nii.txt layout)
   LabelTable table;
   std::vector<PhantomGyrus> gyri;  // by id - 1
@@ -153,6 +228,91 @@ struct AnatomyPhantom {
     const Eigen::Vector2d m = offsetProfile(th, h);
     return options.centre + Eigen::Vector3d(m.x() * std::cos(phi), m.x() * std::sin(phi), m.y());
   }
+
+  // --- the fused sulcus (options.fusedFundus >= 0; header comment, "Fused variant") ---
+  bool fused() const { return options.fusedFundus >= 0; }
+  double fusedTheta() const { return fundusTheta(options.fusedFundus); }  // theta_j of the fused fundus
+  // t(theta): the thickness of the untrimmed offset (options.thickness everywhere when not fused).
+  double thicknessAt(double th) const {
+    if (!fused()) return t();
+    const double x = std::abs(th - fusedTheta()) / (options.fusedHalfWidthDeg * M_PI / 180);
+    if (x >= 1) return t();
+    return t() + (options.fusedThickness - t()) * (1 - x * x * x * (10 - 15 * x + 6 * x * x));
+  }
+  double maxThickness() const { return fused() ? std::max(t(), options.fusedThickness) : t(); }
+  // The untrimmed offset white + t(theta) n in (rho, z), and its polar angle.
+  Eigen::Vector2d thickOffset(double th) const { return offsetProfile(th, thicknessAt(th)); }
+  double thickOffsetPolar(double th) const {
+    const Eigen::Vector2d q = thickOffset(th);
+    return std::atan2(q.x(), q.y());
+  }
+  // White parameter theta_c < theta_j whose offset meets the midline cone (the upper bank's end; the lower
+  // bank's is 2 theta_j - theta_c); the crease circle there; the concave meridian radius at fundus j (where
+  // the white's normals near the fundus meet the cone).  Set by makeAnatomyPhantom when fused.
+  double fusedCreaseTheta = 0;
+  PhantomCircle fusedCrease;
+  double fusedFundusRadius = 0;
+  // White points of the two banks of the fused fundus: between its neighbouring crests.
+  bool inFusedBanks(double th) const { return fused() && std::abs(th - fusedTheta()) < M_PI / (2 * N()); }
+  // Distance along the white's outward normal at theta to the midline cone (polar angle theta_j); +inf off
+  // the banks or where the normal ray misses the cone's half-line; at the fundus itself (whose normal lies
+  // in the cone) the limit, fusedFundusRadius (the neighbouring normals meet the cone at the focal circle).
+  double midlineHeight(double th) const {
+    if (!inFusedBanks(th)) return HUGE_VAL;
+    const double tj = fusedTheta();
+    if (std::abs(th - tj) < 1e-9) return fusedFundusRadius;
+    const Eigen::Vector2d u(std::sin(tj), std::cos(tj)), p = profile(th), n = normal2(th);
+    auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+    const double cn = cross(n, u);
+    if (cn == 0) return HUGE_VAL;
+    const double h = -cross(p, u) / cn;
+    if (!(h > 0) || (p + h * n).dot(u) <= 0) return HUGE_VAL;
+    return h;
+  }
+  // The new algorithm's expected thickness at white parameter theta: min(t(theta), midlineHeight(theta) -
+  // g / 2), g = options.fusedGap; t when not fused.
+  double fusedHeight(double th) const {
+    return fused() ? std::min(thicknessAt(th), midlineHeight(th) - 0.5 * options.fusedGap) : t();
+  }
+  // Distance along the white's outward normal at theta to the (fused) pial surface: t(theta) on the trimmed
+  // banks' kept parts (theta <= theta_c or >= 2 theta_j - theta_c), and across [theta_c, 2 theta_j - theta_c]
+  // (normals that cross the cone before reaching their own offset) the hit on the other bank's kept part,
+  // solved on the analytic profile.  t when not fused.
+  double pialHeight(double th) const {
+    if (!fused()) return t();
+    const double tj = fusedTheta(), tc = fusedCreaseTheta;
+    if (std::abs(th - tj) < 1e-9) return std::hypot(fusedCrease.rho, fusedCrease.z - options.centre.z()) - r(tj);
+    if (th > tj) th = 2 * tj - th;  // the profile and t are mirror-symmetric about the cone
+    if (th <= tc) return thicknessAt(th);
+    const Eigen::Vector2d p = profile(th), n = normal2(th);
+    auto side = [&](double a) {
+      const Eigen::Vector2d d = thickOffset(a) - p;
+      return d.x() * n.y() - d.y() * n.x();
+    };
+    const double a0 = 2 * tj - tc, a1 = tj + M_PI / (2 * N()), step = 1e-4;
+    double x0 = a0, s0 = side(a0);
+    if (s0 == 0) return (thickOffset(a0) - p).dot(n);
+    for (double x1 = a0 + step; x0 < a1; x1 += step) {
+      const double s1 = side(x1);
+      if ((s1 < 0) != (s0 < 0)) {
+        double lo = x0, hi = x1;
+        for (int it = 0; it < 80 && hi - lo > 1e-15; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          if ((side(mid) < 0) == (s0 < 0))
+            lo = mid;
+          else
+            hi = mid;
+        }
+        return (thickOffset(0.5 * (lo + hi)) - p).dot(n);
+      }
+      x0 = x1;
+      s0 = s1;
+    }
+    return std::nan("");
+  }
+  // The fused pial's meridian profile point of white parameter theta on a kept part (theta not in
+  // (theta_c, 2 theta_j - theta_c)); white + t n when not fused.
+  Eigen::Vector2d pialProfile(double th) const { return thickOffset(th); }
 
   // White meridian arc from the north pole to theta (mm), and of the offset at height h.
   double arc(double th, double h = 0) const {
@@ -193,7 +353,7 @@ struct AnatomyPhantom {
   }
   // The white foot of p, searched for heights in [hMin, hMax] (default: the atlas shell).
   PhantomFoot footOf(const Eigen::Vector3d& p) const {
-    return footOf(p, -options.atlasInside, t() + options.atlasOutside);
+    return footOf(p, -options.atlasInside, maxThickness() + options.atlasOutside);
   }
   PhantomFoot footOf(const Eigen::Vector3d& p, double hMin, double hMax) const {
     const Eigen::Vector3d q = p - options.centre;
@@ -253,10 +413,19 @@ struct AnatomyPhantom {
   }
   // The analytic gyrus of a point of either surface (or of the shell): 0 in
   // the medial wall, -1 when p has no foot in the shell, else 1..N+1.
+  // Fused: a point whose foot lies on the fused fundus's banks belongs to the gyrus on its side of the
+  // midline cone (the border between gyri j + 1 and j + 2 in the shell; beyond the focal distance the foot
+  // of smallest |h| may lie on the other bank).
   int gyrusAt(const Eigen::Vector3d& p) const {
     if (inMedialWall(p)) return 0;
     const PhantomFoot f = footOf(p);
-    return f.found ? gyrusOfTheta(f.theta) : -1;
+    if (!f.found) return -1;
+    if (inFusedBanks(f.theta)) return options.fusedFundus + (polarAngleOf(p) > fusedTheta() ? 2 : 1);
+    return gyrusOfTheta(f.theta);
+  }
+  double polarAngleOf(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = p - options.centre;
+    return std::atan2(std::hypot(q.x(), q.y()), q.z());
   }
   // Which slope of its gyrus p lies on: -1 superior to the crest (smaller
   // theta), +1 inferior, 0 exactly on it (the north cap is all +1, the south
@@ -264,6 +433,7 @@ struct AnatomyPhantom {
   int slopeAt(const Eigen::Vector3d& p) const {
     const PhantomFoot f = footOf(p);
     if (!f.found) return 0;
+    if (inFusedBanks(f.theta)) return polarAngleOf(p) > fusedTheta() ? -1 : 1;  // as gyrusAt
     const double c = crestTheta(gyrusOfTheta(f.theta) - 1);
     return f.theta > c ? 1 : f.theta < c ? -1 : 0;
   }
@@ -277,7 +447,8 @@ struct AnatomyPhantom {
   // Geodesic distance (mm) on surface s from p (a point of that surface)
   // to the nearest fundus circle: the meridian arc between p's parallel and
   // the fundus's (meridians are geodesics orthogonal to the parallels).
-  // Negative when p has no foot.
+  // Negative when p has no foot.  Fused: valid on the white only (the pial's meridians are not the
+  // constant offsets this measures on).
   double geodesicDistanceToFundus(const Eigen::Vector3d& p, PhantomSurface s) const {
     const PhantomFoot f = footOf(p);
     if (!f.found) return -1;
@@ -302,7 +473,7 @@ struct AnatomyPhantom {
     const Eigen::Vector3d q = p - options.centre;
     return std::hypot(std::hypot(q.x(), q.y()) - c.rho, p.z() - c.z);
   }
-  // Per vertex v (of both surfaces: pial vertex v is the column end of white
+  // Per white vertex v (and pial vertex v when not fused: it is the column end of white
   // vertex v): the analytic gyrus (0 in the medial wall) and slope.
   std::vector<int> vertexGyri() const {
     std::vector<int> g(vertexTheta.size());
@@ -318,11 +489,20 @@ struct AnatomyPhantom {
     }
     return sl;
   }
+  // Per pial vertex: the gyrus of its bank (0 in the medial wall).
+  std::vector<int> pialVertexGyri() const {
+    std::vector<int> g(pialVertexTheta.size());
+    for (size_t v = 0; v < g.size(); ++v)
+      g[v] = inMedialWall(pial.vertices[v]) ? 0 : gyrusOfTheta(pialVertexTheta[v]);
+    return g;
+  }
   // The analytic column end (on the pial surface) of a point of the white
-  // surface; for white vertex v it is pial.vertices[v].
+  // surface: its normal ray's hit with the pial, pialHeight (for white vertex v
+  // it is pial.vertices[v] when not fused).  Fused, the normal ray near the
+  // fundus ends on the other bank: the column the Laplace method cannot give.
   Eigen::Vector3d columnEnd(const Eigen::Vector3d& whitePoint) const {
     const PhantomFoot f = footOf(whitePoint, -1, 1);
-    return pointAt(f.theta, f.phi, t());
+    return pointAt(f.theta, f.phi, pialHeight(f.theta));
   }
   // The atlas label index of a point (what the atlas holds at a voxel centre).
   int atlasLabelAt(const Eigen::Vector3d& p) const {
@@ -415,6 +595,90 @@ inline TriangleMesh geodesicSphere(int n) {
   return m;
 }
 
+// The fused pial (header comment, "Fused variant"): a surface of revolution
+// meshed in rings of latitude along its kept meridian profile, arc-uniform
+// on each bank, one ring exactly on the crease so that no triangle cuts its
+// corner; each ring has about 2 pi rho / targetEdge vertices (at least 6) at
+// a generic phase, rings targetEdge sqrt(3) / 2 apart, consecutive rings
+// zipped (the next triangle takes the ring whose next vertex comes first in
+// azimuth), fans at the poles.  Counter-clockwise seen from outside: north
+// ring a, south ring b: (a_i, b_k, a_i+1) and (a_i, b_k, b_k+1).
+inline TriangleMesh fusedPialMesh(const AnatomyPhantom& ph, std::vector<double>& vertexTheta,
+                                  std::vector<double>& vertexPhi) {
+  const double tj = ph.fusedTheta(), tc = ph.fusedCreaseTheta, e = ph.options.targetEdge;
+  const double spacing = e * std::sqrt(3.0) / 2;
+  // Rings' white parameters: the upper bank theta in (0, theta_c], the lower [2 theta_j - theta_c, pi).
+  std::vector<double> ringTheta;
+  for (int bank = 0; bank < 2; ++bank) {
+    const double a = bank == 0 ? 0 : 2 * tj - tc, b = bank == 0 ? tc : M_PI;
+    const int M = 40000;
+    std::vector<double> s(M + 1, 0.0);
+    for (int i = 0; i < M; ++i)
+      s[i + 1] = s[i] + (ph.thickOffset(a + (b - a) * (i + 1) / M) - ph.thickOffset(a + (b - a) * i / M)).norm();
+    const int K = std::max(2, static_cast<int>(std::lround(s[M] / spacing)));
+    for (int k = bank == 0 ? 1 : 0; k <= (bank == 0 ? K : K - 1); ++k) {
+      if (bank == 1 && k == 0) continue;  // the crease ring is the upper bank's last
+      const double target = s[M] * k / K;
+      const int i = std::min<int>(M - 1, std::upper_bound(s.begin(), s.end(), target) - s.begin() - 1);
+      const double f = s[i + 1] > s[i] ? (target - s[i]) / (s[i + 1] - s[i]) : 0;
+      ringTheta.push_back(a + (b - a) * (i + f) / M);
+    }
+  }
+  TriangleMesh m;
+  auto add = [&](double th, double phi) {
+    const Eigen::Vector2d q = ph.thickOffset(th);
+    m.vertices.push_back(ph.options.centre + Eigen::Vector3d(q.x() * std::cos(phi), q.x() * std::sin(phi), q.y()));
+    return static_cast<int>(m.vertices.size()) - 1;
+  };
+  std::vector<double> thetas, phis;
+  auto vertex = [&](double th, double phi) {
+    thetas.push_back(th);
+    phis.push_back(phi);
+    return add(th, phi);
+  };
+  const int north = vertex(0, 0);
+  std::vector<std::vector<int>> rings;
+  std::vector<std::vector<double>> ringPhi;
+  for (size_t k = 0; k < ringTheta.size(); ++k) {
+    const double rho = ph.thickOffset(ringTheta[k]).x();
+    const int n = std::max(6, static_cast<int>(std::lround(2 * M_PI * rho / e)));
+    const double golden = 0.6180339887498949 * (k + 1);
+    const double phase = 2 * M_PI / n * (golden - std::floor(golden)) + 0.1234567;
+    rings.emplace_back();
+    ringPhi.emplace_back();
+    for (int i = 0; i < n; ++i) {
+      const double phi = std::remainder(phase + 2 * M_PI * i / n, 2 * M_PI);
+      rings.back().push_back(vertex(ringTheta[k], phi));
+      ringPhi.back().push_back(phase + 2 * M_PI * i / n);  // unwrapped, increasing
+    }
+  }
+  const int south = vertex(M_PI, 0);
+  const std::vector<int>& first = rings.front();
+  for (size_t i = 0; i < first.size(); ++i) m.triangles.push_back({north, first[i], first[(i + 1) % first.size()]});
+  for (size_t k = 0; k + 1 < rings.size(); ++k) {
+    const std::vector<int>&a = rings[k], &b = rings[k + 1];
+    const std::vector<double>&pa = ringPhi[k], &pb = ringPhi[k + 1];
+    const size_t na = a.size(), nb = b.size();
+    size_t i = 0, j = 0;
+    while (i < na || j < nb) {
+      const double nextA = i < na ? (i + 1 < na ? pa[i + 1] : pa[0] + 2 * M_PI) : HUGE_VAL;
+      const double nextB = j < nb ? (j + 1 < nb ? pb[j + 1] : pb[0] + 2 * M_PI) : HUGE_VAL;
+      if (nextA <= nextB) {
+        m.triangles.push_back({a[i % na], b[j % nb], a[(i + 1) % na]});
+        ++i;
+      } else {
+        m.triangles.push_back({a[i % na], b[j % nb], b[(j + 1) % nb]});
+        ++j;
+      }
+    }
+  }
+  const std::vector<int>& last = rings.back();
+  for (size_t i = 0; i < last.size(); ++i) m.triangles.push_back({last[i], south, last[(i + 1) % last.size()]});
+  vertexTheta = thetas;
+  vertexPhi = phis;
+  return m;
+}
+
 }  // namespace phantom_detail
 
 // Why the options cannot make a simple phantom, or ok.
@@ -427,6 +691,12 @@ inline Status validatePhantomOptions(const PhantomOptions& o) {
     return Status::fail("phantom: thickness, targetEdge, voxelSize must be > 0 and the atlas margins >= 0");
   if (!(o.wedgeHalfAngleDeg >= 0 && o.wedgeHalfAngleDeg < 90))
     return Status::fail("phantom: wedgeHalfAngleDeg must be in [0, 90)");
+  if (o.fusedFundus < -1 || o.fusedFundus >= o.fundi)
+    return Status::fail("phantom: fusedFundus must be -1 (none) or a fundus 0..fundi-1");
+  if (o.fusedFundus >= 0 && (!(o.fusedThickness > o.thickness) || !(o.fusedHalfWidthDeg > 0) ||
+                             !(o.fusedHalfWidthDeg < 180.0 / o.fundi) || !(o.fusedGap >= 0)))
+    return Status::fail(
+        "phantom: fused: need fusedThickness > thickness, 0 < fusedHalfWidthDeg < 180 / fundi, fusedGap >= 0");
   return Status::ok();
 }
 
@@ -466,6 +736,47 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     return ph;
   }
 
+  // The fused sulcus: the upper bank's offset white + t(theta) n first meets the cone at theta_c (it
+  // crosses it there, the swallowtail's double point, when t(theta_j) exceeds the focal distance r^2 /
+  // (r'' - r) at the fundus); the kept profile must then be star-shaped about the centre (polar angle
+  // strictly increasing: simple, and the surface of revolution embedded) and outside the white.
+  auto failWith = [&](const std::string& msg) {
+    ph.status = Status::fail(msg);
+    return ph;
+  };
+  if (ph.fused()) {
+    const double rf = options.radius - options.amplitude, curv = 4.0 * N * N * options.amplitude;
+    if (!(curv > rf)) return failWith("phantom: fused: the fundus is not concave (4 N^2 A <= R - A)");
+    ph.fusedFundusRadius = rf * rf / (curv - rf);
+    if (!(options.fusedThickness > ph.fusedFundusRadius))
+      return failWith("phantom: fused: fusedThickness " + std::to_string(options.fusedThickness) +
+                      " mm does not exceed the fundus's concave radius " + std::to_string(ph.fusedFundusRadius) +
+                      " mm: the offset does not fold, there is nothing to fuse");
+    const double tj = ph.fusedTheta(), a0 = tj - M_PI / (2 * N);
+    const int steps = 20000;
+    double lo = -1, hi = -1;
+    for (int k = 1; k <= steps && lo < 0; ++k) {
+      const double x0 = a0 + (tj - a0) * (k - 1) / steps, x1 = a0 + (tj - a0) * k / steps;
+      if (ph.thickOffsetPolar(x0) < tj && ph.thickOffsetPolar(x1) >= tj) lo = x0, hi = x1;
+    }
+    if (lo < 0 || tj - hi < 1e-6) return failWith("phantom: fused: the offset does not cross the midline cone");
+    for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (ph.thickOffsetPolar(mid) < tj ? lo : hi) = mid;
+    }
+    ph.fusedCreaseTheta = 0.5 * (lo + hi);
+    const Eigen::Vector2d x = ph.thickOffset(ph.fusedCreaseTheta);
+    ph.fusedCrease = PhantomCircle{tj, x.x(), options.centre.z() + x.y()};
+    double prev = -1;
+    for (int k = 0; k <= 40000; ++k) {  // the upper half of the kept profile; the lower one is its mirror
+      const double th = ph.fusedCreaseTheta * k / 40000, psi = ph.thickOffsetPolar(th);
+      if (k > 0 && !(psi > prev)) return failWith("phantom: fused: the trimmed pial profile is not simple");
+      if (!(ph.thickOffset(th).norm() > ph.r(psi) + 0.1 * options.thickness))
+        return failWith("phantom: fused: the trimmed pial profile comes near the white");
+      prev = psi;
+    }
+  }
+
   const int M = 4096;
   ph.arcTable_.assign(M + 1, 0.0);
   for (int i = 0; i < M; ++i)
@@ -476,21 +787,31 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     const Eigen::Vector2d m = ph.offsetProfile(th, h);
     return PhantomCircle{th, std::abs(m.x()) < 1e-12 ? 0.0 : m.x(), options.centre.z() + m.y()};
   };
+  // (On the pial: the white circle's normal ray's hit, pialHeight; the fused fundus's is the crease.)
   for (int s = 0; s < 2; ++s) {
-    const double h = s == 0 ? 0 : t;
-    for (int j = 0; j < N; ++j) ph.fundi[s].push_back(circle(ph.fundusTheta(j), h));
-    for (int j = 0; j <= N; ++j) ph.crests[s].push_back(circle(ph.crestTheta(j), h));
-    for (int j = 0; j < N; ++j)
-      ph.atlasBorders[s].push_back(circle(ph.thetaOfArc(ph.arc(ph.fundusTheta(j)) + options.atlasShift), h));
+    auto h = [&](double th) { return s == 0 ? 0.0 : ph.pialHeight(th); };
+    for (int j = 0; j < N; ++j) ph.fundi[s].push_back(circle(ph.fundusTheta(j), h(ph.fundusTheta(j))));
+    for (int j = 0; j <= N; ++j) ph.crests[s].push_back(circle(ph.crestTheta(j), h(ph.crestTheta(j))));
+    for (int j = 0; j < N; ++j) {
+      const double th = ph.thetaOfArc(ph.arc(ph.fundusTheta(j)) + options.atlasShift);
+      ph.atlasBorders[s].push_back(circle(th, h(th)));
+    }
   }
   // Fold depth: the fundus below the convex hull.  Through the fundus the
   // meridian section is mirror-symmetric, so the nearest hull point is along
   // the fundus's radial direction u; the hull's support value there is the
   // largest P . u over the section (the bitangent touches the crests' flanks).
+  // Fused: at a fundus that is not the fused one, over the fused pial's kept profile (the trimmed part's
+  // offset points lie inside it).
   for (int s = 0; s < 2; ++s) {
-    const double h = s == 0 ? 0 : t, th0 = ph.fundusTheta(0);
+    const double th0 = ph.fundusTheta(options.fusedFundus == 0 && N > 1 ? 1 : 0);
     const Eigen::Vector2d u(std::sin(th0), std::cos(th0));
-    auto support = [&](double th) { return ph.offsetProfile(th, h).dot(u); };
+    auto support = [&](double th) {
+      if (s == 0) return ph.profile(th).dot(u);
+      if (ph.fused() && std::abs(th - ph.fusedTheta()) < ph.fusedTheta() - ph.fusedCreaseTheta)
+        th = th < ph.fusedTheta() ? ph.fusedCreaseTheta : 2 * ph.fusedTheta() - ph.fusedCreaseTheta;
+      return ph.thickOffset(th).dot(u);
+    };
     const int samples = 20000;
     int best = 0;
     for (int i = 1; i <= samples; ++i)
@@ -540,6 +861,12 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     ph.vertexPhi.push_back(phi);
     ph.white.vertices[v] = ph.pointAt(th, phi, 0);
     ph.pial.vertices[v] = ph.pointAt(th, phi, t);
+  }
+  ph.pialVertexTheta = ph.vertexTheta;
+  ph.pialVertexPhi = ph.vertexPhi;
+  if (ph.fused()) {
+    ph.pial = phantom_detail::fusedPialMesh(ph, ph.pialVertexTheta, ph.pialVertexPhi);
+    if (Status s = validateTriangleMesh(ph.pial); !s) return failWith("phantom: fused pial mesh: " + s.message());
   }
 
   // Atlas.

@@ -1,9 +1,13 @@
 // bf_anatomy_phantom: writes the folded anatomy phantom (anatomy_phantom.h)
 // to files, for the CLI, browser and bench tests:
-//   DIR/white.ply, DIR/pial.ply   the surfaces (binary PLY, same connectivity)
+//   DIR/white.ply, DIR/pial.ply   the surfaces (binary PLY, same connectivity unless fused)
 //   DIR/atlas.nii.gz, DIR/atlas.txt  the atlas and its table (aal.nii.txt layout)
 //   DIR/truth.json                the parameters and the analytic lines
 // Usage: bf_anatomy_phantom DIR [--edge MM] [--fundi N] [--thickness MM]
+//          [--fused-fundus J [--fused-thickness MM] [--fused-half-width DEG] [--fused-gap MM]]
+// Fused (anatomy_phantom.h, "Fused variant"): fundus J's sulcus is fused; the
+// pial then has its own mesh, and truth.json's "fused" holds the crease and,
+// per white vertex, the truth heights (fused_height, pial_height, t).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -66,6 +70,30 @@ bf::Json truthJson(const bf::test::AnatomyPhantom& ph) {
       .set("fold_depth", bf::Json::numbers(ph.foldDepth.begin(), ph.foldDepth.end()))
       .set("min_concave_radius", ph.minConcaveRadius);
   j.set("measures", std::move(m));
+  if (ph.fused()) {
+    bf::Json f = bf::Json::object();
+    f.set("fundus", o.fusedFundus).set("thickness", o.fusedThickness).set("half_width_deg", o.fusedHalfWidthDeg);
+    f.set("gap", o.fusedGap).set("fundus_concave_radius", ph.fusedFundusRadius);
+    f.set("crease_theta", ph.fusedCreaseTheta);
+    bf::Json crease = bf::Json::object();
+    crease.set("theta", ph.fusedCrease.theta).set("rho", ph.fusedCrease.rho).set("z", ph.fusedCrease.z);
+    f.set("crease", std::move(crease));
+    f.set("thickness_law",
+          "t(theta) = thickness + (fused.thickness - thickness) S(|theta - theta_j| / half_width), "
+          "S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 beyond; pial = each bank's white + t n trimmed at the "
+          "cone theta = theta_j");
+    // Per white vertex: the truth of anatomy_phantom.h's fusedHeight, pialHeight and thicknessAt.
+    std::vector<double> fh, piH, th;
+    for (double theta : ph.vertexTheta) {
+      fh.push_back(ph.fusedHeight(theta));
+      piH.push_back(ph.pialHeight(theta));
+      th.push_back(ph.thicknessAt(theta));
+    }
+    f.set("white_fused_height", bf::Json::numbers(fh.data(), fh.data() + fh.size()));
+    f.set("white_pial_height", bf::Json::numbers(piH.data(), piH.data() + piH.size()));
+    f.set("white_thickness", bf::Json::numbers(th.data(), th.data() + th.size()));
+    j.set("fused", std::move(f));
+  }
   return j;
 }
 
@@ -77,7 +105,9 @@ int fail(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* usage = "usage: bf_anatomy_phantom DIR [--edge MM] [--fundi N] [--thickness MM]";
+  const char* usage =
+      "usage: bf_anatomy_phantom DIR [--edge MM] [--fundi N] [--thickness MM] [--fused-fundus J "
+      "[--fused-thickness MM] [--fused-half-width DEG] [--fused-gap MM]]";
   // An option where DIR belongs (`--help`) is no folder to write into.
   if (argc < 2 || argv[1][0] == '-') return fail(usage);
   const std::string dir = argv[1];
@@ -94,6 +124,14 @@ int main(int argc, char** argv) {
       options.fundi = static_cast<int>(value);
     else if (a == "--thickness")
       options.thickness = value;
+    else if (a == "--fused-fundus")
+      options.fusedFundus = static_cast<int>(value);
+    else if (a == "--fused-thickness")
+      options.fusedThickness = value;
+    else if (a == "--fused-half-width")
+      options.fusedHalfWidthDeg = value;
+    else if (a == "--fused-gap")
+      options.fusedGap = value;
     else
       return fail("unknown option " + a);
   }
