@@ -58,7 +58,8 @@
 // are fused: the grey matter of the two banks touches, the pial surface does
 // not enter the sulcus, and the pial is then not the normal offset of the
 // white.  Here the thickness is raised smoothly around fundus j,
-//     t(theta) = t + (T - t) S(|theta - theta_j| / w),  S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 after
+//     t(theta) = t + (T - t) S(|theta - theta_j| / w),
+//     S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 beyond
 // (C2; T = fusedThickness, w = fusedHalfWidthDeg), with T above the fundus's
 // concave meridian radius r^2 / (r'' - r) = (R - A)^2 / (4 N^2 A - (R - A))
 // (5.205 mm at the defaults; the parallel curvature is convex there), so
@@ -85,9 +86,11 @@
 // pialVertexTheta / pialVertexPhi).  Mapping white vertices to the trimmed
 // profile would collapse the trimmed band onto the crease, and triangles of a
 // geodesic sphere straddling the crease would cut its 92 deg corner by up to
-// ~0.15 mm; instead the pial is meshed in rings of latitude along its own
-// arc, one ring exactly on the crease (fusedPialMesh).  The white is the
-// non-fused phantom's, vertex for vertex.
+// ~0.2 mm (a 0.65 mm chord across it sags 0.33 cos 46 deg); instead the pial
+// is meshed in rings of latitude along its own arc, one ring exactly on the
+// crease (fusedPialMesh): its vertices lie on the analytic profile, its edge
+// midpoints and centroids within 0.021 mm of it (measured).  The white is
+// the non-fused phantom's, vertex for vertex.
 //
 // Truth for an algorithm that builds the pial by pushing each white vertex
 // out along its normal, limited by the sulcal midline (all in the meridian
@@ -262,7 +265,9 @@ struct AnatomyPhantom {
     const double tj = fusedTheta();
     if (std::abs(th - tj) < 1e-9) return fusedFundusRadius;
     const Eigen::Vector2d u(std::sin(tj), std::cos(tj)), p = profile(th), n = normal2(th);
-    auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+    auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return a.x() * b.y() - a.y() * b.x();
+    };
     const double cn = cross(n, u);
     if (cn == 0) return HUGE_VAL;
     const double h = -cross(p, u) / cn;
@@ -281,7 +286,8 @@ struct AnatomyPhantom {
   double pialHeight(double th) const {
     if (!fused()) return t();
     const double tj = fusedTheta(), tc = fusedCreaseTheta;
-    if (std::abs(th - tj) < 1e-9) return std::hypot(fusedCrease.rho, fusedCrease.z - options.centre.z()) - r(tj);
+    if (std::abs(th - tj) < 1e-9)
+      return std::hypot(fusedCrease.rho, fusedCrease.z - options.centre.z()) - r(tj);
     if (th > tj) th = 2 * tj - th;  // the profile and t are mirror-symmetric about the cone
     if (th <= tc) return thicknessAt(th);
     const Eigen::Vector2d p = profile(th), n = normal2(th);
@@ -614,7 +620,8 @@ inline TriangleMesh fusedPialMesh(const AnatomyPhantom& ph, std::vector<double>&
     const int M = 40000;
     std::vector<double> s(M + 1, 0.0);
     for (int i = 0; i < M; ++i)
-      s[i + 1] = s[i] + (ph.thickOffset(a + (b - a) * (i + 1) / M) - ph.thickOffset(a + (b - a) * i / M)).norm();
+      s[i + 1] =
+          s[i] + (ph.thickOffset(a + (b - a) * (i + 1) / M) - ph.thickOffset(a + (b - a) * i / M)).norm();
     const int K = std::max(2, static_cast<int>(std::lround(s[M] / spacing)));
     for (int k = bank == 0 ? 1 : 0; k <= (bank == 0 ? K : K - 1); ++k) {
       if (bank == 1 && k == 0) continue;  // the crease ring is the upper bank's last
@@ -627,7 +634,8 @@ inline TriangleMesh fusedPialMesh(const AnatomyPhantom& ph, std::vector<double>&
   TriangleMesh m;
   auto add = [&](double th, double phi) {
     const Eigen::Vector2d q = ph.thickOffset(th);
-    m.vertices.push_back(ph.options.centre + Eigen::Vector3d(q.x() * std::cos(phi), q.x() * std::sin(phi), q.y()));
+    m.vertices.push_back(ph.options.centre +
+                         Eigen::Vector3d(q.x() * std::cos(phi), q.x() * std::sin(phi), q.y()));
     return static_cast<int>(m.vertices.size()) - 1;
   };
   std::vector<double> thetas, phis;
@@ -654,7 +662,8 @@ inline TriangleMesh fusedPialMesh(const AnatomyPhantom& ph, std::vector<double>&
   }
   const int south = vertex(M_PI, 0);
   const std::vector<int>& first = rings.front();
-  for (size_t i = 0; i < first.size(); ++i) m.triangles.push_back({north, first[i], first[(i + 1) % first.size()]});
+  for (size_t i = 0; i < first.size(); ++i)
+    m.triangles.push_back({north, first[i], first[(i + 1) % first.size()]});
   for (size_t k = 0; k + 1 < rings.size(); ++k) {
     const std::vector<int>&a = rings[k], &b = rings[k + 1];
     const std::vector<double>&pa = ringPhi[k], &pb = ringPhi[k + 1];
@@ -673,7 +682,8 @@ inline TriangleMesh fusedPialMesh(const AnatomyPhantom& ph, std::vector<double>&
     }
   }
   const std::vector<int>& last = rings.back();
-  for (size_t i = 0; i < last.size(); ++i) m.triangles.push_back({last[i], south, last[(i + 1) % last.size()]});
+  for (size_t i = 0; i < last.size(); ++i)
+    m.triangles.push_back({last[i], south, last[(i + 1) % last.size()]});
   vertexTheta = thetas;
   vertexPhi = phis;
   return m;
@@ -696,7 +706,8 @@ inline Status validatePhantomOptions(const PhantomOptions& o) {
   if (o.fusedFundus >= 0 && (!(o.fusedThickness > o.thickness) || !(o.fusedHalfWidthDeg > 0) ||
                              !(o.fusedHalfWidthDeg < 180.0 / o.fundi) || !(o.fusedGap >= 0)))
     return Status::fail(
-        "phantom: fused: need fusedThickness > thickness, 0 < fusedHalfWidthDeg < 180 / fundi, fusedGap >= 0");
+        "phantom: fused: need fusedThickness > thickness, 0 < fusedHalfWidthDeg < 180 / fundi, fusedGap >= "
+        "0");
   return Status::ok();
 }
 
@@ -750,7 +761,8 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
     ph.fusedFundusRadius = rf * rf / (curv - rf);
     if (!(options.fusedThickness > ph.fusedFundusRadius))
       return failWith("phantom: fused: fusedThickness " + std::to_string(options.fusedThickness) +
-                      " mm does not exceed the fundus's concave radius " + std::to_string(ph.fusedFundusRadius) +
+                      " mm does not exceed the fundus's concave radius " +
+                      std::to_string(ph.fusedFundusRadius) +
                       " mm: the offset does not fold, there is nothing to fuse");
     const double tj = ph.fusedTheta(), a0 = tj - M_PI / (2 * N);
     const int steps = 20000;
@@ -759,7 +771,8 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
       const double x0 = a0 + (tj - a0) * (k - 1) / steps, x1 = a0 + (tj - a0) * k / steps;
       if (ph.thickOffsetPolar(x0) < tj && ph.thickOffsetPolar(x1) >= tj) lo = x0, hi = x1;
     }
-    if (lo < 0 || tj - hi < 1e-6) return failWith("phantom: fused: the offset does not cross the midline cone");
+    if (lo < 0 || tj - hi < 1e-6)
+      return failWith("phantom: fused: the offset does not cross the midline cone");
     for (int it = 0; it < 100 && hi - lo > 1e-15; ++it) {
       const double mid = 0.5 * (lo + hi);
       (ph.thickOffsetPolar(mid) < tj ? lo : hi) = mid;
@@ -866,7 +879,8 @@ inline AnatomyPhantom makeAnatomyPhantom(const PhantomOptions& options = {}) {
   ph.pialVertexPhi = ph.vertexPhi;
   if (ph.fused()) {
     ph.pial = phantom_detail::fusedPialMesh(ph, ph.pialVertexTheta, ph.pialVertexPhi);
-    if (Status s = validateTriangleMesh(ph.pial); !s) return failWith("phantom: fused pial mesh: " + s.message());
+    if (Status s = validateTriangleMesh(ph.pial); !s)
+      return failWith("phantom: fused pial mesh: " + s.message());
   }
 
   // Atlas.

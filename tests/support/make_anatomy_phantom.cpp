@@ -72,7 +72,9 @@ bf::Json truthJson(const bf::test::AnatomyPhantom& ph) {
   j.set("measures", std::move(m));
   if (ph.fused()) {
     bf::Json f = bf::Json::object();
-    f.set("fundus", o.fusedFundus).set("thickness", o.fusedThickness).set("half_width_deg", o.fusedHalfWidthDeg);
+    f.set("fundus", o.fusedFundus)
+        .set("thickness", o.fusedThickness)
+        .set("half_width_deg", o.fusedHalfWidthDeg);
     f.set("gap", o.fusedGap).set("fundus_concave_radius", ph.fusedFundusRadius);
     f.set("crease_theta", ph.fusedCreaseTheta);
     bf::Json crease = bf::Json::object();
@@ -80,7 +82,8 @@ bf::Json truthJson(const bf::test::AnatomyPhantom& ph) {
     f.set("crease", std::move(crease));
     f.set("thickness_law",
           "t(theta) = thickness + (fused.thickness - thickness) S(|theta - theta_j| / half_width), "
-          "S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 beyond; pial = each bank's white + t n trimmed at the "
+          "S(x) = 1 - (10 x^3 - 15 x^4 + 6 x^5) on [0, 1], 0 beyond; pial = each bank's white + t n trimmed "
+          "at the "
           "cone theta = theta_j");
     // Per white vertex: the truth of anatomy_phantom.h's fusedHeight, pialHeight and thicknessAt.
     std::vector<double> fh, piH, th;
