@@ -104,10 +104,18 @@
 //     fusedGap.  It is t(theta) up to near theta_c and midlineHeight - g / 2
 //     across it: from 5.68 mm at theta_c down to 5.105 at the fundus, so
 //     white + fusedHeight n runs down beside the cone from the crease to the
-//     focal circle and back up the other side: a slit ~0.6 mm deep and at
-//     most g/2 wide below the crease, not the crease itself.
+//     focal circle and back up the other side: a slit ~0.6 mm deep below
+//     the crease, each side within g/2 of the cone, not the crease itself.
+//     On the white's connectivity that surface is embedded (meshSelfIntersects;
+//     test_anatomy_phantom_fused.cpp).
 //   pialHeight(theta): distance along the white normal to the fused pial:
-//     t(theta) on the kept parts, the other bank's hit across the trimmed one.
+//     t(theta) on the kept parts, the other bank's hit across the trimmed one
+//     (white + pialHeight n swaps the banks there and self-intersects).
+// Measured (test_anatomy_phantom_fused.cpp): the Laplace columns do NOT fold
+// on this fused sulcus (0 folded triangles, 0 crossings, as without fusion):
+// streamlines cannot cross, and this shallow, wide sulcus is resolved by the
+// 0.5 mm grid; its columns leave the normals and end in order beside the
+// crease on their own bank.
 // Other truth in the fused variant: the white's queries are unchanged; the
 // pial circles (fundi, crests, atlasBorders [1]) are the white circles'
 // normal rays' hits (the fused fundus's is the crease); columnEnd uses
@@ -316,9 +324,6 @@ struct AnatomyPhantom {
     }
     return std::nan("");
   }
-  // The fused pial's meridian profile point of white parameter theta on a kept part (theta not in
-  // (theta_c, 2 theta_j - theta_c)); white + t n when not fused.
-  Eigen::Vector2d pialProfile(double th) const { return thickOffset(th); }
 
   // White meridian arc from the north pole to theta (mm), and of the offset at height h.
   double arc(double th, double h = 0) const {
