@@ -15,7 +15,7 @@ seconds=${1:-60}
 shift || true
 build=build/fuzz
 targets=("$@")
-((${#targets[@]})) || targets=(contour_stack json grid_json points_json label_table anatomy_json ply obj gifti nifti points_csv macro_element_set model swc)
+((${#targets[@]})) || targets=(contour_stack json grid_json points_json label_table anatomy_json ply obj gifti nifti points_csv macro_element_set model swc ntscable)
 
 if ! command -v clang++ > /dev/null; then
   echo "fuzz.sh: clang++ not found (tools/install_deps.sh installs Debian's clang)" >&2
@@ -30,6 +30,7 @@ seeds=$build/seeds
 rm -rf "$seeds"
 "$build/tests/fuzz/fuzz_seeds" "$seeds" || { echo "fuzz.sh: writing the seeds failed" >&2; exit 1; }
 [[ -f /usr/share/mricron/templates/aal.nii.txt ]] && cp /usr/share/mricron/templates/aal.nii.txt "$seeds/label_table/"
+[[ -f /usr/share/nrn/demo/pyramid.nrn ]] && cp /usr/share/nrn/demo/pyramid.nrn "$seeds/ntscable/"
 
 failed=0
 printf '%-14s %12s %8s %9s  %s\n' target executions exec/s corpus result

@@ -8,6 +8,8 @@
 //   out/macro_elements/                (quadrilateral macro elements, patches: docs/formats.md "Macro elements")
 //   out/model/                         (hexahedral elements: docs/formats.md "Finite-element model"), unless
 //                                      the elements stage refuses (an inverted element): the report says why
+//   out/neurons/                       (a demo population of Debian's pyramid.nrn in the model's drawer tree:
+//                                      docs/formats.md "Drawer tree"), when out/model/ is written
 //   out/{pial,white}.glb               (each written surface with its features, for the viewer)
 //   out/report.json                    (the whole run, stage by stage)
 // A surface that fails a guarantee has none of its .ply, .surf.gii, .glb: an earlier run's are
@@ -37,6 +39,7 @@
 #include "io/nifti_io.h"
 #include "macro/anatomy_folder.h"
 #include "macro/macro_element_stage.h"
+#include "neurons/demo_population.h"
 #include "reconstruct/checked_reconstruction.h"
 #include "volume/label_table.h"
 
@@ -47,9 +50,10 @@ const char* kBuildUsage =
     "usage: brainforest build [--t1 T1.nii.gz] [--atlas LABELS.nii.gz] [--atlas-table TABLE.txt]\n"
     "                         [--hemisphere left|right] [--atlas-shift DX,DY,DZ]\n"
     "                         [--spacing MM] [--point-spacing MM] [--out DIR] [--quiet]\n"
-    "Runs segment -> contours -> surfaces (pial and white) -> anatomy -> macro elements -> elements -> features and\n"
-    "writes DIR (default out/) with report.json; each surface that meets every guarantee also as DIR/NAME.glb for\n"
-    "the viewer, and the finite-element model as DIR/model/ unless an element is inverted (the report says which).\n"
+    "Runs segment -> contours -> surfaces (pial and white) -> anatomy -> macro elements -> elements -> neurons ->\n"
+    "features and writes DIR (default out/) with report.json; each surface that meets every guarantee also as\n"
+    "DIR/NAME.glb for the viewer, the finite-element model as DIR/model/ unless an element is inverted (the report\n"
+    "says which), and with it a demo population of Debian's pyramid.nrn in its drawer tree DIR/neurons/.\n"
     "Defaults: Colin27 ch2better + AAL (Debian mricron-data), right hemisphere, 0.7 mm coronal sections.\n";
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -303,10 +307,12 @@ int runBuild(const Argv& argv) {
     // written (what `brainforest elements --macro-elements out/macro_elements` reads).  The stage refuses a
     // model with an inverted element, naming the first; the refusal is reported and warned about, and an
     // earlier run's model removed, so that no model that fails a guarantee looks current.
+    std::optional<ElementsResult> elements;
+    Status modelStatus = Status::fail("the macro elements were not written");
     {
       const auto e0 = std::chrono::steady_clock::now();
       Json modelJson = Json::object();
-      Status status = Status::fail("the macro elements were not written");
+      Status& status = modelStatus;
       if (macro) {
         ProgressPrinter printer("elements", quiet);
         auto result = bf::runElements(out + "/macro_elements", SubdivisionOptions{}, printer.progress());
@@ -316,6 +322,7 @@ int runBuild(const Argv& argv) {
           status = Status::ok();
           modelJson = result->report;
           modelJson.set("dir", out + "/model");
+          elements = std::move(*result);
         }
       }
       if (!status) {
@@ -330,6 +337,22 @@ int runBuild(const Argv& argv) {
       }
       modelJson.set("written", status.isOk()).set("time_s", secondsSince(e0));
       report.set("model", modelJson);
+    }
+
+    // ---- Stage 7: the demo population -> out/neurons/ -------------------------
+    // Copies of Debian's traced pyramidal cell (read from its hoc by neurons/ntscable_cell: no NEURON, no
+    // Python) at kDemoDensity over the model just written, as `brainforest neurons place` would place them
+    // (native/neurons/demo_population.h).  Without a model, or on a failure, the report says why and an
+    // earlier run's drawer tree is removed.
+    {
+      ProgressPrinter printer("neurons", quiet);
+      auto neurons = runDemoPopulation(elements ? &elements->model : nullptr, modelStatus.message(),
+                                       out + "/model/model.json", out + "/neurons", DemoPopulationOptions{},
+                                       printer.progress());
+      if (!neurons) return fail("build: stale output of an earlier run: " + neurons.message());
+      if (elements && !neurons->find("written")->asBool())
+        std::fprintf(stderr, "brainforest: build: neurons not written: %s\n", neurons->find("error")->asString().c_str());
+      report.set("neurons", *neurons);
     }
 
     // The element of each of the anatomy's vertices, for the glbs (the white's first #V: the layout's own

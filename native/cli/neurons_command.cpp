@@ -1,7 +1,7 @@
 // `brainforest neurons assign|place`: neuron populations in the finite-element model, written as a drawer
 // tree (docs/formats.md "SWC cells and drawer trees").  `assign` puts each given cell in the element holding
 // its soma (elements/point_location, as `brainforest locate`); `place` makes a synthetic population of copies
-// of a template cell (neurons/cell_placement).  A JSON summary goes to stdout; on any error nothing is
+// of a template cell (neurons/cell_population).  A JSON summary goes to stdout; on any error nothing is
 // written (the tree goes to a temporary folder first, io::writeDirectoryAtomic).
 #include <algorithm>
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "elements/point_location.h"
 #include "io/file_io.h"
 #include "neurons/cell_placement.h"
+#include "neurons/cell_population.h"
 #include "neurons/drawer_tree.h"
 #include "neurons/swc.h"
 
@@ -41,8 +42,7 @@ const char* kNeuronsUsage =
     "it.\n"
     "Both write the drawer tree DIR4: <lobe>/<gyrus>/<macro element>/fe-NNNNNN.swc (world mm), index.json.\n";
 
-// Bounds a population's memory (about 120 bytes a point in memory and text): a mistyped density is refused.
-constexpr size_t kMaxPoints = 20000000;
+constexpr size_t kMaxPoints = kMaxPopulationPoints;  // neurons/cell_population.h
 
 Result<HexModel> loadModel(const std::string& modelPath) {
   auto json = io::readJsonFile(modelPath);
@@ -199,48 +199,19 @@ int runPlace(const Argv& argv) {
   if (!cell) return fail("neurons place: " + cell.message());
   auto model = loadModel(args->get("model"));
   if (!model) return fail("neurons place: " + model.message());
-  const SwcCell& templateCell = cell->cells[0];
-  double volume = 0;
-  auto somata =
-      sampleSomata(*model, options, std::max<size_t>(1, kMaxPoints / templateCell.points.size()), &volume);
-  if (!somata) return fail("neurons place: " + somata.message());
-  CellPlacer placer(*model, templateCell);
-  std::vector<DrawerCell> cells(somata->size());
-  std::vector<size_t> clamped(cells.size(), 0);
-  parallelFor(cells.size(), [&](size_t i) {
-    // The azimuth about the local w axis: one SplitMix64 draw from (seed, cell index), top 53 bits.
-    uint64_t h = options.seed * 0x9E3779B97F4A7C15ull + i + 1;
-    h = (h ^ (h >> 30)) * 0xBF58476D1CE4E5B9ull;
-    h = (h ^ (h >> 27)) * 0x94D049BB133111EBull;
-    h ^= h >> 31;
-    const double azimuth = 2 * M_PI * static_cast<double>(h >> 11) * 0x1.0p-53;
-    cells[i].soma = (*somata)[i];
-    cells[i].cell = placer.place((*somata)[i], azimuth, &clamped[i]);
-    cells[i].source = 0;
-    cells[i].sourceCell = 1;
-  });
-  double clampedPoints = 0;
-  for (size_t n : clamped) clampedPoints += static_cast<double>(n);
-  Json index = Json::object()
-                   .set("model", args->get("model"))
-                   .set("command", "place")
-                   .set("template", cellPath)
-                   .set("seed", static_cast<double>(options.seed));
-  if (options.perElement)
-    index.set("per_element", options.perElement);
-  else
-    index.set("density_per_mm3", options.density);
-  index.set("clamped_points", clampedPoints);
-  index.set("layer", Json::numbers(&options.w0, &options.w0 + 1).push(options.w1)).set("volume_mm3", volume);
-  DrawerTree tree =
-      buildDrawerTree(*model, cells, {fs::path(cellPath).filename().string()}, std::move(index));
+  Json index =
+      Json::object().set("model", args->get("model")).set("command", "place").set("template", cellPath);
+  auto population = placePopulation(*model, cell->cells[0], options, fs::path(cellPath).filename().string(),
+                                    std::move(index));
+  if (!population) return fail("neurons place: " + population.message());
+  const DrawerTree& tree = population->tree;
   if (auto s = io::writeDirectoryAtomic(args->get("out"), tree.files, "index.json"); !s)
     return fail("neurons place: " + s.message());
   std::printf("%s\n", Json::object()
-                          .set("cells", static_cast<double>(cells.size()))
+                          .set("cells", static_cast<double>(population->cells))
                           .set("points", tree.points)
-                          .set("volume_mm3", volume)
-                          .set("clamped_points", clampedPoints)
+                          .set("volume_mm3", population->volumeMm3)
+                          .set("clamped_points", population->clampedPoints)
                           .set("drawers", tree.index.find("elements")->size())
                           .set("out", args->get("out"))
                           .dump()

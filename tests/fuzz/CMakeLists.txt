@@ -11,7 +11,7 @@ target_include_directories(bf_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/native PRIVAT
 target_link_libraries(bf_fuzz_io PUBLIC bf_core ${GIFTI_LIBRARY} ${NIFTI_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB m)
 
 set(BF_FUZZ_TARGETS contour_stack json grid_json points_json label_table anatomy_json ply obj gifti nifti points_csv
-    macro_element_set model swc)
+    macro_element_set model swc ntscable)
 foreach(t ${BF_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE bf_fuzz_io)

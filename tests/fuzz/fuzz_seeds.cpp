@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   }
   const fs::path dir = argv[1];
   for (const char* t : {"contour_stack", "json", "grid_json", "points_json", "label_table", "anatomy_json", "ply",
-                        "obj", "gifti", "nifti", "points_csv", "macro_element_set", "model", "swc"})
+                        "obj", "gifti", "nifti", "points_csv", "macro_element_set", "model", "swc", "ntscable"})
     fs::create_directories(dir / t);
   const std::string stack = writeContourStack(squares());
   text(dir / "contour_stack" / "squares.json", stack);
@@ -106,6 +106,13 @@ int main(int argc, char** argv) {
   text(dir / "anatomy_json" / "anatomy.json", anatomyJson(twoGyri(), "right", Json::object()).dump(1));
   text(dir / "points_csv" / "points.csv", "x,y,z\n1,2,3\n-4.5,1e-3,7\n\n");
   text(dir / "swc" / "cell.swc", "# a template cell\n1 1 0 0 0 5 -1\n2 3 10 0 0 1 1\n3 3 20 0.5 0 1 2\n4 4 0 30 0 2 1\n5 2 0 -8 1e-3 0.25 1\n");
+  text(dir / "ntscable" / "small.nrn",
+       "create soma, dendrite_1[2]\nproc chkspine() {\n pt3dadd($1,$2,$3,abs($4))\n}\nproc geometry() {\n"
+       " soma connect dendrite_1[0] (0), 0.5\n for i = 0,1 {\n  dendrite_1[i] {\n  }\n }\n for i = 1,1 {\n"
+       "  dendrite_1[fscan()] connect dendrite_1[i] (0), fscan()\n }\n}\ngeometry()\n"
+       "SOMA COORDINATES AND DIAMETERS:\n 2\n -5 0 0 10\n 5 0 0 10\n"
+       "NEURITE COORDINATES AND DIAMETERS:\n 1 2\n 0 0 0 2\n 0 10 0 2\n 1 2\n 0 10 0 1\n 5 20 0 -1\n"
+       "CONNECTIONS:\n 0 1\n/* end */\n");
   text(dir / "swc" / "drawer.swc", "# units: mm\r\n1 1 1.5 2 3 0.01 -1\r\n2 1 -4 0 0 0.01 -1\r\n3 4 1.5 2.1 3 0.001 1\r\n4 7 -4 0 1 0 2  # custom\n");
   {
     test::SectorMacroFolder folder;  // two macro elements sharing a side

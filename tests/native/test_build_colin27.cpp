@@ -37,6 +37,14 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     std::fputs("stale\n", stale);
     std::fclose(stale);
   }
+  // And an earlier run's demo population (a drawer tree: index.json and a drawer).
+  fs::create_directories(dir / "out" / "neurons" / "Frontal");
+  for (const char* f : {"index.json", "Frontal/fe-000001.swc"}) {
+    std::FILE* stale = std::fopen((dir / "out" / "neurons" / f).c_str(), "w");
+    ASSERT_NE(stale, nullptr);
+    std::fputs("stale\n", stale);
+    std::fclose(stale);
+  }
   test::CliRun r = test::runCli("build --quiet --out '" + (dir / "out").string() + "'", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   auto text = io::readTextFile((dir / "out" / "report.json").string());
@@ -136,12 +144,28 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     ASSERT_TRUE(json.isOk()) << json.message();
     EXPECT_EQ(json->find("quality")->find("inverted")->asNumber(), 0);
     EXPECT_EQ(json->find("neighbours_not_symmetric")->asNumber(), 0);
+    // The demo population (pyramid.nrn) in the model's drawer tree.
+    const Json* neurons = report->find("neurons");
+    ASSERT_NE(neurons, nullptr);
+    if (fs::exists("/usr/share/nrn/demo/pyramid.nrn")) {
+      ASSERT_TRUE(neurons->find("written")->asBool()) << neurons->find("error")->asString();
+      EXPECT_GT(neurons->find("count")->asNumber(), 0);
+      auto index = parseJson(test::slurp(dir / "out" / "neurons" / "index.json"));
+      ASSERT_TRUE(index.isOk()) << index.message();
+      EXPECT_EQ(index->find("cells")->asNumber(), neurons->find("count")->asNumber());
+    }
   } else {
     const std::string error = model->find("error")->asString();
     EXPECT_NE(error.find("inverted"), std::string::npos) << error;
     for (const char* f : {"model.json", "model.geometry.bin", "model.glb", "model.vtu", "model.msh"})
       EXPECT_FALSE(fs::exists(modelDir / f)) << f << " left by a refused model";
     EXPECT_NE(r.err.find("elements not written"), std::string::npos) << r.err;
+    // No model, no population: the block says why and the earlier tree is gone.
+    const Json* neurons = report->find("neurons");
+    ASSERT_NE(neurons, nullptr);
+    EXPECT_FALSE(neurons->find("written")->asBool());
+    EXPECT_EQ(neurons->find("error")->asString(), "no model: " + error);
+    EXPECT_FALSE(fs::exists(dir / "out" / "neurons")) << "an earlier run's neurons left by a refused model";
   }
 }
 
