@@ -17,8 +17,8 @@ namespace bf {
 // Debian's `neuron` package (tools/install_deps.sh installs it): ntscable's hoc of a traced pyramidal cell.
 constexpr const char* kDemoCell = "/usr/share/nrn/demo/pyramid.nrn";
 constexpr const char* kDemoApicalTree = "dendrite_1";  // the tree rising 1 mm along +y
-// Somata per mm^3: one per 500 mm^3, about 600 cells (1.3 M points, ~100 MB of drawers) in a hemisphere's
-// 300 ml of cortex, placed in seconds.
+// Somata per mm^3: one per 500 mm^3, at most about 800 cells (1.7 M points, ~130 MB of drawers) in Colin27's
+// 399 ml right-hemisphere shell; 610 cells are placed and written in 4 s (tests/native/test_demo_population.cpp).
 constexpr double kDemoDensity = 0.002;
 
 struct DemoPopulationOptions {
