@@ -91,27 +91,37 @@ export class ModelSection2d {
     const { points, starts, element } = section.polygons;
     const normal = section.normal;
     const frame = cutFrame({ point: normal.map((x) => x * section.offset), normal });
-    const o = frame.origin;
-    const polygons = [];
+    // The frame and the points as scalars and one array of plane coordinates for the whole cut (each polygon's
+    // a view of it): on a 10^5-element model's ~3,600 polygons the per-point arrays of a first version made
+    // this, with the garbage they left, the largest part of the page's task for a slice step
+    // (tools/bench/drawers.mjs, a CPU profile).
+    const [ox, oy, oz] = frame.origin,
+      [ux, uy, uz] = frame.u,
+      [vx, vy, vz] = frame.v;
+    const total = starts[element.length] ?? 0;
+    const all = new Float64Array(2 * total);
+    for (let i = 0; i < total; ++i) {
+      const dx = points[3 * i] - ox,
+        dy = points[3 * i + 1] - oy,
+        dz = points[3 * i + 2] - oz;
+      all[2 * i] = dx * ux + dy * uy + dz * uz;
+      all[2 * i + 1] = dx * vx + dy * vy + dz * vz;
+    }
+    const polygons = new Array(element.length);
     let area = 0;
     for (let p = 0; p < element.length; ++p) {
       const a = starts[p],
-        b = starts[p + 1];
-      const uv = new Float64Array(2 * (b - a));
-      for (let i = a; i < b; ++i) {
-        const d = [points[3 * i] - o[0], points[3 * i + 1] - o[1], points[3 * i + 2] - o[2]];
-        uv[2 * (i - a)] = dot(d, frame.u);
-        uv[2 * (i - a) + 1] = dot(d, frame.v);
-      }
+        n = starts[p + 1] - a;
+      const uv = all.subarray(2 * a, 2 * (a + n));
       // Shoelace.  The loops are counter-clockwise seen from the normal's side; the frame has u x v = -n
       // (coronal: x right, z up, seen from behind), so they run clockwise in (u, v).
       let twice = 0;
-      for (let i = 0, n = b - a; i < n; ++i) {
-        const j = (i + 1) % n;
+      for (let i = 0; i < n; ++i) {
+        const j = i + 1 < n ? i + 1 : 0;
         twice += uv[2 * i] * uv[2 * j + 1] - uv[2 * j] * uv[2 * i + 1];
       }
       area -= twice / 2;
-      polygons.push({ element: element[p], gyrus: this.gyrusOf(element[p]), points: uv });
+      polygons[p] = { element: element[p], gyrus: this.gyrusOf(element[p]), points: uv };
     }
     this.cut = {
       frame,
@@ -236,23 +246,36 @@ export class ModelSection2d {
     this.transform = { x0, y0, s };
     const X = (u) => x0 + s * u,
       Y = (v) => y0 - s * v;
-    const colors = new Map();
+    // One path per colour filled once, then every outline stroked once: a fill and a stroke per polygon were
+    // ~7,000 canvas calls for a 10^5-element model's section, a large part of the page's task for a slice
+    // step (tools/bench/drawers.mjs, a CPU profile).  The polygons do not overlap, so a colour's union fills
+    // as its polygons one by one did; the outlines now lie wholly over the fills.
+    const byColor = new Map();
     for (const p of this.cut.polygons) {
       const key = this.colorBy === 'element' ? p.element : p.gyrus;
-      let c = colors.get(key);
-      if (!c) colors.set(key, (c = cssOf(gyrusRgb(key))));
-      ctx.beginPath();
-      for (let i = 0; i < p.points.length; i += 2) {
-        if (i === 0) ctx.moveTo(X(p.points[i]), Y(p.points[i + 1]));
-        else ctx.lineTo(X(p.points[i]), Y(p.points[i + 1]));
-      }
-      ctx.closePath();
-      ctx.fillStyle = c;
-      ctx.fill();
-      ctx.strokeStyle = '#111';
-      ctx.lineWidth = 0.75;
-      ctx.stroke();
+      let c = byColor.get(key);
+      if (!c) byColor.set(key, (c = []));
+      c.push(p.points);
     }
+    // Each loop closed by a line back to its first point, not closePath: in a path of thousands of loops
+    // Chromium's closePath took time growing with the path (~1 s a section in a CPU profile); a fill closes
+    // its subpaths by itself.
+    const trace = (pts) => {
+      ctx.moveTo(X(pts[0]), Y(pts[1]));
+      for (let i = 2; i < pts.length; i += 2) ctx.lineTo(X(pts[i]), Y(pts[i + 1]));
+      ctx.lineTo(X(pts[0]), Y(pts[1]));
+    };
+    for (const [key, list] of byColor) {
+      ctx.beginPath();
+      for (const pts of list) if (pts.length) trace(pts);
+      ctx.fillStyle = cssOf(gyrusRgb(key));
+      ctx.fill();
+    }
+    ctx.beginPath();
+    for (const p of this.cut.polygons) if (p.points.length) trace(p.points);
+    ctx.strokeStyle = '#111';
+    ctx.lineWidth = 0.75;
+    ctx.stroke();
     this.#axes(ctx, e, X, Y, w, h);
     if (this.marker) {
       const mx = X(this.marker.u),
