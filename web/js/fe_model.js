@@ -356,18 +356,25 @@ export class FeModelController {
     return this.runQueued(async () => {
       const r = await this.#cut({ normal, offset, resolution, tolerance });
       const { points, starts, element } = r.polygons;
-      const polygons = Array.from(element, (e, i) => ({
-        element: e,
-        points: Array.from(points.subarray(3 * starts[i], 3 * starts[i + 1])),
-      }));
-      return {
-        polygons,
+      // The polygon lists are made at the first read of .polygons, not in the task that draws the cut: for a
+      // 10^5-element model's ~3,600 polygons they were ~40 ms of it (tools/bench/drawers.mjs, a CPU profile),
+      // and a caller that wants the area or the element ids only never pays for them.
+      let polygons = null;
+      const out = {
         area_mm2: r.area_mm2,
         elements: Array.from(r.elements),
         normal: r.normal,
         offset: r.offset,
         ms: r.ms,
       };
+      return Object.defineProperty(out, 'polygons', {
+        enumerable: true,
+        get: () =>
+          (polygons ??= Array.from(element, (e, i) => ({
+            element: e,
+            points: Array.from(points.subarray(3 * starts[i], 3 * starts[i + 1])),
+          }))),
+      });
     });
   }
 

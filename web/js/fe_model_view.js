@@ -230,6 +230,11 @@ export class FeModelLayer {
       g.setAttribute('position', new THREE.BufferAttribute(d.positions, 3));
       g.setAttribute('color', new THREE.BufferAttribute(d.colors, 3));
       g.setIndex(new THREE.BufferAttribute(d.fill, 1));
+      if (d.bounds) {
+        const b = d.bounds;
+        g.boundingBox = new THREE.Box3(new THREE.Vector3(...b.min), new THREE.Vector3(...b.max));
+        g.boundingSphere = new THREE.Sphere(new THREE.Vector3(...b.center), b.radius);
+      }
       const lg = new THREE.BufferGeometry();
       lg.setAttribute('position', g.getAttribute('position'));
       lg.setIndex(new THREE.BufferAttribute(d.lines, 1));

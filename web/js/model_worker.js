@@ -182,6 +182,9 @@ async function handle({ op, ...args }, progress) {
     const parents = m.parents();
     // Drawn as it comes (fe_model_view.js setSection): the page only wraps these arrays.
     const drawing = sectionDrawing(cut.polygons, (e) => gyrusRgb(parents.gyrus[e - 1]));
+    // Its bounds too: three.js's bounding sphere of the section (for culling) was a pass over its points in
+    // the page's frame task.
+    drawing.bounds = bounds(drawing.positions);
     result = { ...cut, drawing };
   } else if (op === 'locate') {
     const { element, local } = m.locate(args.points);
