@@ -21,14 +21,16 @@ namespace {
 
 using V3 = Eigen::Vector3d;
 
-// The white surface's closest point to q is on p's own side: not half the ray's length or more ahead of p.  On
-// the own side it lies near p, about s sin^2(angle) ahead for a direction that is off the normal by that angle;
-// on the other bank of a sulcus, or past a concave fold's focal point, it is about s ahead or more.
-bool ownSide(const TriangleBvh& whiteTree, const V3& p, const V3& d, double s) {
+// q = p + s d is on p's own side of the white surface: p is (nearly) its closest point there.  On the own side
+// the distance from q to the white is s cos(a), a the direction's angle to the surface normal (a little less
+// where the surface is concave); past the sulcal midline (the other bank nearer) or past a concave fold's focal
+// point it falls below that.  `cosine`: cos(a) less a margin.  The closest point being half the ray's length or
+// more ahead of p also says the other bank, where the distances alone would still pass.
+bool ownSide(const TriangleBvh& whiteTree, const V3& p, const V3& d, double s, double cosine) {
   const V3 q = p + s * d;
   const ClosestPoint c = whiteTree.closestPoint(q, s * 1.0001 + 1e-9);
   if (c.triangle < 0) return true;  // nothing nearer than p itself
-  return (c.point - p).dot(d) < 0.5 * s;
+  return c.distance >= cosine * s && (c.point - p).dot(d) < 0.5 * s;
 }
 
 // Level triangles of the prism over triangle f keep the orientation of each corner's direction.
@@ -178,6 +180,8 @@ Result<PialOffset> offsetPial(const TriangleMesh& white, const MeshAdjacency& ad
     for (size_t v = chunk * 1024; v < std::min(n, (chunk + 1) * 1024); ++v) {
       const V3& p = white.vertices[v];
       const V3& dir = d[v];
+      const V3 nv(own.normals[3 * v], own.normals[3 * v + 1], own.normals[3 * v + 2]);
+      const double cosine = std::max(0.5, nv.dot(dir)) - options.midlineTolerance;
       double t = options.maxThicknessMm;
       OffsetLimit why = OffsetLimit::maximum;
       const SegmentHit pial = inputPialTree.firstHit(p, p + options.maxThicknessMm * dir);
@@ -188,10 +192,10 @@ Result<PialOffset> offsetPial(const TriangleMesh& white, const MeshAdjacency& ad
       const SegmentHit again = whiteTree.firstHit(p, p + t * dir, skip);
       if (again.triangle >= 0 && again.t * t * 0.5 < t) t = again.t * t * 0.5, why = OffsetLimit::white;
       // The midline: the first sample off P's side, refined by bisection.
-      if (t > 0 && !ownSide(whiteTree, p, dir, t)) {
+      if (t > 0 && !ownSide(whiteTree, p, dir, t, cosine)) {
         double lo = 0, hi = t;
         for (double s = step; s < t; s += step) {
-          if (!ownSide(whiteTree, p, dir, s)) {
+          if (!ownSide(whiteTree, p, dir, s, cosine)) {
             hi = s;
             break;
           }
@@ -199,7 +203,7 @@ Result<PialOffset> offsetPial(const TriangleMesh& white, const MeshAdjacency& ad
         }
         for (int i = 0; i < 6; ++i) {
           const double mid = 0.5 * (lo + hi);
-          (ownSide(whiteTree, p, dir, mid) ? lo : hi) = mid;
+          (ownSide(whiteTree, p, dir, mid, cosine) ? lo : hi) = mid;
         }
         const double m = lo - 0.5 * options.gapMm;
         if (m < t) t = m, why = OffsetLimit::midline;

@@ -25,11 +25,13 @@
 //              would turn over at any thickness otherwise);
 //   thickness  the least of
 //              - the input pial surface along the ray P + s d (its first hit),
-//              - the sulcal midline: the first s where the white surface's
-//                closest point to P + s d is no longer P's own side (it lies
-//                half the ray's length or more ahead of P along d: the other
-//                bank of a sulcus, or past the focal point of a concave fold),
-//                less half the gap `gapMm` kept between the banks,
+//              - the sulcal midline: the first s where P is no longer (nearly)
+//                the white's closest point to P + s d: the distance falls
+//                below s cos(a) (a the column's angle to P's normal; less a
+//                tolerance), or the closest point lies half the ray's length
+//                or more ahead of P: the other bank of a sulcus is nearer, or
+//                the column is past a concave fold's focal point; less half
+//                the gap `gapMm` kept between the banks,
 //              - half the distance to where the ray would re-enter the white,
 //              - maxThicknessMm;
 //              at least minThicknessMm; then slope-limited, t_v <= t_u +
@@ -63,6 +65,9 @@ struct PialOffsetOptions {
   double maxThicknessMm = 6;      // the thickest neocortex (Fischl and Dale 2000: 1-4.5 mm; margin)
   double minThicknessMm = 0.05;   // a column no thinner (where the input surfaces touch)
   double gapMm = 0.2;             // kept between the two banks of a fused sulcus
+  // The midline: where the white's distance from the column falls below (cos(angle to the normal) - this) of
+  // its length.
+  double midlineTolerance = 0.02;
   double slope = 1;               // thickness change per mm along the surface, at most
   double shrink = 0.8;            // factor applied to the thickness of a vertex of a failing prism
   double leastThicknessMm = 0.01; // below this a failing vertex is left failing (reported)

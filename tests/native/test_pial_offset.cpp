@@ -3,14 +3,20 @@
 // concentric spheres (thickness exact), a bumpy sphere and its exact normal
 // offset (the columns normal, their ends on the input pial), and a torus
 // inside a sphere, whose inner equator's columns meet at the axis: the
-// sulcal-midline stop, half the gap short of it.
+// sulcal-midline stop, half the gap short of it; and the anatomy phantom with
+// a fused sulcus (tests/support/anatomy_phantom.h), whose pial is the two
+// banks' offsets trimmed at the midline cone: the columns end on their own
+// bank's pial, none more than a hair past the cone.  (There the crease stops
+// the columns before the midline rule does: the rule is the torus's test.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "anatomy/pial_offset.h"
 #include "anatomy/pial_offset_intersections.h"
+#include "../support/anatomy_phantom.h"
 #include "column_meshes.h"
 #include "feature_meshes.h"
 #include "reconstruct/self_intersection.h"
@@ -132,6 +138,66 @@ TEST(PialOffset, ColumnsTowardAFocalLineStopBeforeIt) {
   EXPECT_LT(angles[angles.size() * 95 / 100], 4.0);
   EXPECT_LT(angles.back(), 12.0);
   expectValid(white, g);
+}
+
+TEST(PialOffset, FusedSulcusColumnsStopAtTheMidlineOfTheBanks) {
+  test::PhantomOptions o;
+  o.fusedFundus = 2;  // the equator's fundus; thickness raised to 6 mm there, more than its 5.2 mm concave radius
+  const test::AnatomyPhantom ph = test::makeAnatomyPhantom(o);
+  ASSERT_TRUE(ph.status) << ph.status.message();
+  PialOffsetOptions options;
+  options.gapMm = o.fusedGap;
+  const Grown g = grow(ph.white, ph.pial, options);
+  const double tj = ph.fusedTheta(), band = M_PI / (2 * o.fundi);
+  // The truth along each column's own direction d (smoothed normals, not the exact ones fusedHeight assumes):
+  // the first of the fused pial surface along d and the midline cone theta = theta_j along d less half the gap.
+  auto polar = [&](const Eigen::Vector3d& x) {
+    const Eigen::Vector3d r = x - o.centre;
+    return std::atan2(std::hypot(r.x(), r.y()), r.z());
+  };
+  const TriangleBvh pialTree(ph.pial);
+  std::vector<double> onBanks, elsewhere;
+  int midline = 0, crossed = 0;
+  double acrossMm = 0;  // how far past the cone the worst column ends
+  for (size_t v = 0; v < ph.white.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = ph.white.vertices[v];
+    const Eigen::Vector3d& d = g.offset.directions[v];
+    const double th = ph.vertexTheta[v], side = th - tj;
+    double truth = options.maxThicknessMm;
+    const SegmentHit hit = pialTree.firstHit(p, p + truth * d);
+    if (hit.triangle >= 0) truth = hit.t * truth;
+    const double t = g.offset.thicknessMm[v];
+    if (std::abs(side) < band) {
+      if (std::abs(side) > 1e-6 && (polar(p + truth * d) - tj) * side < 0) {  // the ray meets the cone first
+        double lo = 0, hi = truth;
+        for (int i = 0; i < 60; ++i) ((polar(p + 0.5 * (lo + hi) * d) - tj) * side > 0 ? lo : hi) = 0.5 * (lo + hi);
+        truth = std::min(truth, lo - 0.5 * options.gapMm);
+      }
+      const Eigen::Vector3d tip = p + t * d;
+      if (std::abs(side) > 1e-6 && (polar(tip) - tj) * side <= 0) {
+        ++crossed;
+        acrossMm = std::max(acrossMm, (tip - o.centre).norm() * std::abs(std::sin(polar(tip) - tj)));
+      }
+      onBanks.push_back(std::abs(t - truth));
+      midline += g.offset.limit[v] == OffsetLimit::midline;
+    } else {
+      elsewhere.push_back(std::abs(t - truth));
+    }
+  }
+  std::sort(onBanks.begin(), onBanks.end());
+  std::sort(elsewhere.begin(), elsewhere.end());
+  std::printf("fused banks: %zu vertices, %d stopped by the midline, %d across it (at most %.4f mm), |t - truth| p95 "
+              "%.4f max %.4f mm; elsewhere p95 %.4f max %.4f mm\n",
+              onBanks.size(), midline, crossed, acrossMm, onBanks[onBanks.size() * 95 / 100], onBanks.back(),
+              elsewhere[elsewhere.size() * 95 / 100], elsewhere.back());
+  // Beside the fundus the columns of the two banks run almost along the cone (their directions are smoothed
+  // normals, and the normals there meet it at grazing angles), so where a column reaches it is ill-conditioned:
+  // a few end past it, but by less than half the gap, so the two banks' pial sheets still do not meet.
+  EXPECT_LT(crossed, 0.005 * onBanks.size());
+  EXPECT_LT(acrossMm, 0.5 * options.gapMm);
+  EXPECT_LT(onBanks[onBanks.size() * 95 / 100], 0.15);
+  EXPECT_LT(elsewhere[elsewhere.size() * 95 / 100], 0.05);
+  expectValid(ph.white, g);
 }
 
 TEST(PialOffset, RejectsMismatchedInputs) {
