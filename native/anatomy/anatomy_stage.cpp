@@ -327,6 +327,8 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
         .set("seconds", Json::object().set("offset", offset->seconds).set("intersections", crossings->seconds));
   }
   const ColumnCheck columnCheck = checkColumns(white, pial, *columns, trees);
+  // The pial surface's own adjacency from here on: the white's when the pial was grown from it.
+  const MeshAdjacency& pialMeshAdjacency = pial.triangles == in.pial.triangles ? pialAdjacency : whiteAdjacency;
   timed("columns_s", t0);
 
   // ---- Gyri on the white surface, carried to the pial ---------------------
@@ -349,7 +351,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
     if (!neocortex[v]) columnAtlas[v] = 0;
   GyralLabelling gyri = labelGyri(white, whiteAdjacency, whiteSmooth, whiteDepth, whiteArea, columnAtlas, labelling);
   std::vector<int> pialAtlasLabels = labelsAlongColumns(white, gyri.labels, columns->pialToWhite, columns->pialToWhiteTriangle);
-  DiskCleaning pialCleaning = makeGyriDisks(pial, pialAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
+  DiskCleaning pialCleaning = makeGyriDisks(pial, pialMeshAdjacency, pialArea, pialAtlasLabels, labelling.minExcludedAreaMm2);
   timed("gyri_s", t0);
 
   // Gyrus ids 1..G in atlas-index order, lobes in AAL group order.
@@ -509,7 +511,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
                                                    .set("median", percentile(deepestOffsets, 0.5))
                                                    .set("p95", percentile(deepestOffsets, 0.95)))
       .set("seeds", gyri.seeds)
-      .set("disks", Json::object().set("white", gyriAreDisks(white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(pial, pialAdjacency, a.pialLabels)))
+      .set("disks", Json::object().set("white", gyriAreDisks(white, whiteAdjacency, a.whiteLabels)).set("pial", gyriAreDisks(pial, pialMeshAdjacency, a.pialLabels)))
       .set("cleaning", Json::object()
                            .set("white", Json::object()
                                              .set("fragments_merged", gyri.cleaning.fragmentsMerged)

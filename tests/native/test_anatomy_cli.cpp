@@ -10,6 +10,7 @@
 
 #include "../support/anatomy_phantom.h"
 #include "anatomy/anatomy_json.h"
+#include "core/json.h"
 #include "cli_runner.h"
 #include "io/file_io.h"
 #include "io/gifti_io.h"
@@ -246,6 +247,56 @@ TEST(AnatomyCli, RejectsNonFiniteCoordinates) {
   EXPECT_NE(r.err.find("white.obj"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace bf
+
+namespace bf {
+namespace {
+
+// --columns offset on the fused-sulcus phantom: the pial written is the white's triangles grown outward, the
+// input kept beside it; columns straight and unfolded; the pial's gyri the white's, disks; every pial vertex
+// on the input pial (its ray's end) within the input's sag; a bad value refused.
+TEST(AnatomyCli, OffsetColumnsGrowThePialFromTheWhite) {
+  test::PhantomOptions o;
+  o.fusedFundus = 2;
+  const test::AnatomyPhantom ph = test::makeAnatomyPhantom(o);
+  ASSERT_TRUE(ph.status.isOk()) << ph.status.message();
+  const fs::path dir = test::scratchDir("anatomy_offset");
+  ASSERT_TRUE(io::writeSurfaceByExtension((dir / "white.ply").string(), ph.white).isOk());
+  ASSERT_TRUE(io::writeSurfaceByExtension((dir / "pial.ply").string(), ph.pial).isOk());
+  ASSERT_TRUE(io::writeLabelVolume((dir / "atlas.nii.gz").string(), ph.atlas).isOk());
+  ASSERT_TRUE(io::writeFileAtomic((dir / "atlas.txt").string(), ph.tableText).isOk());
+  const test::CliRun r = test::runCli(anatomyArgs(dir, "--columns offset"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto white = io::readGiftiSurface((dir / "out" / "white.surf.gii").string());
+  auto pial = io::readGiftiSurface((dir / "out" / "pial.surf.gii").string());
+  auto input = io::readGiftiSurface((dir / "out" / "pial.input.surf.gii").string());
+  ASSERT_TRUE(white && pial && input);
+  EXPECT_EQ(pial->triangles, white->triangles);
+  EXPECT_EQ(input->vertices.size(), ph.pial.vertices.size());
+  auto whiteLabels = io::readGiftiLabels((dir / "out" / "white.gyri.label.gii").string());
+  auto pialLabels = io::readGiftiLabels((dir / "out" / "pial.gyri.label.gii").string());
+  ASSERT_TRUE(whiteLabels && pialLabels);
+  EXPECT_EQ(whiteLabels->keys, pialLabels->keys);
+  auto text = io::readTextFile((dir / "out" / "anatomy.json").string());
+  ASSERT_TRUE(text.isOk());
+  auto doc = parseJson(*text);
+  ASSERT_TRUE(doc.isOk());
+  const Json* report = doc->find("report");
+  ASSERT_NE(report, nullptr);
+  EXPECT_EQ(report->find("columns")->find("folded_triangles")->asNumber(), 0);
+  EXPECT_TRUE(report->find("disks")->find("pial")->asBool());
+  const Json* offset = report->find("pial_offset");
+  ASSERT_NE(offset, nullptr);
+  // The phantom's pial is exactly reachable along every column (its banks' offsets meet in a crease).
+  EXPECT_LT(offset->find("distance_to_input_pial_mm")->find("p95")->asNumber(), 0.01);
+  EXPECT_NEAR(offset->find("thickness_mm")->find("median")->asNumber(), o.thickness, 0.01);
+
+  const test::CliRun bad = test::runCli(anatomyArgs(dir, "--columns straight"), dir);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("--columns must be offset or laplace, got 'straight'"), std::string::npos) << bad.err;
 }
 
 }  // namespace
