@@ -16,6 +16,7 @@
 
 #include "../support/analytic_hex_model.h"
 #include "cli_runner.h"
+#include "sector_model_folder.h"
 #include "core/json.h"
 #include "elements/model_files.h"
 #include "elements/point_location.h"
@@ -29,11 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-test::ShellSector shell() {
-  test::ShellSector s;
-  s.ew = 2;
-  return s;
-}
+test::ShellSector shell() { return test::neuronShell(); }
 
 // A small template (um): soma, an apical trunk of 400 um along +y, two basal branches.
 SwcCell smallTemplate() {
@@ -93,21 +90,9 @@ double gyrusVolume(const test::ShellSector& s, int id) {
   return (s.rp * s.rp * s.rp - s.rw * s.rw * s.rw) / 3 * (std::cos(ta) - std::cos(tb)) * (s.phi1 - s.phi0);
 }
 
-struct ModelFolder {
-  fs::path dir, json;
-  HexModel model;
-  bool ok = false;
-};
+using ModelFolder = test::SectorModelFolder;
 const ModelFolder& modelFolder() {
-  static const ModelFolder f = [] {
-    ModelFolder m;
-    m.dir = test::scratchDir("demo_population_model");
-    m.json = m.dir / "model.json";
-    m.model = test::makeShellSectorModel(shell());
-    m.ok = io::writeFileAtomic(m.json.string(), modelJson(m.model, "model.geometry.bin").dump()).isOk() &&
-           io::writeFileAtomic((m.dir / "model.geometry.bin").string(), modelGeometryBytes(m.model)).isOk();
-    return m;
-  }();
+  static const ModelFolder f = test::writeSectorModelFolder("demo_population_model");
   return f;
 }
 

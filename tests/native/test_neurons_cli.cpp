@@ -20,6 +20,7 @@
 
 #include "../support/analytic_hex_model.h"
 #include "cli_runner.h"
+#include "sector_model_folder.h"
 #include "core/json.h"
 #include "elements/model_files.h"
 #include "elements/point_location.h"
@@ -31,28 +32,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-test::ShellSector shell() {
-  test::ShellSector s;
-  s.ew = 2;
-  return s;
-}
+test::ShellSector shell() { return test::neuronShell(); }
 
-struct ModelFolder {
-  fs::path dir, json;
-  HexModel model;
-  bool ok = false;
-};
-
+using ModelFolder = test::SectorModelFolder;
 const ModelFolder& modelFolder() {
-  static const ModelFolder f = [] {
-    ModelFolder m;
-    m.dir = test::scratchDir("neurons_model");
-    m.json = m.dir / "model.json";
-    m.model = test::makeShellSectorModel(shell());
-    m.ok = io::writeFileAtomic(m.json.string(), modelJson(m.model, "model.geometry.bin").dump()).isOk() &&
-           io::writeFileAtomic((m.dir / "model.geometry.bin").string(), modelGeometryBytes(m.model)).isOk();
-    return m;
-  }();
+  static const ModelFolder f = test::writeSectorModelFolder("neurons_model");
   return f;
 }
 
