@@ -6,6 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "core/report_timings.h"
 #include "elements/macro_element_set.h"
@@ -21,6 +24,21 @@
 namespace bf {
 
 namespace {
+
+// Where the folds are, for the refusal: the macro elements holding the most folded elements, at most five.
+std::string foldsByMacroElement(const HexModel& model) {
+  std::map<int, int> count;
+  for (const auto& e : model.elements)
+    if (!(e.minJacobian > 0)) ++count[e.macroElement];
+  std::vector<std::pair<int, int>> ranked;
+  for (const auto& [me, n] : count) ranked.emplace_back(-n, me);
+  std::sort(ranked.begin(), ranked.end());
+  if (count.size() == 1) return "; all in " + model.macroElements[ranked[0].second - 1].name;
+  std::string text = "; folds in " + std::to_string(count.size()) + " macro elements, most in";
+  for (size_t k = 0; k < ranked.size() && k < 5; ++k)
+    text += (k ? ", " : " ") + model.macroElements[ranked[k].second - 1].name + " (" + std::to_string(-ranked[k].first) + ")";
+  return text;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -105,7 +123,8 @@ Result<ElementsResult> runElements(const std::string& dir, const SubdivisionOpti
                    std::to_string(out.model.elements.size()) + " elements fold (the first: element " +
                    std::to_string(e.id) + " of macro element " + std::to_string(me.id) + " (" + me.name + ") at [" +
                    std::to_string(e.index[0]) + "," + std::to_string(e.index[1]) + "," + std::to_string(e.index[2]) +
-                   "], smallest Jacobian " + formatNumber(e.minJacobian) + " mm^3): its white and pial patches cross");
+                   "], smallest Jacobian " + formatNumber(e.minJacobian) + " mm^3): its white and pial patches cross" +
+                   foldsByMacroElement(out.model));
   }
   progress.report("elements: surface labels", 0.9);
   std::vector<int> whiteMe;
