@@ -189,8 +189,9 @@ Result<PialOffset> offsetPial(const TriangleMesh& white, const MeshAdjacency& ad
       else noHit[v] = 1;
       skip.assign(adjacency.vertexTriangles.begin() + adjacency.triangleOffsets[v],
                   adjacency.vertexTriangles.begin() + adjacency.triangleOffsets[v + 1]);
+      // The white again along the ray (a thin gyral blade, the far wall of a slot): half way there at most.
       const SegmentHit again = whiteTree.firstHit(p, p + t * dir, skip);
-      if (again.triangle >= 0 && again.t * t * 0.5 < t) t = again.t * t * 0.5, why = OffsetLimit::white;
+      if (again.triangle >= 0) t = 0.5 * again.t * t, why = OffsetLimit::white;
       // The midline: the first sample off P's side, refined by bisection.
       if (t > 0 && !ownSide(whiteTree, p, dir, t, cosine)) {
         double lo = 0, hi = t;
