@@ -47,7 +47,7 @@ Result<OffsetIntersections> removeOffsetIntersections(const TriangleMesh& white,
     if (round == maxRounds)
       return R::fail("the offset pial surface still meets itself or the white surface at " + std::to_string(pialHits) +
                      " triangles after " + std::to_string(maxRounds) + " rounds (guarantee self_intersection_free)");
-    const std::vector<int> changed = shrinkOffset(white, adjacency, offset, vertices, options);
+    const std::vector<int> changed = shrinkOffset(white, offset, vertices, options);
     if (changed.empty())
       return R::fail("the offset pial surface meets itself or the white surface at " + std::to_string(pialHits) +
                      " triangles where the columns are already " + std::to_string(options.leastThicknessMm) +

@@ -49,6 +49,15 @@ bool prismValid(const TriangleMesh& white, const PialOffset& o, int f) {
   return true;
 }
 
+// One shrink step of vertex v; false when it is already at the least thickness.
+bool shrinkVertex(PialOffset& o, int v, const PialOffsetOptions& options) {
+  const double t = std::max(options.leastThicknessMm, o.thicknessMm[v] * options.shrink);
+  if (!(t < o.thicknessMm[v])) return false;
+  o.thicknessMm[v] = t;
+  o.shrunk[v] = 1;
+  return true;
+}
+
 // Shrinks the vertices of failing prisms until none fails or the rounds run out.
 void validityPass(const TriangleMesh& white, PialOffset& o, const PialOffsetOptions& options) {
   for (int round = 0; round < options.maxShrinkRounds; ++round) {
@@ -59,11 +68,7 @@ void validityPass(const TriangleMesh& white, PialOffset& o, const PialOffsetOpti
     std::vector<uint8_t> seen(white.vertices.size(), 0);
     for (int f : bad)
       for (int v : white.triangles[f])
-        if (!seen[v]) {
-          seen[v] = 1;
-          const double t = std::max(options.leastThicknessMm, o.thicknessMm[v] * options.shrink);
-          if (t < o.thicknessMm[v]) o.thicknessMm[v] = t, o.shrunk[v] = 1, changed = true;
-        }
+        if (!seen[v]) seen[v] = 1, changed |= shrinkVertex(o, v, options);
     ++o.shrinkRounds;
     if (!changed) return;
   }
@@ -87,13 +92,10 @@ std::vector<int> invalidPrisms(const TriangleMesh& white, const PialOffset& offs
   return out;
 }
 
-std::vector<int> shrinkOffset(const TriangleMesh& white, const MeshAdjacency&, PialOffset& offset,
-                              const std::vector<int>& vertices, const PialOffsetOptions& options) {
+std::vector<int> shrinkOffset(const TriangleMesh& white, PialOffset& offset, const std::vector<int>& vertices,
+                              const PialOffsetOptions& options) {
   const std::vector<double> before = offset.thicknessMm;
-  for (int v : vertices) {
-    const double t = std::max(options.leastThicknessMm, offset.thicknessMm[v] * options.shrink);
-    if (t < offset.thicknessMm[v]) offset.thicknessMm[v] = t, offset.shrunk[v] = 1;
-  }
+  for (int v : vertices) shrinkVertex(offset, v, options);
   validityPass(white, offset, options);
   std::vector<int> changed;
   for (size_t v = 0; v < before.size(); ++v)

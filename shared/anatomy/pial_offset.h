@@ -104,7 +104,7 @@ std::vector<int> invalidPrisms(const TriangleMesh& white, const PialOffset& offs
 
 // Thickness of the given vertices times options.shrink (not below leastThicknessMm), then the validity pass
 // again over the whole surface.  Returns the vertices whose thickness changed.
-std::vector<int> shrinkOffset(const TriangleMesh& white, const MeshAdjacency& adjacency, PialOffset& offset,
-                              const std::vector<int>& vertices, const PialOffsetOptions& options = {});
+std::vector<int> shrinkOffset(const TriangleMesh& white, PialOffset& offset, const std::vector<int>& vertices,
+                              const PialOffsetOptions& options = {});
 
 }  // namespace bf
