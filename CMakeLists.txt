@@ -11,11 +11,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Several build trees (native, sanitizers, WASM, developers' own) compile the
-# same sources: a compiler cache shares the work between them.
+# Several build trees (native, sanitizers, WASM, developers' own, CI's fresh clones) compile the
+# same sources: a compiler cache shares the work between them. Paths are hashed relative to the
+# checkout and the working directory is left out, so a clone in another folder hits the cache
+# that an earlier clone filled (a cold build of all three trees is most of CI's 90 minutes).
 find_program(BF_CCACHE ccache)
 if(BF_CCACHE)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${BF_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${BF_CCACHE})
 endif()
 
 option(BF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
