@@ -460,7 +460,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   parallelForDynamic(a.gyri.size(), [&](size_t i) {
     lines[i] = gyralLines(white, whiteAdjacency, a.whiteLabels, a.gyri[i].id, whiteDepth);
   });
-  Json lineProblems = Json::array();
+  Json lineProblems = Json::array(), domes = Json::array();
   int ribs = 0;
   for (size_t i = 0; i < a.gyri.size(); ++i) {
     Gyrus& g = a.gyri[i];
@@ -468,6 +468,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
       lineProblems.push(g.name + ": " + lines[i].message());
       continue;
     }
+    if (lines[i]->dome) domes.push(g.name);
     g.symmetryWhite = positionsOf(lines[i]->symmetry, white.vertices);
     g.symmetryPial = positionsOf(lines[i]->symmetry, columns->whiteToPial);
     for (const auto& r : lines[i]->ribs) {
@@ -524,6 +525,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
       .set("merged", names(gyri.cleaning.swallowed))
       .set("missing", missing)
       .set("ribs", ribs)
+      .set("domes", domes)
       .set("line_problems", lineProblems)
       .set("columns", Json::object()
                           .set("fallbacks", Json::object().set("white", columns->whiteFallbacks).set("pial", columns->pialFallbacks))

@@ -3,6 +3,7 @@
 #include "anatomy/gyral_ribs.h"
 
 #include <algorithm>
+#include <map>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -143,10 +144,19 @@ Result<std::vector<GyralRibLine>> gyralRibs(const GyralRegion& region, const Hea
     for (double& at : profile.atMm) at = onCoarse.at(onSurface.s, at);
   }
   const std::vector<double>& th = profile.turningDeg;
+  // A bend stands out of the line's own, even turning: a gyrus that curves evenly (a band about a pole, a
+  // cingulate arc) has no bend to cut at, however far it turns in all.
+  std::vector<double> magnitude;
+  for (double t : th) magnitude.push_back(std::abs(t));
+  double even = 0;
+  if (!magnitude.empty()) {
+    std::nth_element(magnitude.begin(), magnitude.begin() + magnitude.size() / 2, magnitude.end());
+    even = magnitude[magnitude.size() / 2];
+  }
   std::vector<size_t> peaks;
   for (size_t j = 0; j < th.size(); ++j) {
     const double a = std::abs(th[j]);
-    if (a < options.bendThresholdDeg) continue;
+    if (a < options.bendThresholdDeg + even) continue;
     if ((j > 0 && std::abs(th[j - 1]) > a) || (j + 1 < th.size() && std::abs(th[j + 1]) >= a)) continue;
     peaks.push_back(j);
   }
@@ -222,6 +232,43 @@ Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adj
   if (!geodesics) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + geodesics.message());
   Result<GyralSymmetry> symmetry = gyralLineOfSymmetry(*region, *geodesics, options);
   if (!symmetry) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + symmetry.message());
+  // The gyrus across the border at each end of the line (0: the non-neocortex), by a vote of the labels
+  // within two rings of the end's vertex.
+  auto acrossEnd = [&](const SurfacePoint& p) {
+    std::map<int, int> votes;
+    std::vector<int> ring{region->toGlobal[p.a]}, seen = ring;
+    for (int step = 0; step < 2; ++step) {
+      std::vector<int> next;
+      for (int v : ring)
+        for (const int* w = adjacency.neighboursBegin(v); w != adjacency.neighboursEnd(v); ++w) {
+          if (std::find(seen.begin(), seen.end(), *w) != seen.end()) continue;
+          seen.push_back(*w);
+          next.push_back(*w);
+          if (labels[*w] != gyrus) ++votes[labels[*w]];
+        }
+      ring = std::move(next);
+    }
+    int best = -1, count = 0;
+    for (const auto& [label, n] : votes)
+      if (n > count) best = label, count = n;
+    return best;
+  };
+  if (!symmetry->line.empty()) {
+    const int first = acrossEnd(symmetry->line.front()), last = acrossEnd(symmetry->line.back());
+    if (first > 0 && first == last) {
+      // A dome (a polar cap): the line would run from one neighbour back to the same one, a diameter of a
+      // gyrus whose crest is a point.  Its faces in the layout would meet that neighbour on two opposite
+      // sides, and the layout's chords would cross it and come back for ever.
+      GyralLines out;
+      out.widthMm = symmetry->widthMm;
+      out.lengthMm = symmetry->lengthMm;
+      out.dome = true;
+      out.regionVertices = static_cast<int>(region->toGlobal.size());
+      out.holeCount = region->holeCount;
+      out.islandVertices = region->islandVertices;
+      return out;
+    }
+  }
   std::optional<GyralRegion> coarse;
   if (options.ribSmoothingWidths > 0 && symmetry->widthMm > 0) {
     Result<GyralRegion> c = membraneCopy(*region, options.ribSmoothingWidths * symmetry->widthMm);

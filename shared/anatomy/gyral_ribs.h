@@ -20,9 +20,15 @@
 // "bends" of a straight gyrus).  A flat gyrus is its own membrane.  The copy
 // has the same connectivity, so the line's points carry over; arc lengths are
 // reported on the surface.  A rib is cut at each local maximum of the turning
-// above bendThresholdDeg (at the middle of its plateau: a bend sharper than
-// the window turns the line by its full angle wherever the window spans it),
-// no two within w of each other, none within w/2 + w/8 of an end.
+// above bendThresholdDeg plus the line's median turning (a bend stands out
+// of the line's own curving: a band about a pole turns evenly and has none),
+// at the middle of its plateau (a bend sharper than the window turns the line
+// by its full angle wherever the window spans it), no two within w of each
+// other, none within w/2 + w/8 of an end.
+//
+// A gyrus whose line of symmetry would run from a neighbouring gyrus back to
+// the same one (both ends on one sulcal boundary) is a dome, a polar cap whose
+// crest is a point: no line and no ribs.
 //
 // Cut: the level set through the bend point of the along-gyrus coordinate
 // u = d(x1) - d(x2), x1, x2 the line's ends (heat-method distances).  Where
@@ -76,6 +82,7 @@ struct GyralLines {
   std::vector<GyralRibLine> ribs;      // the surface's vertex ids; in order along the line of symmetry
   double widthMm = 0, lengthMm = 0;    // see GyralSymmetry
   bool endsRefined = false;
+  bool dome = false;  // both ends on one neighbour: no line, no ribs (widthMm, lengthMm still set)
   std::array<int, 2> farthestPair{{-1, -1}};  // the surface's vertex ids: the double sweep's border pair
   int regionVertices = 0, holeCount = 0, islandVertices = 0;  // see GyralRegion
 };

@@ -6,8 +6,9 @@
 // 1, volumes adding up to the sector's, the exports read by VTK and Gmsh
 // (tests/peers/model_counts_peer.py), located points at their known local
 // parameters; each refused input: one line, exit 1, nothing written.  And the
-// anatomy phantom (its analytic anatomy) through macro-elements: at 0.5 mm
-// edges every element is positive and holds the shell of its analytic gyrus;
+// anatomy phantom through macro-elements, from its analytic anatomy and from
+// the anatomy stage's own (its surfaces and atlas through all three stages): at
+// 0.5 mm edges every element is positive and holds the shell of its analytic gyrus;
 // at 1 mm a few elements at the medial border fold (the label borders' zig-zag
 // is then the size of a knot span at the macro elements' corners) and the stage
 // refuses the model.
@@ -26,6 +27,8 @@
 #include "elements/model_files.h"
 #include "elements/point_location.h"
 #include "io/file_io.h"
+#include "io/mesh_writers.h"
+#include "io/nifti_io.h"
 #include "phantom_folders.h"
 #include "../support/analytic_macro_folder.h"
 
@@ -354,27 +357,16 @@ TEST(ElementsCli, LocateRefusesAMalformedCsv) {
   }
 }
 
-// The anatomy phantom (its analytic anatomy) through macro-elements and elements at a mesh of Colin27's
-// resolution (0.5 mm edges; the white surface's are 0.44 mm): every element positive and well shaped, the
-// shell's points inside one element of their analytic gyrus.
-TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
-  const fs::path dir = test::scratchDir("elements_cli_phantom_fine");
-  test::PhantomOptions o;
-  o.targetEdge = 0.5;
-  const auto ph = test::makeAnatomyPhantom(o);
-  ASSERT_TRUE(ph.status) << ph.status.message();
-  test::writeAnatomyFolder(dir, ph, test::analyticAnatomy(ph));
-  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
-  ASSERT_EQ(macro.code, 0) << macro.err;
-  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
-  ASSERT_EQ(run.code, 0) << run.err;
+// The phantom's model in dir/model: every element positive and well shaped, random shell points (0.2 mm from
+// both surfaces, off the medial wall by 2 degrees of azimuth: the wall's border is the mesh's label border
+// there, not the analytic wedge) inside one element of their analytic gyrus; the exports read by their peers.
+void expectPhantomModel(const fs::path& dir, const test::AnatomyPhantom& ph, const test::PhantomOptions& o,
+                        const char* what) {
   const HexModel hex = readModel(dir / "model");
   ASSERT_FALSE(hex.elements.empty());
   const auto [sj, minDet] = elementQuality(hex);
   EXPECT_GT(minDet, 0.0);
   EXPECT_GE(sj[sj.size() / 20], 0.5);
-  // Random shell points 0.2 mm from both surfaces, off the medial wall by 2 degrees of azimuth (the wall's
-  // border is the mesh's label border there, not the analytic wedge).
   std::map<int, int> analyticGyrusOf;  // model gyrus id -> phantom gyrus g, from the name Phantom_G<g>_R
   for (const auto& g : hex.gyri) analyticGyrusOf[g.id] = std::atoi(g.name.c_str() + std::string("Phantom_G").size());
   PointLocator loc(hex);
@@ -396,9 +388,9 @@ TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
     ++judged;
     rightGyrus += analyticGyrusOf[hex.elements[all.front().element - 1].gyrus] == ph.gyrusOfTheta(theta);
   }
-  std::printf("phantom model: %zu elements, scaled Jacobian min %.3f p5 %.3f median %.3f, smallest Jacobian %.3g mm3; "
+  std::printf("%s: %zu elements, scaled Jacobian min %.3f p5 %.3f median %.3f, smallest Jacobian %.3g mm3; "
               "shell points %d of %d inside (%.3f %%), %d in two, %d of %d of the analytic gyrus\n",
-              hex.elements.size(), sj.front(), sj[sj.size() / 20], sj[sj.size() / 2], minDet, inside, n,
+              what, hex.elements.size(), sj.front(), sj[sj.size() / 20], sj[sj.size() / 2], minDet, inside, n,
               100.0 * inside / n, twice, rightGyrus, judged);
   EXPECT_GE(inside, 0.99 * n);
   EXPECT_LE(twice, 0.001 * n);
@@ -425,6 +417,48 @@ TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
                                (dir / "model" / "model.glb").string() + "'";
   status = std::system(validate.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << validate;
+}
+
+// The anatomy phantom (its analytic anatomy) through macro-elements and elements at a mesh of Colin27's
+// resolution (0.5 mm edges; the white surface's are 0.44 mm).
+TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
+  const fs::path dir = test::scratchDir("elements_cli_phantom_fine");
+  test::PhantomOptions o;
+  o.targetEdge = 0.5;
+  const auto ph = test::makeAnatomyPhantom(o);
+  ASSERT_TRUE(ph.status) << ph.status.message();
+  test::writeAnatomyFolder(dir, ph, test::analyticAnatomy(ph));
+  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
+  ASSERT_EQ(macro.code, 0) << macro.err;
+  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  expectPhantomModel(dir, ph, o, "phantom model (analytic anatomy)");
+}
+
+// The phantom run: its surfaces and atlas through all three stages, the anatomy stage's own gyri, lines
+// and columns (its caps are domes: no line; its bands curve evenly: no rib).
+TEST(ElementsCli, PhantomThroughAnatomyMacroElementsAndElements) {
+  const fs::path dir = test::scratchDir("elements_cli_phantom_stages");
+  test::PhantomOptions o;
+  o.targetEdge = 0.5;
+  const auto ph = test::makeAnatomyPhantom(o);
+  ASSERT_TRUE(ph.status) << ph.status.message();
+  const fs::path in = dir / "in";
+  fs::create_directories(in);
+  ASSERT_TRUE(io::writeSurfaceByExtension((in / "white.ply").string(), ph.white).isOk());
+  ASSERT_TRUE(io::writeSurfaceByExtension((in / "pial.ply").string(), ph.pial).isOk());
+  ASSERT_TRUE(io::writeLabelVolume((in / "atlas.nii.gz").string(), ph.atlas).isOk());
+  ASSERT_TRUE(io::writeFileAtomic((in / "atlas.txt").string(), ph.tableText).isOk());
+  const auto anatomy = test::runCli("anatomy --quiet --pial '" + (in / "pial.ply").string() + "' --white '" +
+                                        (in / "white.ply").string() + "' --atlas '" + (in / "atlas.nii.gz").string() +
+                                        "' --atlas-table '" + (in / "atlas.txt").string() + "' --out '" + dir.string() + "'",
+                                    dir);
+  ASSERT_EQ(anatomy.code, 0) << anatomy.err;
+  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
+  ASSERT_EQ(macro.code, 0) << macro.err;
+  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  expectPhantomModel(dir, ph, o, "phantom model (anatomy stage)");
 }
 
 // Known defect, asserted so that its fix shows: since the layout opens the polar caps' reflex corners

@@ -3,7 +3,9 @@
 // truth on labelled irregular meshes (tests/native/feature_meshes.h): a band
 // between two parallels of a sphere (crest = the middle parallel), a
 // sinusoidal fold between two fundi (crest = the fold's top line), an L strip
-// (one rib at the corner, 90 degrees) and a strip bent by 60 degrees.
+// (one rib at the corner, 90 degrees), a strip bent by 60 degrees, an arc band
+// that curves evenly (no rib) and a polar cap inside one neighbour (a dome: no
+// line).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -128,6 +130,51 @@ TEST(GyralLines, SphereBandCrestIsTheMiddleParallel) {
   EXPECT_LT(R * std::abs(latOf(line.front()) - 30 * kDeg), 1.5);
   EXPECT_LT(R * std::abs(latOf(line.back()) - 30 * kDeg), 1.5);
   EXPECT_TRUE(lines.ribs.empty());  // the parallel turns by 300 sin(30 deg) = 150 degrees, evenly: 13 per 16 mm
+}
+
+// A polar cap of a sphere (colatitude < 25 degrees), gyrus 1, inside gyrus 2 all round: its crest is the pole,
+// and any zero set between two halves of its border is a diameter running from gyrus 2 back to gyrus 2.  The
+// same cap with the non-neocortex (0) around it, as where a gyrus ends in a cut, keeps its line.
+TEST(GyralLines, DomeInsideOneNeighbourHasNoLine) {
+  const double R = 40;
+  const test::TestSurface s = test::sphereSurface(R, 60);
+  auto capLabels = [&](int around) {
+    std::vector<int> labels(s.mesh.vertices.size(), around);
+    for (size_t v = 0; v < labels.size(); ++v)
+      if (s.mesh.vertices[v].z() > R * std::cos(25 * kDeg)) labels[v] = 1;
+    return labels;
+  };
+  const GyralLines dome = linesOf(s.mesh, capLabels(2));
+  const GyralLines cut = linesOf(s.mesh, capLabels(0));
+  std::printf("dome: inside gyrus 2 %s, line %zu points; inside the non-neocortex %s, line %zu points, %.1f mm\n",
+              dome.dome ? "a dome" : "not a dome", dome.symmetry.size(), cut.dome ? "a dome" : "not a dome",
+              cut.symmetry.size(), cut.lengthMm);
+  EXPECT_TRUE(dome.dome);
+  EXPECT_TRUE(dome.symmetry.empty());
+  EXPECT_TRUE(dome.ribs.empty());
+  EXPECT_GT(dome.widthMm, 0);
+  EXPECT_FALSE(cut.dome);
+  EXPECT_GT(cut.symmetry.size(), 10u);
+}
+
+// A flat arc band (radii 20 and 30 mm, 270 degrees) curves evenly: its crest, the circle of radius 25, turns by
+// 16 / 25 rad = 37 degrees over the 16 mm window everywhere (above the 30-degree threshold), but nowhere more than
+// elsewhere, so it has no bend to cut.  The same band with a 90-degree corner in it (two straight arms) has one.
+TEST(GyralLines, EvenlyCurvingArcHasNoRib) {
+  const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, -35, 35, -35, 35, 140, 140, 0.4, 5);
+  const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
+    const double r = std::hypot(p.x(), p.y()), a = std::atan2(p.y(), p.x());
+    return r >= 20 && r <= 30 && a >= -135 * kDeg && a <= 135 * kDeg;
+  });
+  const GyralLines lines = linesOf(s.mesh, labels);
+  ASSERT_GT(lines.symmetry.size(), 10u);
+  const Polyline3 line = positionsOf(lines.symmetry, s.mesh.vertices);
+  std::vector<double> err;
+  for (const auto& p : line) err.push_back(std::abs(std::hypot(p.x(), p.y()) - 25));
+  std::printf("arc band: crest error p50 %.3f p95 %.3f mm, length %.1f mm (true %.1f), ribs %zu\n", percentile(err, 0.5),
+              percentile(err, 0.95), lines.lengthMm, 25 * 270 * kDeg, lines.ribs.size());
+  EXPECT_LE(percentile(err, 0.95), 1.0);
+  EXPECT_TRUE(lines.ribs.empty());
 }
 
 // z = A cos(2 pi x / L): fundi at x = +-L/2, crest x = 0; gyrus y in [0, 60].
