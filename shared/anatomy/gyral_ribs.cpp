@@ -156,7 +156,7 @@ Result<std::vector<GyralRibLine>> gyralRibs(const GyralRegion& region, const Hea
   std::vector<size_t> peaks;
   for (size_t j = 0; j < th.size(); ++j) {
     const double a = std::abs(th[j]);
-    if (a < options.bendThresholdDeg + even) continue;
+    if (a < std::max(options.bendThresholdDeg, even + options.bendThresholdDeg / 3)) continue;
     if ((j > 0 && std::abs(th[j - 1]) > a) || (j + 1 < th.size() && std::abs(th[j + 1]) >= a)) continue;
     peaks.push_back(j);
   }

@@ -159,7 +159,7 @@ TEST(GyralLines, DomeInsideOneNeighbourHasNoLine) {
 
 // A flat arc band (radii 20 and 30 mm, 270 degrees) curves evenly: its crest, the circle of radius 25, turns by
 // 16 / 25 rad = 37 degrees over the 16 mm window everywhere (above the 30-degree threshold), but nowhere more than
-// elsewhere, so it has no bend to cut.  The same band with a 90-degree corner in it (two straight arms) has one.
+// elsewhere (a bend must exceed the median turning by 10 degrees), so it has no bend to cut.
 TEST(GyralLines, EvenlyCurvingArcHasNoRib) {
   const test::TestSurface s = test::heightFieldSurface([](double, double) { return 0.0; }, -35, 35, -35, 35, 140, 140, 0.4, 5);
   const std::vector<int> labels = labelsWhere(s.mesh, [&](const Eigen::Vector3d& p) {
