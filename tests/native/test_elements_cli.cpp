@@ -357,11 +357,30 @@ TEST(ElementsCli, LocateRefusesAMalformedCsv) {
   }
 }
 
-// The phantom's model in dir/model: every element positive and well shaped, random shell points (0.2 mm from
+// The anatomy phantom at a mesh of Colin27's resolution (0.5 mm edges; the white surface's are 0.44 mm), built once.
+const test::PhantomOptions& fineOptions() {
+  static const test::PhantomOptions o = [] {
+    test::PhantomOptions p;
+    p.targetEdge = 0.5;
+    return p;
+  }();
+  return o;
+}
+const test::AnatomyPhantom& finePhantom() {
+  static const test::AnatomyPhantom ph = test::makeAnatomyPhantom(fineOptions());
+  return ph;
+}
+
+// The phantom's anatomy folder `dir` through macro-elements and elements into dir/model: every element positive
+// and well shaped, random shell points (0.2 mm from
 // both surfaces, off the medial wall by 2 degrees of azimuth: the wall's border is the mesh's label border
 // there, not the analytic wedge) inside one element of their analytic gyrus; the exports read by their peers.
 void expectPhantomModel(const fs::path& dir, const test::AnatomyPhantom& ph, const test::PhantomOptions& o,
                         const char* what) {
+  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
+  ASSERT_EQ(macro.code, 0) << macro.err;
+  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
   const HexModel hex = readModel(dir / "model");
   ASSERT_FALSE(hex.elements.empty());
   const auto [sj, minDet] = elementQuality(hex);
@@ -419,29 +438,20 @@ void expectPhantomModel(const fs::path& dir, const test::AnatomyPhantom& ph, con
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << validate;
 }
 
-// The anatomy phantom (its analytic anatomy) through macro-elements and elements at a mesh of Colin27's
-// resolution (0.5 mm edges; the white surface's are 0.44 mm).
+// The anatomy phantom (its analytic anatomy) through macro-elements and elements.
 TEST(ElementsCli, PhantomElementsArePositiveAndHoldTheShellByGyrus) {
   const fs::path dir = test::scratchDir("elements_cli_phantom_fine");
-  test::PhantomOptions o;
-  o.targetEdge = 0.5;
-  const auto ph = test::makeAnatomyPhantom(o);
+  const test::AnatomyPhantom& ph = finePhantom();
   ASSERT_TRUE(ph.status) << ph.status.message();
   test::writeAnatomyFolder(dir, ph, test::analyticAnatomy(ph));
-  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
-  ASSERT_EQ(macro.code, 0) << macro.err;
-  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
-  ASSERT_EQ(run.code, 0) << run.err;
-  expectPhantomModel(dir, ph, o, "phantom model (analytic anatomy)");
+  expectPhantomModel(dir, ph, fineOptions(), "phantom model (analytic anatomy)");
 }
 
 // The phantom run: its surfaces and atlas through all three stages, the anatomy stage's own gyri, lines
 // and columns (its caps are domes: no line; its bands curve evenly: no rib).
 TEST(ElementsCli, PhantomThroughAnatomyMacroElementsAndElements) {
   const fs::path dir = test::scratchDir("elements_cli_phantom_stages");
-  test::PhantomOptions o;
-  o.targetEdge = 0.5;
-  const auto ph = test::makeAnatomyPhantom(o);
+  const test::AnatomyPhantom& ph = finePhantom();
   ASSERT_TRUE(ph.status) << ph.status.message();
   const fs::path in = dir / "in";
   fs::create_directories(in);
@@ -454,11 +464,7 @@ TEST(ElementsCli, PhantomThroughAnatomyMacroElementsAndElements) {
                                         "' --atlas-table '" + (in / "atlas.txt").string() + "' --out '" + dir.string() + "'",
                                     dir);
   ASSERT_EQ(anatomy.code, 0) << anatomy.err;
-  const auto macro = test::runCli("macro-elements --quiet --anatomy '" + dir.string() + "' --out '" + (dir / "macro").string() + "'", dir);
-  ASSERT_EQ(macro.code, 0) << macro.err;
-  const auto run = test::runCli("elements --quiet --macro-elements '" + (dir / "macro").string() + "' --out '" + (dir / "model").string() + "'", dir);
-  ASSERT_EQ(run.code, 0) << run.err;
-  expectPhantomModel(dir, ph, o, "phantom model (anatomy stage)");
+  expectPhantomModel(dir, ph, fineOptions(), "phantom model (anatomy stage)");
 }
 
 // Known defect, asserted so that its fix shows: since the layout opens the polar caps' reflex corners
