@@ -3,9 +3,9 @@
 #include "anatomy/gyral_ribs.h"
 
 #include <algorithm>
-#include <map>
 #include <array>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -253,21 +253,19 @@ Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adj
       if (n > count) best = label, count = n;
     return best;
   };
+  GyralLines out;
+  out.widthMm = symmetry->widthMm;
+  out.lengthMm = symmetry->lengthMm;
+  out.regionVertices = static_cast<int>(region->toGlobal.size());
+  out.holeCount = region->holeCount;
+  out.islandVertices = region->islandVertices;
   if (!symmetry->line.empty()) {
     const int first = acrossEnd(symmetry->line.front()), last = acrossEnd(symmetry->line.back());
-    if (first > 0 && first == last) {
-      // A dome (a polar cap): the line would run from one neighbour back to the same one, a diameter of a
-      // gyrus whose crest is a point.  Its faces in the layout would meet that neighbour on two opposite
-      // sides, and the layout's chords would cross it and come back for ever.
-      GyralLines out;
-      out.widthMm = symmetry->widthMm;
-      out.lengthMm = symmetry->lengthMm;
-      out.dome = true;
-      out.regionVertices = static_cast<int>(region->toGlobal.size());
-      out.holeCount = region->holeCount;
-      out.islandVertices = region->islandVertices;
-      return out;
-    }
+    // A dome (a polar cap): the line would run from one neighbour back to the same one, a diameter of a
+    // gyrus whose crest is a point.  Its ends would be T-nodes on that neighbour's border, which the
+    // macro-element layout can only split about a centre into long twisted elements.
+    out.dome = first > 0 && first == last;
+    if (out.dome) return out;
   }
   std::optional<GyralRegion> coarse;
   if (options.ribSmoothingWidths > 0 && symmetry->widthMm > 0) {
@@ -278,18 +276,12 @@ Result<GyralLines> gyralLines(const TriangleMesh& mesh, const MeshAdjacency& adj
   Result<std::vector<GyralRibLine>> ribs =
       gyralRibs(*region, *geodesics, symmetry->line, options, coarse ? &*coarse : nullptr, symmetry->widthMm);
   if (!ribs) return Result<GyralLines>::fail("gyrus " + std::to_string(gyrus) + ": " + ribs.message());
-  GyralLines out;
   for (const SurfacePoint& p : symmetry->line) out.symmetry.push_back(toGlobal(p, region->toGlobal));
   for (GyralRibLine& rib : *ribs) {
     for (SurfacePoint& p : rib.line) p = toGlobal(p, region->toGlobal);
     out.ribs.push_back(std::move(rib));
   }
-  out.widthMm = symmetry->widthMm;
-  out.lengthMm = symmetry->lengthMm;
   out.endsRefined = symmetry->endsRefined;
-  out.regionVertices = static_cast<int>(region->toGlobal.size());
-  out.holeCount = region->holeCount;
-  out.islandVertices = region->islandVertices;
   out.farthestPair = {region->toGlobal[symmetry->farthestPair[0]], region->toGlobal[symmetry->farthestPair[1]]};
   return out;
 }

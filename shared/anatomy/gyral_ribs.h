@@ -20,12 +20,11 @@
 // "bends" of a straight gyrus).  A flat gyrus is its own membrane.  The copy
 // has the same connectivity, so the line's points carry over; arc lengths are
 // reported on the surface.  A rib is cut at each local maximum of the turning
-// above bendThresholdDeg and above the line's median turning by a third of it (a
-// bend stands out of the line's own curving: a band about a pole turns evenly
-// and has none),
-// at the middle of its plateau (a bend sharper than the window turns the line
-// by its full angle wherever the window spans it), no two within w of each
-// other, none within w/2 + w/8 of an end.
+// above bendThresholdDeg and above the line's median turning by a third of it
+// (a bend stands out of the line's own curving: a band about a pole turns
+// evenly and has none), at the middle of its plateau (a bend sharper than the
+// window turns the line by its full angle wherever the window spans it), no
+// two within w of each other, none within w/2 + w/8 of an end.
 //
 // A gyrus whose line of symmetry would run from a neighbouring gyrus back to
 // the same one (both ends on one sulcal boundary) is a dome, a polar cap whose
