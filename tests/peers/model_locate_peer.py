@@ -6,9 +6,9 @@ point location (vtkStaticCellLocator over its Lagrange hexahedra, the cell's
 EvaluatePosition) must name the same element as `brainforest locate` for at
 least --agree of the points.  Where the locator finds no cell, the point counts
 as agreeing when VTK's own map of the cell that `locate` names takes the
-located (u,v,w) (inside the unit cube) to the point within 1e-6 mm: VTK
-inverts the map on linear sub-cells, and on strongly curved cells it misses
-points that the cell holds (22 of 2,000 on the anatomy phantom).
+located (u,v,w) (inside the unit cube) to the point within 1e-6 mm: on
+strongly curved cells VTK's inverse (EvaluatePosition) misses points that its
+own forward map puts in the cell (22 of 2,000 on the anatomy phantom).
 
 Usage: model_locate_peer.py --vtu FILE --msh FILE --elements N --located CSV [--agree 0.99]
   CSV: `brainforest locate` output (x,y,z,element,...; element 0 = in none).
@@ -31,8 +31,8 @@ GMSH_HEX64 = 92
 
 def maps_back(grid, c, x, row, tolerance=1e-6):
     """VTK's own map of cell c (the exported Lagrange hexahedron) takes the located (u,v,w), inside the unit
-    cube, to x.  vtkHigherOrderHexahedron::EvaluatePosition inverts the map on its linear sub-cells, and on
-    strongly curved cells it misses points that the cell holds."""
+    cube, to x.  On strongly curved cells VTK's inverse (EvaluatePosition) misses points that this forward
+    map puts in the cell."""
     p = [float(row["u"]), float(row["v"]), float(row["w"])]
     if not all(0.0 <= t <= 1.0 for t in p):
         return False
