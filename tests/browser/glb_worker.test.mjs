@@ -16,6 +16,7 @@ import { after, before, describe, test } from 'node:test';
 import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
 import { decodeWithDracoCli, dracoDecoderCli, readGlb, writeGlb } from '../support/draco_peer.mjs';
 import { dentedSphere, icosphere, kDent, makeSurfaceGlb } from '../support/surface_fixtures.mjs';
+import { expectRefusedGlb } from '../support/surface_viewer.mjs';
 
 // With ?watchGlb in the URL: what the page's own thread does while glbs load, in window.__glbPage:
 // the start and length of every text it JSON.parses, the workers it starts, and its long tasks.
@@ -195,22 +196,7 @@ describe('viewer: surface glbs are read in glb workers', () => {
       ],
       ['nomesh.glb', /^\/out\/nomesh\.glb: the glb holds no mesh$/],
     ]) {
-      const message = await page.evaluate(
-        (url) =>
-          window.brainforest.loadModel(url).then(
-            () => null,
-            (e) => e.message,
-          ),
-        `/out/${file}`,
-      );
-      assert.match(message ?? '', words, file);
-      assert.equal(await page.textContent('#error'), message);
-      const s = await page.evaluate(() => window.brainforest.stats());
-      assert.deepEqual(
-        s.surfaces.map((x) => x.name),
-        ['sphere'],
-        `${file}: the sphere stays`,
-      );
+      await expectRefusedGlb(page, `/out/${file}`, words);
     }
     // The glb workers survived the bad files: the next good one loads.
     const r = await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));

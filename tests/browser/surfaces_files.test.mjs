@@ -8,7 +8,7 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 
 import { icosphere, makeSurfaceGlb, writeSurfaceGlb } from '../support/surface_fixtures.mjs';
-import { makeSphereAndDent, viewerSuite } from '../support/surface_viewer.mjs';
+import { expectRefusedGlb, makeSphereAndDent, viewerSuite } from '../support/surface_viewer.mjs';
 
 // The sphere and the dent, and broken glbs beside them.
 function makeFixtures(dir) {
@@ -60,23 +60,7 @@ describe('viewer: surfaces', () => {
       ['text.glb', /text\.glb: not a glb file/],
       ['absent.glb', /absent\.glb: HTTP 404/],
     ]) {
-      const message = await page.evaluate(
-        (url) =>
-          window.brainforest.loadModel(url).then(
-            () => null,
-            (e) => e.message,
-          ),
-        `/out/${file}`,
-      );
-      assert.match(message ?? '', words, file);
-      assert.equal(await page.isVisible('#error'), true, file);
-      assert.equal(await page.textContent('#error'), message);
-      const s = await page.evaluate(() => window.brainforest.stats());
-      assert.deepEqual(
-        s.surfaces.map((x) => x.name),
-        ['sphere'],
-        `${file}: the sphere stays`,
-      );
+      await expectRefusedGlb(page, `/out/${file}`, words);
     }
     // A good load clears the error.
     await page.evaluate(() => window.brainforest.loadModel('/out/dented.glb'));

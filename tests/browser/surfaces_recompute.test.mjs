@@ -16,6 +16,18 @@ import {
 } from '../support/surface_fixtures.mjs';
 import { makeSphereAndDent, minMax, readMesh, viewerSuite } from '../support/surface_viewer.mjs';
 
+// The worker's recompute keys and the native CLI's CSV columns they match.
+const kColumns = {
+  k1: 'k1',
+  k2: 'k2',
+  mean: 'mean',
+  gauss: 'gauss',
+  shapeIndex: 'shape_index',
+  curvedness: 'curvedness',
+  eMax: 'e_max',
+  eMin: 'e_min',
+};
+
 describe('viewer: surfaces', () => {
   const suite = viewerSuite({ make: makeSphereAndDent });
 
@@ -38,17 +50,7 @@ describe('viewer: surfaces', () => {
       `recompute(2) of 10,242 vertices in the worker: ${r.ms.toFixed(0)} ms (first call loads the core)`,
     );
     assert.equal(r.rings, 2);
-    const columns = {
-      k1: 'k1',
-      k2: 'k2',
-      mean: 'mean',
-      gauss: 'gauss',
-      shapeIndex: 'shape_index',
-      curvedness: 'curvedness',
-      eMax: 'e_max',
-      eMin: 'e_min',
-    };
-    for (const [key, column] of Object.entries(columns)) {
+    for (const [key, column] of Object.entries(kColumns)) {
       const w = r.values[key];
       const n = native[column];
       assert.equal(w.length, n.length, key);
@@ -103,16 +105,7 @@ describe('viewer: surfaces', () => {
     // -> {key: worst relative difference} (over values above 1e-6 of the column's largest).
     const compare = (values, native, what) => {
       const worst = {};
-      for (const [key, column] of Object.entries({
-        k1: 'k1',
-        k2: 'k2',
-        mean: 'mean',
-        gauss: 'gauss',
-        shapeIndex: 'shape_index',
-        curvedness: 'curvedness',
-        eMax: 'e_max',
-        eMin: 'e_min',
-      })) {
+      for (const [key, column] of Object.entries(kColumns)) {
         const w = values[key];
         const n = native[column];
         assert.equal(w.length, n.length, `${what} ${key}`);

@@ -1,6 +1,7 @@
 // Shared set-up of the surface viewer's browser tests (tests/browser/surfaces_*.test.mjs): a suite's
 // server and browser on an out/ folder of glbs made at test time, the two analytic glbs most of them
 // open (tests/support/surface_fixtures.mjs), and the small helpers that read back what the page holds.
+import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -60,3 +61,25 @@ export function minMax(values) {
 // Rendering is on demand; two frames make sure the last change reached the canvas.
 export const frames = (page) =>
   page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+// loadModel(url) of a bad file on a page showing only the surface `shown`: it rejects with a message
+// matching `words`, the page shows that message, and the shown surface stays.
+export async function expectRefusedGlb(page, url, words, shown = 'sphere') {
+  const message = await page.evaluate(
+    (url) =>
+      window.brainforest.loadModel(url).then(
+        () => null,
+        (e) => e.message,
+      ),
+    url,
+  );
+  assert.match(message ?? '', words, url);
+  assert.equal(await page.isVisible('#error'), true, url);
+  assert.equal(await page.textContent('#error'), message);
+  const s = await page.evaluate(() => window.brainforest.stats());
+  assert.deepEqual(
+    s.surfaces.map((x) => x.name),
+    [shown],
+    `${url}: the ${shown} stays`,
+  );
+}
