@@ -1,6 +1,5 @@
-// The fused variant of the folded anatomy phantom (tests/support/anatomy_phantom.h,
-// "Fused variant"): fundus j's sulcus is fused, the pial is each bank's
-// offset white + t(theta) n trimmed at the midline cone theta = theta_j.
+// The fused variant of the folded anatomy phantom (tests/support/anatomy_phantom_fused.h): fundus j's sulcus
+// is fused, the pial is each bank's offset white + t(theta) n trimmed at the midline cone theta = theta_j.
 // Checked by independent means: the pial mesh by the surface guarantees and
 // the self-intersection test, its points against the trimmed profile
 // rebuilt here from the closed form (the offset sampled densely, each bank's

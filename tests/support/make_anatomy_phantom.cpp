@@ -5,7 +5,7 @@
 //   DIR/truth.json                the parameters and the analytic lines
 // Usage: bf_anatomy_phantom DIR [--edge MM] [--fundi N] [--thickness MM]
 //          [--fused-fundus J [--fused-thickness MM] [--fused-half-width DEG] [--fused-gap MM]]
-// Fused (anatomy_phantom.h, "Fused variant"): fundus J's sulcus is fused; the
+// Fused (anatomy_phantom_fused.h): fundus J's sulcus is fused; the
 // pial then has its own mesh, and truth.json's "fused" holds the crease and,
 // per white vertex, the truth heights (fused_height, pial_height, t).
 #include <cstdio>
