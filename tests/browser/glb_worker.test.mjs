@@ -16,7 +16,7 @@ import { after, before, describe, test } from 'node:test';
 import { launchBrowser, openViewer, startServer } from '../support/browser.mjs';
 import { decodeWithDracoCli, dracoDecoderCli, readGlb, writeGlb } from '../support/draco_peer.mjs';
 import { dentedSphere, icosphere, kDent, makeSurfaceGlb } from '../support/surface_fixtures.mjs';
-import { expectRefusedGlb } from '../support/surface_viewer.mjs';
+import { builtSurfaceGlbs, expectRefusedGlb } from '../support/surface_viewer.mjs';
 
 // With ?watchGlb in the URL: what the page's own thread does while glbs load, in window.__glbPage:
 // the start and length of every text it JSON.parses, the workers it starts, and its long tasks.
@@ -206,16 +206,11 @@ describe('viewer: surface glbs are read in glb workers', () => {
 });
 
 // `brainforest build`'s surfaces (tools/test.sh runs it into $BF_BUILD_OUT), loaded by default.
-const buildOut = process.env.BF_BUILD_OUT;
-const builtGlbs = buildOut
-  ? ['pial', 'white'].filter((n) => fs.existsSync(path.join(buildOut, `${n}.glb`)))
-  : [];
+const { buildOut, builtGlbs, skip } = builtSurfaceGlbs();
 describe(
   'viewer: out/{pial,white}.glb of `brainforest build` read in glb workers',
   {
-    skip: !buildOut
-      ? 'BF_BUILD_OUT is not set'
-      : !builtGlbs.length && `${buildOut} has no pial.glb or white.glb`,
+    skip,
   },
   () => {
     let server;

@@ -7,7 +7,7 @@ import path from 'node:path';
 import { describe, test } from 'node:test';
 
 import { bumpyTorus, makeSurfaceGlb } from '../support/surface_fixtures.mjs';
-import { viewerSuite } from '../support/surface_viewer.mjs';
+import { builtSurfaceGlbs, viewerSuite } from '../support/surface_viewer.mjs';
 
 // A surface of a cortex's size: 240,000 vertices, 480,000 triangles.  Measures load, colouring,
 // recompute in the worker (with the longest stall of the page's thread meanwhile), a cut and a
@@ -112,16 +112,11 @@ describe('viewer: a 240,000-vertex surface', () => {
 // The real thing, when `brainforest build` (tools/test.sh runs it into $BF_BUILD_OUT) wrote
 // pial.glb and white.glb: they only exist when every surface guarantee held.  Counts must equal
 // those of the PLY surfaces the same run wrote.
-const buildOut = process.env.BF_BUILD_OUT;
-const builtGlbs = buildOut
-  ? ['pial', 'white'].filter((n) => fs.existsSync(path.join(buildOut, `${n}.glb`)))
-  : [];
+const { buildOut, builtGlbs, skip } = builtSurfaceGlbs();
 describe(
   'viewer on out/{pial,white}.glb of `brainforest build`',
   {
-    skip: !buildOut
-      ? 'BF_BUILD_OUT is not set'
-      : !builtGlbs.length && `${buildOut} has no pial.glb or white.glb (no surface met every guarantee)`,
+    skip,
   },
   () => {
     const suite = viewerSuite({ outDir: buildOut });

@@ -83,3 +83,17 @@ export async function expectRefusedGlb(page, url, words, shown = 'sphere') {
     `${url}: the ${shown} stays`,
   );
 }
+
+// The surface glbs `brainforest build` wrote into $BF_BUILD_OUT (tools/test.sh runs it there; a glb is
+// written only when its surface met every guarantee): {buildOut, builtGlbs, skip}, skip false or why the
+// suites on them cannot run.
+export function builtSurfaceGlbs() {
+  const buildOut = process.env.BF_BUILD_OUT;
+  const builtGlbs = buildOut
+    ? ['pial', 'white'].filter((n) => fs.existsSync(path.join(buildOut, `${n}.glb`)))
+    : [];
+  const skip = !buildOut
+    ? 'BF_BUILD_OUT is not set'
+    : !builtGlbs.length && `${buildOut} has no pial.glb or white.glb (no surface met every guarantee)`;
+  return { buildOut, builtGlbs, skip };
+}
