@@ -65,6 +65,7 @@ Result<PrismSlab> prismSlab(const PrismSection& A, const PrismSection& B, int fi
     slab = std::move(*built);
     slab.channels = static_cast<int>(quads.size());
     slab.bridges = static_cast<int>(bridges.size());
+    slab.strips = strips ? *strips : std::vector<ChannelCandidate>{};
     slab.caps = cut.caps;
     slab.cuts = dropCount - cut.caps;
     return true;

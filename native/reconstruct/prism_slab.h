@@ -60,6 +60,15 @@ struct PrismSection {
   std::vector<std::array<int, 2>> contourEdges;          // local ids
 };
 
+// A channel through the overlap between two pieces of the complement, with
+// the labels of the regions they belong to (see ChannelRequest).
+struct ChannelCandidate {
+  double length = 0.0;      // mm, |q - p|
+  int labelX = 0, labelY = 0;
+  Eigen::Vector2d p, q;     // on the two pieces' boundaries
+  bool bridge = false;      // joins two solid pieces (labels of ChannelRequest::insideLabel)
+};
+
 struct PrismSlab {
   std::vector<Eigen::Vector3d> newPoints;  // (u, v, w); global ids firstNewId, firstNewId + 1, ...
   std::vector<std::array<int, 3>> faces;   // outward; includes both sections' internal triangles
@@ -68,15 +77,7 @@ struct PrismSlab {
   int bridges = 0;                         // bridges added (three layers when > 0)
   int cuts = 0;                            // overlap components dropped from M (three layers when > 0)
   int caps = 0;                            // complement components capped by M (three layers when > 0)
-};
-
-// A channel through the overlap between two pieces of the complement, with
-// the labels of the regions they belong to (see ChannelRequest).
-struct ChannelCandidate {
-  double length = 0.0;      // mm, |q - p|
-  int labelX = 0, labelY = 0;
-  Eigen::Vector2d p, q;     // on the two pieces' boundaries
-  bool bridge = false;      // joins two solid pieces (labels of ChannelRequest::insideLabel)
+  std::vector<ChannelCandidate> strips;    // the channels and bridges cut (a subset of those asked for)
 };
 
 struct ChannelRequest {

@@ -45,6 +45,7 @@ void SlabSet::install(int k, PrismSlab& prism, int firstNewId) {
   slabs[k].faces = std::move(prism.faces);
   slabs[k].tets = std::move(prism.tets);
   slabs[k].prism = true;
+  slabs[k].strips = std::move(prism.strips);
 }
 
 std::vector<char> SlabSet::cancelledFaces(const std::vector<std::array<int, 3>>& faces) const {

@@ -22,6 +22,7 @@ struct SlabOutput {
   std::vector<std::array<int, 3>> faces;  // global ids, outward; includes both sections' internal triangles
   std::vector<std::array<int, 4>> tets;   // global ids
   bool prism = false;                     // mid-height prisms rather than Delaunay tetrahedra
+  std::vector<ChannelCandidate> strips;   // the channels and bridges cut into its prisms
 };
 
 struct SlabSet {

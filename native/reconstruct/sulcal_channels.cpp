@@ -5,11 +5,14 @@
 // them are tried as prisms with channels, each kept only when the recount of
 // the whole surface (Euler characteristic and components: a closed surface's
 // genus is (2C - chi) / 2) shows it opened cavities and made no tunnel or
-// island (a guarded local move: try, count, keep or undo).
+// island (a guarded local move: try, count, keep or undo); last, whatever
+// is still cut off is recounted, relabelled and tried slab by slab under the
+// same guard, with the reach widened in later rounds.
 #include "reconstruct/reconstruction_passes.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -24,6 +27,8 @@
 namespace bf {
 
 namespace {
+
+constexpr int kLocal = 1 << 30;  // a slab's own new points, renumbered when it is joined
 
 // The set's surface, counted once for the pass's choices and its checks: components (each named by its smallest
 // vertex id, not by the union-find's root, so that labels numbered in that order and ties broken by label do
@@ -85,6 +90,180 @@ SurfaceCounts countSurface(const SlabSet& set) {
   return counts;
 }
 
+// The cavities and islands of a count, labelled 1, 2, ... in name order
+// (0: the outside, the main solid), and the label outside and inside each
+// contour edge (prismSection's edge order).
+struct PieceLabels {
+  int cavities = 0, islands = 0;
+  std::vector<std::vector<int>> outside, inside;    // per section, per contour edge
+  std::vector<char> touched;                        // per section: a contour of a cavity or island
+  std::vector<int> cavitySections, islandSections;  // per label: how many sections have a contour of it
+};
+
+PieceLabels labelPieces(const SlabSet& set, const SurfaceCounts& counts) {
+  int mainName = -1;
+  for (const auto& [r, v] : counts.volume)
+    if (v > 0 &&
+        (mainName < 0 || v > counts.volume.at(mainName) || (v == counts.volume.at(mainName) && r < mainName)))
+      mainName = r;
+  std::vector<int> cavityNames, islandNames;
+  for (const auto& [r, v] : counts.volume) {
+    if (v < 0) cavityNames.push_back(r);
+    if (v > 0 && r != mainName) islandNames.push_back(r);
+  }
+  std::sort(cavityNames.begin(), cavityNames.end());
+  std::sort(islandNames.begin(), islandNames.end());
+  std::unordered_map<int, int> cavity, island;
+  for (size_t i = 0; i < cavityNames.size(); ++i) cavity.emplace(cavityNames[i], static_cast<int>(i) + 1);
+  for (size_t i = 0; i < islandNames.size(); ++i) island.emplace(islandNames[i], static_cast<int>(i) + 1);
+  const int n = set.sectionCount();
+  PieceLabels labels;
+  labels.cavities = static_cast<int>(cavity.size());
+  labels.islands = static_cast<int>(island.size());
+  labels.outside.resize(n);
+  labels.inside.resize(n);
+  labels.touched.assign(n, 0);
+  labels.cavitySections.assign(labels.cavities + 1, 0);
+  labels.islandSections.assign(labels.islands + 1, 0);
+  for (int k = 0; k < n; ++k) {
+    std::vector<int> seen;  // labels (cavities as -label) with a contour in this section
+    for (const auto& c : set.sections[k].contours) {
+      const int name = counts.component[set.base[k] + c.front()];
+      const auto it = cavity.find(name), is = island.find(name);
+      const int out = it == cavity.end() ? 0 : it->second, in = is == island.end() ? 0 : is->second;
+      labels.outside[k].insert(labels.outside[k].end(), c.size(), out);
+      labels.inside[k].insert(labels.inside[k].end(), c.size(), in);
+      labels.touched[k] = labels.touched[k] || out != 0 || in != 0;
+      if (out != 0) seen.push_back(-out);
+      if (in != 0) seen.push_back(in);
+    }
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    for (int l : seen) ++(l < 0 ? labels.cavitySections[-l] : labels.islandSections[l]);
+  }
+  return labels;
+}
+
+// The channel and bridge candidates of slab k under `labels`, shortest first.
+std::vector<ChannelCandidate> slabCandidates(const SlabSet& set, int k, const PieceLabels& labels,
+                                             double maxLength, PlainRefinementCounts* plain) {
+  ChannelRequest request;
+  request.outsideLabel[0] = &labels.outside[k];
+  request.outsideLabel[1] = &labels.outside[k + 1];
+  request.insideLabel[0] = &labels.inside[k];
+  request.insideLabel[1] = &labels.inside[k + 1];
+  request.maxLength = maxLength;
+  return channelCandidates(set.prismSection(k), set.prismSection(k + 1), request, &set.drops[k], plain,
+                           nullptr, kLocal);
+}
+
+// 5. The cavities and islands left after steps 2-4.  Step 2's union-finds
+// join a cavity to the outside (an island to the main solid) as soon as a
+// channel (bridge) is chosen, but prismSlab leaves out a strip that fails
+// its checks, with the longest of the slab's others, so a cavity may be
+// counted as opened, stay closed, and every later candidate for it be
+// refused.  Here the recount is the truth: its cavities and islands are
+// labelled afresh, and each slab at one is rebuilt with the strips it
+// already has and the new ones that join labels not yet joined, slabs with
+// the shortest candidate first, each kept only when the recount has fewer
+// cavities and islands, neither more, and no more genus (step 4's guard).
+// A Delaunay slab rebuilt as prisms may open its pocket and close another
+// (a hole its tetrahedra had opened sideways): then the new pieces' own
+// candidates in that slab are added, twice at most, before the slab is
+// given up.  The pocket of a tube below the sections' resolution (its
+// smaller contours in the neighbouring sections left out by the contour
+// stage) may lie farther from any other piece of the complement than the
+// reach, so the rounds widen it, 1, 4 times, then without bound, for the
+// pieces seen by at most 3 sections: a cavity that many sections see is
+// genuine, and a wall thicker than the reach keeps it (the option's promise
+// is then broken, and the topology guarantee says so).
+void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, SulcalChannelCounts& counts) {
+  const int n = static_cast<int>(set.sections.size());
+  auto fewer = [](const SurfaceCounts& after, const SurfaceCounts& before) {
+    return after.cavities + after.islands < before.cavities + before.islands &&
+           after.cavities <= before.cavities && after.islands <= before.islands &&
+           after.genus <= before.genus;
+  };
+  auto channelsIn = [](const std::vector<ChannelCandidate>& s) {
+    return static_cast<int>(
+        std::count_if(s.begin(), s.end(), [](const ChannelCandidate& c) { return !c.bridge; }));
+  };
+  for (int round = 0; round < 4 && now.cavities + now.islands > 0; ++round) {
+    const double reach = round == 0 ? 1.0 : round == 1 ? 4.0 : std::numeric_limits<double>::infinity();
+    auto maxLength = [&](int k) {
+      return reach * channelReach * std::abs(set.sections[k + 1].offset - set.sections[k].offset);
+    };
+    const PieceLabels labels = labelPieces(set, now);
+    // Beyond the reach, only pieces seen by few sections.
+    auto allowed = [round](const PieceLabels& l, const ChannelCandidate& c) {
+      const std::vector<int>& sections = c.bridge ? l.islandSections : l.cavitySections;
+      return round == 0 ||
+             ((c.labelX == 0 || sections[c.labelX] <= 3) && (c.labelY == 0 || sections[c.labelY] <= 3));
+    };
+    std::vector<int> tried;
+    for (int k = 0; k + 1 < n; ++k)
+      if (labels.touched[k] || labels.touched[k + 1]) tried.push_back(k);
+    std::vector<std::vector<ChannelCandidate>> candidates(tried.size());
+    std::vector<PlainRefinementCounts> plainCounts(tried.size());
+    parallelForDynamic(tried.size(), [&](size_t i) {
+      candidates[i] = slabCandidates(set, tried[i], labels, maxLength(tried[i]), &plainCounts[i]);
+      auto& c = candidates[i];
+      c.erase(std::remove_if(c.begin(), c.end(), [&](const ChannelCandidate& x) { return !allowed(labels, x); }),
+              c.end());
+    });
+    std::vector<size_t> order;
+    for (size_t i = 0; i < tried.size(); ++i)
+      if (!candidates[i].empty()) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return candidates[a].front().length < candidates[b].front().length;
+    });
+    UnionFind complementJoined(labels.cavities + 1), solidJoined(labels.islands + 1);
+    const int before = now.cavities + now.islands;
+    for (size_t i : order) {
+      if (now.cavities + now.islands == 0) break;
+      const int k = tried[i];
+      UnionFind complementTried = complementJoined, solidTried = solidJoined;
+      std::vector<ChannelCandidate> strips = set.slabs[k].strips;
+      const size_t old = strips.size();
+      for (const ChannelCandidate& c : candidates[i])  // shortest first
+        if ((c.bridge ? solidTried : complementTried).unite(c.labelX, c.labelY)) strips.push_back(c);
+      if (strips.size() == old) continue;
+      const SlabOutput saved = set.slabs[k];
+      const int channelsBefore = channelsIn(saved.strips),
+                bridgesBefore = static_cast<int>(old) - channelsBefore;
+      for (int attempt = 0; attempt < 3; ++attempt) {
+        auto prism = prismSlab(set.prismSection(k), set.prismSection(k + 1), kLocal, &strips, 0.05,
+                               &set.drops[k], &plainCounts[i]);
+        if (!prism) break;
+        const int channelsCut = prism->channels, bridgesCut = prism->bridges;
+        set.install(k, *prism, kLocal);
+        const SurfaceCounts after = countSurface(set);
+        if (fewer(after, now)) {
+          now = after;
+          complementJoined = complementTried;
+          solidJoined = solidTried;
+          if (!saved.prism) ++set.converted;
+          counts.channels += channelsCut - channelsBefore;
+          counts.bridges += bridgesCut - bridgesBefore;
+          break;
+        }
+        // The pieces this slab's prisms cut off, joined in the same slab (a union-find over the new labels:
+        // one join per piece at most, so no loop).
+        const PieceLabels fresh = labelPieces(set, after);
+        set.slabs[k] = saved;  // its prisms' points stay appended, used by no face
+        if (attempt == 2) break;
+        UnionFind freshComplement(fresh.cavities + 1), freshSolid(fresh.islands + 1);
+        const size_t had = strips.size();
+        for (const ChannelCandidate& c : slabCandidates(set, k, fresh, maxLength(k), nullptr))
+          if (allowed(fresh, c) && (c.bridge ? freshSolid : freshComplement).unite(c.labelX, c.labelY))
+            strips.push_back(c);
+        if (strips.size() == had) break;
+      }
+    }
+    if (now.cavities + now.islands == before && round >= 2) break;
+  }
+}
+
 }  // namespace
 
 // Sulcal channels and bridges (prism_slab.h): the surface components
@@ -101,49 +280,18 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
   SulcalChannelCounts counts;
   std::vector<SlabOutput>& slabs = set.slabs;
   const int n = static_cast<int>(set.sections.size());
-  const SurfaceCounts before = countSurface(set);
-  auto find = [&](int v) { return before.component[v]; };
-  const std::unordered_map<int, double>& volume = before.volume;
   // Cavities (negative volume) label the complement, islands (positive,
   // all but the largest) the solid; label 0 is the outside, the main solid.
-  std::unordered_map<int, int> cavity, island;  // component root -> label 1, 2, ...
-  int mainRoot = -1;
-  for (const auto& [r, v] : volume)
-    if (v > 0 && (mainRoot < 0 || v > volume.at(mainRoot) || (v == volume.at(mainRoot) && r < mainRoot)))
-      mainRoot = r;
-  for (const auto& [r, v] : volume) {
-    if (v < 0) cavity.emplace(r, 0);
-    if (v > 0 && r != mainRoot) island.emplace(r, 0);
-  }
-  if (cavity.empty() && island.empty()) return counts;
-  for (auto* labels : {&cavity, &island}) {
-    std::vector<int> roots;
-    for (const auto& [r, label] : *labels) roots.push_back(r);
-    std::sort(roots.begin(), roots.end());
-    for (size_t i = 0; i < roots.size(); ++i) (*labels)[roots[i]] = static_cast<int>(i) + 1;
-  }
-  // The label outside each contour edge, in prismSection's edge order.
-  std::vector<std::vector<int>> edgeLabel(n), solidLabel(n);
-  for (int k = 0; k < n; ++k)
-    for (const auto& c : set.sections[k].contours) {
-      const int r = find(set.base[k] + c.front());
-      const auto it = cavity.find(r), is = island.find(r);
-      edgeLabel[k].insert(edgeLabel[k].end(), c.size(), it == cavity.end() ? 0 : it->second);
-      solidLabel[k].insert(solidLabel[k].end(), c.size(), is == island.end() ? 0 : is->second);
-    }
+  const PieceLabels labels = labelPieces(set, countSurface(set));
+  if (labels.cavities + labels.islands == 0) return counts;
+  const auto& edgeLabel = labels.outside;
+  const auto& solidLabel = labels.inside;
   // 1. Candidates per slab at a cavity, on every core.  A Delaunay slab
   // takes part only where the prisms have its topology: the same lateral
   // pieces, joining the same contours.
-  constexpr int kLocal = 1 << 30;  // a slab's own new points, renumbered when it is joined
   std::vector<int> wanted;
-  for (int k = 0; k + 1 < n; ++k) {
-    bool any = false;
-    for (int j : {k, k + 1}) {
-      for (int label : edgeLabel[j]) any = any || label != 0;
-      for (int label : solidLabel[j]) any = any || label != 0;
-    }
-    if (any) wanted.push_back(k);
-  }
+  for (int k = 0; k + 1 < n; ++k)
+    if (labels.touched[k] || labels.touched[k + 1]) wanted.push_back(k);
   std::vector<std::vector<ChannelCandidate>> candidates(wanted.size());
   std::vector<PlainRefinementCounts> plainCounts(wanted.size());
   std::vector<char> convert(wanted.size(), 0);
@@ -180,12 +328,10 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
       deferred[i] = std::move(candidates[i]), candidates[i].clear();
   });
   progress.report("sulcal channels", 0.3);
-
   // 2. Shortest first over the whole stack (Kruskal): a channel between
   // labels already joined would close a loop of the complement.
   // Bridges likewise over the solid's pieces, a loop of which is a tunnel.
-  UnionFind complementJoined(static_cast<int>(cavity.size()) + 1),
-      solidJoined(static_cast<int>(island.size()) + 1);
+  UnionFind complementJoined(labels.cavities + 1), solidJoined(labels.islands + 1);
   struct Pick {
     double length;
     size_t slab, index;
@@ -258,6 +404,7 @@ SulcalChannelCounts cutSulcalChannels(SlabSet& set, double channelReach, const P
       slabs[k] = std::move(saved);  // its prisms' points stay appended, used by no face
     }
   }
+  reopenWhatIsLeft(set, now, channelReach, counts);
   progress.report("sulcal channels", 1.0);
   return counts;
 }

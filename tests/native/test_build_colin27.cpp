@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -54,6 +55,7 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
   const Json& seg = *report->find("segment");
 
   // Topology, recomputed here from the written solids.
+  std::map<std::string, VolumeTopology> digital;
   for (const char* solid : {"white", "pial"}) {
     auto mask = io::readMaskVolume((dir / "out" / "segment" / (std::string(solid) + ".nii.gz")).string());
     ASSERT_TRUE(mask.isOk()) << mask.message();
@@ -61,6 +63,7 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     EXPECT_EQ(t.components, 1) << solid;
     EXPECT_EQ(t.cavities, 0) << solid;
     EXPECT_EQ(t.tunnels, 0) << solid;
+    digital[solid] = t;
   }
   // The naive threshold really is defective (the reason for the construction).
   EXPECT_GT(seg.find("pial")->find("naive_threshold")->find("genus")->asNumber(), 20);
@@ -112,6 +115,43 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
     EXPECT_EQ(bad, 0) << name << ": edges not used once each way";
     const double voxelMl = seg.find(name)->find("volume_ml")->asNumber();
     EXPECT_NEAR(volume / 1000.0, voxelMl, 0.01 * voxelMl) << name;
+  }
+
+  // Other sections of the same solids (issue 19; all 36 axis x spacing x solid rows: tools/bench/topology_sweep.py):
+  // a few rows that once failed, each a different way the sections cut a piece off. The surface must reach the
+  // solid's own digital topology, recounted above: reconstruct writes it only when every guarantee holds.
+  //   pial x 0.8: a cavity whose chosen channel the slab's checks left out (step 5's recount reopens it);
+  //   pial y 0.9: a Delaunay slab rebuilt as prisms opens its pocket and closes another (step 5's second try);
+  //   pial x 0.5: pockets of a one-voxel tube, 15-18 mm from any other piece of the complement (widened reach).
+  struct Row {
+    const char *solid, *axis, *spacing;
+  };
+  for (const Row& row : {Row{"pial", "x", "0.8"}, Row{"pial", "y", "0.9"}, Row{"pial", "x", "0.5"}}) {
+    const std::string tag = std::string(row.solid) + "_" + row.axis + "_" + row.spacing;
+    const fs::path stack = dir / (tag + ".json"), ply = dir / (tag + ".ply"), rep = dir / (tag + ".report.json");
+    test::CliRun cut = test::runCli("contours --quiet --solid '" +
+                                        (dir / "out" / "segment" / (std::string(row.solid) + ".nii.gz")).string() +
+                                        "' --axis " + row.axis + " --spacing " + row.spacing + " --name " +
+                                        row.solid + " --out '" + stack.string() + "'",
+                                    dir);
+    ASSERT_EQ(cut.code, 0) << tag << ": " << cut.err;
+    const VolumeTopology& t = digital[row.solid];
+    test::CliRun rec = test::runCli("reconstruct --quiet --contours '" + stack.string() + "' --out '" + ply.string() +
+                                        "' --report '" + rep.string() + "' --open-cavities --cut-tunnels" +
+                                        " --solid-topology " + std::to_string(t.components) + "," +
+                                        std::to_string(t.tunnels) + "," + std::to_string(t.cavities),
+                                    dir);
+    EXPECT_EQ(rec.code, 0) << tag << ": " << rec.err;
+    auto report = parseJson(test::slurp(rep));
+    ASSERT_TRUE(report.isOk()) << tag << ": " << report.message();
+    const Json* g = report->find("guarantees");
+    ASSERT_NE(g, nullptr) << tag;
+    EXPECT_TRUE(g->find("all_met")->asBool()) << tag << ": " << g->find("first_failure")->asString();
+    EXPECT_EQ(g->find("components")->asNumber(), t.components) << tag;
+    EXPECT_EQ(g->find("genus")->asNumber(), t.tunnels) << tag;
+    EXPECT_EQ(g->find("cavities")->asNumber(), t.cavities) << tag;
+    EXPECT_TRUE(fs::exists(ply)) << tag;
+    for (const fs::path& f : {stack, ply, rep}) fs::remove(f);
   }
 
   // Anatomy: written, and checked from its files alone; its own nesting summary strict outside the defects it

@@ -272,6 +272,47 @@ TEST(ReconstructShapes, PocketBetweenSectionsOpenedAtBladeSlabs) {
   expectOneBall(g);
 }
 
+// A ball (radius 6 mm) with a pocket at its centre: a bubble of radius
+// 0.35 mm on section 9's plane, so that only that section cuts it, open to
+// the outside through a slit 0.2 mm thick between sections 9 and 10 that
+// no section cuts (Colin27's pial across x at 0.5 mm: a tube of CSF one
+// voxel wide whose other sections' contours are below the contour stage's
+// minimum area).  One piece, genus 0.  With a reach of 3 spacings (2.1 mm)
+// the outside, 5.6 mm away across the overlap, is out of reach of steps
+// 2-4 of the sulcal channels: the pocket stays a cavity unless step 5
+// widens the reach for the cavities left.
+AnalyticSolid ballWithDeepPocket() {
+  return {[](const V& p) {
+            const double plane = -6.5 + 9.5 * kSpacing;  // section 9 (sections at lo + (k + 1/2) h)
+            const double pocket = (p - V(0.0, 0.0, plane)).norm() - 0.35;
+            const double slit = std::max({std::abs(p.z() - (plane + 0.35)) - 0.1, std::abs(p.y()) - 0.3, -p.x()});
+            return std::max(p.norm() - 6.0, -std::min(pocket, slit));
+          },
+          V(-6.5, -6.5, -6.5), V(6.5, 6.5, 6.5), 1, 0};
+}
+
+TEST(ReconstructShapes, DeepPocketOpenedBeyondTheChannelReach) {
+  const ContourStack stack = test::stackFromSolid(ballWithDeepPocket(), kSpacing, kStep);
+  ReconstructionOptions options;
+  options.openCavities = true;
+  options.cutTunnels = true;
+  options.channelReach = 3.0;
+  auto r = reconstructAndCheck(stack, options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const SurfaceGuarantees& g = r->guarantees;
+  std::printf("[ball with deep pocket] prism slabs %d, channels %d, components %d, genus %d, cavities %d, "
+              "first failure '%s'\n",
+              r->reconstruction.prismSlabs, r->reconstruction.sulcalChannels, g.components, g.genus, g.cavities,
+              g.firstFailure().c_str());
+  EXPECT_GE(r->reconstruction.sulcalChannels, 1);
+  EXPECT_TRUE(g.selfIntersectionChecked && g.selfIntersectionFree);
+  expectOneBall(g);
+  // Without cavity opening the slabs cap the pocket: the test is not vacuous.
+  auto closed = reconstructAndCheck(stack, ReconstructionOptions{});
+  ASSERT_TRUE(closed.isOk()) << closed.message();
+  EXPECT_EQ(closed->guarantees.cavities, 1);
+}
+
 // A ball split by a thin slot (0.3 mm, 25 degrees to the sections) from one
 // side to the other and from its top down to 4 mm below the centre: one
 // piece, genus 0.  Where the slot crosses a section, the section has two
