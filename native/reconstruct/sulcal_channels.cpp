@@ -95,9 +95,8 @@ SurfaceCounts countSurface(const SlabSet& set) {
 // contour edge (prismSection's edge order).
 struct PieceLabels {
   int cavities = 0, islands = 0;
-  std::vector<std::vector<int>> outside, inside;    // per section, per contour edge
-  std::vector<char> touched;                        // per section: a contour of a cavity or island
-  std::vector<int> cavitySections, islandSections;  // per label: how many sections have a contour of it
+  std::vector<std::vector<int>> outside, inside;  // per section, per contour edge
+  std::vector<char> touched;                      // per section: a contour of a cavity or island
 };
 
 PieceLabels labelPieces(const SlabSet& set, const SurfaceCounts& counts) {
@@ -123,10 +122,7 @@ PieceLabels labelPieces(const SlabSet& set, const SurfaceCounts& counts) {
   labels.outside.resize(n);
   labels.inside.resize(n);
   labels.touched.assign(n, 0);
-  labels.cavitySections.assign(labels.cavities + 1, 0);
-  labels.islandSections.assign(labels.islands + 1, 0);
-  for (int k = 0; k < n; ++k) {
-    std::vector<int> seen;  // labels (cavities as -label) with a contour in this section
+  for (int k = 0; k < n; ++k)
     for (const auto& c : set.sections[k].contours) {
       const int name = counts.component[set.base[k] + c.front()];
       const auto it = cavity.find(name), is = island.find(name);
@@ -134,13 +130,7 @@ PieceLabels labelPieces(const SlabSet& set, const SurfaceCounts& counts) {
       labels.outside[k].insert(labels.outside[k].end(), c.size(), out);
       labels.inside[k].insert(labels.inside[k].end(), c.size(), in);
       labels.touched[k] = labels.touched[k] || out != 0 || in != 0;
-      if (out != 0) seen.push_back(-out);
-      if (in != 0) seen.push_back(in);
     }
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-    for (int l : seen) ++(l < 0 ? labels.cavitySections[-l] : labels.islandSections[l]);
-  }
   return labels;
 }
 
@@ -173,10 +163,9 @@ std::vector<ChannelCandidate> slabCandidates(const SlabSet& set, int k, const Pi
 // given up.  The pocket of a tube below the sections' resolution (its
 // smaller contours in the neighbouring sections left out by the contour
 // stage) may lie farther from any other piece of the complement than the
-// reach, so the rounds widen it, 1, 4 times, then without bound, for the
-// pieces seen by at most 3 sections: a cavity that many sections see is
-// genuine, and a wall thicker than the reach keeps it (the option's promise
-// is then broken, and the topology guarantee says so).
+// reach, so the rounds widen it: 1, 4 times, then without bound (the option
+// promises that the object has no cavity; the reach only makes the short
+// channels the first tried).
 void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, SulcalChannelCounts& counts) {
   const int n = static_cast<int>(set.sections.size());
   auto fewer = [](const SurfaceCounts& after, const SurfaceCounts& before) {
@@ -194,12 +183,6 @@ void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, Sul
       return reach * channelReach * std::abs(set.sections[k + 1].offset - set.sections[k].offset);
     };
     const PieceLabels labels = labelPieces(set, now);
-    // Beyond the reach, only pieces seen by few sections.
-    auto allowed = [round](const PieceLabels& l, const ChannelCandidate& c) {
-      const std::vector<int>& sections = c.bridge ? l.islandSections : l.cavitySections;
-      return round == 0 ||
-             ((c.labelX == 0 || sections[c.labelX] <= 3) && (c.labelY == 0 || sections[c.labelY] <= 3));
-    };
     std::vector<int> tried;
     for (int k = 0; k + 1 < n; ++k)
       if (labels.touched[k] || labels.touched[k + 1]) tried.push_back(k);
@@ -207,9 +190,6 @@ void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, Sul
     std::vector<PlainRefinementCounts> plainCounts(tried.size());
     parallelForDynamic(tried.size(), [&](size_t i) {
       candidates[i] = slabCandidates(set, tried[i], labels, maxLength(tried[i]), &plainCounts[i]);
-      auto& c = candidates[i];
-      c.erase(std::remove_if(c.begin(), c.end(), [&](const ChannelCandidate& x) { return !allowed(labels, x); }),
-              c.end());
     });
     std::vector<size_t> order;
     for (size_t i = 0; i < tried.size(); ++i)
@@ -255,8 +235,7 @@ void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, Sul
         UnionFind freshComplement(fresh.cavities + 1), freshSolid(fresh.islands + 1);
         const size_t had = strips.size();
         for (const ChannelCandidate& c : slabCandidates(set, k, fresh, maxLength(k), nullptr))
-          if (allowed(fresh, c) && (c.bridge ? freshSolid : freshComplement).unite(c.labelX, c.labelY))
-            strips.push_back(c);
+          if ((c.bridge ? freshSolid : freshComplement).unite(c.labelX, c.labelY)) strips.push_back(c);
         if (strips.size() == had) break;
       }
     }

@@ -545,12 +545,22 @@ TEST(ReconstructShapes, SpikeTouchedIslandJoinedByPrisms) {
 }
 
 // A real cavity behind a wall thicker than the channels' reach (3 mm against
-// 3 x 0.7 mm) is left as it is, even with openCavities; with the default
-// reach (7 mm) it is opened, as the option says there is no cavity.
-TEST(ReconstructShapes, ThickWalledCavityIsNotOpened) {
+// 3 x 0.7 mm): openCavities says the object has no cavity, so the last step
+// widens the reach and opens it, as the default reach (21 mm) opens it at
+// once (without the option the sections keep it: the hollow-shell test
+// above, so this one is not vacuous).
+TEST(ReconstructShapes, ThickWalledCavityOpenedBeyondTheReach) {
   AnalyticSolid s{[](const V& p) { return std::max(p.norm() - 7.0, 4.0 - p.norm()); }, V(-7.5, -7.5, -7.5),
                   V(7.5, 7.5, 7.5), 2, 0, 1};
-  expectReconstruction(s, "hollow-shell, open cavities, reach 3", false, true, 3.0);
+  const ContourStack stack = test::stackFromSolid(s, kSpacing, kStep);
+  ReconstructionOptions options;
+  options.openCavities = true;
+  options.channelReach = 3.0;
+  auto r = reconstructAndCheck(stack, options);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  EXPECT_EQ(r->reconstruction.sulcalChannels, 1);
+  EXPECT_TRUE(r->guarantees.selfIntersectionChecked && r->guarantees.selfIntersectionFree);
+  expectOneBall(r->guarantees);
 }
 
 // The fallback alone (mid-height prisms in every slab) on the branching
