@@ -70,7 +70,9 @@
 //     (a hole seen by one section, capped by tetrahedra on both sides) is
 //     opened by rebuilding such a slab as prisms with its channels, kept
 //     only when a recount of the whole surface has fewer cavities and no
-//     more islands or genus.
+//     more islands or genus.  Last, what is still cut off is recounted,
+//     relabelled and tried slab by slab under the same guard, in rounds
+//     whose reach widens to unbounded.
 //     The slabs rebuilt with channels or bridges keep their tunnel cuts.
 //  6. The faces of kept tetrahedra not shared by another kept tetrahedron are
 //     the surface (the inner planes cancel; the first and last sections are
@@ -128,10 +130,12 @@ struct ReconstructionOptions {
   // the sections, and sulcal channels (prism_slab.h) reopen it; an island is
   // a thin oblique blade cut off, and bridges join it back.
   bool openCavities = false;
-  // Longest channel or bridge, in section spacings: a sulcus at 10 degrees to
-  // the sections moves 4 spacings between two (measured on Colin27's pial:
-  // reach 3 / 5 / 10 / 30 leaves 76 / 61 / 24 / 0 of its 190 cavities).
-  // Shortest first, so a long one is used only where no short one joins.
+  // Longest channel or bridge of the first steps, in section spacings: a
+  // sulcus at 10 degrees to the sections moves 4 spacings between two
+  // (measured on Colin27's pial: reach 3 / 5 / 10 / 30 leaves 76 / 61 / 24 /
+  // 0 of its 190 cavities).  Shortest first, so a long one is used only where
+  // no short one joins; the last step widens it (4 times, then unbounded)
+  // for what is still cut off.
   double channelReach = 30.0;
   // The object has genus 0 (a segmented ball): a cycle of the slabs'
   // connections between the sections' regions is a thin oblique sulcus the

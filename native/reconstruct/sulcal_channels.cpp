@@ -156,10 +156,11 @@ std::vector<ChannelCandidate> slabCandidates(const SlabSet& set, int k, const Pi
 // labelled afresh, and each slab at one is rebuilt with the strips it
 // already has and the new ones that join labels not yet joined, slabs with
 // the shortest candidate first, each kept only when the recount has fewer
-// cavities and islands, neither more, and no more genus (step 4's guard).
-// A Delaunay slab rebuilt as prisms may open its pocket and close another
-// (a hole its tetrahedra had opened sideways): then the new pieces' own
-// candidates in that slab are added, twice at most, before the slab is
+// cavities and islands together, neither more, and no more genus (step 4's
+// guard, with islands counted too).  A Delaunay slab rebuilt as prisms may
+// open its pocket and close another (a hole its tetrahedra had opened
+// sideways): then the candidates in that slab of every piece the rebuilt
+// slab's recount still cuts off are added, twice at most, before the slab is
 // given up.  The pocket of a tube below the sections' resolution (its
 // smaller contours in the neighbouring sections left out by the contour
 // stage) may lie farther from any other piece of the complement than the
@@ -227,8 +228,8 @@ void reopenWhatIsLeft(SlabSet& set, SurfaceCounts& now, double channelReach, Sul
           counts.bridges += bridgesCut - bridgesBefore;
           break;
         }
-        // The pieces this slab's prisms cut off, joined in the same slab (a union-find over the new labels:
-        // one join per piece at most, so no loop).
+        // What the rebuilt slab's recount still cuts off, joined in this slab under a union-find over its
+        // labels, so that the added strips close no loop among themselves.
         const PieceLabels fresh = labelPieces(set, after);
         set.slabs[k] = saved;  // its prisms' points stay appended, used by no face
         if (attempt == 2) break;

@@ -134,7 +134,8 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
                                         "' --axis " + row.axis + " --spacing " + row.spacing + " --name " +
                                         row.solid + " --out '" + stack.string() + "'",
                                     dir);
-    ASSERT_EQ(cut.code, 0) << tag << ": " << cut.err;
+    EXPECT_EQ(cut.code, 0) << tag << ": " << cut.err;
+    if (cut.code != 0) continue;
     const VolumeTopology& t = digital[row.solid];
     test::CliRun rec = test::runCli("reconstruct --quiet --contours '" + stack.string() + "' --out '" + ply.string() +
                                         "' --report '" + rep.string() + "' --open-cavities --cut-tunnels" +
@@ -143,13 +144,15 @@ TEST(BuildColin27, RightHemisphereSolidsAndContours) {
                                     dir);
     EXPECT_EQ(rec.code, 0) << tag << ": " << rec.err;
     auto report = parseJson(test::slurp(rep));
-    ASSERT_TRUE(report.isOk()) << tag << ": " << report.message();
-    const Json* g = report->find("guarantees");
-    ASSERT_NE(g, nullptr) << tag;
-    EXPECT_TRUE(g->find("all_met")->asBool()) << tag << ": " << g->find("first_failure")->asString();
-    EXPECT_EQ(g->find("components")->asNumber(), t.components) << tag;
-    EXPECT_EQ(g->find("genus")->asNumber(), t.tunnels) << tag;
-    EXPECT_EQ(g->find("cavities")->asNumber(), t.cavities) << tag;
+    EXPECT_TRUE(report.isOk()) << tag << ": " << report.message();
+    const Json* g = report.isOk() ? report->find("guarantees") : nullptr;
+    EXPECT_NE(g, nullptr) << tag;
+    if (g) {
+      EXPECT_TRUE(g->find("all_met")->asBool()) << tag << ": " << g->find("first_failure")->asString();
+      EXPECT_EQ(g->find("components")->asNumber(), t.components) << tag;
+      EXPECT_EQ(g->find("genus")->asNumber(), t.tunnels) << tag;
+      EXPECT_EQ(g->find("cavities")->asNumber(), t.cavities) << tag;
+    }
     EXPECT_TRUE(fs::exists(ply)) << tag;
     for (const fs::path& f : {stack, ply, rep}) fs::remove(f);
   }

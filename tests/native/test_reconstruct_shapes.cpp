@@ -277,10 +277,10 @@ TEST(ReconstructShapes, PocketBetweenSectionsOpenedAtBladeSlabs) {
 // the outside through a slit 0.2 mm thick between sections 9 and 10 that
 // no section cuts (Colin27's pial across x at 0.5 mm: a tube of CSF one
 // voxel wide whose other sections' contours are below the contour stage's
-// minimum area).  One piece, genus 0.  With a reach of 3 spacings (2.1 mm)
-// the outside, 5.6 mm away across the overlap, is out of reach of steps
-// 2-4 of the sulcal channels: the pocket stays a cavity unless step 5
-// widens the reach for the cavities left.
+// minimum area).  One piece, genus 0.  With a reach of half a spacing
+// (0.35 mm) the outside, 5.6 mm away across the overlap, is out of reach of
+// steps 2-4 of the sulcal channels and of step 5's first two rounds (0.35,
+// 1.4 mm): the pocket stays a cavity unless the unbounded round opens it.
 AnalyticSolid ballWithDeepPocket() {
   return {[](const V& p) {
             const double plane = -6.5 + 9.5 * kSpacing;  // section 9 (sections at lo + (k + 1/2) h)
@@ -296,7 +296,7 @@ TEST(ReconstructShapes, DeepPocketOpenedBeyondTheChannelReach) {
   ReconstructionOptions options;
   options.openCavities = true;
   options.cutTunnels = true;
-  options.channelReach = 3.0;
+  options.channelReach = 0.5;
   auto r = reconstructAndCheck(stack, options);
   ASSERT_TRUE(r.isOk()) << r.message();
   const SurfaceGuarantees& g = r->guarantees;
