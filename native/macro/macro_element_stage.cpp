@@ -21,6 +21,7 @@
 #include "macro/gyral_faces.h"
 #include "macro/label_border_refinement.h"
 #include "macro/patch_blending.h"
+#include "macro/pial_parameter_correction.h"
 #include "macro/polygon_parameterization.h"
 #include "macro/quad_layout.h"
 #include "macro/square_parameterization.h"
@@ -360,6 +361,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   t0 = std::chrono::steady_clock::now();
   progress.report("macro-elements: reparameterization and fits", 0.5);
   std::atomic<int> reparameterizationFailures{0};
+  std::vector<PialGrid> pialGrids(M);
   parallelForDynamic(M, [&](size_t k) {
     Element& e = el[k];
     const int cu = classKnots[chords.find(2 * k)], cv = classKnots[chords.find(2 * k + 1)];
@@ -395,10 +397,73 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
     }
     e.white = std::move(*w);
     e.pial = std::move(*p);
+    pialGrids[k] = {std::move(u), std::move(v), std::move(pial)};
   });
   for (int k = 0; k < M; ++k)
     if (!el[k].error.empty()) return R::fail("macro element " + std::to_string(k + 1) + ", " + el[k].error);
   step("reparameterization_and_fits", t0);
+
+  // 5b. The pial patches refitted to the pial surface's own points (parameter correction): every pial vertex
+  //     of the neocortex in the element of the white vertex whose column ends nearest, from that vertex's
+  //     parameters.
+  t0 = std::chrono::steady_clock::now();
+  const int nw = static_cast<int>(mesh.vertices.size());
+  std::vector<int> whiteLabels(nw, 0);
+  for (int k = M - 1; k >= 0; --k)
+    for (int t : el[k].triangles)
+      for (int v : mesh.triangles[t]) whiteLabels[v] = k + 1;  // the smallest id wins
+  // The column ends of the neocortex's white vertices, hashed in 2 mm cells.
+  const TriangleMesh& pialMesh = folder.pial;
+  const int np = static_cast<int>(pialMesh.vertices.size());
+  const double cellSize = 2.0;
+  std::unordered_map<std::int64_t, std::vector<int>> hash;
+  auto cellKey = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / cellSize)) + dx;
+    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y() / cellSize)) + dy;
+    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z() / cellSize)) + dz;
+    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+  };
+  for (int v = 0; v < inputVertices; ++v)
+    if (whiteLabels[v] > 0) hash[cellKey(anatomy.columnEnds[v], 0, 0, 0)].push_back(v);
+  auto nearestColumnEnd = [&](const Eigen::Vector3d& x) {
+    double best = std::numeric_limits<double>::infinity();
+    int arg = -1;
+    for (int r = 1; r <= 4 && arg < 0; ++r)
+      for (int dx = -r; dx <= r; ++dx)
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dz = -r; dz <= r; ++dz) {
+            auto it = hash.find(cellKey(x, dx, dy, dz));
+            if (it == hash.end()) continue;
+            for (int w : it->second)
+              if (const double d = (anatomy.columnEnds[w] - x).squaredNorm(); d < best) best = d, arg = w;
+          }
+    return arg;
+  };
+  PialCorrectionStats pialCorrection;
+  if (options.pialCorrectionRounds > 0) {
+    std::vector<int> pialElement(np, -1);
+    std::vector<Eigen::Vector2d> pialStart(np, Eigen::Vector2d(0.5, 0.5));
+    parallelFor(np, [&](size_t p) {
+      if (anatomy.pialLabels[p] == 0) return;
+      const int w = nearestColumnEnd(folder.pial.vertices[p]);
+      if (w < 0) return;
+      const int k = whiteLabels[w] - 1;
+      pialElement[p] = k;
+      pialStart[p] = inverseMap(el[k].xi, el[k].map.uv[el[k].local.at(w)]);
+    });
+    std::vector<BSplineSurface> pials(M);
+    for (int k = 0; k < M; ++k) pials[k] = std::move(el[k].pial);
+    auto corrected = correctPialParameters(
+        folder.pial, pialElement, pialStart, pials, pialGrids, options.pialCorrectionRounds,
+        [&](int k, const PialGrid& g) {
+          const int cu = classKnots[chords.find(2 * k)], cv = classKnots[chords.find(2 * k + 1)];
+          return fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, fitOptions, uniformKnots(cu), uniformKnots(cv));
+        });
+    if (!corrected) return R::fail(corrected.message());
+    pialCorrection = *corrected;
+    for (int k = 0; k < M; ++k) el[k].pial = std::move(pials[k]);
+  }
+  step("pial_correction", t0);
 
   // 6. The blend: shared sides one curve, tangent planes equal across them; corners at the layout's.
   t0 = std::chrono::steady_clock::now();
@@ -453,11 +518,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   out.grids = std::move(grids);
   out.white = mesh;
   out.pial = &folder.pial;
-  const int nw = static_cast<int>(mesh.vertices.size());
-  out.whiteLabels.assign(nw, 0);
-  for (int k = M - 1; k >= 0; --k)
-    for (int t : el[k].triangles)
-      for (int v : mesh.triangles[t]) out.whiteLabels[v] = k + 1;  // the smallest id wins
+  out.whiteLabels = std::move(whiteLabels);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   out.whiteU.assign(nw, nan);
   out.whiteV.assign(nw, nan);
@@ -481,18 +542,6 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   });
   // Pial vertices: the element of the white vertex whose column ends nearest (the layout carried along
   // the columns), inverted on that element's pial patch from that vertex's parameters.
-  const TriangleMesh& pialMesh = folder.pial;
-  const int np = static_cast<int>(pialMesh.vertices.size());
-  const double cellSize = 2.0;
-  std::unordered_map<std::int64_t, std::vector<int>> hash;
-  auto cellKey = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
-    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / cellSize)) + dx;
-    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y() / cellSize)) + dy;
-    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z() / cellSize)) + dz;
-    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
-  };
-  for (int v = 0; v < inputVertices; ++v)
-    if (out.whiteLabels[v] > 0) hash[cellKey(anatomy.columnEnds[v], 0, 0, 0)].push_back(v);
   out.pialLabels.assign(np, 0);
   out.pialU.assign(np, nan);
   out.pialV.assign(np, nan);
@@ -717,6 +766,11 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
                                 .set("after", areaWeighted > 0 ? after / areaWeighted : 0))
       .set("parameterization", Json::object().set("min_area_ratio", minAreaRatio).set("flipped_triangles", 0).set("flat_triangle_maps", flatFallbacks.load()))
       .set("reparameterization", Json::object().set("min_jacobian_ratio", minJac).set("failed", reparameterizationFailures.load()))
+      .set("pial_correction", Json::object()
+                                  .set("rounds", pialCorrection.rounds)
+                                  .set("resampled_nodes", static_cast<double>(pialCorrection.resampledNodes))
+                                  .set("nodes", static_cast<double>(pialCorrection.nodes))
+                                  .set("inverted_vertices", static_cast<double>(pialCorrection.invertedVertices)))
       .set("pairing", Json::object().set("min_hex_jacobian_mm3", minHexJacobian).set("negative_points", negativeHexPoints))
       .set("pial_gyrus_disagreements", disagreements.load())
       .set("first_fits", Json::object()

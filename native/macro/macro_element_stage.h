@@ -26,6 +26,7 @@ struct MacroElementOptions {
   double nodesPerEdge = 2;          // fitting grid: nodes per mean white edge length along a side
   int minGridNodes = 8, maxGridNodes = 64;
   int maxChordKnots = 20;  // interior knots per direction, shared along a chord of the layout
+  int pialCorrectionRounds = 2;  // refits of the pial patches to the pial surface's points (0: column ends only)
   // When set, each element's first white fitting grid is kept (MacroElementResult::grids) for a peer
   // to fit the same data (tools/bench/macro_elements.py).
   bool keepGrids = false;

@@ -30,7 +30,8 @@ class UvLocator {
     }
   }
   // The triangle holding p and its barycentric weights (the nearest one by its weights at the border).
-  std::pair<int, Eigen::Vector3d> locate(const Eigen::Vector2d& p) const {
+  // `minWeight` (optional): the unclamped smallest weight, negative when p lies outside every triangle.
+  std::pair<int, Eigen::Vector3d> locate(const Eigen::Vector2d& p, double* minWeight = nullptr) const {
     int best = -1;
     double bestMin = -std::numeric_limits<double>::infinity();
     Eigen::Vector3d bestW(1, 0, 0);
@@ -50,6 +51,7 @@ class UvLocator {
       if (bestMin >= -1e-9) break;
       if (best >= 0 && ring >= 1) break;
     }
+    if (minWeight) *minWeight = bestMin;
     const Eigen::Vector3d w = bestW.cwiseMax(0.0);
     return {best, w / w.sum()};
   }
