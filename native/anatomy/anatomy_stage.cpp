@@ -396,6 +396,7 @@ Result<AnatomyResult> computeAnatomy(const AnatomyInputs& in, const AnatomyOptio
   a.whiteLabels = toIds(gyri.labels);
   a.pialLabels = toIds(pialAtlasLabels);
   a.columnEnds = columns->whiteToPial;
+  a.pialColumnEnds = columns->pialToWhite;
   // The nesting defects by the gyrus they fell in, for the elements stage to know where the ribbon is missing.
   if (Json* defectsJson = result.nesting.find("defects")) {
     std::map<std::string, int> byGyrus;
@@ -564,14 +565,18 @@ Status writeAnatomy(const std::string& dir, const AnatomyInputs& in, const Anato
     const std::vector<io::GiftiLabel> table = io::gyralLabelTable(a);
     if (auto s = io::writeGiftiLabels(staged->path("pial.gyri.label.gii"), a.pialLabels, table, structure); !s) return s;
     if (auto s = io::writeGiftiLabels(staged->path("white.gyri.label.gii"), a.whiteLabels, table, structure); !s) return s;
-    std::vector<io::NamedVertexArray> xyz(3);
-    const char* names[3] = {"x", "y", "z"};
-    for (int c = 0; c < 3; ++c) {
-      xyz[c].name = names[c];
-      xyz[c].values.resize(a.columnEnds.size());
-      for (size_t v = 0; v < a.columnEnds.size(); ++v) xyz[c].values[v] = a.columnEnds[v][c];
-    }
-    return io::writeGiftiMetrics(staged->path("white.columns.func.gii"), xyz);
+    auto writeEnds = [&](const std::string& name, const std::vector<Eigen::Vector3d>& ends) {
+      std::vector<io::NamedVertexArray> xyz(3);
+      const char* names[3] = {"x", "y", "z"};
+      for (int c = 0; c < 3; ++c) {
+        xyz[c].name = names[c];
+        xyz[c].values.resize(ends.size());
+        for (size_t v = 0; v < ends.size(); ++v) xyz[c].values[v] = ends[v][c];
+      }
+      return io::writeGiftiMetrics(staged->path(name), xyz);
+    };
+    if (auto s = writeEnds("white.columns.func.gii", a.columnEnds); !s) return s;
+    return writeEnds("pial.columns.func.gii", a.pialColumnEnds);
   };
   Status gifti = Status::ok();
   parallelInvoke({[&] { gifti = writeGifti(); },

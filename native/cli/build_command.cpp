@@ -258,6 +258,7 @@ int runBuild(const Argv& argv) {
         anatomyJson.set("error", status.message());
         auto removed = io::removeIfPresent({out + "/anatomy/anatomy.json", out + "/anatomy/pial.gyri.label.gii",
                                             out + "/anatomy/white.gyri.label.gii", out + "/anatomy/white.columns.func.gii",
+                                            out + "/anatomy/pial.columns.func.gii",
                                             out + "/anatomy/pial.surf.gii", out + "/anatomy/pial.input.surf.gii",
                                             out + "/anatomy/white.surf.gii"});
         if (!removed) return fail("build: stale output of an earlier run: " + removed.message());

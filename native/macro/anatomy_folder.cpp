@@ -103,10 +103,10 @@ Status checkLabels(const std::string& labelPath, const TriangleMesh& mesh, const
                       "single vertex)");
 }
 
-// The columns file: arrays x, y, z of #V white values, finite.
+// A columns file: arrays x, y, z of #V values of the surface the columns start on, finite.
 Result<std::vector<Eigen::Vector3d>> columnEnds(const std::string& path,
                                                 const std::vector<io::NamedVertexArray>& arrays,
-                                                size_t whiteVertices) {
+                                                size_t whiteVertices, const char* surface) {
   const io::NamedVertexArray* axis[3] = {nullptr, nullptr, nullptr};
   std::string names;
   for (const auto& a : arrays) {
@@ -122,7 +122,7 @@ Result<std::vector<Eigen::Vector3d>> columnEnds(const std::string& path,
   if (axis[0]->values.size() != whiteVertices)
     return Result<std::vector<Eigen::Vector3d>>::fail(
         path + ": " + std::to_string(arrays.size()) + " arrays of " + std::to_string(axis[0]->values.size()) +
-        " values, but white.surf.gii has " + std::to_string(whiteVertices) + " vertices");
+        " values, but " + surface + " has " + std::to_string(whiteVertices) + " vertices");
   std::vector<Eigen::Vector3d> ends(whiteVertices);
   for (size_t v = 0; v < whiteVertices; ++v) {
     ends[v] = Eigen::Vector3d(axis[0]->values[v], axis[1]->values[v], axis[2]->values[v]);
@@ -151,9 +151,10 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
   using R = Result<AnatomyFolder>;
   const std::string whiteSurf = "white.surf.gii", pialSurf = "pial.surf.gii",
                     whiteLabels = "white.gyri.label.gii", pialLabels = "pial.gyri.label.gii",
-                    columns = "white.columns.func.gii", json = "anatomy.json";
+                    columns = "white.columns.func.gii", pialColumns = "pial.columns.func.gii",
+                    json = "anatomy.json";
   // Presence first and all at once, so that a folder of something else is said to be that, not a bad GIFTI.
-  for (const std::string& f : {pialSurf, whiteSurf, pialLabels, whiteLabels, columns, json}) {
+  for (const std::string& f : {pialSurf, whiteSurf, pialLabels, whiteLabels, columns, pialColumns, json}) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(dir + "/" + f, ec))
       return R::fail(dir + ": missing " + f + " (not an anatomy folder)");
@@ -186,6 +187,8 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
   if (!pialKeys) return R::failFrom(pialKeys);
   auto metrics = io::readGiftiMetrics(path(columns));
   if (!metrics) return R::failFrom(metrics);
+  auto pialMetrics = io::readGiftiMetrics(path(pialColumns));
+  if (!pialMetrics) return R::failFrom(pialMetrics);
 
   // Counts of all per-vertex files before the costlier checks, so a file of another surface is named as such.
   if (whiteKeys->keys.size() != folder.white.vertices.size() ||
@@ -197,8 +200,10 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
                    path(w ? whiteSurf : pialSurf) + " has " + std::to_string(mesh.vertices.size()) +
                    " vertices");
   }
-  auto ends = columnEnds(path(columns), *metrics, folder.white.vertices.size());
+  auto ends = columnEnds(path(columns), *metrics, folder.white.vertices.size(), "white.surf.gii");
   if (!ends) return R::failFrom(ends);
+  auto pialEnds = columnEnds(path(pialColumns), *pialMetrics, folder.pial.vertices.size(), "pial.surf.gii");
+  if (!pialEnds) return R::failFrom(pialEnds);
 
   if (Status s = checkLabels(path(whiteLabels), folder.white, whiteKeys->keys, folder.anatomy); !s)
     return R::failFrom(s);
@@ -219,6 +224,15 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
     }
   }
   folder.anatomy.columnEnds = std::move(*ends);
+  const TriangleBvh whiteTree(folder.white);
+  for (size_t v = 0; v < pialEnds->size(); ++v) {
+    ClosestPoint c = whiteTree.closestPoint((*pialEnds)[v], 2 * kColumnEndToleranceMm);
+    if (c.triangle >= 0 && c.distance <= kColumnEndToleranceMm) continue;
+    c = whiteTree.closestPoint((*pialEnds)[v]);
+    return R::fail(path(pialColumns) + ": vertex " + std::to_string(v) + ": column end " + mm(c.distance) +
+                   " mm from the white surface (tolerance " + mm(kColumnEndToleranceMm) + " mm)");
+  }
+  folder.anatomy.pialColumnEnds = std::move(*pialEnds);
 
   // Places name the gyrus's position in the file, as the JSON reader's messages do; parsed gyri are in id
   // order.
@@ -226,7 +240,6 @@ Result<AnatomyFolder> readAnatomyFolder(const std::string& dir) {
   const Json& listed = *document->find("gyri");
   for (size_t i = 0; i < listed.size(); ++i)
     position[static_cast<size_t>(listed[i].find("id")->asNumber())] = i;
-  const TriangleBvh whiteTree(folder.white);
   for (const Gyrus& g : folder.anatomy.gyri) {
     const std::string at = "gyri[" + std::to_string(position[g.id]) + "]";
     if (Status s = checkWhiteLine(path(json), at + ".line_of_symmetry.white", g.symmetryWhite, whiteTree); !s)

@@ -404,57 +404,41 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   step("reparameterization_and_fits", t0);
 
   // 5b. The pial patches refitted to the pial surface's own points (parameter correction): every pial vertex
-  //     of the neocortex in the element of the white vertex whose column ends nearest, from that vertex's
-  //     parameters.
+  //     of the neocortex in the element under the foot of its own column (traced inward), its first (u, v)
+  //     there, so that the pial vertices the white's columns do not reach are data too.
   t0 = std::chrono::steady_clock::now();
   const int nw = static_cast<int>(mesh.vertices.size());
   std::vector<int> whiteLabels(nw, 0);
   for (int k = M - 1; k >= 0; --k)
     for (int t : el[k].triangles)
       for (int v : mesh.triangles[t]) whiteLabels[v] = k + 1;  // the smallest id wins
-  // The column ends of the neocortex's white vertices, hashed in 2 mm cells.
   const TriangleMesh& pialMesh = folder.pial;
   const int np = static_cast<int>(pialMesh.vertices.size());
-  const double cellSize = 2.0;
-  std::unordered_map<std::int64_t, std::vector<int>> hash;
-  auto cellKey = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
-    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / cellSize)) + dx;
-    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y() / cellSize)) + dy;
-    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z() / cellSize)) + dz;
-    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
-  };
-  for (int v = 0; v < inputVertices; ++v)
-    if (whiteLabels[v] > 0) hash[cellKey(anatomy.columnEnds[v], 0, 0, 0)].push_back(v);
-  auto nearestColumnEnd = [&](const Eigen::Vector3d& x) {
-    double best = std::numeric_limits<double>::infinity();
-    int arg = -1;
-    for (int r = 1; r <= 4 && arg < 0; ++r)
-      for (int dx = -r; dx <= r; ++dx)
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dz = -r; dz <= r; ++dz) {
-            auto it = hash.find(cellKey(x, dx, dy, dz));
-            if (it == hash.end()) continue;
-            for (int w : it->second)
-              if (const double d = (anatomy.columnEnds[w] - x).squaredNorm(); d < best) best = d, arg = w;
-          }
-    return arg;
-  };
-  PialCorrectionStats pialCorrection;
-  if (options.pialCorrectionRounds > 0) {
-    std::vector<int> pialElement(np, -1);
-    std::vector<Eigen::Vector2d> pialStart(np, Eigen::Vector2d(0.5, 0.5));
+  std::vector<int> triangleElement(mesh.triangles.size(), -1);
+  for (int k = 0; k < M; ++k)
+    for (int t : el[k].triangles) triangleElement[t] = k;
+  std::vector<int> footElement(np, -1);
+  std::vector<Eigen::Vector2d> pialUv(np, Eigen::Vector2d(0.5, 0.5));
+  {
+    const TriangleBvh layoutTree(mesh);
     parallelFor(np, [&](size_t p) {
       if (anatomy.pialLabels[p] == 0) return;
-      const int w = nearestColumnEnd(folder.pial.vertices[p]);
-      if (w < 0) return;
-      const int k = whiteLabels[w] - 1;
-      pialElement[p] = k;
-      pialStart[p] = inverseMap(el[k].xi, el[k].map.uv[el[k].local.at(w)]);
+      const ClosestPoint c = layoutTree.closestPoint(anatomy.pialColumnEnds[p]);
+      if (c.triangle < 0 || triangleElement[c.triangle] < 0) return;
+      const int k = triangleElement[c.triangle];
+      const Element& e = el[k];
+      Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+      for (int i = 0; i < 3; ++i) uv += c.barycentric[i] * e.map.uv[e.local.at(mesh.triangles[c.triangle][i])];
+      footElement[p] = k;
+      pialUv[p] = inverseMap(e.xi, uv);
     });
+  }
+  PialCorrectionStats pialCorrection;
+  if (options.pialCorrectionRounds > 0) {
     std::vector<BSplineSurface> pials(M);
     for (int k = 0; k < M; ++k) pials[k] = std::move(el[k].pial);
     auto corrected = correctPialParameters(
-        folder.pial, pialElement, pialStart, pials, pialGrids, options.pialCorrectionRounds,
+        folder.pial, footElement, pialUv, true, pials, pialGrids, options.pialCorrectionRounds,
         [&](int k, const PialGrid& g) {
           const int cu = classKnots[chords.find(2 * k)], cv = classKnots[chords.find(2 * k + 1)];
           return fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, fitOptions, uniformKnots(cu), uniformKnots(cv));
@@ -542,6 +526,16 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   });
   // Pial vertices: the element of the white vertex whose column ends nearest (the layout carried along
   // the columns), inverted on that element's pial patch from that vertex's parameters.
+  const double cellSize = 2.0;
+  std::unordered_map<std::int64_t, std::vector<int>> hash;
+  auto cellKey = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x() / cellSize)) + dx;
+    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y() / cellSize)) + dy;
+    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z() / cellSize)) + dz;
+    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+  };
+  for (int v = 0; v < inputVertices; ++v)
+    if (out.whiteLabels[v] > 0) hash[cellKey(anatomy.columnEnds[v], 0, 0, 0)].push_back(v);
   out.pialLabels.assign(np, 0);
   out.pialU.assign(np, nan);
   out.pialV.assign(np, nan);
@@ -550,8 +544,8 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   parallelFor(np, [&](size_t p) {
     if (anatomy.pialLabels[p] == 0) return;
     const Eigen::Vector3d x = pialMesh.vertices[p];
-    // The white vertices whose columns end nearest (of distinct elements): the two nearest ones' elements are
-    // tried from those vertices' parameters, and the nearest patch point kept.
+    // Then the white vertices whose columns end nearest (of distinct elements): the two nearest ones' elements
+    // are tried from those vertices' parameters, and the nearest patch point kept.
     std::array<std::pair<double, int>, 4> nearest;
     nearest.fill({std::numeric_limits<double>::infinity(), -1});
     for (int r = 1; r <= 4 && nearest[0].second < 0; ++r)
@@ -572,17 +566,25 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
               std::sort(nearest.begin(), nearest.end());
             }
           }
-    if (nearest[0].second < 0) return;
     int k = -1;
     Result<SurfacePointInversion> inv = Result<SurfacePointInversion>::fail("none");
+    // First the element under the foot of the vertex's own column, from its corrected parameters.
+    if (footElement[p] >= 0) {
+      PointInversionOptions o;
+      o.maxIterations = 20;
+      o.parameterTolerance = 1e-10;
+      o.hasStart = true;
+      o.startU = pialUv[p].x();
+      o.startV = pialUv[p].y();
+      if (auto candidate = invertPoint(pialPatches[footElement[p]], x, o))
+        inv = std::move(candidate), k = footElement[p];
+    }
     for (const auto& [d2, w] : nearest) {
       if (w < 0) continue;
       const int kk = out.whiteLabels[w] - 1;
       PointInversionOptions o;
       o.maxIterations = 20;
-      o.parameterTolerance = 1e-10;
-    o.maxIterations = 20;
-    o.parameterTolerance = 1e-10;  // 1e-9 mm on a 10 mm side, ample next to a float32 uv
+      o.parameterTolerance = 1e-10;  // 1e-9 mm on a 10 mm side, ample next to a float32 uv
       o.hasStart = true;
       o.startU = std::isfinite(out.whiteU[w]) ? out.whiteU[w] : 0.5;
       o.startV = std::isfinite(out.whiteV[w]) ? out.whiteV[w] : 0.5;
@@ -770,7 +772,7 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
                                   .set("rounds", pialCorrection.rounds)
                                   .set("resampled_nodes", static_cast<double>(pialCorrection.resampledNodes))
                                   .set("nodes", static_cast<double>(pialCorrection.nodes))
-                                  .set("inverted_vertices", static_cast<double>(pialCorrection.invertedVertices)))
+                                  .set("inside_vertices", static_cast<double>(pialCorrection.insideVertices)))
       .set("pairing", Json::object().set("min_hex_jacobian_mm3", minHexJacobian).set("negative_points", negativeHexPoints))
       .set("pial_gyrus_disagreements", disagreements.load())
       .set("first_fits", Json::object()

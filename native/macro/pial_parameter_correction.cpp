@@ -13,13 +13,13 @@
 namespace bf {
 
 Result<PialCorrectionStats> correctPialParameters(
-    const TriangleMesh& pial, const std::vector<int>& element, const std::vector<Eigen::Vector2d>& start,
-    std::vector<BSplineSurface>& patches, std::vector<PialGrid>& grids, int rounds,
+    const TriangleMesh& pial, const std::vector<int>& element, std::vector<Eigen::Vector2d>& uv,
+    bool layOutFirst, std::vector<BSplineSurface>& patches, std::vector<PialGrid>& grids, int rounds,
     const std::function<Result<BSplineSurface>(int, const PialGrid&)>& refit) {
   using R = Result<PialCorrectionStats>;
   const int M = static_cast<int>(patches.size());
   const int n = static_cast<int>(pial.vertices.size());
-  if (static_cast<int>(element.size()) != n || static_cast<int>(start.size()) != n ||
+  if (static_cast<int>(element.size()) != n || static_cast<int>(uv.size()) != n ||
       static_cast<int>(grids.size()) != M)
     return R::fail("pial parameter correction: sizes do not match");
   std::vector<std::vector<int>> vertices(M), triangles(M);
@@ -30,11 +30,10 @@ Result<PialCorrectionStats> correctPialParameters(
     const int k = element[f[0]];
     if (k >= 0 && element[f[1]] == k && element[f[2]] == k) triangles[k].push_back(t);
   }
-  std::vector<Eigen::Vector2d> uv(start);
   PialCorrectionStats stats;
   std::vector<std::string> errors(M);
   for (int round = 0; round < rounds; ++round) {
-    std::atomic<long> resampled{0}, nodes{0}, inverted{0};
+    std::atomic<long> resampled{0}, nodes{0}, laidOut{0};
     parallelForDynamic(M, [&](size_t k) {
       // Parameters of the element's vertices on its current patch; a closest point on the border means
       // the vertex lies beyond the patch, and its triangles are left out.
@@ -42,9 +41,16 @@ Result<PialCorrectionStats> correctPialParameters(
       std::vector<char> inside(vertices[k].size(), 0);
       std::unordered_map<int, int> local;
       local.reserve(vertices[k].size());
+      const double eps = 1e-9;
       for (size_t i = 0; i < vertices[k].size(); ++i) {
         const int p = vertices[k][i];
         local.emplace(p, static_cast<int>(i));
+        if (round == 0 && layOutFirst) {
+          localUv[i] = uv[p];
+          inside[i] = uv[p].x() > eps && uv[p].x() < 1 - eps && uv[p].y() > eps && uv[p].y() < 1 - eps;
+          laidOut += inside[i];
+          continue;
+        }
         PointInversionOptions o;
         o.maxIterations = 20;
         o.parameterTolerance = 1e-10;
@@ -54,9 +60,8 @@ Result<PialCorrectionStats> correctPialParameters(
         auto inv = invertPoint(patches[k], pial.vertices[p], o);
         if (!inv) continue;
         uv[p] = localUv[i] = Eigen::Vector2d(inv->u, inv->v);
-        const double eps = 1e-9;
         inside[i] = inv->u > eps && inv->u < 1 - eps && inv->v > eps && inv->v < 1 - eps;
-        inverted += inside[i];
+        laidOut += inside[i];
       }
       std::vector<std::array<int, 3>> tris;
       for (int t : triangles[k]) {
@@ -99,7 +104,7 @@ Result<PialCorrectionStats> correctPialParameters(
     stats.rounds = round + 1;
     stats.resampledNodes = resampled;
     stats.nodes = nodes;
-    stats.invertedVertices = inverted;
+    stats.insideVertices = laidOut;
   }
   return stats;
 }

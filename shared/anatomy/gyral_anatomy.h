@@ -53,6 +53,7 @@ struct GyralAnatomy {
   std::vector<Gyrus> gyri;
   std::vector<SulcalBoundary> boundaries;
   std::vector<Eigen::Vector3d> columnEnds;  // per white vertex: the column's end on the pial surface
+  std::vector<Eigen::Vector3d> pialColumnEnds;  // per pial vertex: its column's end on the white surface (traced inward)
   double nonNeocortexPialMm2 = 0, nonNeocortexWhiteMm2 = 0;
 };
 

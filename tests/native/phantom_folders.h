@@ -25,13 +25,17 @@ inline void writeAnatomyFolder(const std::filesystem::path& dir, const AnatomyPh
   const auto table = io::gyralLabelTable(a);
   ASSERT_TRUE(io::writeGiftiLabels(d + "white.gyri.label.gii", a.whiteLabels, table, "CortexRight"));
   ASSERT_TRUE(io::writeGiftiLabels(d + "pial.gyri.label.gii", a.pialLabels, table, "CortexRight"));
-  std::vector<io::NamedVertexArray> xyz(3);
-  const char* names[3] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) {
-    xyz[c].name = names[c];
-    for (const auto& p : a.columnEnds) xyz[c].values.push_back(p[c]);
-  }
-  ASSERT_TRUE(io::writeGiftiMetrics(d + "white.columns.func.gii", xyz));
+  auto writeEnds = [&](const std::string& name, const std::vector<Eigen::Vector3d>& ends) {
+    std::vector<io::NamedVertexArray> xyz(3);
+    const char* names[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c) {
+      xyz[c].name = names[c];
+      for (const auto& p : ends) xyz[c].values.push_back(p[c]);
+    }
+    ASSERT_TRUE(io::writeGiftiMetrics(d + name, xyz));
+  };
+  writeEnds("white.columns.func.gii", a.columnEnds);
+  writeEnds("pial.columns.func.gii", a.pialColumnEnds);
   ASSERT_TRUE(io::writeFileAtomic(d + "anatomy.json", anatomyJson(a, "right", Json::object()).dump(1)));
 }
 

@@ -63,7 +63,7 @@ TEST(AnatomyCli, SameInputGivesTheSameBytes) {
   const test::CliRun second = test::runCli(anatomyArgs(dir), dir, "BRAINFOREST_THREADS=1 ");
   ASSERT_EQ(second.code, 0) << second.err;
   for (const char* f : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
-                        "white.columns.func.gii", "anatomy.json"})
+                        "white.columns.func.gii", "pial.columns.func.gii", "anatomy.json"})
     EXPECT_TRUE(test::slurp(dir / "first" / f) == test::slurp(dir / "out" / f)) << f;
 }
 
@@ -75,7 +75,7 @@ TEST(AnatomyCli, PhantomBordersOnTheFundiLinesOnTheCrests) {
   const test::CliRun r = test::runCli(anatomyArgs(dir), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"pial.surf.gii", "white.surf.gii", "pial.gyri.label.gii", "white.gyri.label.gii",
-                        "white.columns.func.gii", "anatomy.json"})
+                        "white.columns.func.gii", "pial.columns.func.gii", "anatomy.json"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   auto text = io::readTextFile((dir / "out" / "anatomy.json").string());
   ASSERT_TRUE(text.isOk());
@@ -169,6 +169,18 @@ TEST(AnatomyCli, PhantomBordersOnTheFundiLinesOnTheCrests) {
     endError.push_back((end - ph.columnEnd(ph.white.vertices[v])).norm());
   }
   EXPECT_LE(percentile(endError, 0.95), 0.25);
+  // And traced inward from the pial vertices, at the white vertex under each (the phantom's columns are its
+  // normals, and white and pial share their connectivity).
+  auto inward = io::readGiftiMetrics((dir / "out" / "pial.columns.func.gii").string());
+  ASSERT_TRUE(inward.isOk()) << inward.message();
+  ASSERT_EQ(inward->size(), 3u);
+  ASSERT_EQ((*inward)[0].values.size(), ph.pial.vertices.size());
+  std::vector<double> footError;
+  for (size_t v = 0; v < ph.pial.vertices.size(); ++v) {
+    const Eigen::Vector3d foot((*inward)[0].values[v], (*inward)[1].values[v], (*inward)[2].values[v]);
+    footError.push_back((foot - ph.white.vertices[v]).norm());
+  }
+  EXPECT_LE(percentile(footError, 0.95), 0.25);
   const Json* c = report->find("columns");
   EXPECT_EQ(c->find("crossing_white")->asNumber(), 0);
   EXPECT_EQ(c->find("crossing_pial")->asNumber(), 0);

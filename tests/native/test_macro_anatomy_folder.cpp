@@ -31,7 +31,7 @@ struct FolderParts {
   TriangleMesh white, pial;
   std::vector<int> whiteKeys, pialKeys;
   std::vector<io::GiftiLabel> whiteTable, pialTable;
-  std::vector<io::NamedVertexArray> columns;
+  std::vector<io::NamedVertexArray> columns, pialColumns;
   GyralAnatomy anatomy;
 };
 
@@ -58,6 +58,14 @@ FolderParts validParts(int pialLevels = 3) {
     x.push_back(end.x()), y.push_back(end.y()), z.push_back(end.z());
   }
   f.columns = {{"x", x}, {"y", y}, {"z", z}};
+  // And back: each pial vertex's column ends at the closest white point to its radial foot.
+  const TriangleBvh whiteTree(f.white);
+  x.clear(), y.clear(), z.clear();
+  for (const auto& p : f.pial.vertices) {
+    const Eigen::Vector3d end = whiteTree.closestPoint(p / 1.2).point;
+    x.push_back(end.x()), y.push_back(end.y()), z.push_back(end.z());
+  }
+  f.pialColumns = {{"x", x}, {"y", y}, {"z", z}};
 
   GyralAnatomy& a = f.anatomy;
   a.lobes = {{1, "frontal", 2, {1, 2}}};
@@ -95,6 +103,7 @@ void writeFolder(const fs::path& dir, const FolderParts& f) {
   ASSERT_TRUE(io::writeGiftiLabels(d + "white.gyri.label.gii", f.whiteKeys, f.whiteTable, "CortexRight"));
   ASSERT_TRUE(io::writeGiftiLabels(d + "pial.gyri.label.gii", f.pialKeys, f.pialTable, "CortexRight"));
   ASSERT_TRUE(io::writeGiftiMetrics(d + "white.columns.func.gii", f.columns));
+  ASSERT_TRUE(io::writeGiftiMetrics(d + "pial.columns.func.gii", f.pialColumns));
   ASSERT_TRUE(
       io::writeFileAtomic(d + "anatomy.json", anatomyJson(f.anatomy, "right", Json::object()).dump(2)));
 }
@@ -183,6 +192,9 @@ TEST(MacroAnatomyFolder, RefusesAMissingFile) {
   expectRefused(
       "missing", [](FolderParts&) {}, {"DIR: missing white.columns.func.gii (not an anatomy folder)"},
       [](const fs::path& dir) { fs::remove(dir / "white.columns.func.gii"); });
+  expectRefused(
+      "missing_pial_columns", [](FolderParts&) {}, {"DIR: missing pial.columns.func.gii (not an anatomy folder)"},
+      [](const fs::path& dir) { fs::remove(dir / "pial.columns.func.gii"); });
 }
 
 TEST(MacroAnatomyFolder, RefusesAnUnreadableFileWithItsReadersMessage) {
@@ -245,6 +257,11 @@ TEST(MacroAnatomyFolder, RefusesColumnsOfTheWrongCountOrWithoutAnAxis) {
                 {"DIR/white.columns.func.gii: 3 arrays of 641 values, but white.surf.gii has 642 vertices"});
   expectRefused("column_axis", [](FolderParts& f) { f.columns.pop_back(); },
                 {"DIR/white.columns.func.gii: no array \"z\" (its arrays: x, y)"});
+  expectRefused("pial_column_count",
+                [](FolderParts& f) {
+                  for (auto& a : f.pialColumns) a.values.pop_back();
+                },
+                {"DIR/pial.columns.func.gii: 3 arrays of 641 values, but pial.surf.gii has 642 vertices"});
 }
 
 TEST(MacroAnatomyFolder, RefusesAColumnEndOffThePialSurface) {
@@ -255,6 +272,16 @@ TEST(MacroAnatomyFolder, RefusesAColumnEndOffThePialSurface) {
         for (int c = 0; c < 3; ++c) f.columns[c].values[7] *= 13.0 / 12.0;
       },
       {"DIR/white.columns.func.gii: vertex 7: column end 1 mm from the pial surface (tolerance 0.01 mm)"});
+}
+
+TEST(MacroAnatomyFolder, RefusesAnInwardColumnEndOffTheWhiteSurface) {
+  expectRefused(
+      "pial_column_off",
+      [](FolderParts& f) {
+        // 1 mm inward along the radius, inside the white's chords near vertex 7 (so a little under 1 mm off).
+        for (int c = 0; c < 3; ++c) f.pialColumns[c].values[7] *= 0.9;
+      },
+      {"DIR/pial.columns.func.gii: vertex 7: column end 0.9", " mm from the white surface (tolerance 0.01 mm)"});
 }
 
 TEST(MacroAnatomyFolder, RefusesALineOfSymmetryOffTheWhiteSurface) {

@@ -205,6 +205,19 @@ TEST(MacroElementsCli, RefusesColumnsThatDoNotMatchTheSurfaces) {
   }, "from the pial surface");
 }
 
+TEST(MacroElementsCli, RefusesInwardColumnsThatDoNotMatchTheSurfaces) {
+  expectRefused("pial_columns", [](const fs::path& d) {
+    std::vector<io::NamedVertexArray> xyz(3);
+    const char* names[3] = {"x", "y", "z"};
+    const auto& ph = phantom();
+    for (int c = 0; c < 3; ++c) {
+      xyz[c].name = names[c];
+      for (const auto& p : ph.white.vertices) xyz[c].values.push_back(p[c] + (c == 0 ? 0.7 : 0));  // off the white
+    }
+    ASSERT_TRUE(io::writeGiftiMetrics((d / "pial.columns.func.gii").string(), xyz));
+  }, "from the white surface");
+}
+
 TEST(MacroElementsCli, RefusesABadSmoothing) {
   expectRefused("smoothing", [](const fs::path&) {}, "--relative-smoothing: expected a number > 0, got -1",
                 " --relative-smoothing -1");

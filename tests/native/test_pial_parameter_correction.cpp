@@ -91,7 +91,7 @@ TEST(PialParameterCorrection, OneRoundPutsThePatchOnTheSurfaceItMissed) {
   const double before = largestDistance(s.patches[0], s.pial);
   EXPECT_GT(before, 0.9 * kAmplitude);
   int refits = 0;
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, s.patches, s.grids, 1,
+  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
                                          [&](int k, const bf::PialGrid& g) {
                                            EXPECT_EQ(k, 0);
                                            ++refits;
@@ -113,12 +113,36 @@ TEST(PialParameterCorrection, OneRoundPutsThePatchOnTheSurfaceItMissed) {
   EXPECT_EQ(s.patches[0].knotsV.size(), s.knots.size() + 8);
 }
 
+TEST(PialParameterCorrection, LaysTheTrianglesOutAtGivenParametersFirst) {
+  // The given parameters are the truth here (u = x / 10, v = y / 10); a start far off would be inverted to the
+  // flat patch's closest point, which is the same, so the start is moved to tell the two apart: laid out at
+  // (0.5 + (u - 0.5) / 2, ...), the data shrink into the middle of the square, and the patch with them.
+  Correction s = flatStart(10);
+  ASSERT_EQ(s.patches.size(), 1u);
+  for (auto& p : s.start) p = Eigen::Vector2d::Constant(0.5) + 0.5 * (p - Eigen::Vector2d::Constant(0.5));
+  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, true, s.patches, s.grids, 1,
+                                         [&](int, const bf::PialGrid& g) {
+                                           return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots,
+                                                                            s.knots);
+                                         });
+  ASSERT_TRUE(stats) << stats.message();
+  // The patch's middle is the surface's middle (5, 5, 0); its point at (0.625, 0.5) is the surface's at x = 7.5
+  // (the flat data said 6.25), and the nodes beyond the laid-out square keep the flat data.
+  const Eigen::VectorXd middle = bf::evaluateSurface(s.patches[0], 0.5, 0.5);
+  EXPECT_NEAR(middle[0], 5, 0.05);
+  EXPECT_NEAR(middle[1], 5, 0.05);
+  const Eigen::VectorXd inner = bf::evaluateSurface(s.patches[0], 0.625, 0.5);
+  EXPECT_NEAR(inner[0], 7.5, 0.1);
+  EXPECT_NEAR(inner[2], height(7.5, 5), 0.05);
+  EXPECT_LT(stats->resampledNodes, stats->nodes / 2);
+}
+
 TEST(PialParameterCorrection, NodesOutsideTheSurfaceKeepTheirData) {
   // The surface covers x in [0, 6] only: the nodes beyond keep the flat data.
   Correction s = flatStart(6);
   ASSERT_EQ(s.patches.size(), 1u);
   const std::vector<double> first = s.grids[0].values;
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, s.patches, s.grids, 1,
+  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
                                          [&](int, const bf::PialGrid& g) {
                                            return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots,
                                                                             s.knots);
@@ -142,7 +166,7 @@ TEST(PialParameterCorrection, NodesOutsideTheSurfaceKeepTheirData) {
 TEST(PialParameterCorrection, MismatchedSizesAreRefused) {
   Correction s = flatStart(10);
   s.start.pop_back();
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, s.patches, s.grids, 1,
+  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
                                          [&](int, const bf::PialGrid&) { return bf::Result<bf::BSplineSurface>::fail("not called"); });
   ASSERT_FALSE(stats);
   EXPECT_NE(stats.message().find("sizes do not match"), std::string::npos) << stats.message();

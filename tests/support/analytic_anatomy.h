@@ -1,8 +1,8 @@
 // The anatomy stage's answer on the anatomy phantom, analytically: gyri
 // labelled by the fundus circles (vertexGyri), each band's crest circle
 // outside the medial wedge as its line of symmetry (the caps' crests are
-// their poles: no line), no ribs, columns to the pial vertices (the exact
-// normal offsets).  The input of the macro-element tests, so that what they
+// their poles: no line), no ribs, columns to the pial vertices and back (the
+// exact normal offsets).  The input of the macro-element tests, so that what they
 // measure is the macro-element stage alone.  Header-only, core types only.
 // (Lines: the circle's closest points on the meshes, within the chord error of the circle.)
 #pragma once
@@ -25,6 +25,7 @@ inline GyralAnatomy analyticAnatomy(const AnatomyPhantom& ph) {
   a.whiteLabels = ph.vertexGyri();
   a.pialLabels = a.whiteLabels;
   a.columnEnds = ph.pial.vertices;
+  a.pialColumnEnds = ph.white.vertices;
   for (int g = 1; g <= ph.N() + 1; ++g) {
     Gyrus gy;
     gy.id = g;
