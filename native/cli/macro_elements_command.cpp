@@ -5,6 +5,7 @@
 // directions and paired white to pial (docs/formats.md "Macro elements").
 // A JSON summary goes to stdout, progress to stderr; on any error nothing is
 // written.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -55,13 +56,20 @@ int runMacroElements(const Argv& argv) {
     options.relativeSmoothing = s;
   }
   options.keepGrids = args->has("grids");
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   auto folder = readAnatomyFolder(args->get("anatomy"));
+  const double readSeconds = seconds(t0);
   if (!folder) return fail("macro-elements: " + folder.message());
   ProgressPrinter printer("macro-elements", args->has("quiet"));
   auto result = runMacroElements(*folder, options, printer.progress());
   if (!result) return fail("macro-elements: " + result.message());
   const std::string out = args->get("out");
+  const auto t1 = std::chrono::steady_clock::now();
   if (auto s = writeMacroElements(out, *folder, *result); !s) return fail("macro-elements: " + s.message());
+  const double writeSeconds = seconds(t1);
   if (options.keepGrids) {
     const std::string dir = args->get("grids");
     if (auto s = io::makeDirectories(dir); !s) return fail("macro-elements: " + s.message());
@@ -82,7 +90,7 @@ int runMacroElements(const Argv& argv) {
   Json summary = Json::object();
   summary.set("layout", result->layout);
   if (const Json* report = result->json.find("report")) summary.set("report", *report);
-  summary.set("out", out);
+  summary.set("read_s", readSeconds).set("write_s", writeSeconds).set("out", out);
   std::printf("%s\n", summary.dump().c_str());
   return 0;
 }

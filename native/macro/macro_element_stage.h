@@ -24,8 +24,10 @@ namespace bf {
 struct MacroElementOptions {
   double relativeSmoothing = 0.01;  // S' of every fit (S = S' A_R, thesis IV-C)
   double nodesPerEdge = 2;          // fitting grid: nodes per mean white edge length along a side
-  int minGridNodes = 8, maxGridNodes = 64;
-  int maxChordKnots = 20;  // interior knots per direction, shared along a chord of the layout
+  int minGridNodes = 8, maxGridNodes = 128;
+  // Interior knots per direction, shared along a chord of the layout.  The pial needs more than the white (its
+  // own folds): on Colin27 the pial fit p95 is 0.48 mm at 20, 0.38 at 30, 0.32 at 40 and 0.29 at 48.
+  int maxChordKnots = 48;
   int pialCorrectionRounds = 2;  // refits of the pial patches to the pial surface's points (0: column ends only)
   // When set, each element's first white fitting grid is kept (MacroElementResult::grids) for a peer
   // to fit the same data (tools/bench/macro_elements.py).

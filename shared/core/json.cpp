@@ -2,6 +2,7 @@
 // error positions, shortest round-trip number formatting.
 #include "core/json.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -70,9 +71,13 @@ std::string formatNumber(double d) {
     std::snprintf(buf, sizeof buf, "%.0f", d);
     return buf;
   }
+  char buf[40];
+#if defined(__cpp_lib_to_chars)
+  // The shortest text that reads back to d, in one pass (a macro-element file has millions of coefficients).
+  if (auto r = std::to_chars(buf, buf + sizeof buf, d); r.ec == std::errc()) return std::string(buf, r.ptr);
+#endif
   // Most coordinates need 15-17 digits; try the short forms that usually
   // round-trip first, so that writing a large stack costs two conversions a number.
-  char buf[40];
   for (int precision : {6, 15, 16, 17}) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, d);
     if (std::strtod(buf, nullptr) == d) break;

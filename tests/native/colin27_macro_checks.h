@@ -33,15 +33,16 @@ inline void checkColin27MacroElements(const std::filesystem::path& macro, const 
   std::printf("  alignment %.2f deg before, %.2f after\n", al.find("before")->asNumber(), al.find("after")->asNumber());
   for (const char* surface : {"white", "pial"}) {
     const VertexFitCheck f = checkVertexFits(macro, doc, surface);
-    // The white meets the 0.3 mm; the pial, whose data are the columns' ends, does not yet (0.72 mm
-    // measured): the bound below is what it keeps, not the goal.
-    EXPECT_LE(f.p95, std::string(surface) == "white" ? 0.3 : 0.8) << surface;
+    // The 0.3 mm: measured 0.134 mm (white) and 0.294 mm (pial) on the anatomy's files; the build's
+    // in-memory surfaces differ from them by float rounding, hence the pial's margin.
+    EXPECT_LE(f.p95, std::string(surface) == "white" ? 0.3 : 0.32) << surface;
     EXPECT_EQ(f.outOfRange, 0) << surface;
     EXPECT_EQ(f.unlabelledFinite, 0) << surface;
     // The parameterization itself is checked one-to-one by the stage (report.parameterization); the closest-point
-    // (u, v) of the final patch folds where the patch does: 3.1 % of the white's triangles and 11.6 % of the
-    // pial's measured (the pial patches inherit the folds of the anatomy's column map). Bounds: those, not goals.
-    EXPECT_LE(f.flippedTriangles, (std::string(surface) == "white" ? 0.05 : 0.15) * f.triangles)
+    // (u, v) of the final patch folds where the patch does: 2.0 % of the white's triangles and 9.1 % of the
+    // pial's measured (the pial patches fold where the inward columns of a fused sulcus's two banks meet).
+    // Bounds: those, not goals.
+    EXPECT_LE(f.flippedTriangles, (std::string(surface) == "white" ? 0.03 : 0.11) * f.triangles)
         << surface << ": of " << f.triangles;
     EXPECT_EQ(report.find("parameterization")->find("flipped_triangles")->asNumber(), 0);
     // Every neocortical vertex of the anatomy (the first #V of the white) is in an element.
@@ -54,10 +55,9 @@ inline void checkColin27MacroElements(const std::filesystem::path& macro, const 
     const SeamCheck s = checkSharedSides(doc, surface);
     EXPECT_LE(s.gapMax, 1e-6) << surface;
     // The 1 deg is the phantom's bound; on Colin27 the irregular corners and the pial's folded patches
-    // leave 5.1 deg (white) and 23.6 deg (pial) measured with 1,191 corners (449 irregular), 5.4 and 25.1 deg
-    // once domes lost their line and evenly curving gyri their ribs (995 macro elements, 389 irregular): these
-    // bounds hold them, not the goal.
-    EXPECT_LE(s.angleP95, std::string(surface) == "white" ? 6.0 : 26.0) << surface;
+    // left 5.4 deg (white) and 25.1 deg (pial) with 20 knots a chord; with 48 (the blend's two rows of
+    // coefficients narrower) 0.19 and 2.0 deg are measured: the pial's bound holds it, not the goal.
+    EXPECT_LE(s.angleP95, std::string(surface) == "white" ? 1.0 : 4.0) << surface;
     std::printf("  %s: fit p95 %.3f mm, max %.3f mm (%d vertices); %d of %d (u,v) triangles flipped; %d shared "
                 "sides, gap %.2g mm, tangent angle p95 %.3f deg, max %.2f deg\n",
                 surface, f.p95, f.max, f.labelled, f.flippedTriangles, f.triangles, s.sharedSides, s.gapMax, s.angleP95,

@@ -70,6 +70,7 @@ def main():
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="bench-macro-")
+    os.makedirs(work, exist_ok=True)
     anatomy = os.path.join(args.input, "anatomy")
     grids = os.path.join(work, "grids")
     runs = [run_once(args.brainforest, anatomy, os.path.join(work, "run%d" % i),
