@@ -100,7 +100,8 @@ Result<PialCorrectionStats> correctPialParameters(
     });
     for (int k = 0; k < M; ++k)
       if (!errors[k].empty())
-        return R::fail("pial parameter correction, macro element " + std::to_string(k + 1) + ": " + errors[k]);
+        return R::fail("pial parameter correction, macro element " + std::to_string(k + 1) + ": " +
+                       errors[k]);
     stats.rounds = round + 1;
     stats.resampledNodes = resampled;
     stats.nodes = nodes;

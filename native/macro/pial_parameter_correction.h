@@ -25,20 +25,20 @@
 namespace bf {
 
 struct PialGrid {
-  std::vector<double> u, v;     // the fitting grid's parameters
-  std::vector<double> values;   // its data, u-major, 3 per node (updated in place)
+  std::vector<double> u, v;    // the fitting grid's parameters
+  std::vector<double> values;  // its data, u-major, 3 per node (updated in place)
 };
 
 struct PialCorrectionStats {
   int rounds = 0;
   long resampledNodes = 0, nodes = 0;  // of the last round: nodes given a pial-surface point, of all
-  long insideVertices = 0;            // of the last round: vertices laid out inside their patch (not on its border)
+  long insideVertices = 0;  // of the last round: vertices laid out inside their patch (not on its border)
 };
 
-// `element[p]`: the 0-based element of pial vertex p, or -1 outside the neocortex; `parameters[p]` its (u, v) on
-// that element's patch: where the first round lays the triangles out when `layOutFirst` (the feet of the pial
-// vertices' own columns), else the start of the first inversion; on return, each vertex's last closest point.
-// `refit(k, grid)` fits element k's grid again (the caller's knots and smoothing).
+// `element[p]`: the 0-based element of pial vertex p, or -1 outside the neocortex; `parameters[p]` its (u, v)
+// on that element's patch: where the first round lays the triangles out when `layOutFirst` (the feet of the
+// pial vertices' own columns), else the start of the first inversion; on return, each vertex's last closest
+// point. `refit(k, grid)` fits element k's grid again (the caller's knots and smoothing).
 [[nodiscard]] Result<PialCorrectionStats> correctPialParameters(
     const TriangleMesh& pial, const std::vector<int>& element, std::vector<Eigen::Vector2d>& parameters,
     bool layOutFirst, std::vector<BSplineSurface>& patches, std::vector<PialGrid>& grids, int rounds,

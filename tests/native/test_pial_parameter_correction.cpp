@@ -22,8 +22,8 @@ constexpr double kAmplitude = 1.0;  // mm
 
 double height(double x, double y) { return kAmplitude * std::sin(kPi * x / 5) * std::sin(kPi * y / 5); }
 
-// The height field over [0, width] x [0, 10] mm, n x n vertices, triangles counter-clockwise seen from +z (the
-// orientation of a patch whose u runs along x and v along y).
+// The height field over [0, width] x [0, 10] mm, n x n vertices, triangles counter-clockwise seen from +z
+// (the orientation of a patch whose u runs along x and v along y).
 bf::TriangleMesh heightField(int n, double width) {
   bf::TriangleMesh m;
   for (int i = 0; i < n; ++i)
@@ -50,7 +50,8 @@ struct Correction {
   std::vector<double> knots;
 };
 
-// One element over the 10 mm square; its first data the flat square (no bump seen), fitted on 6 interior knots.
+// One element over the 10 mm square; its first data the flat square (no bump seen), fitted on 6 interior
+// knots.
 Correction flatStart(double width) {
   Correction s;
   s.pial = heightField(41, width);
@@ -91,22 +92,22 @@ TEST(PialParameterCorrection, OneRoundPutsThePatchOnTheSurfaceItMissed) {
   const double before = largestDistance(s.patches[0], s.pial);
   EXPECT_GT(before, 0.9 * kAmplitude);
   int refits = 0;
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
-                                         [&](int k, const bf::PialGrid& g) {
-                                           EXPECT_EQ(k, 0);
-                                           ++refits;
-                                           return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots,
-                                                                            s.knots);
-                                         });
+  auto stats = bf::correctPialParameters(
+      s.pial, s.element, s.start, false, s.patches, s.grids, 1, [&](int k, const bf::PialGrid& g) {
+        EXPECT_EQ(k, 0);
+        ++refits;
+        return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots, s.knots);
+      });
   ASSERT_TRUE(stats) << stats.message();
   EXPECT_EQ(refits, 1);
   EXPECT_EQ(stats->rounds, 1);
   EXPECT_EQ(stats->nodes, 24 * 24);
-  // The border nodes lie on the laid-out triangles' border; a vertex whose closest point is on the patch's border
-  // is left out, so a ring of nodes may keep its datum.
+  // The border nodes lie on the laid-out triangles' border; a vertex whose closest point is on the patch's
+  // border is left out, so a ring of nodes may keep its datum.
   EXPECT_GE(stats->resampledNodes, 22 * 22);
   const double after = largestDistance(s.patches[0], s.pial);
-  // The data are the linear triangles' points (41 vertices over 10 mm: chord error A (pi h / 5)^2 / 8 = 0.0154 mm).
+  // The data are the linear triangles' points (41 vertices over 10 mm: chord error A (pi h / 5)^2 / 8 =
+  // 0.0154 mm).
   EXPECT_LT(after, 0.03) << "before " << before;
   // The patch keeps its knots (neighbours share a side's knot vector).
   EXPECT_EQ(s.patches[0].knotsU.size(), s.knots.size() + 8);
@@ -114,20 +115,19 @@ TEST(PialParameterCorrection, OneRoundPutsThePatchOnTheSurfaceItMissed) {
 }
 
 TEST(PialParameterCorrection, LaysTheTrianglesOutAtGivenParametersFirst) {
-  // The given parameters are the truth here (u = x / 10, v = y / 10); a start far off would be inverted to the
-  // flat patch's closest point, which is the same, so the start is moved to tell the two apart: laid out at
-  // (0.5 + (u - 0.5) / 2, ...), the data shrink into the middle of the square, and the patch with them.
+  // The given parameters are the truth here (u = x / 10, v = y / 10); a start far off would be inverted to
+  // the flat patch's closest point, which is the same, so the start is moved to tell the two apart: laid out
+  // at (0.5 + (u - 0.5) / 2, ...), the data shrink into the middle of the square, and the patch with them.
   Correction s = flatStart(10);
   ASSERT_EQ(s.patches.size(), 1u);
   for (auto& p : s.start) p = Eigen::Vector2d::Constant(0.5) + 0.5 * (p - Eigen::Vector2d::Constant(0.5));
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, true, s.patches, s.grids, 1,
-                                         [&](int, const bf::PialGrid& g) {
-                                           return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots,
-                                                                            s.knots);
-                                         });
+  auto stats = bf::correctPialParameters(
+      s.pial, s.element, s.start, true, s.patches, s.grids, 1, [&](int, const bf::PialGrid& g) {
+        return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots, s.knots);
+      });
   ASSERT_TRUE(stats) << stats.message();
-  // The patch's middle is the surface's middle (5, 5, 0); its point at (0.625, 0.5) is the surface's at x = 7.5
-  // (the flat data said 6.25), and the nodes beyond the laid-out square keep the flat data.
+  // The patch's middle is the surface's middle (5, 5, 0); its point at (0.625, 0.5) is the surface's at x
+  // = 7.5 (the flat data said 6.25), and the nodes beyond the laid-out square keep the flat data.
   const Eigen::VectorXd middle = bf::evaluateSurface(s.patches[0], 0.5, 0.5);
   EXPECT_NEAR(middle[0], 5, 0.05);
   EXPECT_NEAR(middle[1], 5, 0.05);
@@ -142,11 +142,10 @@ TEST(PialParameterCorrection, NodesOutsideTheSurfaceKeepTheirData) {
   Correction s = flatStart(6);
   ASSERT_EQ(s.patches.size(), 1u);
   const std::vector<double> first = s.grids[0].values;
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
-                                         [&](int, const bf::PialGrid& g) {
-                                           return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots,
-                                                                            s.knots);
-                                         });
+  auto stats = bf::correctPialParameters(
+      s.pial, s.element, s.start, false, s.patches, s.grids, 1, [&](int, const bf::PialGrid& g) {
+        return bf::fitGridSurfaceOnKnots(g.u, g.v, g.values, 3, s.fit, s.knots, s.knots);
+      });
   ASSERT_TRUE(stats) << stats.message();
   int beyond = 0, changedBeyond = 0, within = 0, changedWithin = 0;
   for (size_t i = 0; i < s.grids[0].u.size(); ++i)
@@ -154,7 +153,8 @@ TEST(PialParameterCorrection, NodesOutsideTheSurfaceKeepTheirData) {
       const size_t q = (i * s.grids[0].v.size() + j) * 3 + 2;
       const bool changed = s.grids[0].values[q] != first[q];
       if (s.grids[0].u[i] > 0.65) ++beyond, changedBeyond += changed;
-      if (s.grids[0].u[i] < 0.5 && s.grids[0].v[j] > 0.1 && s.grids[0].v[j] < 0.9) ++within, changedWithin += changed;
+      if (s.grids[0].u[i] < 0.5 && s.grids[0].v[j] > 0.1 && s.grids[0].v[j] < 0.9)
+        ++within, changedWithin += changed;
     }
   EXPECT_GT(beyond, 0);
   EXPECT_EQ(changedBeyond, 0);
@@ -166,8 +166,9 @@ TEST(PialParameterCorrection, NodesOutsideTheSurfaceKeepTheirData) {
 TEST(PialParameterCorrection, MismatchedSizesAreRefused) {
   Correction s = flatStart(10);
   s.start.pop_back();
-  auto stats = bf::correctPialParameters(s.pial, s.element, s.start, false, s.patches, s.grids, 1,
-                                         [&](int, const bf::PialGrid&) { return bf::Result<bf::BSplineSurface>::fail("not called"); });
+  auto stats = bf::correctPialParameters(
+      s.pial, s.element, s.start, false, s.patches, s.grids, 1,
+      [&](int, const bf::PialGrid&) { return bf::Result<bf::BSplineSurface>::fail("not called"); });
   ASSERT_FALSE(stats);
   EXPECT_NE(stats.message().find("sizes do not match"), std::string::npos) << stats.message();
 }
