@@ -103,6 +103,9 @@ Eigen::Vector2d inverseMap(const GridMap& xi, const Eigen::Vector2d& x) {
   return r;
 }
 
+// A pial vertex this near its foot element's patch (and inside it) keeps that element without trying others.
+constexpr double kSettledMm = 0.05;
+
 std::vector<double> uniformKnots(int count) {
   std::vector<double> k(count);
   for (int i = 0; i < count; ++i) k[i] = double(i + 1) / (count + 1);
@@ -544,11 +547,29 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
   parallelFor(np, [&](size_t p) {
     if (anatomy.pialLabels[p] == 0) return;
     const Eigen::Vector3d x = pialMesh.vertices[p];
+    int k = -1;
+    Result<SurfacePointInversion> inv = Result<SurfacePointInversion>::fail("none");
+    // First the element under the foot of the vertex's own column, from its corrected parameters.
+    if (footElement[p] >= 0) {
+      PointInversionOptions o;
+      o.maxIterations = 20;
+      o.parameterTolerance = 1e-10;
+      o.hasStart = true;
+      o.startU = pialUv[p].x();
+      o.startV = pialUv[p].y();
+      if (auto candidate = invertPoint(pialPatches[footElement[p]], x, o))
+        inv = std::move(candidate), k = footElement[p];
+    }
+    // A closest point this near and inside the patch is the vertex's (the other candidates could only be
+    // nearer by less than it; they cost most of this step).
+    const double eps = 1e-9;
+    const bool settled = inv && inv->distance <= kSettledMm && inv->u > eps && inv->u < 1 - eps && inv->v > eps &&
+                         inv->v < 1 - eps;
     // Then the white vertices whose columns end nearest (of distinct elements): the two nearest ones' elements
     // are tried from those vertices' parameters, and the nearest patch point kept.
     std::array<std::pair<double, int>, 4> nearest;
     nearest.fill({std::numeric_limits<double>::infinity(), -1});
-    for (int r = 1; r <= 4 && nearest[0].second < 0; ++r)
+    for (int r = 1; r <= 4 && nearest[0].second < 0 && !settled; ++r)
       for (int dx = -r; dx <= r; ++dx)
         for (int dy = -r; dy <= r; ++dy)
           for (int dz = -r; dz <= r; ++dz) {
@@ -566,19 +587,6 @@ Result<MacroElementResult> runMacroElements(const AnatomyFolder& folder, const M
               std::sort(nearest.begin(), nearest.end());
             }
           }
-    int k = -1;
-    Result<SurfacePointInversion> inv = Result<SurfacePointInversion>::fail("none");
-    // First the element under the foot of the vertex's own column, from its corrected parameters.
-    if (footElement[p] >= 0) {
-      PointInversionOptions o;
-      o.maxIterations = 20;
-      o.parameterTolerance = 1e-10;
-      o.hasStart = true;
-      o.startU = pialUv[p].x();
-      o.startV = pialUv[p].y();
-      if (auto candidate = invertPoint(pialPatches[footElement[p]], x, o))
-        inv = std::move(candidate), k = footElement[p];
-    }
     for (const auto& [d2, w] : nearest) {
       if (w < 0) continue;
       const int kk = out.whiteLabels[w] - 1;
