@@ -281,7 +281,10 @@ void markNear(const TriangleMesh& m, Field& field, double pad, std::uint8_t bit)
   }
 }
 
-enum Why { kTraced = 0, kCrossedStart, kTooLong, kLeftGrid, kNoGradient };
+// A traced end farther than this from the surface it hit is a failed trace (mm; hits are within ~1e-12).
+constexpr double kEndOnSurfaceMm = 1e-6;
+
+enum Why { kTraced = 0, kCrossedStart, kTooLong, kLeftGrid, kNoGradient, kEndOffSurface };
 
 struct Trace {
   bool ok = false;
@@ -534,7 +537,7 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
     lengths.resize(nv);
     fell.assign(nv, 0);
     const int pieces = std::max(1, options.threads);
-    std::array<std::atomic<int>, 5> why{};
+    std::array<std::atomic<int>, 6> why{};
     // Blocks of vertices handed out as the threads finish theirs: the columns' cost varies along the surface
     // (a fallback runs its whole maxLengthMm), so halves of the vertex list take unequal times.
     constexpr int kBlock = 2048;
@@ -545,6 +548,12 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
         for (int block; (block = nextBlock.fetch_add(kBlock)) < nv;) {
           for (int v = block; v < std::min(nv, block + kBlock); ++v) {
             Trace r = trace(field, v, from, fromBvh, fromAdj, normals[v], toBvh, sign, fromBit, toBit, options);
+            // A traced end is a hit's point on `to`; one that is not (once in a million pial columns on Colin27,
+            // 0.44 mm off the white) is not trusted: the column falls back.
+            if (r.ok) {
+              const ClosestPoint on = toBvh.closestPoint(r.end, 2 * kEndOnSurfaceMm);
+              if (on.triangle < 0 || on.distance > kEndOnSurfaceMm) r.ok = false, r.why = kEndOffSurface;
+            }
             if (!r.ok) {
               const ClosestPoint c = toBvh.closestPoint(from.vertices[v]);
               r.end = c.point;
@@ -564,6 +573,7 @@ Result<CorticalColumns> corticalColumns(const TriangleMesh& white, const Triangl
     out.fallbackTooLong += why[kTooLong];
     out.fallbackLeftGrid += why[kLeftGrid];
     out.fallbackNoGradient += why[kNoGradient];
+    out.fallbackEndOffSurface += why[kEndOffSurface];
   };
   traceAll(white, whiteBvh, whiteAdj, whiteNormals, pialBvh, 1, 1, 2, out.whiteToPial, out.whiteToPialTriangle,
            out.whiteLengthMm, out.whiteFellBack);

@@ -53,8 +53,9 @@ struct CorticalColumns {
   int fallbacks = 0;  // whiteFallbacks + pialFallbacks
   std::vector<unsigned char> whiteFellBack, pialFellBack;  // 1 where the column is a fallback
   // Fallbacks by cause (both surfaces): crossed the surface it started on, longer than maxLengthMm, left the
-  // grid, lost the gradient after the first step.
+  // grid, lost the gradient after the first step, ended off the other surface.
   int fallbackCrossedStart = 0, fallbackTooLong = 0, fallbackLeftGrid = 0, fallbackNoGradient = 0;
+  int fallbackEndOffSurface = 0;  // traced to an end that is not on the other surface (a tracing fault, caught)
 
   // Solver stats.
   std::array<int, 3> gridDims{0, 0, 0};
